@@ -1,0 +1,15 @@
+//! mooring-fmu: a mooring system as a fast, embeddable force model.
+//!
+//! Data flows one way:
+//! [`config`] -> ([`catenary`], [`statics`] | [`line`], [`lumped`]) -> [`signal`] ->
+//! [`identify`] (with [`basis`]) -> [`coefficients`] -> [`equivalent`] -> [`fmi2`].
+//! Every force model implements [`model::ForceModel`]; the FMI layer ([`fmi2`]) is a thin
+//! adapter over that trait and nothing below it knows of FMI.
+//!
+//! Units are SI everywhere (m, s, kg, N); conventions are those of `method.md`:
+//! `R` is the horizontal reaction (positive restoring), `Fx = -R` the force on the vessel.
+
+pub mod catenary;
+pub mod config;
+pub mod model;
+pub mod statics;

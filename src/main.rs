@@ -1,0 +1,33 @@
+//! `mooring`: the command-line interface.
+use clap::{Parser, Subcommand};
+
+mod cli;
+
+/// Mooring-system force models: quasi-static catenary, lumped-mass dynamics and the
+/// identified equivalent-force model.
+#[derive(Parser)]
+#[command(name = "mooring", version, about)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Static horizontal reaction R(x) of the system versus surge offset (CSV `x,R`).
+    Static(cli::static_cmd::Args),
+}
+
+fn main() -> std::process::ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Static(a) => cli::static_cmd::run(a),
+    };
+    match result {
+        Ok(()) => std::process::ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            std::process::ExitCode::FAILURE
+        }
+    }
+}

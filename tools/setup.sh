@@ -1,0 +1,29 @@
+#!/usr/bin/env bash
+# Installs what a fresh Debian machine lacks for building and testing, idempotently:
+#  - libclang-dev (bindgen in fmi-sys needs libclang);
+#  - a Python venv in .venv with the pinned packages of tests/requirements.txt.
+# Fast when everything is already present.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+if ! ldconfig -p 2>/dev/null | grep -q 'libclang[-.0-9]*\.so' && ! ls /usr/lib/llvm-*/lib/libclang*.so* >/dev/null 2>&1; then
+    echo "setup: installing libclang-dev (needed by fmi-sys's bindgen)"
+    export DEBIAN_FRONTEND=noninteractive
+    apt-get update -qq
+    apt-get install -y -qq libclang-dev >/dev/null
+fi
+
+req=tests/requirements.txt
+if [ -f "$req" ]; then
+    if [ ! -x .venv/bin/python ]; then
+        echo "setup: creating Python venv .venv"
+        python3 -m venv .venv
+    fi
+    stamp=.venv/.requirements.sha256
+    want=$(sha256sum "$req" | cut -d' ' -f1)
+    if [ ! -f "$stamp" ] || [ "$(cat "$stamp")" != "$want" ]; then
+        echo "setup: installing pinned Python packages from $req"
+        .venv/bin/python -m pip install -q --disable-pip-version-check -r "$req"
+        echo "$want" > "$stamp"
+    fi
+fi
