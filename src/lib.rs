@@ -11,5 +11,7 @@
 
 pub mod catenary;
 pub mod config;
+pub mod estimator;
+pub mod fmi2;
 pub mod model;
 pub mod statics;

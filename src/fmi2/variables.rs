@@ -1,0 +1,99 @@
+//! Value references of the FMU's variables. These numbers are part of the FMU's interface:
+//! they are stable across versions (new variables get new numbers, none is reused).
+//!
+//! | vr | type | name | causality | unit |
+//! |----|------|------|-----------|------|
+//! | 0 | Real | `x` | input | m |
+//! | 1 | Real | `v` | input | m/s |
+//! | 2 | Real | `a` | input | m/s2 |
+//! | 3 | Real | `Fx` | output (= -R) | N |
+//! | 4 | Real | `a_used` | output: the acceleration the model is driven with | m/s2 |
+//! | 10 | Enumeration (Integer API) | `model` | parameter, fixed (1 equivalent, 2 lumped_mass) | |
+//! | 11 | Boolean | `use_acceleration_input` | parameter, fixed | |
+//! | 100 + i | Real | coefficient `i` of the coefficient file (`a1` is 100) | parameter, tunable | derived |
+//!
+//! Value references are unique across all types, so a reference of the wrong type is refused
+//! as unknown.
+
+/// Offset input `x` [m].
+pub const VR_X: u32 = 0;
+/// Velocity input `v` [m/s].
+pub const VR_V: u32 = 1;
+/// Acceleration input `a` [m/s2].
+pub const VR_A: u32 = 2;
+/// Output `Fx = -R` [N], the force of the lines on the vessel.
+pub const VR_FX: u32 = 3;
+/// Output `a_used` [m/s2]: the input `a`, or its estimate from `v` when
+/// `use_acceleration_input` is false.
+pub const VR_A_USED: u32 = 4;
+/// Enumeration parameter `model` (Integer API).
+pub const VR_MODEL: u32 = 10;
+/// Boolean parameter `use_acceleration_input`.
+pub const VR_USE_ACCELERATION: u32 = 11;
+/// Value reference of coefficient 0 (`a1`); coefficient `i` is `VR_COEFFICIENT0 + i`.
+pub const VR_COEFFICIENT0: u32 = 100;
+
+/// Which model the FMU runs (the `model` enumeration parameter).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum ModelKind {
+    /// The identified equivalent-force model (memoryless polynomial), item 1.
+    Equivalent,
+    /// The lumped-mass cable-dynamics model, item 2.
+    LumpedMass,
+}
+
+impl ModelKind {
+    /// The enumeration value (1 or 2).
+    pub fn to_int(self) -> i32 {
+        match self {
+            ModelKind::Equivalent => 1,
+            ModelKind::LumpedMass => 2,
+        }
+    }
+
+    /// The kind of an enumeration value, `None` when it is not an item.
+    pub fn from_int(v: i32) -> Option<ModelKind> {
+        match v {
+            1 => Some(ModelKind::Equivalent),
+            2 => Some(ModelKind::LumpedMass),
+            _ => None,
+        }
+    }
+
+    /// The enumeration item's name.
+    pub fn name(self) -> &'static str {
+        match self {
+            ModelKind::Equivalent => "equivalent",
+            ModelKind::LumpedMass => "lumped_mass",
+        }
+    }
+}
+
+/// A Real variable as seen through `fmi2GetReal` / `fmi2SetReal`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum RealVar {
+    X,
+    V,
+    A,
+    Fx,
+    AUsed,
+    /// Coefficient `i` of the coefficient file.
+    Coefficient(usize),
+}
+
+impl RealVar {
+    /// The variable of a value reference, given the number of coefficients.
+    pub fn from_vr(vr: u32, n_coefficients: usize) -> Option<RealVar> {
+        match vr {
+            VR_X => Some(RealVar::X),
+            VR_V => Some(RealVar::V),
+            VR_A => Some(RealVar::A),
+            VR_FX => Some(RealVar::Fx),
+            VR_A_USED => Some(RealVar::AUsed),
+            _ if vr >= VR_COEFFICIENT0 && ((vr - VR_COEFFICIENT0) as usize) < n_coefficients => {
+                Some(RealVar::Coefficient((vr - VR_COEFFICIENT0) as usize))
+            }
+            _ => None,
+        }
+    }
+}
