@@ -3,6 +3,13 @@
 //! Each function checks its pointers (null -> `fmi2Error`, or NULL from `fmi2Instantiate`),
 //! runs inside `catch_unwind` (a panic becomes `fmi2Fatal` with a logged message, never an
 //! unwind across the C ABI), and is checked against the `fmi-sys` typedef at compile time.
+//!
+//! # Safety
+//! The functions are `unsafe`: a caller must keep the pointer contracts of the FMI 2.0
+//! standard (a component from `fmi2Instantiate` not yet freed, arrays of the stated length,
+//! NUL-terminated strings, states from this FMU's state functions). Null pointers are
+//! detected and refused; other invalid pointers cannot be.
+#![allow(clippy::missing_safety_doc)]
 
 use super::ffi::*;
 use super::instance::{Instance, Status};
@@ -105,19 +112,19 @@ fn null_argument(i: &mut Instance, function: &str, what: &str) -> Status {
 // Common functions
 
 #[no_mangle]
-pub extern "C" fn fmi2GetTypesPlatform() -> *const c_char {
+pub unsafe extern "C" fn fmi2GetTypesPlatform() -> *const c_char {
     c"default".as_ptr()
 }
 abi_check!(fmi2GetTypesPlatform, fmi2GetTypesPlatformTYPE);
 
 #[no_mangle]
-pub extern "C" fn fmi2GetVersion() -> *const c_char {
+pub unsafe extern "C" fn fmi2GetVersion() -> *const c_char {
     c"2.0".as_ptr()
 }
 abi_check!(fmi2GetVersion, fmi2GetVersionTYPE);
 
 #[no_mangle]
-pub extern "C" fn fmi2SetDebugLogging(
+pub unsafe extern "C" fn fmi2SetDebugLogging(
     c: fmi2Component,
     logging_on: fmi2Boolean,
     n_categories: usize,
@@ -155,7 +162,7 @@ pub extern "C" fn fmi2SetDebugLogging(
 abi_check!(fmi2SetDebugLogging, fmi2SetDebugLoggingTYPE);
 
 #[no_mangle]
-pub extern "C" fn fmi2Instantiate(
+pub unsafe extern "C" fn fmi2Instantiate(
     instance_name: fmi2String,
     fmu_type: fmi2Type,
     fmu_guid: fmi2String,
@@ -256,7 +263,7 @@ fn instantiate(
 }
 
 #[no_mangle]
-pub extern "C" fn fmi2FreeInstance(c: fmi2Component) {
+pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {
     if c.is_null() {
         return;
     }
@@ -269,7 +276,7 @@ pub extern "C" fn fmi2FreeInstance(c: fmi2Component) {
 abi_check!(fmi2FreeInstance, fmi2FreeInstanceTYPE);
 
 #[no_mangle]
-pub extern "C" fn fmi2SetupExperiment(
+pub unsafe extern "C" fn fmi2SetupExperiment(
     c: fmi2Component,
     _tolerance_defined: fmi2Boolean,
     _tolerance: fmi2Real,
@@ -284,7 +291,7 @@ pub extern "C" fn fmi2SetupExperiment(
 abi_check!(fmi2SetupExperiment, fmi2SetupExperimentTYPE);
 
 #[no_mangle]
-pub extern "C" fn fmi2EnterInitializationMode(c: fmi2Component) -> fmi2Status {
+pub unsafe extern "C" fn fmi2EnterInitializationMode(c: fmi2Component) -> fmi2Status {
     with_instance(
         c,
         "fmi2EnterInitializationMode",
@@ -294,7 +301,7 @@ pub extern "C" fn fmi2EnterInitializationMode(c: fmi2Component) -> fmi2Status {
 abi_check!(fmi2EnterInitializationMode, fmi2EnterInitializationModeTYPE);
 
 #[no_mangle]
-pub extern "C" fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Status {
+pub unsafe extern "C" fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Status {
     with_instance(
         c,
         "fmi2ExitInitializationMode",
@@ -304,13 +311,13 @@ pub extern "C" fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Status {
 abi_check!(fmi2ExitInitializationMode, fmi2ExitInitializationModeTYPE);
 
 #[no_mangle]
-pub extern "C" fn fmi2Terminate(c: fmi2Component) -> fmi2Status {
+pub unsafe extern "C" fn fmi2Terminate(c: fmi2Component) -> fmi2Status {
     with_instance(c, "fmi2Terminate", Instance::terminate)
 }
 abi_check!(fmi2Terminate, fmi2TerminateTYPE);
 
 #[no_mangle]
-pub extern "C" fn fmi2Reset(c: fmi2Component) -> fmi2Status {
+pub unsafe extern "C" fn fmi2Reset(c: fmi2Component) -> fmi2Status {
     with_instance(c, "fmi2Reset", Instance::reset)
 }
 abi_check!(fmi2Reset, fmi2ResetTYPE);
@@ -356,7 +363,7 @@ fn setter<T: Copy>(
 }
 
 #[no_mangle]
-pub extern "C" fn fmi2GetReal(
+pub unsafe extern "C" fn fmi2GetReal(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
     nvr: usize,
@@ -367,7 +374,7 @@ pub extern "C" fn fmi2GetReal(
 abi_check!(fmi2GetReal, fmi2GetRealTYPE);
 
 #[no_mangle]
-pub extern "C" fn fmi2GetInteger(
+pub unsafe extern "C" fn fmi2GetInteger(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
     nvr: usize,
@@ -378,7 +385,7 @@ pub extern "C" fn fmi2GetInteger(
 abi_check!(fmi2GetInteger, fmi2GetIntegerTYPE);
 
 #[no_mangle]
-pub extern "C" fn fmi2GetBoolean(
+pub unsafe extern "C" fn fmi2GetBoolean(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
     nvr: usize,
@@ -398,7 +405,7 @@ pub extern "C" fn fmi2GetBoolean(
 abi_check!(fmi2GetBoolean, fmi2GetBooleanTYPE);
 
 #[no_mangle]
-pub extern "C" fn fmi2GetString(
+pub unsafe extern "C" fn fmi2GetString(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
     nvr: usize,
@@ -411,7 +418,7 @@ pub extern "C" fn fmi2GetString(
 abi_check!(fmi2GetString, fmi2GetStringTYPE);
 
 #[no_mangle]
-pub extern "C" fn fmi2SetReal(
+pub unsafe extern "C" fn fmi2SetReal(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
     nvr: usize,
@@ -422,7 +429,7 @@ pub extern "C" fn fmi2SetReal(
 abi_check!(fmi2SetReal, fmi2SetRealTYPE);
 
 #[no_mangle]
-pub extern "C" fn fmi2SetInteger(
+pub unsafe extern "C" fn fmi2SetInteger(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
     nvr: usize,
@@ -433,7 +440,7 @@ pub extern "C" fn fmi2SetInteger(
 abi_check!(fmi2SetInteger, fmi2SetIntegerTYPE);
 
 #[no_mangle]
-pub extern "C" fn fmi2SetBoolean(
+pub unsafe extern "C" fn fmi2SetBoolean(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
     nvr: usize,
@@ -447,7 +454,7 @@ pub extern "C" fn fmi2SetBoolean(
 abi_check!(fmi2SetBoolean, fmi2SetBooleanTYPE);
 
 #[no_mangle]
-pub extern "C" fn fmi2SetString(
+pub unsafe extern "C" fn fmi2SetString(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
     nvr: usize,
@@ -517,7 +524,7 @@ unsafe fn store_state(
 }
 
 #[no_mangle]
-pub extern "C" fn fmi2GetFMUstate(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
+pub unsafe extern "C" fn fmi2GetFMUstate(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
     with_instance(c, "fmi2GetFMUstate", |i| {
         if state.is_null() {
             return null_argument(i, "fmi2GetFMUstate", "FMUstate");
@@ -533,7 +540,7 @@ pub extern "C" fn fmi2GetFMUstate(c: fmi2Component, state: *mut fmi2FMUstate) ->
 abi_check!(fmi2GetFMUstate, fmi2GetFMUstateTYPE);
 
 #[no_mangle]
-pub extern "C" fn fmi2SetFMUstate(c: fmi2Component, state: fmi2FMUstate) -> fmi2Status {
+pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, state: fmi2FMUstate) -> fmi2Status {
     with_instance(c, "fmi2SetFMUstate", |i| {
         // SAFETY: null or a state this library returned and the host has not freed.
         match unsafe { state_ref(state) } {
@@ -548,7 +555,10 @@ pub extern "C" fn fmi2SetFMUstate(c: fmi2Component, state: fmi2FMUstate) -> fmi2
 abi_check!(fmi2SetFMUstate, fmi2SetFMUstateTYPE);
 
 #[no_mangle]
-pub extern "C" fn fmi2FreeFMUstate(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
+pub unsafe extern "C" fn fmi2FreeFMUstate(
+    c: fmi2Component,
+    state: *mut fmi2FMUstate,
+) -> fmi2Status {
     with_instance(c, "fmi2FreeFMUstate", |i| {
         if state.is_null() {
             return null_argument(i, "fmi2FreeFMUstate", "FMUstate");
@@ -577,7 +587,7 @@ pub extern "C" fn fmi2FreeFMUstate(c: fmi2Component, state: *mut fmi2FMUstate) -
 abi_check!(fmi2FreeFMUstate, fmi2FreeFMUstateTYPE);
 
 #[no_mangle]
-pub extern "C" fn fmi2SerializedFMUstateSize(
+pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
     c: fmi2Component,
     state: fmi2FMUstate,
     size: *mut usize,
@@ -602,7 +612,7 @@ pub extern "C" fn fmi2SerializedFMUstateSize(
 abi_check!(fmi2SerializedFMUstateSize, fmi2SerializedFMUstateSizeTYPE);
 
 #[no_mangle]
-pub extern "C" fn fmi2SerializeFMUstate(
+pub unsafe extern "C" fn fmi2SerializeFMUstate(
     c: fmi2Component,
     state: fmi2FMUstate,
     serialized: *mut fmi2Byte,
@@ -634,7 +644,7 @@ pub extern "C" fn fmi2SerializeFMUstate(
 abi_check!(fmi2SerializeFMUstate, fmi2SerializeFMUstateTYPE);
 
 #[no_mangle]
-pub extern "C" fn fmi2DeSerializeFMUstate(
+pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
     c: fmi2Component,
     serialized: *const fmi2Byte,
     size: usize,
@@ -663,7 +673,7 @@ pub extern "C" fn fmi2DeSerializeFMUstate(
 abi_check!(fmi2DeSerializeFMUstate, fmi2DeSerializeFMUstateTYPE);
 
 #[no_mangle]
-pub extern "C" fn fmi2GetDirectionalDerivative(
+pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
     c: fmi2Component,
     _v_unknown_ref: *const fmi2ValueReference,
     _n_unknown: usize,
@@ -688,7 +698,7 @@ abi_check!(
 // Co-simulation functions
 
 #[no_mangle]
-pub extern "C" fn fmi2SetRealInputDerivatives(
+pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
     c: fmi2Component,
     _vr: *const fmi2ValueReference,
     _nvr: usize,
@@ -705,7 +715,7 @@ pub extern "C" fn fmi2SetRealInputDerivatives(
 abi_check!(fmi2SetRealInputDerivatives, fmi2SetRealInputDerivativesTYPE);
 
 #[no_mangle]
-pub extern "C" fn fmi2GetRealOutputDerivatives(
+pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
     c: fmi2Component,
     _vr: *const fmi2ValueReference,
     _nvr: usize,
@@ -722,7 +732,7 @@ abi_check!(
 );
 
 #[no_mangle]
-pub extern "C" fn fmi2DoStep(
+pub unsafe extern "C" fn fmi2DoStep(
     c: fmi2Component,
     current_communication_point: fmi2Real,
     communication_step_size: fmi2Real,
@@ -735,7 +745,7 @@ pub extern "C" fn fmi2DoStep(
 abi_check!(fmi2DoStep, fmi2DoStepTYPE);
 
 #[no_mangle]
-pub extern "C" fn fmi2CancelStep(c: fmi2Component) -> fmi2Status {
+pub unsafe extern "C" fn fmi2CancelStep(c: fmi2Component) -> fmi2Status {
     with_instance(c, "fmi2CancelStep", |i| {
         i.fail("fmi2CancelStep: no asynchronous step is pending (fmi2DoStep never returns fmi2Pending)")
     })
@@ -772,7 +782,7 @@ fn status_getter<T>(
 }
 
 #[no_mangle]
-pub extern "C" fn fmi2GetStatus(
+pub unsafe extern "C" fn fmi2GetStatus(
     c: fmi2Component,
     s: fmi2StatusKind,
     value: *mut fmi2Status,
@@ -790,7 +800,7 @@ pub extern "C" fn fmi2GetStatus(
 abi_check!(fmi2GetStatus, fmi2GetStatusTYPE);
 
 #[no_mangle]
-pub extern "C" fn fmi2GetRealStatus(
+pub unsafe extern "C" fn fmi2GetRealStatus(
     c: fmi2Component,
     s: fmi2StatusKind,
     value: *mut fmi2Real,
@@ -808,7 +818,7 @@ pub extern "C" fn fmi2GetRealStatus(
 abi_check!(fmi2GetRealStatus, fmi2GetRealStatusTYPE);
 
 #[no_mangle]
-pub extern "C" fn fmi2GetIntegerStatus(
+pub unsafe extern "C" fn fmi2GetIntegerStatus(
     c: fmi2Component,
     s: fmi2StatusKind,
     value: *mut fmi2Integer,
@@ -820,7 +830,7 @@ pub extern "C" fn fmi2GetIntegerStatus(
 abi_check!(fmi2GetIntegerStatus, fmi2GetIntegerStatusTYPE);
 
 #[no_mangle]
-pub extern "C" fn fmi2GetBooleanStatus(
+pub unsafe extern "C" fn fmi2GetBooleanStatus(
     c: fmi2Component,
     s: fmi2StatusKind,
     value: *mut fmi2Boolean,
@@ -838,7 +848,7 @@ pub extern "C" fn fmi2GetBooleanStatus(
 abi_check!(fmi2GetBooleanStatus, fmi2GetBooleanStatusTYPE);
 
 #[no_mangle]
-pub extern "C" fn fmi2GetStringStatus(
+pub unsafe extern "C" fn fmi2GetStringStatus(
     c: fmi2Component,
     s: fmi2StatusKind,
     value: *mut fmi2String,
