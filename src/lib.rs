@@ -11,5 +11,9 @@
 
 pub mod catenary;
 pub mod config;
+pub mod line;
+pub mod lumped;
 pub mod model;
+pub mod motion;
+pub mod seabed;
 pub mod statics;

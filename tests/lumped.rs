@@ -1,0 +1,388 @@
+//! The lumped-mass model against the catenary, itself (segment convergence, energy,
+//! stability, state) and its failure modes. Run with `cargo test --release --test lumped
+//! -- --nocapture` to see the measured numbers.
+use mooring_fmu::config::SystemConfig;
+use mooring_fmu::lumped::{simulate, LumpedMass};
+use mooring_fmu::model::{ForceModel, ModelError, Surge};
+use mooring_fmu::statics::StaticSystem;
+use std::f64::consts::PI;
+
+fn load(name: &str) -> SystemConfig {
+    SystemConfig::from_file(format!(
+        "{}/examples/{name}.json",
+        env!("CARGO_MANIFEST_DIR")
+    ))
+    .unwrap()
+}
+
+fn still(x: f64) -> Surge {
+    Surge { x, v: 0.0, a: 0.0 }
+}
+
+/// method.md's Schroeder multisine (161 harmonics, 0.05-0.25 Hz, each 0.1769 m: peak ~3 m)
+/// plus a slow drift `a_sd sin(2 pi t / t_sd)`, ramped in over `ramp` s by
+/// `r(t) = (1 - cos(pi t / ramp)) / 2`. Exact x, v, a.
+struct Excitation {
+    a_sd: f64,
+    t_sd: f64,
+    ramp: f64,
+}
+
+impl Excitation {
+    fn at(&self, t: f64) -> Surge {
+        let (mut x, mut v, mut a) = (0.0, 0.0, 0.0);
+        let w = 2.0 * PI / self.t_sd;
+        x += self.a_sd * (w * t).sin();
+        v += self.a_sd * w * (w * t).cos();
+        a -= self.a_sd * w * w * (w * t).sin();
+        let amp = 0.1769;
+        for k in 1..=161 {
+            let kf = k as f64;
+            let f = 0.05 + (kf - 1.0) * 0.00125;
+            let wk = 2.0 * PI * f;
+            let ph = -PI * kf * (kf - 1.0) / 161.0;
+            let (s, c) = (wk * t + ph).sin_cos();
+            x += amp * c;
+            v -= amp * wk * s;
+            a -= amp * wk * wk * c;
+        }
+        if t >= self.ramp {
+            return Surge { x, v, a };
+        }
+        let q = PI / self.ramp;
+        let r = 0.5 * (1.0 - (q * t).cos());
+        let dr = 0.5 * q * (q * t).sin();
+        let ddr = 0.5 * q * q * (q * t).cos();
+        Surge {
+            x: r * x,
+            v: r * v + dr * x,
+            a: r * a + 2.0 * dr * v + ddr * x,
+        }
+    }
+}
+
+fn std_dev(v: &[f64]) -> f64 {
+    let m = v.iter().sum::<f64>() / v.len() as f64;
+    (v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / v.len() as f64).sqrt()
+}
+
+/// 1. Held still for 60 s, the dynamic fairlead force of each line equals the catenary's:
+/// the horizontal force (which makes R) within 1%, at the mean position and at a 15 m
+/// offset, and R at the offset within 1%. The vertical force is smaller by the fairlead
+/// node's half-segment weight w l0 / 2 (not included by the fairlead-force convention);
+/// with it added back it is within 1% too. And the start is quiet: the force moves by less
+/// than 1e-6 of itself.
+#[test]
+fn held_still_matches_catenary() {
+    for name in ["slack", "moderate", "taut"] {
+        let cfg = load(name);
+        let st = StaticSystem::new(&cfg);
+        for x0 in [0.0, 15.0] {
+            let mut m = LumpedMass::new(&cfg).unwrap();
+            m.initialize(still(x0)).unwrap();
+            let f0 = m.fairlead_forces();
+            let mut worst_move: f64 = 0.0;
+            for _ in 0..60 {
+                m.advance(still(x0), 1.0).unwrap();
+                for (f, g) in m.fairlead_forces().iter().zip(&f0) {
+                    let mv = (0..3).map(|c| (f[c] - g[c]).abs()).fold(0.0, f64::max);
+                    worst_move = worst_move.max(mv / (g[0].hypot(g[2])));
+                }
+            }
+            assert!((m.time() - 60.0).abs() < 1e-9);
+            assert!(
+                worst_move < 1e-6,
+                "{name} x0 = {x0}: force moved by {worst_move:e}"
+            );
+            let f = m.fairlead_forces();
+            for (i, fi) in f.iter().enumerate() {
+                let s = st.line_state(i, x0).unwrap();
+                let dh = fi[0] / s.force[0] - 1.0;
+                let lt = cfg.line_type(i);
+                let half = 0.5 * lt.weight_in_water(&cfg.environment) * cfg.lines[i].length
+                    / cfg.lines[i].segments as f64;
+                let dv_raw = fi[2] / s.force[2] - 1.0;
+                let dv = (fi[2] - half) / s.force[2] - 1.0;
+                let dt_ = fi[0].hypot(fi[2]) / s.catenary.fairlead_tension() - 1.0;
+                println!(
+                    "{name} x0 = {x0:4} line {i}: H {:+.3}%, V {:+.3}% ({:+.3}% with w l0/2), \
+                     |T| {:+.3}%, quiet to {worst_move:.1e}",
+                    100.0 * dh,
+                    100.0 * dv_raw,
+                    100.0 * dv,
+                    100.0 * dt_
+                );
+                assert!(dh.abs() < 0.01, "{name} x0 = {x0} line {i}: H off by {dh}");
+                assert!(dv.abs() < 0.01, "{name} x0 = {x0} line {i}: V off by {dv}");
+            }
+            if x0 != 0.0 {
+                let r = m.reaction(still(x0)).unwrap().newtons();
+                let rs = st.reaction(x0).unwrap();
+                println!("{name} x0 = {x0}: R {r:.1} N, static {rs:.1} N");
+                assert!((r / rs - 1.0).abs() < 0.01, "{name}: R {r} vs {rs}");
+            }
+        }
+    }
+}
+
+/// 2. Segment convergence: doubling the segments (20 -> 40) changes the standard deviation
+/// of R under the 100 s / 20 m slow drift plus the multisine by less than 2%.
+#[test]
+fn segment_convergence() {
+    let ex = Excitation {
+        a_sd: 20.0,
+        t_sd: 100.0,
+        ramp: 30.0,
+    };
+    let motion = |t: f64| ex.at(t);
+    let base = load("slack");
+    let mut sd = Vec::new();
+    for n in [20, 40] {
+        let cfg = base.with_segments(n);
+        let rec = simulate(&cfg, &motion, 250.0, 0.1, &|_| {}).unwrap();
+        let r: Vec<f64> = rec
+            .t
+            .iter()
+            .zip(&rec.r)
+            .filter(|(t, _)| **t >= 50.0)
+            .map(|(_, r)| *r)
+            .collect();
+        let s = std_dev(&r);
+        println!(
+            "segments {n}: dt {:.5} s, std(R) over 50-250 s = {s:.1} N",
+            LumpedMass::stable_time_step(&cfg)
+        );
+        sd.push(s);
+    }
+    let change = (sd[1] / sd[0] - 1.0).abs();
+    println!("std(R) change 20 -> 40 segments: {:.3}%", 100.0 * change);
+    assert!(change < 0.02, "std(R) changed by {:.3}%", 100.0 * change);
+}
+
+/// Energy drift after a perturbation with drag, internal and seabed damping and added mass
+/// set to zero and the fairlead then held at x = 0 for 100 s: (mean of the last 10 s - mean
+/// of the first 10 s) / (energy of the perturbation), and the largest excursion on the same
+/// scale. The perturbation is one period of a 1 m, 10 s fairlead motion (small enough that
+/// no segment goes slack).
+fn energy_drift(name: &str, step_factor: f64) -> (f64, f64) {
+    let mut cfg = load(name);
+    for lt in cfg.line_types.values_mut() {
+        lt.cdn = 0.0;
+        lt.cdt = 0.0;
+        lt.internal_damping = 0.0;
+        lt.can = 0.0;
+        lt.cat = 0.0;
+    }
+    cfg.seabed.damping = 0.0;
+    cfg.simulation.dt = Some(step_factor * LumpedMass::stable_time_step(&cfg));
+    let mut m = LumpedMass::new(&cfg).unwrap();
+    let w = 2.0 * PI / 10.0;
+    let amp = 1.0;
+    m.advance_with(10.0, &|s| Surge {
+        x: amp * (w * s).sin() * (w * s / 2.0).sin(),
+        v: amp
+            * w
+            * ((w * s).cos() * (w * s / 2.0).sin() + 0.5 * (w * s).sin() * (w * s / 2.0).cos()),
+        a: 0.0,
+    })
+    .unwrap();
+    let e_eq = LumpedMass::new(&cfg).unwrap().energy().total();
+    let e0 = m.energy().total();
+    let excess = e0 - e_eq;
+    assert!(excess > 0.0);
+    let mut series = Vec::new();
+    for _ in 0..1000 {
+        m.advance(still(0.0), 0.1).unwrap();
+        series.push(m.energy().total());
+    }
+    let mean = |s: &[f64]| s.iter().sum::<f64>() / s.len() as f64;
+    let drift = (mean(&series[900..]) - mean(&series[..100])) / excess;
+    let spread = series.iter().map(|e| (e - e0).abs()).fold(0.0, f64::max) / excess;
+    println!(
+        "{name}, {step_factor} x derived step: perturbation {excess:.0} J, drift over 100 s \
+         {:+.4}%, largest excursion {:.4}%",
+        100.0 * drift,
+        100.0 * spread
+    );
+    (drift, spread)
+}
+
+/// 3. Without dissipation the total mechanical energy does not drift.
+///
+/// Added mass is set to zero: with the normal/tangential added mass following the line's
+/// mean tangent, the mass matrix depends on the positions and the equations
+/// `M(x) a = F(x)` lack the `dM/dt v` terms of a Lagrangian system, so `1/2 v^T M v + U` is
+/// not an invariant of the model equations themselves (MoorDyn has the same property).
+///
+/// * The taut system (fully suspended: no seabed contact, no slack segment) at the derived
+///   step: the scheme is symplectic and the drift is below 1e-4 of the perturbation energy.
+/// * The slack system (its touchdown nodes lift off and land on the undamped penalty
+///   seabed every cycle) at a quarter of the derived step: below 1%. At the derived step the
+///   undamped contact events pump energy in: +1% over 100 s here, and up to +13% with a
+///   slightly different sub-step (measured; the piecewise-linear contact makes the result
+///   sensitive to the step): an explicit penalty contact needs its contact oscillation
+///   resolved to conserve energy. With the configured seabed damping (40% of critical) this does not
+///   matter; the test documents it rather than hiding it.
+#[test]
+fn energy_is_conserved_without_dissipation() {
+    let (drift, spread) = energy_drift("taut", 1.0);
+    assert!(
+        drift.abs() < 1e-4 && spread < 1e-3,
+        "taut: {drift} {spread}"
+    );
+    let (drift, spread) = energy_drift("slack", 0.25);
+    assert!(
+        drift.abs() < 0.01 && spread < 0.01,
+        "slack: {drift} {spread}"
+    );
+    let (drift, _) = energy_drift("slack", 1.0);
+    println!(
+        "slack at the derived step, undamped seabed: drift {:+.2}%",
+        100.0 * drift
+    );
+}
+
+/// 4a. A step far above the stable one blows up and returns `Diverged`, never a force; the
+/// derived step runs the same excitation.
+#[test]
+fn too_large_step_diverges() {
+    let cfg = load("slack");
+    let dt = LumpedMass::stable_time_step(&cfg);
+    let ex = Excitation {
+        a_sd: 20.0,
+        t_sd: 100.0,
+        ramp: 10.0,
+    };
+    let mut ok = LumpedMass::new(&cfg).unwrap();
+    ok.advance_with(60.0, &|s| ex.at(s)).unwrap();
+    assert!(ok.reaction(ex.at(60.0)).unwrap().newtons().is_finite());
+
+    let mut big = cfg.clone();
+    big.simulation.dt = Some(3.0 * dt);
+    let mut m = LumpedMass::new(&big).unwrap();
+    let e = m.advance_with(60.0, &|s| ex.at(s)).unwrap_err();
+    println!("3 x {dt:.5} s: {e}");
+    assert!(matches!(e, ModelError::Diverged { .. }), "{e}");
+    // Once diverged, no force and no stepping until initialised again.
+    assert!(matches!(
+        m.reaction(still(0.0)),
+        Err(ModelError::Diverged { .. })
+    ));
+    assert!(matches!(
+        m.advance(still(0.0), 0.1),
+        Err(ModelError::Diverged { .. })
+    ));
+    m.initialize(still(0.0)).unwrap();
+    assert!(m.reaction(still(0.0)).is_ok());
+}
+
+/// 4b. The seabed terms of the derived step matter. On a stiff seabed (1e8 N/m3) the step
+/// that ignores the seabed (stable in the water column) blows up, the derived step does not
+/// and keeps the grounded nodes quiet; at 3x the derived step the one-sided contact stays
+/// bounded (nodes bounce off the seabed) but chatters with far more kinetic energy.
+#[test]
+fn seabed_limits_the_time_step() {
+    let mut cfg = load("slack");
+    cfg.seabed.stiffness = 1e8;
+    let mut water_only = cfg.clone();
+    water_only.seabed.stiffness = 0.0;
+    water_only.seabed.damping = 0.0;
+    let dt = LumpedMass::stable_time_step(&cfg);
+    let dt_water = LumpedMass::stable_time_step(&water_only);
+    println!("stiff seabed: derived dt {dt:.5} s, without the seabed terms {dt_water:.5} s");
+    assert!(dt < 0.5 * dt_water);
+    let pulse = |s: f64| {
+        let w = 2.0 * PI / 10.0;
+        if s < 10.0 {
+            Surge {
+                x: 2.0 * (w * s).sin(),
+                v: 2.0 * w * (w * s).cos(),
+                a: -2.0 * w * w * (w * s).sin(),
+            }
+        } else {
+            Surge::default()
+        }
+    };
+    let run = |step: f64| {
+        let mut c = cfg.clone();
+        c.simulation.dt = Some(step);
+        let mut m = LumpedMass::new(&c).unwrap();
+        m.advance_with(60.0, &pulse).map(|_| m.energy().kinetic)
+    };
+    let quiet = run(dt).unwrap();
+    let e = run(dt_water).unwrap_err();
+    println!("at the water-column step: {e}");
+    assert!(matches!(e, ModelError::Diverged { .. }));
+    let chatter = run(3.0 * dt).unwrap_or(f64::INFINITY);
+    println!("kinetic energy 50 s after the pulse: {quiet:.1} J at dt, {chatter:.1} J at 3 dt");
+    assert!(chatter > 100.0 * quiet);
+}
+
+/// 5. save_state / restore_state continue bit-identically; reaction() changes nothing.
+#[test]
+fn state_round_trip_is_bit_identical() {
+    let cfg = load("moderate");
+    let ex = Excitation {
+        a_sd: 20.0,
+        t_sd: 100.0,
+        ramp: 10.0,
+    };
+    let mut a = LumpedMass::new(&cfg).unwrap();
+    a.advance_with(12.3, &|s| ex.at(s)).unwrap();
+    let saved = a.save_state();
+    let r_before = a.reaction(ex.at(12.3)).unwrap();
+    // reaction() with other kinematics does not change the state.
+    let _ = a
+        .reaction(Surge {
+            x: 5.0,
+            v: -3.0,
+            a: 1.0,
+        })
+        .unwrap();
+    assert_eq!(a.save_state(), saved);
+    assert_eq!(a.reaction(ex.at(12.3)).unwrap(), r_before);
+
+    let mut b = LumpedMass::new(&cfg).unwrap();
+    b.restore_state(&saved).unwrap();
+    assert_eq!(b.time(), a.time());
+    let t0 = a.time();
+    for k in 0..50 {
+        let start = ex.at(t0 + 0.1 * k as f64);
+        a.advance(start, 0.1).unwrap();
+        b.advance(start, 0.1).unwrap();
+        let now = ex.at(t0 + 0.1 * (k + 1) as f64);
+        assert_eq!(
+            a.reaction(now).unwrap().newtons().to_bits(),
+            b.reaction(now).unwrap().newtons().to_bits()
+        );
+    }
+    assert_eq!(a.save_state(), b.save_state());
+
+    // Malformed states are refused.
+    assert!(b.restore_state(&saved[1..]).is_err());
+    let mut bad = saved.clone();
+    bad[10] = f64::NAN;
+    assert!(b.restore_state(&bad).is_err());
+    let other = LumpedMass::new(&cfg.with_segments(21))
+        .unwrap()
+        .save_state();
+    assert!(b.restore_state(&other).is_err());
+}
+
+/// Derived steps: shorter with more segments; the override is used as given.
+#[test]
+fn time_step_derivation_and_override() {
+    let cfg = load("slack");
+    let d20 = LumpedMass::stable_time_step(&cfg);
+    let d40 = LumpedMass::stable_time_step(&cfg.with_segments(40));
+    println!("stable dt: 20 segments {d20:.5} s, 40 segments {d40:.5} s");
+    assert!(d40 < d20 && d20 > 1e-3 && d20 < 0.1);
+    let mut c = cfg.clone();
+    c.simulation.dt = Some(0.002);
+    let m = LumpedMass::new(&c).unwrap();
+    assert_eq!(m.time_step(), 0.002);
+    assert_eq!(LumpedMass::new(&cfg).unwrap().time_step(), d20);
+    assert_eq!(m.line_names(), vec!["west".to_string(), "east".to_string()]);
+    let t = m.tensions();
+    assert!(t.iter().all(|t| *t > 1e5), "{t:?}");
+}
