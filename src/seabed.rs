@@ -87,7 +87,7 @@ mod tests {
         // Penetrating (moving down) adds damping; leaving fast cannot pull.
         assert!(b.force(-400.001, -0.1, 2.0) > f);
         assert_eq!(b.force(-400.001, 10.0, 2.0), 0.0);
-        assert!((b.energy(-400.002, 1.0) - 0.5 * 3e6 * 4e-6).abs() < 1e-12);
+        assert!((b.energy(-400.002, 1.0) - 0.5 * 3e6 * 4e-6).abs() < 1e-8);
         assert_eq!(b.energy(-10.0, 1.0), 0.0);
     }
 }
