@@ -16,12 +16,15 @@ struct Cli {
 enum Command {
     /// Static horizontal reaction R(x) of the system versus surge offset (CSV `x,R`).
     Static(cli::static_cmd::Args),
+    /// Lumped-mass dynamics driven by a fairlead motion file (CSV `t,x,v,a,R,T_<line>...`).
+    Simulate(cli::simulate::Args),
 }
 
 fn main() -> std::process::ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Static(a) => cli::static_cmd::run(a),
+        Command::Simulate(a) => cli::simulate::run(a),
     };
     match result {
         Ok(()) => std::process::ExitCode::SUCCESS,
