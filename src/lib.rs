@@ -11,7 +11,13 @@
 
 pub mod catenary;
 pub mod config;
+pub mod catenary;
+pub mod config;
 pub mod estimator;
 pub mod fmi2;
+pub mod line;
+pub mod lumped;
 pub mod model;
+pub mod motion;
+pub mod seabed;
 pub mod statics;
