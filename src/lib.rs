@@ -9,7 +9,13 @@
 //! Units are SI everywhere (m, s, kg, N); conventions are those of `method.md`:
 //! `R` is the horizontal reaction (positive restoring), `Fx = -R` the force on the vessel.
 
+pub mod basis;
 pub mod catenary;
+pub mod coefficients;
 pub mod config;
+pub mod equivalent;
+pub mod identify;
 pub mod model;
+pub mod signal;
+pub mod spectrum;
 pub mod statics;
