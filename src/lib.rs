@@ -9,15 +9,19 @@
 //! Units are SI everywhere (m, s, kg, N); conventions are those of `method.md`:
 //! `R` is the horizontal reaction (positive restoring), `Fx = -R` the force on the vessel.
 
+pub mod basis;
 pub mod catenary;
+pub mod coefficients;
 pub mod config;
-pub mod catenary;
-pub mod config;
+pub mod equivalent;
 pub mod estimator;
 pub mod fmi2;
+pub mod identify;
 pub mod line;
 pub mod lumped;
 pub mod model;
 pub mod motion;
 pub mod seabed;
+pub mod signal;
+pub mod spectrum;
 pub mod statics;
