@@ -14,8 +14,11 @@
 //! fields, lengths of `terms`, `names`, `coefficients` (and `fit.standard_errors`) that
 //! differ, non-finite coefficients, even-degree, duplicate or too-high-degree terms, terms of
 //! higher degree than `order`, empty or duplicate names, and an invalid `system`.
-//! Numbers are written by serde_json in their shortest round-trip form, so a written file
-//! reads back to bit-identical coefficients.
+//! Numbers are written by serde_json in their shortest round-trip form. serde_json's default
+//! parser (without its `float_roundtrip` feature) may be one ulp off on some 17-digit numbers,
+//! so the coefficients are re-parsed from their exact text with Rust's correctly rounded
+//! `str::parse::<f64>` ([`raw_array_numbers`]): a written file reads back to bit-identical
+//! coefficients.
 
 use crate::basis::{check_terms, degree, Term};
 use crate::config::SystemConfig;
@@ -181,10 +184,19 @@ impl CoefficientFile {
                 )))
             }
         }
-        let file: CoefficientFile = serde_path_to_error::deserialize(value).map_err(|e| {
+        let mut file: CoefficientFile = serde_path_to_error::deserialize(value).map_err(|e| {
             let path = e.path().to_string();
             err(format!("field `{path}`: {}", e.into_inner()))
         })?;
+        if let Some(raw) = raw_array_numbers(text, "coefficients") {
+            if raw.len() == file.coefficients.len() {
+                for (c, r) in file.coefficients.iter_mut().zip(raw) {
+                    if let Ok(exact) = r.parse::<f64>() {
+                        *c = exact;
+                    }
+                }
+            }
+        }
         file.validate().map_err(err)?;
         Ok(file)
     }
@@ -248,5 +260,98 @@ impl CoefficientFile {
     pub fn model(&self) -> EquivalentModel {
         EquivalentModel::new(self.terms.clone(), self.coefficients.clone())
             .expect("a validated coefficient file always makes a model")
+    }
+}
+
+/// The raw text of the numbers of the array under the top-level key `key` of a JSON document
+/// (already known to be valid JSON), or `None` when there is no such array of numbers.
+pub fn raw_array_numbers<'t>(text: &'t str, key: &str) -> Option<Vec<&'t str>> {
+    let b = text.as_bytes();
+    let mut i = 0;
+    let mut depth = 0usize;
+    let mut last_string: Option<&str> = None;
+    let mut armed = false; // the key matched and a `:` followed, at depth 1
+    let mut collecting = false;
+    let mut out = Vec::new();
+    while i < b.len() {
+        match b[i] {
+            b'"' => {
+                let start = i + 1;
+                i += 1;
+                while i < b.len() && b[i] != b'"' {
+                    i += if b[i] == b'\\' { 2 } else { 1 };
+                }
+                let s = text.get(start..i.min(b.len()))?;
+                if collecting {
+                    return None;
+                }
+                last_string = if depth == 1 { Some(s) } else { None };
+                armed = false;
+                i += 1;
+            }
+            b':' => {
+                armed = depth == 1 && last_string == Some(key);
+                last_string = None;
+                i += 1;
+            }
+            b'{' | b'[' => {
+                if armed && b[i] == b'[' {
+                    collecting = true;
+                } else if collecting {
+                    return None;
+                }
+                armed = false;
+                depth += 1;
+                i += 1;
+            }
+            b'}' | b']' => {
+                if collecting {
+                    return Some(out);
+                }
+                depth = depth.saturating_sub(1);
+                i += 1;
+            }
+            b'-' | b'0'..=b'9' => {
+                let start = i;
+                while i < b.len() && matches!(b[i], b'-' | b'+' | b'.' | b'e' | b'E' | b'0'..=b'9')
+                {
+                    i += 1;
+                }
+                if collecting {
+                    out.push(&text[start..i]);
+                }
+                armed = false;
+            }
+            c if c.is_ascii_alphabetic() => {
+                // true, false, null
+                if collecting {
+                    return None;
+                }
+                while i < b.len() && b[i].is_ascii_alphabetic() {
+                    i += 1;
+                }
+                armed = false;
+            }
+            _ => i += 1,
+        }
+    }
+    None
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn raw_numbers_of_the_top_level_key_only() {
+        let t = r#"{"x": {"coefficients": [9]}, "s": "coefficients", "coefficients" : [1.5, -2e-3 ,3], "y": [4]}"#;
+        assert_eq!(
+            raw_array_numbers(t, "coefficients").unwrap(),
+            vec!["1.5", "-2e-3", "3"]
+        );
+        assert!(raw_array_numbers(r#"{"coefficients": [1, null]}"#, "coefficients").is_none());
+        assert!(raw_array_numbers(r#"{"c": [1]}"#, "coefficients").is_none());
+        let esc = r#"{"a\"coefficients": [7], "coefficients": [8]}"#;
+        assert_eq!(raw_array_numbers(esc, "coefficients").unwrap(), vec!["8"]);
     }
 }

@@ -16,12 +16,18 @@ struct Cli {
 enum Command {
     /// Static horizontal reaction R(x) of the system versus surge offset (CSV `x,R`).
     Static(cli::static_cmd::Args),
+    /// Write an excitation motion (slow drift, Schroeder multisine, tones) as CSV `t,x,v,a`.
+    Signal(cli::signal::Args),
+    /// Identify the equivalent-force coefficients and write the coefficient file (JSON).
+    Identify(cli::identify::Args),
 }
 
 fn main() -> std::process::ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Static(a) => cli::static_cmd::run(a),
+        Command::Signal(a) => cli::signal::run(a),
+        Command::Identify(a) => cli::identify::run(a),
     };
     match result {
         Ok(()) => std::process::ExitCode::SUCCESS,

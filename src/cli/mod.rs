@@ -1,3 +1,5 @@
 //! One module per subcommand; each has `Args` (clap) and `run`.
+pub mod identify;
 pub mod output;
+pub mod signal;
 pub mod static_cmd;
