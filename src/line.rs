@@ -406,9 +406,9 @@ impl LumpedLine {
                     off[j - 1] = -kseg;
                 }
             }
-            for i in 0..m {
-                if p.seabed.penetration(self.pos[i + 1][2]) > 0.0 {
-                    diag[i][(2, 2)] += p.seabed.stiffness * p.contact_area;
+            for (d, r) in diag.iter_mut().zip(&self.pos[1..n]) {
+                if p.seabed.penetration(r[2]) > 0.0 {
+                    d[(2, 2)] += p.seabed.stiffness * p.contact_area;
                 }
             }
             // Levenberg-damped Newton step with backtracking on the damping.

@@ -230,7 +230,7 @@ impl LumpedMass {
             }
             for l in &mut self.lines {
                 let health = l.step(dt, next.x, next.v);
-                let bad = if !(health.max_strain <= MAX_STRAIN) {
+                let bad = if health.max_strain.is_nan() || health.max_strain > MAX_STRAIN {
                     Some(format!(
                         "line `{}`: segment strain {:.4} (limit {MAX_STRAIN}); \
                          time step {dt:.3e} s (derived stable step {:.3e} s)",
@@ -238,7 +238,7 @@ impl LumpedMass {
                         health.max_strain,
                         l.params.critical_time_step() * TIME_STEP_SAFETY
                     ))
-                } else if !(health.max_speed <= MAX_NODE_SPEED) {
+                } else if health.max_speed.is_nan() || health.max_speed > MAX_NODE_SPEED {
                     Some(format!(
                         "line `{}`: node speed {:.4e} m/s (limit {MAX_NODE_SPEED} m/s); \
                          time step {dt:.3e} s (derived stable step {:.3e} s)",

@@ -66,7 +66,7 @@ fn std_dev(v: &[f64]) -> f64 {
     (v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / v.len() as f64).sqrt()
 }
 
-/// 1. Held still for 60 s, the dynamic fairlead force of each line equals the catenary's:
+/// (Test 1) Held still for 60 s, the dynamic fairlead force of each line equals the catenary's:
 /// the horizontal force (which makes R) within 1%, at the mean position and at a 15 m
 /// offset, and R at the offset within 1%. The vertical force is smaller by the fairlead
 /// node's half-segment weight w l0 / 2 (not included by the fairlead-force convention);
@@ -125,7 +125,7 @@ fn held_still_matches_catenary() {
     }
 }
 
-/// 2. Segment convergence: doubling the segments (20 -> 40) changes the standard deviation
+/// (Test 2) Segment convergence: doubling the segments (20 -> 40) changes the standard deviation
 /// of R under the 100 s / 20 m slow drift plus the multisine by less than 2%.
 #[test]
 fn segment_convergence() {
@@ -207,7 +207,7 @@ fn energy_drift(name: &str, step_factor: f64) -> (f64, f64) {
     (drift, spread)
 }
 
-/// 3. Without dissipation the total mechanical energy does not drift.
+/// (Test 3) Without dissipation the total mechanical energy does not drift.
 ///
 /// Added mass is set to zero: with the normal/tangential added mass following the line's
 /// mean tangent, the mass matrix depends on the positions and the equations
@@ -242,7 +242,7 @@ fn energy_is_conserved_without_dissipation() {
     );
 }
 
-/// 4a. A step far above the stable one blows up and returns `Diverged`, never a force; the
+/// (Test 4a) A step far above the stable one blows up and returns `Diverged`, never a force; the
 /// derived step runs the same excitation.
 #[test]
 fn too_large_step_diverges() {
@@ -276,7 +276,7 @@ fn too_large_step_diverges() {
     assert!(m.reaction(still(0.0)).is_ok());
 }
 
-/// 4b. The seabed terms of the derived step matter. On a stiff seabed (1e8 N/m3) the step
+/// (Test 4b) The seabed terms of the derived step matter. On a stiff seabed (1e8 N/m3) the step
 /// that ignores the seabed (stable in the water column) blows up, the derived step does not
 /// and keeps the grounded nodes quiet; at 3x the derived step the one-sided contact stays
 /// bounded (nodes bounce off the seabed) but chatters with far more kinetic energy.
@@ -318,7 +318,7 @@ fn seabed_limits_the_time_step() {
     assert!(chatter > 100.0 * quiet);
 }
 
-/// 5. save_state / restore_state continue bit-identically; reaction() changes nothing.
+/// (Test 5) save_state / restore_state continue bit-identically; reaction() changes nothing.
 #[test]
 fn state_round_trip_is_bit_identical() {
     let cfg = load("moderate");

@@ -1,0 +1,91 @@
+//! Real-time factor of the lumped-mass model (simulated seconds per wall-clock second) of the
+//! slack system at 10, 20, 40 and 80 segments per line, and the growth exponent `p` of the
+//! cost per simulated second, `cost ~ N^p` (least squares on log-log).
+//!
+//! `cargo bench --bench lumped` (criterion measures one simulated second per iteration; the
+//! summary after it times 200 simulated seconds per discretisation and prints the factors).
+use criterion::{BenchmarkId, Criterion};
+use mooring_fmu::config::SystemConfig;
+use mooring_fmu::lumped::LumpedMass;
+use mooring_fmu::model::Surge;
+use std::f64::consts::PI;
+use std::time::{Duration, Instant};
+
+const SEGMENTS: [usize; 4] = [10, 20, 40, 80];
+
+/// Slow drift 100 s / 20 m plus a 10 s / 2 m wave-frequency component.
+fn motion(t: f64) -> Surge {
+    let (w1, a1) = (2.0 * PI / 100.0, 20.0);
+    let (w2, a2) = (2.0 * PI / 10.0, 2.0);
+    Surge {
+        x: a1 * (w1 * t).sin() + a2 * (w2 * t).sin(),
+        v: a1 * w1 * (w1 * t).cos() + a2 * w2 * (w2 * t).cos(),
+        a: -a1 * w1 * w1 * (w1 * t).sin() - a2 * w2 * w2 * (w2 * t).sin(),
+    }
+}
+
+fn config(segments: usize) -> SystemConfig {
+    SystemConfig::from_file(concat!(env!("CARGO_MANIFEST_DIR"), "/examples/slack.json"))
+        .expect("examples/slack.json")
+        .with_segments(segments)
+}
+
+fn advance_one_second(m: &mut LumpedMass) {
+    let t0 = m.time();
+    m.advance_with(1.0, &|s| motion(t0 + s))
+        .expect("no divergence");
+}
+
+fn main() {
+    let test_mode = std::env::args().any(|a| a == "--test");
+    let mut c = Criterion::default()
+        .sample_size(10)
+        .measurement_time(Duration::from_secs(3))
+        .warm_up_time(Duration::from_secs(1))
+        .configure_from_args();
+    {
+        let mut group = c.benchmark_group("lumped_slack_one_simulated_second");
+        for n in SEGMENTS {
+            group.bench_with_input(BenchmarkId::from_parameter(n), &n, |b, &n| {
+                let mut m = LumpedMass::new(&config(n)).expect("model");
+                b.iter(|| advance_one_second(&mut m));
+            });
+        }
+        group.finish();
+    }
+    c.final_summary();
+    if test_mode {
+        return;
+    }
+
+    println!("\nreal-time factor of the slack system (200 simulated s, 20 m / 100 s drift + 2 m / 10 s):");
+    println!(
+        "{:>9} {:>12} {:>14} {:>10}",
+        "segments", "dt [s]", "wall [s]", "RTF"
+    );
+    let mut pts = Vec::new();
+    for n in SEGMENTS {
+        let cfg = config(n);
+        let mut m = LumpedMass::new(&cfg).expect("model");
+        for _ in 0..5 {
+            advance_one_second(&mut m);
+        }
+        let sim = 200.0;
+        let start = Instant::now();
+        for _ in 0..sim as usize {
+            advance_one_second(&mut m);
+        }
+        let wall = start.elapsed().as_secs_f64();
+        let rtf = sim / wall;
+        println!("{n:>9} {:>12.5} {wall:>14.4} {rtf:>10.0}", m.time_step());
+        pts.push(((n as f64).ln(), (1.0 / rtf).ln()));
+    }
+    let k = pts.len() as f64;
+    let (mx, my) = (
+        pts.iter().map(|p| p.0).sum::<f64>() / k,
+        pts.iter().map(|p| p.1).sum::<f64>() / k,
+    );
+    let p = pts.iter().map(|q| (q.0 - mx) * (q.1 - my)).sum::<f64>()
+        / pts.iter().map(|q| (q.0 - mx).powi(2)).sum::<f64>();
+    println!("fitted growth exponent: cost per simulated second ~ N^{p:.2}");
+}
