@@ -386,3 +386,90 @@ fn time_step_derivation_and_override() {
     let t = m.tensions();
     assert!(t.iter().all(|t| *t > 1e5), "{t:?}");
 }
+
+/// `mooring simulate` is the FMU host's calling pattern: initialize(sample 0), then per
+/// sample R_i = reaction(sample_i) and advance(sample_i, t_{i+1} - t_i). Its output equals
+/// that loop bit for bit (the numbers are written in shortest round-trip form).
+#[test]
+fn simulate_command_matches_the_host_loop() {
+    let dir = tempfile::tempdir().unwrap();
+    let motion = dir.path().join("motion.csv");
+    let out = dir.path().join("out.csv");
+    let ex = Excitation {
+        a_sd: 20.0,
+        t_sd: 100.0,
+        ramp: 5.0,
+    };
+    // Unequal sample intervals, acceleration column absent (estimated by the reader).
+    let mut text = String::from("x,t,v\n");
+    let mut t = 0.0;
+    for k in 0..150 {
+        let s = ex.at(t);
+        text.push_str(&format!("{},{t},{}\n", s.x, s.v));
+        t += if k % 3 == 0 { 0.05 } else { 0.1 };
+    }
+    std::fs::write(&motion, &text).unwrap();
+    let status = std::process::Command::new(env!("CARGO_BIN_EXE_mooring"))
+        .args(["simulate", "--system"])
+        .arg(format!(
+            "{}/examples/slack.json",
+            env!("CARGO_MANIFEST_DIR")
+        ))
+        .arg("--motion")
+        .arg(&motion)
+        .arg("-o")
+        .arg(&out)
+        .args(["--segments", "16"])
+        .status()
+        .unwrap();
+    assert!(status.success());
+    let csv = std::fs::read_to_string(&out).unwrap();
+    let mut rows = csv.lines();
+    assert_eq!(rows.next().unwrap(), "t,x,v,a,R,T_west,T_east");
+
+    let series =
+        mooring_fmu::motion::MotionSeries::from_csv_str(&text, std::path::Path::new("m")).unwrap();
+    let cfg = load("slack").with_segments(16);
+    let mut m = LumpedMass::new(&cfg).unwrap();
+    m.initialize(series.sample(0)).unwrap();
+    for i in 0..series.len() {
+        let now = series.sample(i);
+        let r = m.reaction(now).unwrap().newtons();
+        let tens = m.tensions_at(now);
+        let row: Vec<f64> = rows
+            .next()
+            .unwrap()
+            .split(',')
+            .map(|f| f.parse().unwrap())
+            .collect();
+        assert_eq!(row.len(), 7);
+        assert_eq!(row[0], series.t[i]);
+        assert_eq!(row[3], now.a);
+        assert_eq!(row[4].to_bits(), r.to_bits(), "R at sample {i}");
+        assert_eq!(row[5], tens[0]);
+        assert_eq!(row[6], tens[1]);
+        if i + 1 < series.len() {
+            m.advance(now, series.t[i + 1] - series.t[i]).unwrap();
+        }
+    }
+    assert!(rows.next().is_none());
+
+    // A bad motion file: non-zero exit and a message naming the file and line.
+    std::fs::write(&motion, "t,x,v\n0,0,0\n0,1,0\n").unwrap();
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_mooring"))
+        .args(["simulate", "--system"])
+        .arg(format!(
+            "{}/examples/slack.json",
+            env!("CARGO_MANIFEST_DIR")
+        ))
+        .arg("--motion")
+        .arg(&motion)
+        .output()
+        .unwrap();
+    assert!(!o.status.success());
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("motion.csv") && err.contains("line 3"),
+        "{err}"
+    );
+}
