@@ -20,6 +20,8 @@ enum Command {
     Signal(cli::signal::Args),
     /// Identify the equivalent-force coefficients and write the coefficient file (JSON).
     Identify(cli::identify::Args),
+    /// Lumped-mass dynamics driven by a fairlead motion file (CSV `t,x,v,a,R,T_<line>...`).
+    Simulate(cli::simulate::Args),
 }
 
 fn main() -> std::process::ExitCode {
@@ -28,6 +30,7 @@ fn main() -> std::process::ExitCode {
         Command::Static(a) => cli::static_cmd::run(a),
         Command::Signal(a) => cli::signal::run(a),
         Command::Identify(a) => cli::identify::run(a),
+        Command::Simulate(a) => cli::simulate::run(a),
     };
     match result {
         Ok(()) => std::process::ExitCode::SUCCESS,

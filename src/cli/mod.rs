@@ -2,4 +2,5 @@
 pub mod identify;
 pub mod output;
 pub mod signal;
+pub mod simulate;
 pub mod static_cmd;
