@@ -18,7 +18,10 @@
 //! successive removals cannot accumulate beyond `tol`.
 
 use crate::basis::{canonical_name, check_terms, default_name, monomial, Basis, Term};
-use crate::model::Surge;
+use crate::config::SystemConfig;
+use crate::lumped::{simulate, Record};
+use crate::model::{ForceModel, ModelError, Surge};
+use crate::signal::Signal;
 use nalgebra::{DMatrix, DVector};
 use serde::{Deserialize, Serialize};
 use std::fmt;
@@ -475,6 +478,138 @@ impl Dataset {
             .map_err(|e| IdentifyError(format!("{}: cannot read the file: {e}", path.display())))?;
         Dataset::from_csv_str(&text, &path.display().to_string())
     }
+}
+
+/// How the identification record is produced from the lumped-mass model: the motion, the
+/// sample interval and the fitted window.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Setup {
+    /// The imposed fairlead motion.
+    pub signal: Signal,
+    /// Sample interval of the record [s].
+    pub output_dt: f64,
+    /// First fitted time [s] (the samples before it, the ramp-in, are dropped).
+    pub fit_start: f64,
+    /// End of the fitted window [s] (exclusive); also the simulated duration.
+    pub fit_end: f64,
+}
+
+/// Default sample interval of the identification record [s]: 16 samples per period of the
+/// highest multisine frequency (0.25 Hz), 16000 samples in the 800 s window.
+pub const DEFAULT_OUTPUT_DT: f64 = 0.05;
+
+impl Setup {
+    /// The window `[ramp, ramp + P)` with `P` the multisine period (800 s for method.md's
+    /// multisine): exactly one period after the ramp-in, so the record is periodic and the
+    /// periodogram has no leakage. Without a multisine, `P = record` [s].
+    pub fn new(signal: Signal, output_dt: f64, record: f64) -> Setup {
+        let fit_start = signal.ramp;
+        let fit_end = fit_start + signal.multisine_period().unwrap_or(record);
+        Setup {
+            signal,
+            output_dt,
+            fit_start,
+            fit_end,
+        }
+    }
+}
+
+impl Dataset {
+    /// The samples of a lumped-mass record.
+    pub fn from_record(rec: &Record) -> Dataset {
+        Dataset {
+            t: rec.t.clone(),
+            surge: (0..rec.t.len())
+                .map(|k| Surge {
+                    x: rec.x[k],
+                    v: rec.v[k],
+                    a: rec.a[k],
+                })
+                .collect(),
+            r: rec.r.clone(),
+        }
+    }
+
+    /// CSV `t,x,v,a,R` (readable by [`Dataset::from_csv_str`]).
+    pub fn to_csv_string(&self) -> String {
+        let mut s = String::from("t,x,v,a,R\n");
+        for k in 0..self.t.len() {
+            let q = self.surge[k];
+            s.push_str(&format!("{},{},{},{},{}\n", self.t[k], q.x, q.v, q.a, self.r[k]));
+        }
+        s
+    }
+}
+
+/// Simulate the lumped-mass model of `cfg` under `setup` (from rest, [`simulate`]) and return
+/// the whole record (ramp-in included).
+pub fn simulate_setup(
+    cfg: &SystemConfig,
+    setup: &Setup,
+    progress: &dyn Fn(f64),
+) -> Result<Dataset, IdentifyError> {
+    setup.signal.validate().map_err(IdentifyError)?;
+    let signal = &setup.signal;
+    let rec = simulate(
+        cfg,
+        &|t| signal.eval(t),
+        setup.fit_end,
+        setup.output_dt,
+        progress,
+    )
+    .map_err(|e| IdentifyError(format!("lumped-mass simulation of `{}`: {e}", cfg.name)))?;
+    Ok(Dataset::from_record(&rec))
+}
+
+/// Simulate and fit: the identification of method.md. `prune` as in [`fit_pruned`].
+/// Returns the fit and the whole simulated record.
+pub fn identify_system(
+    cfg: &SystemConfig,
+    setup: &Setup,
+    terms: &[Term],
+    prune: Option<f64>,
+    progress: &dyn Fn(f64),
+) -> Result<(Fit, Dataset), IdentifyError> {
+    let all = simulate_setup(cfg, setup, progress)?;
+    let w = all.window(setup.fit_start, setup.fit_end);
+    let f = match prune {
+        None => fit(&w.surge, &w.r, terms)?,
+        Some(tol) => fit_pruned(&w.surge, &w.r, terms, tol)?,
+    };
+    Ok((f, all))
+}
+
+/// Drive `model` through sampled kinematics as a host does (and as `mooring simulate` does):
+/// `initialize(samples[0])`; then for each sample `R_i = reaction(samples[i])` and
+/// `advance(samples[i], t[i+1] - t[i])` (constant-acceleration extrapolation inside the
+/// interval). Returns `R_i` [N]. `progress(fraction)` is called now and then.
+pub fn run_samples(
+    model: &mut dyn ForceModel,
+    t: &[f64],
+    samples: &[Surge],
+    progress: &dyn Fn(f64),
+) -> Result<Vec<f64>, ModelError> {
+    let n = samples.len();
+    if t.len() != n || n == 0 {
+        return Err(ModelError::InvalidInput(format!(
+            "{} times but {n} samples",
+            t.len()
+        )));
+    }
+    model.initialize(samples[0])?;
+    let every = (n / 200).max(1);
+    let mut out = Vec::with_capacity(n);
+    for i in 0..n {
+        out.push(model.reaction(samples[i])?.newtons());
+        if i + 1 < n {
+            model.advance(samples[i], t[i + 1] - t[i])?;
+        }
+        if i % every == 0 {
+            progress((i + 1) as f64 / n as f64);
+        }
+    }
+    progress(1.0);
+    Ok(out)
 }
 
 #[cfg(test)]

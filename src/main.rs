@@ -20,6 +20,8 @@ enum Command {
     Signal(cli::signal::Args),
     /// Identify the equivalent-force coefficients and write the coefficient file (JSON).
     Identify(cli::identify::Args),
+    /// Compare an identified model with the lumped-mass model on a motion (CSV output).
+    Predict(cli::predict::Args),
     /// Lumped-mass dynamics driven by a fairlead motion file (CSV `t,x,v,a,R,T_<line>...`).
     Simulate(cli::simulate::Args),
 }
@@ -30,6 +32,7 @@ fn main() -> std::process::ExitCode {
         Command::Static(a) => cli::static_cmd::run(a),
         Command::Signal(a) => cli::signal::run(a),
         Command::Identify(a) => cli::identify::run(a),
+        Command::Predict(a) => cli::predict::run(a),
         Command::Simulate(a) => cli::simulate::run(a),
     };
     match result {

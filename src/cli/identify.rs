@@ -1,5 +1,14 @@
 //! `mooring identify`: fit the equivalent-force coefficients and write the coefficient file.
-use anyhow::{bail, Result};
+//!
+//! Without `--data`: the lumped-mass model of `--system` is driven from rest by the
+//! identification signal (slow drift + Schroeder multisine, ramped in over `--ramp` s) for
+//! `ramp + 800` s, sampled every `--output-dt` s (0.05 s); the samples of
+//! `[ramp, ramp + 800)` (exactly one multisine period, 16000 samples) are fitted.
+use super::signal::SignalArgs;
+use anyhow::{bail, Context, Result};
+use indicatif::{ProgressBar, ProgressStyle};
+use mooring_fmu::identify::{identify_system, Setup, DEFAULT_OUTPUT_DT};
+use std::io::IsTerminal;
 use mooring_fmu::basis::{coefficient_unit, monomial, odd_terms};
 use mooring_fmu::coefficients::{CoefficientFile, SignalRecord};
 use mooring_fmu::config::SystemConfig;
@@ -25,9 +34,36 @@ pub struct Args {
     /// Samples before this time are not fitted [s] (default: the signal's ramp; 0 for --data).
     #[arg(long)]
     fit_start: Option<f64>,
+    #[command(flatten)]
+    signal: SignalArgs,
+    /// Sample interval of the simulated record [s].
+    #[arg(long, default_value_t = DEFAULT_OUTPUT_DT)]
+    output_dt: f64,
+    /// Record length without a multisine [s] (with one, the record is one multisine period).
+    #[arg(long, default_value_t = 800.0)]
+    record: f64,
+    /// Segments per line (overrides the configuration).
+    #[arg(long)]
+    segments: Option<usize>,
+    /// Also write the simulated record (CSV `t,x,v,a,R`, ramp-in included) here.
+    #[arg(long)]
+    save_record: Option<PathBuf>,
     /// Output coefficient file (JSON).
     #[arg(short, long)]
     output: PathBuf,
+}
+
+/// A progress bar on standard error when it is a terminal.
+pub fn progress_bar(what: &str) -> Option<ProgressBar> {
+    if !std::io::stderr().is_terminal() {
+        return None;
+    }
+    let b = ProgressBar::new(1000);
+    b.set_style(
+        ProgressStyle::with_template(&format!("{what} {{bar:40}} {{percent}}%, ETA {{eta}}"))
+            .expect("valid template"),
+    );
+    Some(b)
 }
 
 /// The fit and the metrics as a text table.
@@ -103,12 +139,16 @@ pub fn fit_dataset(data: &Dataset, order: u8, prune: Option<f64>) -> Result<Fit>
 }
 
 pub fn run(a: Args) -> Result<()> {
-    let cfg = SystemConfig::from_file(&a.system)?;
+    let mut cfg = SystemConfig::from_file(&a.system)?;
+    if let Some(n) = a.segments {
+        cfg = cfg.with_segments(n);
+        cfg.validate().map_err(|mut e| {
+            e.file = Some(a.system.clone());
+            anyhow::anyhow!("with --segments {n}: {e}")
+        })?;
+    }
     let Some(data_path) = &a.data else {
-        bail!(
-            "--data is required: identification from a lumped-mass simulation is not in this \
-             build"
-        );
+        return run_simulated(&a, cfg);
     };
     let data = Dataset::read_csv(data_path).map_err(anyhow::Error::msg)?;
     let start = a.fit_start.unwrap_or(data.t[0]);
@@ -123,6 +163,68 @@ pub fn run(a: Args) -> Result<()> {
             kept.t.len(),
             data_path.display()
         ),
+    };
+    let file = CoefficientFile::from_fit(&f, a.order, cfg, record);
+    super::output::write_text(Some(&a.output), &file.to_json_string())?;
+    print!("{}", fit_table(&f));
+    println!("wrote {}", a.output.display());
+    Ok(())
+}
+
+fn run_simulated(a: &Args, cfg: SystemConfig) -> Result<()> {
+    let Some(terms) = odd_terms(a.order).filter(|_| a.order == 3 || a.order == 5) else {
+        bail!("--order must be 3 or 5, got {}", a.order);
+    };
+    if !(a.output_dt.is_finite() && a.output_dt > 0.0) {
+        bail!("--output-dt must be a positive number of seconds, got {}", a.output_dt);
+    }
+    if !(a.record.is_finite() && a.record > 0.0) {
+        bail!("--record must be a positive number of seconds, got {}", a.record);
+    }
+    let signal = a.signal.signal()?;
+    let mut setup = Setup::new(signal, a.output_dt, a.record);
+    if let Some(s) = a.fit_start {
+        if !(s.is_finite() && s >= 0.0 && s < setup.fit_end) {
+            bail!("--fit-start must be in [0, {}) s, got {s}", setup.fit_end);
+        }
+        setup.fit_start = s;
+    }
+    eprintln!(
+        "identify: {} under {}; {} s simulated, fit on [{}, {}) s every {} s",
+        a.system.display(),
+        setup.signal.describe(),
+        setup.fit_end,
+        setup.fit_start,
+        setup.fit_end,
+        setup.output_dt
+    );
+    let bar = progress_bar("lumped-mass");
+    let progress = |f: f64| {
+        if let Some(b) = &bar {
+            b.set_position((f * 1000.0) as u64);
+        }
+    };
+    let started = std::time::Instant::now();
+    let (f, all) = identify_system(&cfg, &setup, &terms, a.prune, &progress)
+        .map_err(|e| anyhow::anyhow!("{}: {e}", a.system.display()))?;
+    if let Some(b) = &bar {
+        b.finish_and_clear();
+    }
+    eprintln!(
+        "identify: simulation and fit took {:.1} s",
+        started.elapsed().as_secs_f64()
+    );
+    if let Some(p) = &a.save_record {
+        super::output::write_text(Some(p), &all.to_csv_string())
+            .with_context(|| format!("cannot save the record to {}", p.display()))?;
+    }
+    let record = SignalRecord::Generated {
+        description: setup.signal.describe(),
+        signal: setup.signal.clone(),
+        duration: setup.fit_end,
+        output_dt: setup.output_dt,
+        fit_start: setup.fit_start,
+        fit_end: setup.fit_end,
     };
     let file = CoefficientFile::from_fit(&f, a.order, cfg, record);
     super::output::write_text(Some(&a.output), &file.to_json_string())?;

@@ -1,6 +1,7 @@
 //! One module per subcommand; each has `Args` (clap) and `run`.
 pub mod identify;
 pub mod output;
+pub mod predict;
 pub mod signal;
 pub mod simulate;
 pub mod static_cmd;
