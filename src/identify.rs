@@ -535,7 +535,10 @@ impl Dataset {
         let mut s = String::from("t,x,v,a,R\n");
         for k in 0..self.t.len() {
             let q = self.surge[k];
-            s.push_str(&format!("{},{},{},{},{}\n", self.t[k], q.x, q.v, q.a, self.r[k]));
+            s.push_str(&format!(
+                "{},{},{},{},{}\n",
+                self.t[k], q.x, q.v, q.a, self.r[k]
+            ));
         }
         s
     }

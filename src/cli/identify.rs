@@ -7,13 +7,13 @@
 use super::signal::SignalArgs;
 use anyhow::{bail, Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
-use mooring_fmu::identify::{identify_system, Setup, DEFAULT_OUTPUT_DT};
-use std::io::IsTerminal;
 use mooring_fmu::basis::{coefficient_unit, monomial, odd_terms};
 use mooring_fmu::coefficients::{CoefficientFile, SignalRecord};
 use mooring_fmu::config::SystemConfig;
 use mooring_fmu::identify::{fit, fit_pruned, Dataset, Fit, Metrics};
+use mooring_fmu::identify::{identify_system, Setup, DEFAULT_OUTPUT_DT};
 use std::fmt::Write;
+use std::io::IsTerminal;
 use std::path::PathBuf;
 
 #[derive(clap::Args)]
@@ -176,10 +176,16 @@ fn run_simulated(a: &Args, cfg: SystemConfig) -> Result<()> {
         bail!("--order must be 3 or 5, got {}", a.order);
     };
     if !(a.output_dt.is_finite() && a.output_dt > 0.0) {
-        bail!("--output-dt must be a positive number of seconds, got {}", a.output_dt);
+        bail!(
+            "--output-dt must be a positive number of seconds, got {}",
+            a.output_dt
+        );
     }
     if !(a.record.is_finite() && a.record > 0.0) {
-        bail!("--record must be a positive number of seconds, got {}", a.record);
+        bail!(
+            "--record must be a positive number of seconds, got {}",
+            a.record
+        );
     }
     let signal = a.signal.signal()?;
     let mut setup = Setup::new(signal, a.output_dt, a.record);

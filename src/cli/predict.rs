@@ -45,7 +45,10 @@ pub fn run(a: Args) -> Result<()> {
         bail!("{}: at least 2 samples are needed", a.motion.display());
     }
     if !(a.skip.is_finite() && a.skip >= 0.0) {
-        bail!("--skip must be a non-negative number of seconds, got {}", a.skip);
+        bail!(
+            "--skip must be a non-negative number of seconds, got {}",
+            a.skip
+        );
     }
     let samples: Vec<Surge> = (0..motion.len()).map(|i| motion.sample(i)).collect();
     let mut reference = LumpedMass::new(&cfg).context("cannot set up the lumped-mass model")?;
@@ -81,7 +84,11 @@ pub fn run(a: Args) -> Result<()> {
         let mut out = String::from("t,x,v,a,R_reference,R_model\n");
         for i in 0..motion.len() {
             let s = samples[i];
-            writeln!(out, "{},{},{},{},{},{}", motion.t[i], s.x, s.v, s.a, r_ref[i], r_mod[i])?;
+            writeln!(
+                out,
+                "{},{},{},{},{},{}",
+                motion.t[i], s.x, s.v, s.a, r_ref[i], r_mod[i]
+            )?;
         }
         super::output::write_text(Some(p), &out)?;
         println!("wrote {}", p.display());
