@@ -66,7 +66,7 @@ fn std_dev(v: &[f64]) -> f64 {
     (v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / v.len() as f64).sqrt()
 }
 
-/// 1. Held still for 60 s, the dynamic fairlead force of each line equals the catenary's:
+/// (Test 1) Held still for 60 s, the dynamic fairlead force of each line equals the catenary's:
 /// the horizontal force (which makes R) within 1%, at the mean position and at a 15 m
 /// offset, and R at the offset within 1%. The vertical force is smaller by the fairlead
 /// node's half-segment weight w l0 / 2 (not included by the fairlead-force convention);
@@ -125,7 +125,7 @@ fn held_still_matches_catenary() {
     }
 }
 
-/// 2. Segment convergence: doubling the segments (20 -> 40) changes the standard deviation
+/// (Test 2) Segment convergence: doubling the segments (20 -> 40) changes the standard deviation
 /// of R under the 100 s / 20 m slow drift plus the multisine by less than 2%.
 #[test]
 fn segment_convergence() {
@@ -207,7 +207,7 @@ fn energy_drift(name: &str, step_factor: f64) -> (f64, f64) {
     (drift, spread)
 }
 
-/// 3. Without dissipation the total mechanical energy does not drift.
+/// (Test 3) Without dissipation the total mechanical energy does not drift.
 ///
 /// Added mass is set to zero: with the normal/tangential added mass following the line's
 /// mean tangent, the mass matrix depends on the positions and the equations
@@ -242,7 +242,7 @@ fn energy_is_conserved_without_dissipation() {
     );
 }
 
-/// 4a. A step far above the stable one blows up and returns `Diverged`, never a force; the
+/// (Test 4a) A step far above the stable one blows up and returns `Diverged`, never a force; the
 /// derived step runs the same excitation.
 #[test]
 fn too_large_step_diverges() {
@@ -276,7 +276,7 @@ fn too_large_step_diverges() {
     assert!(m.reaction(still(0.0)).is_ok());
 }
 
-/// 4b. The seabed terms of the derived step matter. On a stiff seabed (1e8 N/m3) the step
+/// (Test 4b) The seabed terms of the derived step matter. On a stiff seabed (1e8 N/m3) the step
 /// that ignores the seabed (stable in the water column) blows up, the derived step does not
 /// and keeps the grounded nodes quiet; at 3x the derived step the one-sided contact stays
 /// bounded (nodes bounce off the seabed) but chatters with far more kinetic energy.
@@ -318,7 +318,7 @@ fn seabed_limits_the_time_step() {
     assert!(chatter > 100.0 * quiet);
 }
 
-/// 5. save_state / restore_state continue bit-identically; reaction() changes nothing.
+/// (Test 5) save_state / restore_state continue bit-identically; reaction() changes nothing.
 #[test]
 fn state_round_trip_is_bit_identical() {
     let cfg = load("moderate");
@@ -385,4 +385,91 @@ fn time_step_derivation_and_override() {
     assert_eq!(m.line_names(), vec!["west".to_string(), "east".to_string()]);
     let t = m.tensions();
     assert!(t.iter().all(|t| *t > 1e5), "{t:?}");
+}
+
+/// `mooring simulate` is the FMU host's calling pattern: initialize(sample 0), then per
+/// sample R_i = reaction(sample_i) and advance(sample_i, t_{i+1} - t_i). Its output equals
+/// that loop bit for bit (the numbers are written in shortest round-trip form).
+#[test]
+fn simulate_command_matches_the_host_loop() {
+    let dir = tempfile::tempdir().unwrap();
+    let motion = dir.path().join("motion.csv");
+    let out = dir.path().join("out.csv");
+    let ex = Excitation {
+        a_sd: 20.0,
+        t_sd: 100.0,
+        ramp: 5.0,
+    };
+    // Unequal sample intervals, acceleration column absent (estimated by the reader).
+    let mut text = String::from("x,t,v\n");
+    let mut t = 0.0;
+    for k in 0..150 {
+        let s = ex.at(t);
+        text.push_str(&format!("{},{t},{}\n", s.x, s.v));
+        t += if k % 3 == 0 { 0.05 } else { 0.1 };
+    }
+    std::fs::write(&motion, &text).unwrap();
+    let status = std::process::Command::new(env!("CARGO_BIN_EXE_mooring"))
+        .args(["simulate", "--system"])
+        .arg(format!(
+            "{}/examples/slack.json",
+            env!("CARGO_MANIFEST_DIR")
+        ))
+        .arg("--motion")
+        .arg(&motion)
+        .arg("-o")
+        .arg(&out)
+        .args(["--segments", "16"])
+        .status()
+        .unwrap();
+    assert!(status.success());
+    let csv = std::fs::read_to_string(&out).unwrap();
+    let mut rows = csv.lines();
+    assert_eq!(rows.next().unwrap(), "t,x,v,a,R,T_west,T_east");
+
+    let series =
+        mooring_fmu::motion::MotionSeries::from_csv_str(&text, std::path::Path::new("m")).unwrap();
+    let cfg = load("slack").with_segments(16);
+    let mut m = LumpedMass::new(&cfg).unwrap();
+    m.initialize(series.sample(0)).unwrap();
+    for i in 0..series.len() {
+        let now = series.sample(i);
+        let r = m.reaction(now).unwrap().newtons();
+        let tens = m.tensions_at(now);
+        let row: Vec<f64> = rows
+            .next()
+            .unwrap()
+            .split(',')
+            .map(|f| f.parse().unwrap())
+            .collect();
+        assert_eq!(row.len(), 7);
+        assert_eq!(row[0], series.t[i]);
+        assert_eq!(row[3], now.a);
+        assert_eq!(row[4].to_bits(), r.to_bits(), "R at sample {i}");
+        assert_eq!(row[5], tens[0]);
+        assert_eq!(row[6], tens[1]);
+        if i + 1 < series.len() {
+            m.advance(now, series.t[i + 1] - series.t[i]).unwrap();
+        }
+    }
+    assert!(rows.next().is_none());
+
+    // A bad motion file: non-zero exit and a message naming the file and line.
+    std::fs::write(&motion, "t,x,v\n0,0,0\n0,1,0\n").unwrap();
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_mooring"))
+        .args(["simulate", "--system"])
+        .arg(format!(
+            "{}/examples/slack.json",
+            env!("CARGO_MANIFEST_DIR")
+        ))
+        .arg("--motion")
+        .arg(&motion)
+        .output()
+        .unwrap();
+    assert!(!o.status.success());
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("motion.csv") && err.contains("line 3"),
+        "{err}"
+    );
 }
