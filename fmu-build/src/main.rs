@@ -9,7 +9,7 @@
 //!    file, and a coefficient file identified for another system) before building anything;
 //!    without `--coefficients` it identifies them (slow drift `--drift-period` /
 //!    `--drift-amplitude` plus the default multisine, order `--order`).
-//! 2. Builds the cdylib (`cargo build --release --lib -p mooring_fmu`).
+//! 2. Builds the cdylib (`cargo build --release -p mooring_fmu -p fmu-build`).
 //! 3. Writes the FMU (a zip): `modelDescription.xml` from
 //!    `modelDescription/modelDescription.xml.in`, `binaries/linux64/Mooring.so`,
 //!    `resources/system.json`, `resources/coefficients.json`.
@@ -26,7 +26,7 @@ use mooring_fmu::config::SystemConfig;
 use mooring_fmu::fmi2::resources::guid;
 use mooring_fmu::fmi2::variables::VR_COEFFICIENT0;
 use mooring_fmu::fmi2::MODEL_IDENTIFIER;
-use mooring_fmu::identify::fit;
+use mooring_fmu::identify::{identify_system, Setup, DEFAULT_OUTPUT_DT};
 use mooring_fmu::signal::{Multisine, Signal};
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -77,10 +77,10 @@ fn main() -> std::process::ExitCode {
     }
 }
 
-/// Identification defaults (method.md): multisine peak 3 m, 100 s ramp, one 800 s period.
+/// Identification defaults, as `mooring identify`'s: multisine peak 3 m, 40 s ramp, one
+/// multisine period (800 s) fitted, sampled every `DEFAULT_OUTPUT_DT`.
 const MULTISINE_PEAK: f64 = 3.0;
-const RAMP: f64 = 100.0;
-const RECORD_DT: f64 = 0.1;
+const RAMP: f64 = 40.0;
 
 fn identify(system: &SystemConfig, a: &Args) -> Result<CoefficientFile> {
     let Some(terms) = odd_terms(a.order).filter(|_| a.order == 3 || a.order == 5) else {
@@ -93,34 +93,24 @@ fn identify(system: &SystemConfig, a: &Args) -> Result<CoefficientFile> {
         RAMP,
     );
     signal.validate().map_err(anyhow::Error::msg)?;
-    let period = signal.multisine_period().unwrap_or(800.0);
-    let duration = RAMP + period;
+    let setup = Setup::new(signal, DEFAULT_OUTPUT_DT, 800.0);
     eprintln!(
-        "fmu-build: identifying order-{} coefficients from {duration} s of the lumped-mass model ({})",
+        "fmu-build: identifying order-{} coefficients of `{}` under {} (fit on [{}, {}) s)",
         a.order,
-        signal.describe()
+        system.name,
+        setup.signal.describe(),
+        setup.fit_start,
+        setup.fit_end
     );
-    let rec =
-        mooring_fmu::lumped::simulate(system, &|t| signal.eval(t), duration, RECORD_DT, &|_| {})
-            .map_err(|e| anyhow::anyhow!("identification run: {e}"))?;
-    let keep: Vec<usize> = (0..rec.t.len()).filter(|&i| rec.t[i] >= RAMP).collect();
-    let surge: Vec<_> = keep
-        .iter()
-        .map(|&i| mooring_fmu::model::Surge {
-            x: rec.x[i],
-            v: rec.v[i],
-            a: rec.a[i],
-        })
-        .collect();
-    let r: Vec<f64> = keep.iter().map(|&i| rec.r[i]).collect();
-    let f = fit(&surge, &r, &terms).map_err(anyhow::Error::msg)?;
+    let (f, _) = identify_system(system, &setup, &terms, None, &|_| {})
+        .map_err(|e| anyhow::anyhow!("identification: {e}"))?;
     let record = SignalRecord::Generated {
-        signal: signal.clone(),
-        duration,
-        output_dt: RECORD_DT,
-        fit_start: RAMP,
-        fit_end: duration + RECORD_DT,
-        description: signal.describe(),
+        description: setup.signal.describe(),
+        signal: setup.signal.clone(),
+        duration: setup.fit_end,
+        output_dt: setup.output_dt,
+        fit_start: setup.fit_start,
+        fit_end: setup.fit_end,
     };
     Ok(CoefficientFile::from_fit(
         &f,
@@ -230,7 +220,9 @@ fn run(a: Args) -> Result<()> {
 fn build_library(root: &Path) -> Result<PathBuf> {
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
     let status = Command::new(&cargo)
-        .args(["build", "--release", "--lib", "-p", "mooring_fmu"])
+        // With fmu-build in the package set, the features of shared dependencies unify as
+        // when fmu-build itself was built, so this is a no-op after `cargo run -p fmu-build`.
+        .args(["build", "--release", "-p", "mooring_fmu", "-p", "fmu-build"])
         .current_dir(root)
         .status()
         .with_context(|| format!("cannot run {cargo}"))?;
