@@ -1,21 +1,38 @@
 # The two commands of the README's Quick start: `make fmu` and `make test`.
 SHELL := /bin/bash
 CARGO ?= cargo
+PY := .venv/bin/python
+FMU := target/fmu/Mooring.fmu
+# The FMU tests (tests/fmu_import.rs, tests/python) find the FMU and the CLI here.
+export MOORING_FMU := $(CURDIR)/$(FMU)
+export MOORING_BIN := $(CURDIR)/target/release/mooring
 
-.PHONY: setup fmu test lint
+.PHONY: setup fmu fmu-package test lint bench
 
 setup:
 	@tools/setup.sh
 
-## The main job: (until the FMU exists) the quasi-static force-offset curve of the slack system.
-fmu: setup
-	$(CARGO) run --release --bin mooring -- static --system examples/slack.json --range 60 --points 121 -o target/demo/slack-static.csv
-	@echo "wrote target/demo/slack-static.csv"
+## Package the FMU of the slack system (identifies the coefficients: S10020, order 3).
+fmu-package: setup
+	$(CARGO) run --release -p fmu-build -- --system examples/slack.json -o $(FMU)
+
+## The main job: the FMU, simulated once in each mode through fmpy, and a plot of Fx.
+fmu: fmu-package
+	$(CARGO) build --release --bin mooring
+	target/release/mooring signal --drift-period 100 --drift-amplitude 20 --ramp 20 \
+		--duration 400 --dt 0.1 -o target/fmu/motion.csv
+	MPLBACKEND=Agg $(PY) tools/fmpy_demo.py --fmu $(FMU) --motion target/fmu/motion.csv \
+		-o target/fmu/fx.png
 
 lint: setup
 	$(CARGO) fmt --all -- --check
 	$(CARGO) clippy --workspace --all-targets --release -- -D warnings
 
-## Every test.
-test: setup lint
+## Every test: Rust (unit, integration, the FMU through the fmi crate) and Python (fmpy).
+test: setup lint fmu-package
 	$(CARGO) test --workspace --release
+	$(PY) -m pytest -q tests/python
+
+## Cost of one fmi2SetReal + fmi2DoStep + fmi2GetReal cycle in each mode.
+bench:
+	$(CARGO) bench --bench fmi_cycle

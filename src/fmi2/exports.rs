@@ -242,6 +242,10 @@ fn instantiate(
         Ok(f) => f,
         Err(e) => return fail(logger, e),
     };
+    let factory = match models::factory(&files) {
+        Ok(f) => f,
+        Err(e) => return fail(logger, e),
+    };
     let want = resources::guid(&files.system, &files.coefficients);
     if guid != want {
         return fail(
@@ -252,10 +256,6 @@ fn instantiate(
             ),
         );
     }
-    let factory = match models::factory(&files) {
-        Ok(f) => f,
-        Err(e) => return fail(logger, e),
-    };
     let inst = Instance::new(factory, logger);
     inst.logger
         .event(&format!("instantiated from {}", dir.display()));
