@@ -67,6 +67,8 @@ pub struct Instance {
     model: Option<Built>,
     /// Status of the last `fmi2DoStep` (for `fmi2GetStatus`).
     last_step: Status,
+    /// The fairlead at the end of the last step, until the master sets an input.
+    held: Option<Surge>,
 }
 
 struct Built {
@@ -96,6 +98,7 @@ impl Instance {
             coefficients,
             model: None,
             last_step: Status::Ok,
+            held: None,
         }
     }
 
@@ -147,7 +150,16 @@ impl Instance {
     }
 
     /// The surge kinematics the model is driven with now.
+    ///
+    /// After `fmi2DoStep` and until the master sets an input, this is the fairlead where the
+    /// step left it: the step's start kinematics extrapolated through the step (constant
+    /// acceleration), which is the path the model followed. Reading `Fx` there (as fmpy's
+    /// `simulate_fmu` does before it sets the next inputs) gives the force at the end of the
+    /// step, not the force of stale inputs against the advanced line state.
     fn surge(&self) -> Surge {
+        if let Some(h) = self.held {
+            return h;
+        }
         let [x, v, a] = self.inputs;
         let a = if self.use_acceleration_input {
             a
@@ -249,6 +261,7 @@ impl Instance {
         self.coefficients = starts;
         self.model = None;
         self.last_step = Status::Ok;
+        self.held = None;
         self.logger = logger;
         self.logger.event("reset");
         Status::Ok
@@ -348,6 +361,12 @@ impl Instance {
             }
         }
         for (vr, v) in vrs.iter().zip(values) {
+            if matches!(
+                RealVar::from_vr(*vr, n),
+                Some(RealVar::X | RealVar::V | RealVar::A)
+            ) {
+                self.held = None;
+            }
             match RealVar::from_vr(*vr, n) {
                 Some(RealVar::X) => self.inputs[0] = *v,
                 Some(RealVar::V) => self.inputs[1] = *v,
@@ -515,7 +534,8 @@ impl Instance {
                 return self.model_error("fmi2DoStep", &e);
             }
         }
-        self.estimator.record(t, self.inputs[1]);
+        self.estimator.record(t, start.v);
+        self.held = Some(start.extrapolate(h));
         self.time = t + h;
         self.last_step = Status::Ok;
         Status::Ok
@@ -536,6 +556,7 @@ impl Instance {
             estimator: self.estimator,
             coefficients: self.coefficients.clone(),
             model_state: self.model.as_ref().map(|b| b.model.save_state()),
+            held: self.held,
         })
     }
 
@@ -590,6 +611,7 @@ impl Instance {
         self.inputs = s.inputs;
         self.estimator = s.estimator;
         self.coefficients = s.coefficients.clone();
+        self.held = s.held;
         self.last_step = Status::Ok;
         Status::Ok
     }
@@ -739,6 +761,13 @@ pub(crate) mod tests {
         assert_eq!(i.time(), 0.5);
         // s = integral of x over the step: x from 1 with v = 2, a = 4 over 0.5 s.
         let s = 0.5 * (1.0 + (1.0 + 0.5 * 2.0 + 0.125 * 4.0)) * 0.5;
+        // Until new inputs are set, the fairlead is where the step left it:
+        // x = 1 + 2 (0.5) + 4 (0.5^2)/2 = 2.5, v = 2 + 4 (0.5) = 4, a = 4.
+        assert!((fx(&mut i) + (25.0 + 8.0 + 2.0) + s).abs() < 1e-12);
+        let mut x = [0.0];
+        i.get_real(&[VR_X], &mut x);
+        assert_eq!(x[0], 1.0, "an input reads back as set");
+        assert_eq!(i.set_real(&[VR_A], &[4.0]), Status::Ok);
         assert!((fx(&mut i) + 16.0 + s).abs() < 1e-12);
     }
 

@@ -10,9 +10,10 @@
 //! | 8 | configuration fingerprint (system + coefficient file) |
 //! | 1 | model kind (1 equivalent, 2 lumped_mass) |
 //! | 1 | mode (see [`Mode::code`]) |
-//! | 1 | flags: bit 0 use_acceleration_input, bit 1 stop time defined, bit 2 estimator has a sample, bit 3 model state present |
+//! | 1 | flags: bit 0 use_acceleration_input, bit 1 stop time defined, bit 2 estimator has a sample, bit 3 model state present, bit 4 held fairlead present |
 //! | 8 x 6 | time, start time, stop time, x, v, a |
 //! | 8 x 2 | estimator sample (t, v) (zeros when absent) |
+//! | 8 x 3 | held fairlead x, v, a at the end of the last step (zeros when absent) |
 //! | 4 + 8 n | coefficients: count n, values |
 //! | 4 + 8 m | model state: count m, values (count 0 when absent) |
 //! | 8 | FNV-1a checksum of everything before it |
@@ -24,6 +25,7 @@
 use super::resources::{fnv1a, FNV_OFFSET};
 use super::variables::ModelKind;
 use crate::estimator::AccelerationEstimator;
+use crate::model::Surge;
 
 /// Magic bytes that start a serialized state.
 pub const MAGIC: [u8; 8] = *b"MOORFMU\x01";
@@ -100,6 +102,8 @@ pub struct Snapshot {
     /// `ForceModel::save_state` of the model, `None` before a model exists (before
     /// `fmi2ExitInitializationMode`).
     pub model_state: Option<Vec<f64>>,
+    /// The fairlead at the end of the last step while no input has been set since.
+    pub held: Option<Surge>,
 }
 
 /// Largest accepted count of numbers in one vector of a serialized state (2^24 = 128 MiB).
@@ -110,7 +114,7 @@ impl Snapshot {
     pub fn to_bytes(&self) -> Vec<u8> {
         let n = self.coefficients.len();
         let m = self.model_state.as_ref().map_or(0, Vec::len);
-        let mut b = Vec::with_capacity(8 + 2 + 8 + 3 + 64 + 8 + 8 * (n + m) + 8);
+        let mut b = Vec::with_capacity(8 + 2 + 8 + 3 + 88 + 8 + 8 * (n + m) + 8);
         b.extend_from_slice(&MAGIC);
         b.extend_from_slice(&FORMAT_VERSION.to_le_bytes());
         b.extend_from_slice(&self.fingerprint.to_le_bytes());
@@ -120,9 +124,11 @@ impl Snapshot {
         let flags = u8::from(self.use_acceleration_input)
             | (u8::from(self.stop_time.is_some()) << 1)
             | (u8::from(est.is_some()) << 2)
-            | (u8::from(self.model_state.is_some()) << 3);
+            | (u8::from(self.model_state.is_some()) << 3)
+            | (u8::from(self.held.is_some()) << 4);
         b.push(flags);
         let (et, ev) = est.unwrap_or((0.0, 0.0));
+        let held = self.held.unwrap_or_default();
         for v in [
             self.time,
             self.start_time,
@@ -132,6 +138,9 @@ impl Snapshot {
             self.inputs[2],
             et,
             ev,
+            held.x,
+            held.v,
+            held.a,
         ] {
             b.extend_from_slice(&v.to_le_bytes());
         }
@@ -189,12 +198,12 @@ impl Snapshot {
         let mode =
             Mode::from_code(mode).ok_or_else(|| format!("unknown mode {mode} in the state"))?;
         let [flags] = r.take::<1>()?;
-        if flags & !0x0f != 0 {
+        if flags & !0x1f != 0 {
             return Err(format!(
                 "unknown flags {flags:#04x} in the serialized state"
             ));
         }
-        let mut f = [0.0; 8];
+        let mut f = [0.0; 11];
         for v in &mut f {
             *v = r.f64()?;
         }
@@ -228,6 +237,11 @@ impl Snapshot {
             estimator: AccelerationEstimator::with_last((flags & 4 != 0).then_some((f[6], f[7]))),
             coefficients,
             model_state: has_model.then_some(model_state),
+            held: (flags & 16 != 0).then_some(Surge {
+                x: f[8],
+                v: f[9],
+                a: f[10],
+            }),
         };
         if f.iter().any(|v| !v.is_finite())
             || snap.coefficients.iter().any(|v| !v.is_finite())
@@ -293,6 +307,11 @@ mod tests {
             estimator: est,
             coefficients: vec![1.0, 2.0, 3.0],
             model_state: Some(vec![0.5; 7]),
+            held: Some(Surge {
+                x: 1.5,
+                v: -2.0,
+                a: 3.0,
+            }),
         }
     }
 
@@ -305,6 +324,7 @@ mod tests {
         s2.model_state = None;
         s2.stop_time = None;
         s2.estimator = AccelerationEstimator::new();
+        s2.held = None;
         assert_eq!(
             Snapshot::from_bytes(&s2.to_bytes(), 0xdead_beef, 3).unwrap(),
             s2

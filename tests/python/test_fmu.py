@@ -32,8 +32,9 @@ H = 0.1  # communication step [s]
 DURATION = 200.0  # [s]
 
 # Measured (see README "FMU"): a master that gives only x and v gets Fx within this fraction
-# of the peak |Fx| of the full-input run, at h = 0.1 s on the drift + multisine motion.
-XV_ONLY_TOLERANCE = {1: 0.03, 2: 0.03}
+# of the peak |Fx| of the full-input run, at h = 0.1 s on the drift + multisine motion
+# (measured 0.017 equivalent, 0.0041 lumped mass).
+XV_ONLY_TOLERANCE = {1: 0.025, 2: 0.01}
 
 
 def _path(var, default):
@@ -151,18 +152,28 @@ def test_validation_reports_no_problem(fmu):
 
 
 def test_equivalent_matches_direct_evaluation(fmu, motion):
-    """simulate_fmu samples Fx after each step, with the inputs of the step's start (fmpy
-    sets inputs at t_k, steps, records at t_k+1): row k+1 is -R(inputs_k)."""
+    """simulate_fmu sets the inputs at t_k, steps, and records Fx at t_k+1 before it sets the
+    next inputs: the FMU then reports the force with the fairlead where the step left it
+    (constant-acceleration extrapolation of the inputs of t_k), row 0 the initial inputs."""
     _, data = motion
     res = simulate(fmu, data, 1)
     assert np.all(np.isfinite(res["Fx"]))
     with zipfile.ZipFile(fmu) as z:
         c = json.loads(z.read("resources/coefficients.json"))
+
+    def reaction(x, v, a):
+        return sum(ci * x ** t[0] * v ** t[1] * a ** t[2]
+                   for ci, t in zip(c["coefficients"], c["terms"]))
+
     x, v, a = data["x"], data["v"], data["a"]
-    r = sum(ci * x ** t[0] * v ** t[1] * a ** t[2] for ci, t in zip(c["coefficients"], c["terms"]))
+    h = np.diff(data["t"])
+    xe = x[:-1] + h * (v[:-1] + 0.5 * h * a[:-1])
+    ve = v[:-1] + h * a[:-1]
     assert len(res) == len(data)
-    assert rel(res["Fx"][1:], -r[:-1]) < 1e-12
-    assert rel(res["Fx"][:1], -r[:1]) < 1e-12
+    d = rel(res["Fx"][1:], -reaction(xe, ve, a[:-1]))
+    print(f"simulate_fmu equivalent vs direct evaluation: {d:.3e}")
+    assert d < 1e-12
+    assert rel(res["Fx"][:1], -reaction(x[:1], v[:1], a[:1])) < 1e-12
 
 
 def test_both_modes_match_the_library(fmu, unzipped, motion, predicted):
@@ -180,14 +191,16 @@ def test_both_modes_match_the_library(fmu, unzipped, motion, predicted):
 
 
 def test_simulate_fmu_lumped_is_finite_and_close(fmu, motion, predicted):
-    """simulate_fmu's lumped run records Fx at t_k+1 with the fairlead inputs of t_k (fmpy's
-    sampling order), so it differs from the host loop by one step of fairlead motion."""
+    """simulate_fmu's lumped run records Fx at t_k+1 before setting the inputs of t_k+1; the
+    FMU reports it with the fairlead extrapolated through the step, so it differs from the
+    host loop (which reads Fx after setting the exact inputs of t_k+1) only by the
+    extrapolation error of one step."""
     _, data = motion
     res = simulate(fmu, data, 2)
     assert np.all(np.isfinite(res["Fx"]))
     d = rel(res["Fx"][1:], -predicted["R_reference"][1:])
     print(f"simulate_fmu lumped vs host loop: {d:.3e} of peak")
-    assert d < 0.1
+    assert d < 0.01
 
 
 def test_reset_then_rerun_is_identical(fmu, unzipped, motion):
@@ -276,7 +289,7 @@ def test_bad_resources_fail_to_instantiate(fmu, unzipped, tmp_path, what):
             (res / "system.json").write_text("{ not json")
         elif what == "edited_system":
             s = json.loads((res / "system.json").read_text())
-            s["environment"]["water_depth"] = 401.0
+            s["seabed"]["damping"] = 31000.0
             (res / "system.json").write_text(json.dumps(s))
 
     d = _broken_copy(tmp_path, unzipped, breaker)
