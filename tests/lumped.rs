@@ -213,6 +213,9 @@ fn energy_drift(name: &str, step_factor: f64) -> (f64, f64) {
 /// mean tangent, the mass matrix depends on the positions and the equations
 /// `M(x) a = F(x)` lack the `dM/dt v` terms of a Lagrangian system, so `1/2 v^T M v + U` is
 /// not an invariant of the model equations themselves (MoorDyn has the same property).
+/// (Measured: for the taut system's small motions the tangent hardly turns and the drift
+/// with Can = 1 is as small as without, 2e-6 of the perturbation energy; the invariant is
+/// tested where it holds by construction.)
 ///
 /// * The taut system (fully suspended: no seabed contact, no slack segment) at the derived
 ///   step: the scheme is symplectic and the drift is below 1e-4 of the perturbation energy.
