@@ -123,7 +123,7 @@ impl LineParams {
     /// without stiffness). The highest mode of a free node is bounded (Gershgorin) by the sum
     /// of what acts on it, with the lightest node mass `m* = m + min(a_n, a_t)`:
     /// * axial chain: `w_a^2 = 4 EA / (l0 m*)` (two segments of stiffness `EA/l0`, the
-    ///   highest chain mode is `2 sqrt(k/m)`), `g_a = 4 BA / (l0^2 m*)` (the damper `BA/l0`
+    ///   highest chain mode is `2 sqrt(k/m)`), `g_a = 4 BA / (l0 m*)` (the damper `BA/l0`
     ///   of each segment, same mode shape);
     /// * seabed contact: `w_s^2 = k_b d l0 / m*`, `g_s = c_b d l0 / m*`;
     ///
@@ -134,7 +134,7 @@ impl LineParams {
         let m = self.mass + self.added_normal.min(self.added_tangential);
         let (kb, cb) = self.seabed.node_coefficients(self.contact_area);
         let w2 = 4.0 * self.ea / (self.l0 * m) + kb / m;
-        let g = 4.0 * self.ba / (self.l0 * self.l0 * m) + cb / m;
+        let g = 4.0 * self.ba / (self.l0 * m) + cb / m;
         4.0 / (g + (g * g + 4.0 * w2).sqrt())
     }
 }
@@ -387,14 +387,13 @@ impl LumpedLine {
                 let d = Vector3::from(sub(self.pos[j + 1], self.pos[j]));
                 let l = d.norm();
                 let strain = l / p.l0 - 1.0;
-                let kseg = if strain > 0.0 {
-                    let u = d / l;
-                    let t = p.ea * strain;
-                    let uu = u * u.transpose();
-                    uu * k_axial + (Matrix3::identity() - uu) * (t / l)
-                } else {
-                    Matrix3::zeros()
-                };
+                // A slack segment has no stiffness, but the search direction keeps its axial
+                // stiffness: with zero stiffness Newton could not find where it tightens
+                // (the residual, and so the solution, uses the true no-compression law).
+                let u = d / l;
+                let t = (p.ea * strain).max(0.0);
+                let uu = u * u.transpose();
+                let kseg = uu * k_axial + (Matrix3::identity() - uu) * (t / l);
                 // Segment j joins nodes j and j+1, i.e. free nodes j-1 and j.
                 if j >= 1 {
                     diag[j - 1] += kseg;

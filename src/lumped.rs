@@ -29,7 +29,7 @@
 //! for a damped oscillator (`w^2 dt^2 + 2 g dt < 4`), and, for the lightest free node
 //! (`m* = mu l0 + rho min(Can, Cat) A_b l0`),
 //! `w^2 = 4 EA/(l0 m*) + k_b d l0 / m*` (highest axial chain mode plus seabed contact spring)
-//! and `g = 4 BA/(l0^2 m*) + c_b d l0 / m*` (internal damping of that mode plus seabed
+//! and `g = 4 BA/(l0 m*) + c_b d l0 / m*` (internal damping of that mode plus seabed
 //! damper; without stiffness this is `dt < 2 m / c`). See
 //! [`crate::line::LineParams::critical_time_step`]. The factor 0.8 covers what the bound
 //! leaves out (transverse geometric stiffness `T/l`, drag, the mean-tangent mass matrix).
