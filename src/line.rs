@@ -297,8 +297,9 @@ impl LumpedLine {
     /// so the segments are less stretched than the continuous line; at 20 segments the
     /// tension near the touchdown is several % low), and started from it the line would ring.
     /// So the discrete static equilibrium is then solved for, by Newton's method on the free
-    /// node positions (block-tridiagonal tangent stiffness, Levenberg damping for robustness),
-    /// with the seabed contact: held still from there, the line stays still.
+    /// node positions (block-tridiagonal tangent stiffness, Levenberg damping, steps accepted
+    /// when they lower the force imbalance or the potential energy), with the seabed contact:
+    /// held still from there, the line stays still.
     pub fn place_at_rest(&mut self, x: f64, v: f64) -> Result<(), ModelError> {
         let n = self.params.segments;
         let fair = self.fairlead_at(x);
@@ -356,6 +357,22 @@ impl LumpedLine {
         worst
     }
 
+    /// Static potential energy [J] of the free nodes and all segments: elastic, net weight
+    /// and seabed (the merit function of the static solve).
+    fn static_energy(&self, pos: &[V3]) -> f64 {
+        let p = &self.params;
+        let n = p.segments;
+        let mut e = 0.0;
+        for j in 0..n {
+            let stretch = (norm(sub(pos[j + 1], pos[j])) - p.l0).max(0.0);
+            e += 0.5 * p.ea / p.l0 * stretch * stretch;
+        }
+        for r in &pos[1..n] {
+            e += p.weight * r[2] + p.seabed.energy(r[2], p.contact_area);
+        }
+        e
+    }
+
     /// Solve the discrete static equilibrium from the current node positions (fairlead and
     /// anchor fixed). See [`LumpedLine::place_at_rest`].
     fn relax(&mut self) -> Result<(), ModelError> {
@@ -370,12 +387,13 @@ impl LumpedLine {
         let mut f = vec![Vector3::zeros(); m];
         let mut f_trial = vec![Vector3::zeros(); m];
         let mut r = self.static_residual(&self.pos, &mut f);
+        let mut pi = self.static_energy(&self.pos);
         let mut lambda = 1e-9; // Levenberg damping, relative to EA / l0
         let k_axial = p.ea / p.l0;
         let mut trial = self.pos.clone();
         let mut diag = vec![Matrix3::zeros(); m];
         let mut off = vec![Matrix3::zeros(); m]; // off[i]: coupling of free node i and i+1
-        for _ in 0..200 {
+        for _ in 0..500 {
             if r <= tol {
                 return Ok(());
             }
@@ -423,10 +441,16 @@ impl LumpedLine {
                         }
                     }
                     let rt = self.static_residual(&trial, &mut f_trial);
-                    if rt < r {
+                    let pit = self.static_energy(&trial);
+                    // Accept when the force imbalance or the potential energy decreases:
+                    // the imbalance is flat while segments are slack (only weight acts), the
+                    // energy decreases along the (descent) direction there; near the solution
+                    // the imbalance converges quadratically.
+                    if rt < r || pit < pi {
                         self.pos.copy_from_slice(&trial);
                         std::mem::swap(&mut f, &mut f_trial);
                         r = rt;
+                        pi = pit;
                         lambda = (lambda * 0.1).max(1e-12);
                         accepted = true;
                         break;

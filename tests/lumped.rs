@@ -476,3 +476,29 @@ fn simulate_command_matches_the_host_loop() {
         "{err}"
     );
 }
+
+/// From coarse to fine discretisations, at offsets both ways, the static relaxation finds
+/// the discrete equilibrium (also when the catenary's nodes leave segments slack, as at 2-5
+/// segments) and the derived step holds it: R moves by less than 1e-9 of itself in 2 s.
+/// (Regression: with the internal damping term of the step wrong by a factor l0, 150+
+/// segments blew up at rest.)
+#[test]
+fn rest_holds_from_coarse_to_fine() {
+    for name in ["slack", "taut"] {
+        for n in [2, 3, 5, 300] {
+            for x in [-50.0, 50.0] {
+                let cfg = load(name).with_segments(n);
+                let mut m = LumpedMass::new(&cfg).unwrap();
+                m.initialize(still(x)).unwrap();
+                let r0 = m.reaction(still(x)).unwrap().newtons();
+                m.advance(still(x), 2.0)
+                    .unwrap_or_else(|e| panic!("{name}, {n} segments, x = {x}: {e}"));
+                let r1 = m.reaction(still(x)).unwrap().newtons();
+                assert!(
+                    (r1 - r0).abs() < 1e-9 * r0.abs(),
+                    "{name}, {n} segments, x = {x}: R {r0} -> {r1}"
+                );
+            }
+        }
+    }
+}
