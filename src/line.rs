@@ -294,8 +294,8 @@ impl LumpedLine {
     /// The nodes are first placed on the elastic catenary ([`Catenary::point_at`]) at their
     /// unstretched arc lengths `k l0`, in the vertical plane through the anchor and the
     /// fairlead. That shape is not the discrete equilibrium (a chord is shorter than its arc,
-    /// so the segments are less stretched than the continuous line; at 20 segments the
-    /// tension near the touchdown is several % low), and started from it the line would ring.
+    /// so the segments are less stretched than the continuous line: for the slack example at
+    /// 20 segments one segment's tension is 24% off), and started from it the line would ring.
     /// So the discrete static equilibrium is then solved for, by Newton's method on the free
     /// node positions (block-tridiagonal tangent stiffness, Levenberg damping, steps accepted
     /// when they lower the force imbalance or the potential energy), with the seabed contact:
@@ -703,6 +703,37 @@ mod tests {
         for a in &acc[1..n] {
             assert!(norm(*a) < 1e-6, "{a:?}");
         }
+    }
+
+    /// Why the relaxation is needed: on the continuous catenary's points the chords are
+    /// shorter than the arcs, so the segment tensions are off and the line would ring.
+    #[test]
+    fn catenary_points_are_not_the_discrete_equilibrium() {
+        let cfg = slack();
+        let line = LumpedLine::new(&cfg, 0);
+        let p = line.params;
+        let props = LineProps {
+            length: p.l0 * p.segments as f64,
+            weight: p.weight / p.l0,
+            ea: p.ea,
+        };
+        let a = line.anchor;
+        let span = (line.fairlead_mean[0] - a[0]).abs();
+        let cat = Catenary::solve(props, span, line.fairlead_mean[2] - a[2]).unwrap();
+        let mut worst: f64 = 0.0;
+        for j in 0..p.segments {
+            let (x0, z0, _) = cat.point_at(j as f64 * p.l0);
+            let (x1, z1, _) = cat.point_at((j + 1) as f64 * p.l0);
+            let (_, _, t_mid) = cat.point_at((j as f64 + 0.5) * p.l0);
+            let chord = (x1 - x0).hypot(z1 - z0);
+            let t = p.ea * (chord / p.l0 - 1.0);
+            worst = worst.max((t / t_mid - 1.0).abs());
+        }
+        println!(
+            "largest segment tension error on the catenary's points: {:.1}%",
+            100.0 * worst
+        );
+        assert!(worst > 0.01, "{worst}");
     }
 
     #[test]
