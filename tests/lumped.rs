@@ -221,10 +221,10 @@ fn energy_drift(name: &str, step_factor: f64) -> (f64, f64) {
 ///   step: the scheme is symplectic and the drift is below 1e-4 of the perturbation energy.
 /// * The slack system (its touchdown nodes lift off and land on the undamped penalty
 ///   seabed every cycle) at a quarter of the derived step: below 1%. At the derived step the
-///   undamped contact events pump energy in: +1% over 100 s here, and up to +13% with a
-///   slightly different sub-step (measured; the piecewise-linear contact makes the result
-///   sensitive to the step): an explicit penalty contact needs its contact oscillation
-///   resolved to conserve energy. With the configured seabed damping (40% of critical) this does not
+///   undamped contact events pump energy in: between +0.2% and +13% of the perturbation over
+///   100 s in our runs (printed; the piecewise-linear contact makes the number sensitive to
+///   the exact sub-step and start), so it is not asserted: an explicit penalty contact needs
+///   its contact oscillation resolved to conserve energy. With the configured seabed damping (40% of critical) this does not
 ///   matter; the test documents it rather than hiding it.
 #[test]
 fn energy_is_conserved_without_dissipation() {
