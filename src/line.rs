@@ -518,14 +518,24 @@ impl LumpedLine {
     /// surge `x` [m], `v` [m/s] and the other nodes as in the state: the last segment's
     /// tension (elastic plus internal damping), see the module docs.
     pub fn fairlead_force_at(&self, x: f64, v: f64) -> V3 {
+        self.last_segment_force(self.fairlead_at(x), [v, 0.0, 0.0])
+    }
+
+    /// Force of the line on the fairlead [N] in the current state (fairlead node as stored).
+    pub fn fairlead_force(&self) -> V3 {
+        let n = self.params.segments;
+        self.last_segment_force(self.pos[n], self.vel[n])
+    }
+
+    /// Force of the last segment on a fairlead node at `fair` [m] moving at `vf` [m/s].
+    fn last_segment_force(&self, fair: V3, vf: V3) -> V3 {
         let n = self.params.segments;
         let p = &self.params;
-        let fair = self.fairlead_at(x);
         let d = sub(fair, self.pos[n - 1]);
         let l = norm(d);
         let strain = l / p.l0 - 1.0;
         if strain > 0.0 {
-            let dv = sub([v, 0.0, 0.0], self.vel[n - 1]);
+            let dv = sub(vf, self.vel[n - 1]);
             let rate = dot(d, dv) / l / p.l0;
             let t = (p.ea * strain + p.ba * rate).max(0.0);
             let s = -t / l;
@@ -533,14 +543,6 @@ impl LumpedLine {
         } else {
             [0.0; 3]
         }
-    }
-
-    /// Force of the line on the fairlead [N] in the current state (fairlead node as stored).
-    pub fn fairlead_force(&self) -> V3 {
-        let n = self.params.segments;
-        let p = self.pos[n];
-        let x = p[0] - self.fairlead_mean[0];
-        self.fairlead_force_at(x, self.vel[n][0])
     }
 
     /// Energies of the line [J]: `(kinetic, gravitational, elastic, seabed)`.
