@@ -213,15 +213,18 @@ fn energy_drift(name: &str, step_factor: f64) -> (f64, f64) {
 /// mean tangent, the mass matrix depends on the positions and the equations
 /// `M(x) a = F(x)` lack the `dM/dt v` terms of a Lagrangian system, so `1/2 v^T M v + U` is
 /// not an invariant of the model equations themselves (MoorDyn has the same property).
+/// (Measured: for the taut system's small motions the tangent hardly turns and the drift
+/// with Can = 1 is as small as without, 2e-6 of the perturbation energy; the invariant is
+/// tested where it holds by construction.)
 ///
 /// * The taut system (fully suspended: no seabed contact, no slack segment) at the derived
 ///   step: the scheme is symplectic and the drift is below 1e-4 of the perturbation energy.
 /// * The slack system (its touchdown nodes lift off and land on the undamped penalty
 ///   seabed every cycle) at a quarter of the derived step: below 1%. At the derived step the
-///   undamped contact events pump energy in: +1% over 100 s here, and up to +13% with a
-///   slightly different sub-step (measured; the piecewise-linear contact makes the result
-///   sensitive to the step): an explicit penalty contact needs its contact oscillation
-///   resolved to conserve energy. With the configured seabed damping (40% of critical) this does not
+///   undamped contact events pump energy in: between +0.2% and +13% of the perturbation over
+///   100 s in our runs (printed; the piecewise-linear contact makes the number sensitive to
+///   the exact sub-step and start), so it is not asserted: an explicit penalty contact needs
+///   its contact oscillation resolved to conserve energy. With the configured seabed damping (40% of critical) this does not
 ///   matter; the test documents it rather than hiding it.
 #[test]
 fn energy_is_conserved_without_dissipation() {
@@ -472,4 +475,30 @@ fn simulate_command_matches_the_host_loop() {
         err.contains("motion.csv") && err.contains("line 3"),
         "{err}"
     );
+}
+
+/// From coarse to fine discretisations, at offsets both ways, the static relaxation finds
+/// the discrete equilibrium (also when the catenary's nodes leave segments slack, as at 2-5
+/// segments) and the derived step holds it: R moves by less than 1e-9 of itself in 2 s.
+/// (Regression: with the internal damping term of the step wrong by a factor l0, 150+
+/// segments blew up at rest.)
+#[test]
+fn rest_holds_from_coarse_to_fine() {
+    for name in ["slack", "taut"] {
+        for n in [2, 3, 5, 300] {
+            for x in [-50.0, 50.0] {
+                let cfg = load(name).with_segments(n);
+                let mut m = LumpedMass::new(&cfg).unwrap();
+                m.initialize(still(x)).unwrap();
+                let r0 = m.reaction(still(x)).unwrap().newtons();
+                m.advance(still(x), 2.0)
+                    .unwrap_or_else(|e| panic!("{name}, {n} segments, x = {x}: {e}"));
+                let r1 = m.reaction(still(x)).unwrap().newtons();
+                assert!(
+                    (r1 - r0).abs() < 1e-9 * r0.abs(),
+                    "{name}, {n} segments, x = {x}: R {r0} -> {r1}"
+                );
+            }
+        }
+    }
 }
