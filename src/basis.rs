@@ -141,7 +141,7 @@ pub fn check_terms(terms: &[Term]) -> Result<(), BasisError> {
                 monomial(t)
             )));
         }
-        if d % 2 == 0 {
+        if d.is_multiple_of(2) {
             return Err(BasisError(format!(
                 "term {} ({}) has even degree {d}; only odd terms (degree 1, 3, 5) are \
                  allowed for a symmetric system",
@@ -206,15 +206,29 @@ impl Basis {
     }
 
     /// `sum_n c_n x^i_n v^j_n a^k_n`: the polynomial with coefficients `c` at `s`.
-    /// No allocation, no branching on the terms: a powers table then a dot product.
+    /// No allocation, no branching on the terms: a powers table then a dot product, summed in
+    /// four interleaved partial sums (term `n` into sum `n mod 4`, then
+    /// `(s0 + s1) + (s2 + s3)`) to break the floating-point add dependency chain.
     #[inline]
     pub fn dot(&self, c: &[f64], s: Surge) -> f64 {
         let (px, pv, pa) = (powers(s.x), powers(s.v), powers(s.a));
-        let mut sum = 0.0;
-        for (cn, t) in c.iter().zip(&self.terms) {
-            sum += cn * px[(t[0] & 7) as usize] * pv[(t[1] & 7) as usize] * pa[(t[2] & 7) as usize];
+        let term = |cn: f64, t: &Term| {
+            cn * px[(t[0] & 7) as usize] * pv[(t[1] & 7) as usize] * pa[(t[2] & 7) as usize]
+        };
+        let n = c.len().min(self.terms.len());
+        let (c, terms) = (&c[..n], &self.terms[..n]);
+        let mut acc = [0.0f64; 4];
+        let mut cc = c.chunks_exact(4);
+        let mut tc = terms.chunks_exact(4);
+        for (c4, t4) in (&mut cc).zip(&mut tc) {
+            for q in 0..4 {
+                acc[q] += term(c4[q], &t4[q]);
+            }
         }
-        sum
+        for (q, (cn, t)) in cc.remainder().iter().zip(tc.remainder()).enumerate() {
+            acc[q] += term(*cn, t);
+        }
+        (acc[0] + acc[1]) + (acc[2] + acc[3])
     }
 }
 

@@ -248,7 +248,7 @@ fn solve_subset(p: &Problem, cols: &[usize], n: usize) -> Result<SubFit, Identif
     let s = &svd.singular_values;
     let smax = s.max();
     let smin = s.min();
-    if !(smin > smax * 1e-13) {
+    if smin.is_nan() || smin <= smax * 1e-13 {
         return Err(IdentifyError(format!(
             "the regression matrix is rank-deficient (condition number {:.3e}): some terms are \
              linear combinations of others over this record; use a richer signal or fewer terms",

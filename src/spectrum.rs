@@ -46,7 +46,7 @@ fn windowed(x: &[f64], w: &[f64], dt: f64, planner: &mut FftPlanner<f64>) -> Vec
     (0..=n / 2)
         .map(|k| {
             let p = buf[k].norm_sqr() * norm;
-            if k == 0 || (n % 2 == 0 && k == n / 2) {
+            if k == 0 || (n.is_multiple_of(2) && k == n / 2) {
                 p
             } else {
                 2.0 * p
@@ -59,7 +59,7 @@ fn windowed(x: &[f64], w: &[f64], dt: f64, planner: &mut FftPlanner<f64>) -> Vec
 /// Resolution `1 / (n dt)`; by Parseval its integral equals the variance of `x` exactly.
 pub fn periodogram(x: &[f64], dt: f64) -> Psd {
     let n = x.len();
-    if n < 2 || !(dt > 0.0) {
+    if n < 2 || dt.is_nan() || dt <= 0.0 {
         return Psd {
             frequency: vec![],
             density: vec![],
@@ -79,7 +79,7 @@ pub fn periodogram(x: &[f64], dt: f64) -> Psd {
 pub fn welch(x: &[f64], dt: f64, segment: usize) -> Psd {
     let n = x.len();
     let l = segment.min(n);
-    if l < 2 || !(dt > 0.0) {
+    if l < 2 || dt.is_nan() || dt <= 0.0 {
         return Psd {
             frequency: vec![],
             density: vec![],

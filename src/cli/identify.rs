@@ -48,9 +48,53 @@ pub struct Args {
     /// Also write the simulated record (CSV `t,x,v,a,R`, ramp-in included) here.
     #[arg(long)]
     save_record: Option<PathBuf>,
+    /// Also write the periodograms of the reference and fitted force on the fitted window
+    /// (CSV `f,PSD_reference,PSD_model`; Hz, N^2 s).
+    #[arg(long)]
+    psd: Option<PathBuf>,
     /// Output coefficient file (JSON).
     #[arg(short, long)]
     output: PathBuf,
+}
+
+/// Periodograms of `reference` and `model` (sampled every `dt` s) as CSV
+/// `f,PSD_reference,PSD_model` (Hz, N^2 s), up to `fmax` Hz.
+pub fn psd_csv(reference: &[f64], model: &[f64], dt: f64, fmax: f64) -> String {
+    let (a, b) = (
+        mooring_fmu::spectrum::periodogram(reference, dt),
+        mooring_fmu::spectrum::periodogram(model, dt),
+    );
+    let mut s = String::from("f,PSD_reference,PSD_model\n");
+    for k in 0..a.frequency.len() {
+        if a.frequency[k] > fmax {
+            break;
+        }
+        let _ = writeln!(s, "{},{},{}", a.frequency[k], a.density[k], b.density[k]);
+    }
+    s
+}
+
+/// The fitted model's force at the samples of `d`.
+fn model_force(f: &Fit, d: &Dataset) -> Result<Vec<f64>> {
+    let m = mooring_fmu::equivalent::EquivalentModel::new(f.terms.clone(), f.coefficients.clone())
+        .map_err(anyhow::Error::msg)?;
+    Ok(d.surge.iter().map(|&s| m.evaluate(s).0).collect())
+}
+
+/// Write the PSD CSV of the fitted window when asked; the sample interval is taken from the
+/// data (which must then be uniform).
+fn write_psd(path: Option<&std::path::Path>, f: &Fit, d: &Dataset) -> Result<()> {
+    let Some(p) = path else { return Ok(()) };
+    let n = d.t.len();
+    let dt = (d.t[n - 1] - d.t[0]) / (n - 1) as f64;
+    if d.t
+        .windows(2)
+        .any(|w| ((w[1] - w[0]) / dt - 1.0).abs() > 1e-6)
+    {
+        bail!("--psd needs uniformly sampled data");
+    }
+    let text = psd_csv(&d.r, &model_force(f, d)?, dt, 1.0);
+    super::output::write_text(Some(p), &text)
 }
 
 /// A progress bar on standard error when it is a terminal.
@@ -164,6 +208,8 @@ pub fn run(a: Args) -> Result<()> {
             data_path.display()
         ),
     };
+    write_psd(a.psd.as_deref(), &f, &kept)
+        .map_err(|e| anyhow::anyhow!("{}: {e}", data_path.display()))?;
     let file = CoefficientFile::from_fit(&f, a.order, cfg, record);
     super::output::write_text(Some(&a.output), &file.to_json_string())?;
     print!("{}", fit_table(&f));
@@ -224,6 +270,11 @@ fn run_simulated(a: &Args, cfg: SystemConfig) -> Result<()> {
         super::output::write_text(Some(p), &all.to_csv_string())
             .with_context(|| format!("cannot save the record to {}", p.display()))?;
     }
+    write_psd(
+        a.psd.as_deref(),
+        &f,
+        &all.window(setup.fit_start, setup.fit_end),
+    )?;
     let record = SignalRecord::Generated {
         description: setup.signal.describe(),
         signal: setup.signal.clone(),

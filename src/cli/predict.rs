@@ -29,6 +29,10 @@ pub struct Args {
     /// Samples before this time are left out of the metrics [s] (default: 0).
     #[arg(long, default_value_t = 0.0)]
     skip: f64,
+    /// Also write the periodograms of both forces over the compared samples (CSV
+    /// `f,PSD_reference,PSD_model`; Hz, N^2 s; needs a uniformly sampled motion).
+    #[arg(long)]
+    psd: Option<PathBuf>,
     /// Output CSV `t,x,v,a,R_reference,R_model` (s, m, m/s, m/s2, N).
     #[arg(short, long)]
     output: Option<PathBuf>,
@@ -80,6 +84,21 @@ pub fn run(a: Args) -> Result<()> {
         a.skip
     );
     print!("{}", super::identify::metrics_table(&m));
+    if let Some(p) = &a.psd {
+        let t = &motion.t[k..];
+        let dt = (t[t.len() - 1] - t[0]) / (t.len() - 1) as f64;
+        if t.windows(2)
+            .any(|w| ((w[1] - w[0]) / dt - 1.0).abs() > 1e-6)
+        {
+            bail!(
+                "{}: --psd needs uniformly sampled motion",
+                a.motion.display()
+            );
+        }
+        let text = super::identify::psd_csv(&r_ref[k..], &r_mod[k..], dt, 1.0);
+        super::output::write_text(Some(p), &text)?;
+        println!("wrote {}", p.display());
+    }
     if let Some(p) = &a.output {
         let mut out = String::from("t,x,v,a,R_reference,R_model\n");
         for i in 0..motion.len() {
