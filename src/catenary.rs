@@ -37,7 +37,11 @@ pub enum CatenaryError {
     /// anchor, or a line so slack it would fold back on the seabed).
     Geometry(String),
     /// Newton's method did not converge.
-    NoConvergence { span: f64, height: f64, residual: f64 },
+    NoConvergence {
+        span: f64,
+        height: f64,
+        residual: f64,
+    },
 }
 
 impl fmt::Display for CatenaryError {
@@ -112,8 +116,7 @@ impl Catenary {
             weight: w,
             ea,
         } = props;
-        if !(l > 0.0 && w > 0.0 && ea > 0.0) || !l.is_finite() || !w.is_finite() || !ea.is_finite()
-        {
+        if ![l, w, ea].iter().all(|q| q.is_finite() && *q > 0.0) {
             return Err(CatenaryError::Geometry(format!(
                 "line properties must be positive and finite, got {props:?}"
             )));
@@ -332,7 +335,11 @@ mod tests {
         assert!((c.v - expected).abs() < 1e-9 * expected);
         // A nearly vertical line solved by Newton agrees with the closed form.
         let n = Catenary::solve(p, 1e-3, z).unwrap();
-        assert!((n.v - expected).abs() < 1e-4 * expected, "{} vs {expected}", n.v);
+        assert!(
+            (n.v - expected).abs() < 1e-4 * expected,
+            "{} vs {expected}",
+            n.v
+        );
         // Partly grounded vertical line: V solves Z = V/w + V^2/(2 EA w).
         let c = Catenary::solve(p, 0.0, 400.0).unwrap();
         let back = c.v / p.weight + c.v * c.v / (2.0 * p.ea * p.weight);
@@ -350,10 +357,14 @@ mod tests {
             ..paper_line()
         };
         let (x, z) = (1150.0, 400.0);
-        let chord: f64 = (x * x + z * z as f64).sqrt();
+        let chord: f64 = (x * x + z * z).sqrt();
         let c = Catenary::solve(p, x, z).unwrap();
         let t = p.ea * (chord - p.length) / p.length;
-        assert!((c.fairlead_tension() - t).abs() < 1e-4 * t, "{} vs {t}", c.fairlead_tension());
+        assert!(
+            (c.fairlead_tension() - t).abs() < 1e-4 * t,
+            "{} vs {t}",
+            c.fairlead_tension()
+        );
         assert!((c.h / c.v - x / z).abs() < 1e-4);
     }
 

@@ -276,7 +276,10 @@ impl SystemConfig {
         }
 
         if self.line_types.is_empty() {
-            return Err(err("line_types".into(), "at least one line type is needed".into()));
+            return Err(err(
+                "line_types".into(),
+                "at least one line type is needed".into(),
+            ));
         }
         for (name, lt) in &self.line_types {
             let f = |s: &str| format!("line_types.{name}.{s}");
@@ -333,7 +336,11 @@ impl SystemConfig {
                 let known: Vec<&str> = self.line_types.keys().map(String::as_str).collect();
                 return Err(err(
                     f("line_type"),
-                    format!("unknown line type `{}` (known: {})", l.line_type, known.join(", ")),
+                    format!(
+                        "unknown line type `{}` (known: {})",
+                        l.line_type,
+                        known.join(", ")
+                    ),
                 ));
             }
             for (k, p) in [("anchor", &l.anchor), ("fairlead", &l.fairlead)] {
@@ -353,7 +360,11 @@ impl SystemConfig {
             }
             let tol = 1e-6 * depth.max(1.0);
             if (l.anchor[2] + depth).abs() > tol {
-                let where_ = if l.anchor[2] > -depth { "above" } else { "below" };
+                let where_ = if l.anchor[2] > -depth {
+                    "above"
+                } else {
+                    "below"
+                };
                 return Err(err(
                     f("anchor"),
                     format!(
@@ -398,8 +409,11 @@ mod tests {
     use super::*;
 
     fn example(name: &str) -> String {
-        std::fs::read_to_string(format!("{}/examples/{name}.json", env!("CARGO_MANIFEST_DIR")))
-            .unwrap()
+        std::fs::read_to_string(format!(
+            "{}/examples/{name}.json",
+            env!("CARGO_MANIFEST_DIR")
+        ))
+        .unwrap()
     }
 
     #[test]
@@ -423,7 +437,10 @@ mod tests {
         let e = mutate(|v| v["lines"][1]["length"] = "long".into());
         assert_eq!(e.field, "lines[1].length");
         let s = e.to_string();
-        assert!(s.contains("bad.json") && s.contains("lines[1].length"), "{s}");
+        assert!(
+            s.contains("bad.json") && s.contains("lines[1].length"),
+            "{s}"
+        );
     }
 
     #[test]

@@ -75,7 +75,10 @@ impl fmt::Display for ModelError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             ModelError::Diverged { t, reason } => {
-                write!(f, "the lumped-mass model diverged at t = {t:.6} s: {reason}")
+                write!(
+                    f,
+                    "the lumped-mass model diverged at t = {t:.6} s: {reason}"
+                )
             }
             ModelError::OutOfRange(s) => write!(f, "out of range: {s}"),
             ModelError::InvalidInput(s) => write!(f, "invalid input: {s}"),

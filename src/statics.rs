@@ -169,7 +169,10 @@ mod tests {
             let scale = curve.last().unwrap().1.abs();
             for (k, &(x, r)) in curve.iter().enumerate() {
                 let (_, r_neg) = curve[curve.len() - 1 - k];
-                assert!((r + r_neg).abs() < 1e-8 * scale, "{name}: not odd at x = {x}");
+                assert!(
+                    (r + r_neg).abs() < 1e-8 * scale,
+                    "{name}: not odd at x = {x}"
+                );
                 let k_an = s.stiffness(x).unwrap();
                 assert!(k_an > 0.0, "{name}: stiffness {k_an} at x = {x}");
             }
@@ -181,7 +184,10 @@ mod tests {
                 let (x, dx) = (w[1].0, w[2].0 - w[1].0);
                 let fd = (w[2].1 - w[0].1) / (2.0 * dx);
                 let k = s.stiffness(x).unwrap();
-                assert!((fd - k).abs() < 0.02 * k, "{name}: slope {fd} vs {k} at x = {x}");
+                assert!(
+                    (fd - k).abs() < 0.02 * k,
+                    "{name}: slope {fd} vs {k} at x = {x}"
+                );
             }
         }
     }

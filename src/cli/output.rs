@@ -15,7 +15,8 @@ pub fn write_text(path: Option<&Path>, text: &str) -> Result<()> {
         }
         None => {
             let mut out = std::io::stdout().lock();
-            out.write_all(text.as_bytes()).context("cannot write to standard output")
+            out.write_all(text.as_bytes())
+                .context("cannot write to standard output")
         }
     }
 }

@@ -23,7 +23,10 @@ pub struct Args {
 
 pub fn run(a: Args) -> Result<()> {
     if !(a.range.is_finite() && a.range >= 0.0) {
-        bail!("--range must be a non-negative number of metres, got {}", a.range);
+        bail!(
+            "--range must be a non-negative number of metres, got {}",
+            a.range
+        );
     }
     if a.points == 0 || a.points > 1_000_000 {
         bail!("--points must be between 1 and 1000000, got {}", a.points);
