@@ -356,8 +356,8 @@ mod tests {
             weight: 0.01,
             ..paper_line()
         };
-        let (x, z) = (1150.0, 400.0);
-        let chord: f64 = (x * x + z * z).sqrt();
+        let (x, z): (f64, f64) = (1150.0, 400.0);
+        let chord = (x * x + z * z).sqrt();
         let c = Catenary::solve(p, x, z).unwrap();
         let t = p.ea * (chord - p.length) / p.length;
         assert!(
