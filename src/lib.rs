@@ -12,4 +12,5 @@
 pub mod catenary;
 pub mod config;
 pub mod model;
+pub mod plot;
 pub mod statics;

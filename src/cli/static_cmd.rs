@@ -1,6 +1,7 @@
 //! `mooring static`: the quasi-static force-offset curve of a system.
 use anyhow::{bail, Result};
 use mooring_fmu::config::SystemConfig;
+use mooring_fmu::plot;
 use mooring_fmu::statics::StaticSystem;
 use std::fmt::Write;
 use std::path::PathBuf;
@@ -19,6 +20,9 @@ pub struct Args {
     /// Output CSV (`x,R`, m and N); standard output when absent.
     #[arg(short, long)]
     output: Option<PathBuf>,
+    /// Also draw the curve (R in kN) to this PNG.
+    #[arg(long)]
+    plot: Option<PathBuf>,
 }
 
 pub fn run(a: Args) -> Result<()> {
@@ -37,8 +41,28 @@ pub fn run(a: Args) -> Result<()> {
         .curve(a.range, a.points)
         .map_err(|e| anyhow::anyhow!("{}: {e}", a.system.display()))?;
     let mut out = String::from("x,R\n");
-    for (x, r) in curve {
+    for &(x, r) in &curve {
         writeln!(out, "{x},{r}")?;
+    }
+    if let Some(png) = &a.plot {
+        let x: Vec<f64> = curve.iter().map(|p| p.0).collect();
+        let r: Vec<f64> = curve.iter().map(|p| p.1 / 1e3).collect();
+        let title = format!("Static force-offset curve: {}", cfg.name);
+        plot::lines(
+            png,
+            &plot::Figure {
+                title: &title,
+                x_label: "Surge offset x [m]",
+                y_label: "Horizontal reaction R [kN]",
+                ..Default::default()
+            },
+            &[plot::Series {
+                label: format!("{} (catenary)", cfg.name),
+                x: &x,
+                y: &r,
+            }],
+        )
+        .map_err(anyhow::Error::msg)?;
     }
     super::output::write_text(a.output.as_deref(), &out)
 }
