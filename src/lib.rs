@@ -11,6 +11,10 @@
 
 pub mod catenary;
 pub mod config;
+pub mod line;
+pub mod lumped;
 pub mod model;
+pub mod motion;
 pub mod plot;
+pub mod seabed;
 pub mod statics;
