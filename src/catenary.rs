@@ -116,8 +116,7 @@ impl Catenary {
             weight: w,
             ea,
         } = props;
-        if !(l > 0.0 && w > 0.0 && ea > 0.0) || !l.is_finite() || !w.is_finite() || !ea.is_finite()
-        {
+        if ![l, w, ea].iter().all(|q| q.is_finite() && *q > 0.0) {
             return Err(CatenaryError::Geometry(format!(
                 "line properties must be positive and finite, got {props:?}"
             )));
@@ -357,8 +356,8 @@ mod tests {
             weight: 0.01,
             ..paper_line()
         };
-        let (x, z) = (1150.0, 400.0);
-        let chord: f64 = (x * x + z * z as f64).sqrt();
+        let (x, z): (f64, f64) = (1150.0, 400.0);
+        let chord = (x * x + z * z).sqrt();
         let c = Catenary::solve(p, x, z).unwrap();
         let t = p.ea * (chord - p.length) / p.length;
         assert!(

@@ -19,6 +19,7 @@ pub mod line;
 pub mod lumped;
 pub mod model;
 pub mod motion;
+pub mod plot;
 pub mod seabed;
 pub mod signal;
 pub mod spectrum;
