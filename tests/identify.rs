@@ -1,4 +1,5 @@
 //! Identification: signals, least squares, coefficient files, spectra.
+#![allow(clippy::needless_range_loop)] // parallel arrays (terms, coefficients, errors) by index
 use mooring_fmu::basis::{odd_terms, Term};
 use mooring_fmu::coefficients::{CoefficientFile, SignalRecord};
 use mooring_fmu::config::SystemConfig;
