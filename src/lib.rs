@@ -21,6 +21,7 @@ pub mod line;
 pub mod lumped;
 pub mod model;
 pub mod motion;
+pub mod plot;
 pub mod seabed;
 pub mod signal;
 pub mod spectrum;
