@@ -278,7 +278,9 @@ def run_moordyn(sysm: System, m: dict, motion: np.ndarray, segments: int, dtm: f
     * 'chord': one Step per 0.05 s sample interval, u = (x_{n+1} - x_n)/h (continuous path,
       velocity sawtooth of about a h / 2);
     * 'exact': one Step per sample interval, u = v(t_n) (the path jumps by about a h^2 / 2 at
-      every sample).
+      every sample);
+    * 'extrapolate': one Step per internal step along x_n + v_n s + a_n s^2/2 (our CLI's
+      drive: the path jumps by about jerk h^3 / 6 at every sample).
     R and the tensions are recorded at the samples.
     """
     import moordyn  # noqa: PLC0415
@@ -340,6 +342,12 @@ def run_moordyn(sysm: System, m: dict, motion: np.ndarray, segments: int, dtm: f
                 if velocity == "hermite":
                     k = max(1, round(h / dtm))
                     xs = hermite_path(x[i], v[i], a[i], x[i + 1], v[i + 1], a[i + 1], h, k)
+                    subs = [(fair[0] + xs[j], (xs[j + 1] - xs[j]) * k / h, t[i] + j * h / k, h / k)
+                            for j in range(k)]
+                elif velocity == "extrapolate":
+                    k = max(1, round(h / dtm))
+                    tau = np.linspace(0.0, h, k + 1)
+                    xs = x[i] + v[i] * tau + 0.5 * a[i] * tau * tau
                     subs = [(fair[0] + xs[j], (xs[j + 1] - xs[j]) * k / h, t[i] + j * h / k, h / k)
                             for j in range(k)]
                 elif velocity == "chord":
@@ -518,7 +526,7 @@ def catenary_pretension(sysm: System, line) -> tuple[float, float]:
     return h, vf
 
 
-def ours_dt_estimate(sysm: System, segments: int, comm: float = 0.05) -> float:
+def ours_dt_estimate(sysm: System, segments: int, comm: float = 0.05, corrected: bool = False) -> float:
     """Our model's own default step (src/lumped.rs, `stable_time_step`): 0.8 x the symplectic-Euler
     limit 4/(g + sqrt(g^2 + 4 w^2)) of the lightest free node with its axial chain mode and seabed
     spring. Used only when the CLI does not report its step."""
@@ -526,7 +534,9 @@ def ours_dt_estimate(sysm: System, segments: int, comm: float = 0.05) -> float:
     ab = math.pi * sysm.d_vol**2 / 4
     m = sysm.mass * l0 + sysm.rho * min(sysm.can, sysm.cat) * ab * l0
     w2 = 4 * sysm.ea / (l0 * m) + sysm.kbot * sysm.d_drag * l0 / m
-    g = 4 * sysm.ba / (l0 * l0 * m) + sysm.cbot * sysm.d_drag * l0 / m
+    # src/line.rs has 4 BA/(l0^2 m) for the internal-damping rate of the top axial mode; the
+    # segment's damping coefficient is BA/l0 [N s/m], so the rate is 4 BA/(l0 m) ('corrected').
+    g = 4 * sysm.ba / ((l0 if corrected else l0 * l0) * m) + sysm.cbot * sysm.d_drag * l0 / m
     dt = 0.8 * 4 / (g + math.sqrt(g * g + 4 * w2))
     return comm / math.ceil(comm / dt)  # it splits each sample interval into equal sub-steps
 
@@ -580,11 +590,11 @@ def main(argv=None) -> int:
                     help="MoorDyn stability search: auto = only for N missing from KNOWN_STABLE")
     ap.add_argument("--search-duration", type=float, default=200.0,
                     help="seconds of the motion each stability trial runs")
-    ap.add_argument("--velocity", choices=["hermite", "chord", "exact"], default="chord",
+    ap.add_argument("--velocity", choices=["hermite", "chord", "exact", "extrapolate"], default="chord",
                     help="how MoorDyn's coupled point is driven between samples in the sweep (README)")
-    ap.add_argument("--alt-velocity", choices=["none", "hermite", "chord", "exact"], default="hermite",
+    ap.add_argument("--alt-velocity", choices=["none", "hermite", "chord", "exact", "extrapolate"], default="hermite",
                     help="a second MoorDyn sweep with this drive (accuracy/cost of the coupling)")
-    ap.add_argument("--ref-velocity", choices=["hermite", "chord", "exact"], default="hermite",
+    ap.add_argument("--ref-velocity", choices=["hermite", "chord", "exact", "extrapolate"], default="hermite",
                     help="the same for the MoorDyn reference run")
     ap.add_argument("--md-force", choices=["segment", "node", "node+inertia"], default="segment",
                     help="which MoorDyn fairlead force makes R (README); `segment` matches ours")
@@ -592,6 +602,9 @@ def main(argv=None) -> int:
                     help="diameter of our seabed contact area d*l0 (default: the line's `diameter`)")
     ap.add_argument("--ours-dt", type=float, default=None,
                     help="our --dt at --segments, scaled by segments/N for other N (default: its own)")
+    ap.add_argument("--ours-dt-rule", choices=["own", "corrected"], default="own",
+                    help="own: our CLI's derived step; corrected: pass --dt from the same bound with the "
+                         "internal-damping term 4 BA/(l0 m) (README 'Problems found')")
     ap.add_argument("--ours-args", default="", help="extra arguments for `mooring simulate`")
     ap.add_argument("--repeat", type=int, default=3,
                     help="timing: run each sweep case this many times and keep the fastest (both codes)")
@@ -610,7 +623,7 @@ def main(argv=None) -> int:
     seabed_d = args.seabed_diameter if args.seabed_diameter is not None else sysm.d_drag
     mapping = moordyn_mapping(sysm, seabed_d)
     summary: dict = {"system": str(args.system), "mapping": mapping, "seabed_contact_diameter": seabed_d,
-                     "velocity": args.velocity, "alt_velocity": args.alt_velocity, "ref_velocity": args.ref_velocity, "md_force": args.md_force, "tScheme": "RK2"}
+                     "ours_dt_rule": args.ours_dt_rule, "velocity": args.velocity, "alt_velocity": args.alt_velocity, "ref_velocity": args.ref_velocity, "md_force": args.md_force, "tScheme": "RK2"}
     try:
         import moordyn  # noqa: PLC0415
         from importlib.metadata import version  # noqa: PLC0415
@@ -733,6 +746,8 @@ def main(argv=None) -> int:
         extra = args.ours_args.split() if args.ours_args else []
         for n in sweep:
             dt = args.ours_dt * args.segments / n if args.ours_dt else None
+            if dt is None and args.ours_dt_rule == "corrected":
+                dt = ours_dt_estimate(sysm, n, comm, corrected=True)
             o = run_ours(args.mooring, args.system, motion_csv, out / f"ours_N{n}.csv", n, dt, extra)
             walls, cpus = [o["wall"]], [o["cpu"]]
             for _ in range(args.repeat - 1):
@@ -746,6 +761,8 @@ def main(argv=None) -> int:
             print(f"ours    N={n:3d} dt={o['dt_used']:.4g} s: wall {o['wall']:.2f} s "
                   f"(real-time factor {sim_time / o['wall']:.0f})", flush=True)
         base = (args.ours_dt * args.segments / nref if args.ours_dt else None)
+        if base is None and args.ours_dt_rule == "corrected":
+            base = ours_dt_estimate(sysm, nref, comm, corrected=True)
         explicit_base = base is not None
         if base is None:
             probe = ours.get(nref)
