@@ -963,7 +963,8 @@ def plots(out, tg, md, ours, md_ref, ours_ref, force, sweep, n0, nref, res, md_a
     axs[1].set_xlabel("t [s]")
     for a in axs:
         a.grid(alpha=0.3)
-        a.legend(loc="upper left")
+        if a.get_legend_handles_labels()[0]:
+            a.legend(loc="upper left")
     axs[0].set_title("Horizontal fairlead reaction R (force to impose the motion), slack system")
     fig.tight_layout()
     fig.savefig(out / "trace.png", dpi=110)
@@ -992,7 +993,8 @@ def plots(out, tg, md, ours, md_ref, ours_ref, force, sweep, n0, nref, res, md_a
     axs[2].set_title("cost at equal accuracy (labels: N)")
     for a in axs:
         a.grid(alpha=0.3, which="both")
-        a.legend(fontsize=8)
+        if a.get_legend_handles_labels()[0]:
+            a.legend(fontsize=8)
     fig.tight_layout()
     fig.savefig(out / "cost.png", dpi=110)
     plt.close(fig)
