@@ -526,7 +526,7 @@ def catenary_pretension(sysm: System, line) -> tuple[float, float]:
     return h, vf
 
 
-def ours_dt_estimate(sysm: System, segments: int, comm: float = 0.05, corrected: bool = False) -> float:
+def ours_dt_estimate(sysm: System, segments: int, comm: float = 0.05, corrected: bool = True) -> float:
     """Our model's own default step (src/lumped.rs, `stable_time_step`): 0.8 x the symplectic-Euler
     limit 4/(g + sqrt(g^2 + 4 w^2)) of the lightest free node with its axial chain mode and seabed
     spring. Used only when the CLI does not report its step."""
@@ -534,8 +534,8 @@ def ours_dt_estimate(sysm: System, segments: int, comm: float = 0.05, corrected:
     ab = math.pi * sysm.d_vol**2 / 4
     m = sysm.mass * l0 + sysm.rho * min(sysm.can, sysm.cat) * ab * l0
     w2 = 4 * sysm.ea / (l0 * m) + sysm.kbot * sysm.d_drag * l0 / m
-    # src/line.rs has 4 BA/(l0^2 m) for the internal-damping rate of the top axial mode; the
-    # segment's damping coefficient is BA/l0 [N s/m], so the rate is 4 BA/(l0 m) ('corrected').
+    # The internal-damping rate of the top axial mode is 4 BA/(l0 m) (segment damping coefficient
+    # BA/l0); `lumped` before 7cb5a18 had 4 BA/(l0^2 m) (corrected=False reproduces that step).
     g = 4 * sysm.ba / ((l0 if corrected else l0 * l0) * m) + sysm.cbot * sysm.d_drag * l0 / m
     dt = 0.8 * 4 / (g + math.sqrt(g * g + 4 * w2))
     return comm / math.ceil(comm / dt)  # it splits each sample interval into equal sub-steps
@@ -603,8 +603,8 @@ def main(argv=None) -> int:
     ap.add_argument("--ours-dt", type=float, default=None,
                     help="our --dt at --segments, scaled by segments/N for other N (default: its own)")
     ap.add_argument("--ours-dt-rule", choices=["own", "corrected"], default="own",
-                    help="own: our CLI's derived step; corrected: pass --dt from the same bound with the "
-                         "internal-damping term 4 BA/(l0 m) (README 'Problems found')")
+                    help="own: our CLI's derived step; corrected: pass --dt from the bound with the "
+                         "internal-damping term 4 BA/(l0 m), for CLI builds before that fix (README)")
     ap.add_argument("--ours-args", default="", help="extra arguments for `mooring simulate`")
     ap.add_argument("--repeat", type=int, default=3,
                     help="timing: run each sweep case this many times and keep the fastest (both codes)")
