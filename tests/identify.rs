@@ -586,6 +586,33 @@ fn predict_cli_runs_both_models_and_refuses_bad_files() {
     let (rr, rm): (Vec<f64>, Vec<f64>) = rows[2000..].iter().map(|r| (r[4], r[5])).unzip();
     let k = metrics(&rr, &rm).unwrap();
     assert!(k.r_squared > 0.9, "two-tone prediction R^2 {}", k.r_squared);
+    // The reference column is `mooring simulate`'s R, to the last digit (same host scheme).
+    let sim = dir.path().join("sim.csv");
+    let st = std::process::Command::new(exe)
+        .args(["simulate", "--system"])
+        .arg(format!(
+            "{}/examples/slack.json",
+            env!("CARGO_MANIFEST_DIR")
+        ))
+        .arg("--motion")
+        .arg(&motion)
+        .arg("-o")
+        .arg(&sim)
+        .status()
+        .unwrap();
+    assert!(st.success());
+    let sim_text = std::fs::read_to_string(&sim).unwrap();
+    let sim_r: Vec<&str> = sim_text
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').nth(4).unwrap())
+        .collect();
+    let pred_r: Vec<&str> = text
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').nth(4).unwrap())
+        .collect();
+    assert_eq!(sim_r, pred_r);
     // A coefficient file with a wrong version: refused, the file named, non-zero exit.
     let mut v: serde_json::Value = serde_json::from_str(&file.to_json_string()).unwrap();
     v["version"] = 7.into();
