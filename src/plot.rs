@@ -87,10 +87,10 @@ pub fn lines(path: &Path, fig: &Figure, series: &[Series]) -> Result<(), String>
             y1 = y1.max(y);
         }
     }
-    if !(x0 < x1) {
+    if x0 >= x1 {
         return Err(format!("{}: no finite data to plot", path.display()));
     }
-    if !(y0 < y1) {
+    if y0 >= y1 {
         y0 -= 1.0;
         y1 += 1.0;
     }
