@@ -128,9 +128,12 @@ fn run(a: Args) -> Result<()> {
         std::str::from_utf8(&system_bytes).context("the system file is not UTF-8")?,
         Some(&a.system),
     )?;
-    if !(a.stop_time.is_finite() && a.stop_time > 0.0)
-        || !(a.step_size.is_finite() && a.step_size > 0.0 && a.step_size <= a.stop_time)
-    {
+    let times_ok = a.stop_time.is_finite()
+        && a.stop_time > 0.0
+        && a.step_size.is_finite()
+        && a.step_size > 0.0
+        && a.step_size <= a.stop_time;
+    if !times_ok {
         bail!(
             "--stop-time and --step-size must be positive with step <= stop, got {} and {}",
             a.stop_time,
