@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Installs what a fresh Debian machine lacks for building and testing, idempotently:
-#  - libclang-dev (bindgen in fmi-sys needs libclang);
+#  - libclang-dev (bindgen in fmi-sys, a dev-dependency, needs libclang);
+#  - binutils (nm: the FMU test checks the library's exported symbols);
+#  - python3-venv when the Python has no venv/ensurepip;
 #  - a Python venv in .venv with the pinned packages of tests/requirements.txt.
 # Fast when everything is already present.
 set -euo pipefail
@@ -11,6 +13,20 @@ if ! ldconfig -p 2>/dev/null | grep -q 'libclang[-.0-9]*\.so' && ! ls /usr/lib/l
     export DEBIAN_FRONTEND=noninteractive
     apt-get update -qq
     apt-get install -y -qq libclang-dev >/dev/null
+fi
+
+apt_install() {
+    export DEBIAN_FRONTEND=noninteractive
+    if [ -z "${APT_UPDATED:-}" ]; then apt-get update -qq; APT_UPDATED=1; fi
+    apt-get install -y -qq "$@" >/dev/null
+}
+if ! command -v nm >/dev/null 2>&1; then
+    echo "setup: installing binutils (nm)"
+    apt_install binutils
+fi
+if [ ! -x .venv/bin/python ] && ! python3 -c 'import venv, ensurepip' >/dev/null 2>&1; then
+    echo "setup: installing python3-venv"
+    apt_install python3-venv
 fi
 
 req=tests/requirements.txt

@@ -419,7 +419,7 @@ mod tests {
     fn dates() {
         std::env::set_var("SOURCE_DATE_EPOCH", "951782400"); // 2000-02-29
         assert_eq!(generation_date(), "2000-02-29T00:00:00Z");
-        std::env::set_var("SOURCE_DATE_EPOCH", "1798848000");
+        std::env::set_var("SOURCE_DATE_EPOCH", "1798761600");
         assert_eq!(generation_date(), "2027-01-01T00:00:00Z");
         std::env::remove_var("SOURCE_DATE_EPOCH");
     }
