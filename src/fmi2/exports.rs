@@ -864,3 +864,130 @@ pub unsafe extern "C" fn fmi2GetStringStatus(
     })
 }
 abi_check!(fmi2GetStringStatus, fmi2GetStringStatusTYPE);
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::ptr::{null, null_mut};
+
+    #[test]
+    fn null_component_is_an_error_not_a_crash() {
+        // SAFETY: null pointers are what is tested; the functions must refuse them.
+        unsafe {
+            assert_eq!(fmi2DoStep(null_mut(), 0.0, 0.1, 1), fmi2Status_fmi2Error);
+            assert_eq!(
+                fmi2GetReal(null_mut(), null(), 1, null_mut()),
+                fmi2Status_fmi2Error
+            );
+            assert_eq!(fmi2Reset(null_mut()), fmi2Status_fmi2Error);
+            assert_eq!(
+                fmi2SetFMUstate(null_mut(), null_mut()),
+                fmi2Status_fmi2Error
+            );
+            fmi2FreeInstance(null_mut());
+        }
+    }
+
+    #[test]
+    fn instantiate_refuses_bad_arguments() {
+        let name = c"i";
+        let guid = c"{x}";
+        let here = c"file:///nonexistent-mooring-dir/resources";
+        let cb = fmi2CallbackFunctions {
+            logger: None,
+            allocateMemory: None,
+            freeMemory: None,
+            stepFinished: None,
+            componentEnvironment: null_mut(),
+        };
+        // SAFETY: valid or null pointers, as each case states.
+        unsafe {
+            let co = fmi2Type_fmi2CoSimulation;
+            assert!(fmi2Instantiate(
+                name.as_ptr(),
+                co,
+                guid.as_ptr(),
+                here.as_ptr(),
+                null(),
+                0,
+                0
+            )
+            .is_null());
+            assert!(fmi2Instantiate(null(), co, guid.as_ptr(), here.as_ptr(), &cb, 0, 0).is_null());
+            assert!(fmi2Instantiate(name.as_ptr(), co, null(), here.as_ptr(), &cb, 0, 0).is_null());
+            assert!(fmi2Instantiate(name.as_ptr(), co, guid.as_ptr(), null(), &cb, 0, 0).is_null());
+            assert!(
+                fmi2Instantiate(name.as_ptr(), co, guid.as_ptr(), here.as_ptr(), &cb, 0, 0)
+                    .is_null()
+            );
+            let me = fmi2Type_fmi2ModelExchange;
+            assert!(
+                fmi2Instantiate(name.as_ptr(), me, guid.as_ptr(), here.as_ptr(), &cb, 0, 0)
+                    .is_null()
+            );
+        }
+    }
+
+    #[test]
+    fn instance_calls_through_the_abi() {
+        let inst =
+            Box::into_raw(Box::new(super::super::instance::tests::instance())) as fmi2Component;
+        // SAFETY: `inst` is a live Instance from Box::into_raw, freed at the end; all arrays
+        // have the stated lengths.
+        unsafe {
+            assert_eq!(fmi2EnterInitializationMode(inst), fmi2Status_fmi2OK);
+            assert_eq!(fmi2ExitInitializationMode(inst), fmi2Status_fmi2OK);
+            // null value array with n > 0: error
+            let vr = [0u32];
+            assert_eq!(
+                fmi2SetReal(inst, vr.as_ptr(), 1, null()),
+                fmi2Status_fmi2Error
+            );
+            assert_eq!(fmi2Reset(inst), fmi2Status_fmi2OK);
+            assert_eq!(fmi2EnterInitializationMode(inst), fmi2Status_fmi2OK);
+            assert_eq!(fmi2ExitInitializationMode(inst), fmi2Status_fmi2OK);
+            // a state round trip through bytes
+            let mut st: fmi2FMUstate = null_mut();
+            assert_eq!(fmi2GetFMUstate(inst, &mut st), fmi2Status_fmi2OK);
+            let mut size = 0usize;
+            assert_eq!(
+                fmi2SerializedFMUstateSize(inst, st, &mut size),
+                fmi2Status_fmi2OK
+            );
+            let mut buf = vec![0 as fmi2Byte; size];
+            assert_eq!(
+                fmi2SerializeFMUstate(inst, st, buf.as_mut_ptr(), size),
+                fmi2Status_fmi2OK
+            );
+            assert_eq!(
+                fmi2SerializeFMUstate(inst, st, buf.as_mut_ptr(), size - 1),
+                fmi2Status_fmi2Error,
+                "a wrong size is refused"
+            );
+            assert_eq!(fmi2Reset(inst), fmi2Status_fmi2OK);
+            let mut st2: fmi2FMUstate = null_mut();
+            assert_eq!(
+                fmi2DeSerializeFMUstate(inst, buf.as_ptr(), size, &mut st2),
+                fmi2Status_fmi2OK
+            );
+            assert_eq!(fmi2SetFMUstate(inst, st2), fmi2Status_fmi2OK);
+            assert_eq!(fmi2DoStep(inst, 0.0, 0.1, 1), fmi2Status_fmi2OK);
+            let mut t = 0.0;
+            assert_eq!(
+                fmi2GetRealStatus(inst, fmi2StatusKind_fmi2LastSuccessfulTime, &mut t),
+                fmi2Status_fmi2OK
+            );
+            assert!((t - 0.1).abs() < 1e-15);
+            // unknown categories: a warning
+            let cat = [c"logNothing".as_ptr()];
+            assert_eq!(
+                fmi2SetDebugLogging(inst, 1, 1, cat.as_ptr()),
+                fmi2Status_fmi2Warning
+            );
+            assert_eq!(fmi2FreeFMUstate(inst, &mut st), fmi2Status_fmi2OK);
+            assert!(st.is_null());
+            assert_eq!(fmi2FreeFMUstate(inst, &mut st2), fmi2Status_fmi2OK);
+            fmi2FreeInstance(inst);
+        }
+    }
+}
