@@ -20,6 +20,7 @@ pub mod lumped;
 pub mod model;
 pub mod motion;
 pub mod plot;
+pub mod report;
 pub mod seabed;
 pub mod signal;
 pub mod spectrum;

@@ -18,6 +18,9 @@ enum Command {
     Static(cli::static_cmd::Args),
     /// Lumped-mass dynamics driven by a fairlead motion file (CSV `t,x,v,a,R,T_<line>...`).
     Simulate(cli::simulate::Args),
+    /// Reproduce the paper's study on the three example systems: identification, validation
+    /// and cross-case predictions, tables and figures (index.md, index.html, results.json).
+    Report(cli::report::Args),
 }
 
 fn main() -> std::process::ExitCode {
@@ -25,6 +28,7 @@ fn main() -> std::process::ExitCode {
     let result = match cli.command {
         Command::Static(a) => cli::static_cmd::run(a),
         Command::Simulate(a) => cli::simulate::run(a),
+        Command::Report(a) => cli::report::run(a),
     };
     match result {
         Ok(()) => std::process::ExitCode::SUCCESS,

@@ -64,17 +64,108 @@ fn palette(i: usize) -> RGBColor {
     C[i % C.len()]
 }
 
+/// Presentation options beyond [`Figure`].
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Style {
+    /// Logarithmic y axis; non-positive values are left out (e.g. for spectra).
+    pub log_y: bool,
+}
+
+/// One panel of a [`stacked`] figure: its y-axis label (with units) and its curves.
+pub struct Panel<'a> {
+    /// y-axis label, e.g. `x [m]`.
+    pub y_label: &'a str,
+    /// The curves of the panel.
+    pub series: Vec<Series<'a>>,
+}
+
 /// Draw `series` as lines on one set of axes and write a PNG to `path`.
 pub fn lines(path: &Path, fig: &Figure, series: &[Series]) -> Result<(), String> {
+    lines_styled(path, fig, series, Style::default())
+}
+
+/// As [`lines`], with presentation options `style` (e.g. a logarithmic y axis).
+pub fn lines_styled(
+    path: &Path,
+    fig: &Figure,
+    series: &[Series],
+    style: Style,
+) -> Result<(), String> {
     ensure_font();
+    create_parent(path)?;
+    let err = |e: &dyn std::fmt::Display| format!("{}: {e}", path.display());
+    // Check the data before creating the file, so that a refused figure leaves nothing.
+    data_ranges(fig, series, style).ok_or_else(|| err(&"no finite data to plot"))?;
+    let root = BitMapBackend::new(path, fig.size).into_drawing_area();
+    root.fill(&WHITE).map_err(|e| err(&e))?;
+    draw_panel(&root, fig, series, style).map_err(|e| err(&e))?;
+    root.present().map_err(|e| err(&e))?;
+    Ok(())
+}
+
+/// Several panels stacked vertically with a common x axis (labelled on the bottom panel)
+/// and one title, written as a PNG of `size` pixels to `path`.
+pub fn stacked(
+    path: &Path,
+    title: &str,
+    x_label: &str,
+    x_range: Option<(f64, f64)>,
+    panels: &[Panel],
+    size: (u32, u32),
+) -> Result<(), String> {
+    ensure_font();
+    create_parent(path)?;
+    let err = |e: &dyn std::fmt::Display| format!("{}: {e}", path.display());
+    if panels.is_empty() {
+        return Err(err(&"no panels to plot"));
+    }
+    let figs: Vec<Figure> = panels
+        .iter()
+        .enumerate()
+        .map(|(i, p)| Figure {
+            title: "",
+            x_label: if i + 1 == panels.len() { x_label } else { "" },
+            y_label: p.y_label,
+            x_range,
+            size,
+        })
+        .collect();
+    for (f, p) in figs.iter().zip(panels) {
+        data_ranges(f, &p.series, Style::default())
+            .ok_or_else(|| err(&format!("panel `{}`: no finite data to plot", p.y_label)))?;
+    }
+    let root = BitMapBackend::new(path, size).into_drawing_area();
+    root.fill(&WHITE).map_err(|e| err(&e))?;
+    let body = root
+        .titled(title, (FONT, 22).into_font())
+        .map_err(|e| err(&e))?;
+    for ((area, f), p) in body
+        .split_evenly((panels.len(), 1))
+        .iter()
+        .zip(&figs)
+        .zip(panels)
+    {
+        draw_panel(area, f, &p.series, Style::default()).map_err(|e| err(&e))?;
+    }
+    root.present().map_err(|e| err(&e))?;
+    Ok(())
+}
+
+fn create_parent(path: &Path) -> Result<(), String> {
     if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
         std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
     }
+    Ok(())
+}
+
+/// x and y extents of the plotted data (y in log10 when `style.log_y`), with a margin below
+/// and headroom above for the legend; `None` when there is nothing to plot.
+fn data_ranges(fig: &Figure, series: &[Series], style: Style) -> Option<((f64, f64), (f64, f64))> {
     let (mut x0, mut x1) = fig.x_range.unwrap_or((f64::INFINITY, f64::NEG_INFINITY));
     let (mut y0, mut y1) = (f64::INFINITY, f64::NEG_INFINITY);
     for s in series {
         for (&x, &y) in s.x.iter().zip(s.y) {
-            if !(x.is_finite() && y.is_finite()) {
+            if !(x.is_finite() && y.is_finite()) || (style.log_y && y <= 0.0) {
                 continue;
             }
             if fig.x_range.is_none() {
@@ -83,64 +174,112 @@ pub fn lines(path: &Path, fig: &Figure, series: &[Series]) -> Result<(), String>
             } else if x < x0 || x > x1 {
                 continue;
             }
+            let y = if style.log_y { y.log10() } else { y };
             y0 = y0.min(y);
             y1 = y1.max(y);
         }
     }
-    if !(x0 < x1) {
-        return Err(format!("{}: no finite data to plot", path.display()));
+    if !(x0 < x1 && y0 <= y1) {
+        return None;
     }
-    if !(y0 < y1) {
+    if y0 >= y1 {
         y0 -= 1.0;
         y1 += 1.0;
     }
-    let pad = 0.05 * (y1 - y0);
-    let err = |e: &dyn std::fmt::Display| format!("{}: {e}", path.display());
-    let root = BitMapBackend::new(path, fig.size).into_drawing_area();
-    root.fill(&WHITE).map_err(|e| err(&e))?;
-    let mut chart = ChartBuilder::on(&root)
-        .caption(fig.title, (FONT, 22))
-        .margin(18)
-        .x_label_area_size(50)
-        .y_label_area_size(80)
-        .build_cartesian_2d(x0..x1, (y0 - pad)..(y1 + pad))
-        .map_err(|e| err(&e))?;
-    chart
-        .configure_mesh()
-        .x_desc(fig.x_label)
-        .y_desc(fig.y_label)
-        .label_style((FONT, 15))
-        .axis_desc_style((FONT, 17))
-        .light_line_style(RGBColor(235, 235, 235))
-        .draw()
-        .map_err(|e| err(&e))?;
-    for (i, s) in series.iter().enumerate() {
-        let color = palette(i);
-        let pts =
-            s.x.iter()
-                .zip(s.y)
-                .filter(|(x, y)| x.is_finite() && y.is_finite() && **x >= x0 && **x <= x1)
-                .map(|(&x, &y)| (x, y));
-        chart
-            .draw_series(LineSeries::new(
+    let span = y1 - y0;
+    // About one legend row (22 px of ~400) per series above the data, so that the legend
+    // sits in empty space rather than on the curves.
+    let headroom = if series.len() > 1 || series.iter().any(|s| !s.label.is_empty()) {
+        0.08 + 0.07 * series.len() as f64
+    } else {
+        0.05
+    };
+    Some(((x0, x1), (y0 - 0.05 * span, y1 + headroom * span)))
+}
+
+/// Build the chart on `$area` with x range `$xr` and y coordinate spec `$yr`, then draw the
+/// mesh (y labels as powers of ten when `$log`), the series (mapping each y with `$map`)
+/// and the legend.
+macro_rules! draw_chart {
+    ($area:expr, $fig:expr, $series:expr, $xr:expr, $yr:expr, $map:expr, $log:expr) => {{
+        let (x0, x1) = $xr;
+        let mut builder = ChartBuilder::on($area);
+        builder
+            .margin(18)
+            .x_label_area_size(if $fig.x_label.is_empty() { 30 } else { 50 })
+            .y_label_area_size(85);
+        if !$fig.title.is_empty() {
+            builder.caption($fig.title, (FONT, 22));
+        }
+        let mut chart = builder.build_cartesian_2d(x0..x1, $yr)?;
+        let log_fmt = |v: &f64| format!("{v:.0e}");
+        let mut mesh = chart.configure_mesh();
+        mesh.x_desc($fig.x_label)
+            .y_desc($fig.y_label)
+            .label_style((FONT, 15))
+            .axis_desc_style((FONT, 17))
+            .light_line_style(RGBColor(235, 235, 235));
+        if $log {
+            mesh.y_label_formatter(&log_fmt);
+        }
+        mesh.draw()?;
+        let mut labelled = false;
+        for (i, s) in $series.iter().enumerate() {
+            let color = palette(i);
+            let pts: Vec<(f64, f64)> =
+                s.x.iter()
+                    .zip(s.y)
+                    .filter_map(|(&x, &y)| {
+                        let y = $map(y)?;
+                        (x.is_finite() && y.is_finite() && x >= x0 && x <= x1).then_some((x, y))
+                    })
+                    .collect();
+            let drawn = chart.draw_series(LineSeries::new(
                 pts,
                 color.stroke_width(if i == 0 { 2 } else { 1 }),
-            ))
-            .map_err(|e| err(&e))?
-            .label(s.label.clone())
-            .legend(move |(x, y)| {
-                PathElement::new(vec![(x, y), (x + 24, y)], color.stroke_width(2))
-            });
+            ))?;
+            if !s.label.is_empty() {
+                labelled = true;
+                drawn.label(s.label.clone()).legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 24, y)], color.stroke_width(2))
+                });
+            }
+        }
+        if labelled {
+            chart
+                .configure_series_labels()
+                .label_font((FONT, 15))
+                .background_style(WHITE.mix(0.85))
+                .border_style(BLACK)
+                .position(SeriesLabelPosition::UpperRight)
+                .draw()?;
+        }
+    }};
+}
+
+fn draw_panel<DB: DrawingBackend>(
+    area: &DrawingArea<DB, plotters::coord::Shift>,
+    fig: &Figure,
+    series: &[Series],
+    style: Style,
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    let Some((xr, (y0, y1))) = data_ranges(fig, series, style) else {
+        return Ok(());
+    };
+    if style.log_y {
+        let (lo, hi) = (10f64.powf(y0), 10f64.powf(y1));
+        draw_chart!(
+            area,
+            fig,
+            series,
+            xr,
+            (lo..hi).log_scale(),
+            |y: f64| (y > 0.0).then_some(y),
+            true
+        );
+    } else {
+        draw_chart!(area, fig, series, xr, y0..y1, |y: f64| Some(y), false);
     }
-    chart
-        .configure_series_labels()
-        .label_font((FONT, 15))
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .position(SeriesLabelPosition::UpperRight)
-        .draw()
-        .map_err(|e| err(&e))?;
-    root.present().map_err(|e| err(&e))?;
     Ok(())
 }
 

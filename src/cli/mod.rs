@@ -1,4 +1,5 @@
 //! One module per subcommand; each has `Args` (clap) and `run`.
 pub mod output;
+pub mod report;
 pub mod simulate;
 pub mod static_cmd;
