@@ -123,7 +123,7 @@ impl LineParams {
     /// without stiffness). The highest mode of a free node is bounded (Gershgorin) by the sum
     /// of what acts on it, with the lightest node mass `m* = m + min(a_n, a_t)`:
     /// * axial chain: `w_a^2 = 4 EA / (l0 m*)` (two segments of stiffness `EA/l0`, the
-    ///   highest chain mode is `2 sqrt(k/m)`), `g_a = 4 BA / (l0^2 m*)` (the damper `BA/l0`
+    ///   highest chain mode is `2 sqrt(k/m)`), `g_a = 4 BA / (l0 m*)` (the damper `BA/l0`
     ///   of each segment, same mode shape);
     /// * seabed contact: `w_s^2 = k_b d l0 / m*`, `g_s = c_b d l0 / m*`;
     ///
@@ -134,7 +134,7 @@ impl LineParams {
         let m = self.mass + self.added_normal.min(self.added_tangential);
         let (kb, cb) = self.seabed.node_coefficients(self.contact_area);
         let w2 = 4.0 * self.ea / (self.l0 * m) + kb / m;
-        let g = 4.0 * self.ba / (self.l0 * self.l0 * m) + cb / m;
+        let g = 4.0 * self.ba / (self.l0 * m) + cb / m;
         4.0 / (g + (g * g + 4.0 * w2).sqrt())
     }
 }
@@ -294,11 +294,12 @@ impl LumpedLine {
     /// The nodes are first placed on the elastic catenary ([`Catenary::point_at`]) at their
     /// unstretched arc lengths `k l0`, in the vertical plane through the anchor and the
     /// fairlead. That shape is not the discrete equilibrium (a chord is shorter than its arc,
-    /// so the segments are less stretched than the continuous line; at 20 segments the
-    /// tension near the touchdown is several % low), and started from it the line would ring.
+    /// so the segments are less stretched than the continuous line: for the slack example at
+    /// 20 segments one segment's tension is 24% off), and started from it the line would ring.
     /// So the discrete static equilibrium is then solved for, by Newton's method on the free
-    /// node positions (block-tridiagonal tangent stiffness, Levenberg damping for robustness),
-    /// with the seabed contact: held still from there, the line stays still.
+    /// node positions (block-tridiagonal tangent stiffness, Levenberg damping, steps accepted
+    /// when they lower the force imbalance or the potential energy), with the seabed contact:
+    /// held still from there, the line stays still.
     pub fn place_at_rest(&mut self, x: f64, v: f64) -> Result<(), ModelError> {
         let n = self.params.segments;
         let fair = self.fairlead_at(x);
@@ -356,6 +357,22 @@ impl LumpedLine {
         worst
     }
 
+    /// Static potential energy [J] of the free nodes and all segments: elastic, net weight
+    /// and seabed (the merit function of the static solve).
+    fn static_energy(&self, pos: &[V3]) -> f64 {
+        let p = &self.params;
+        let n = p.segments;
+        let mut e = 0.0;
+        for j in 0..n {
+            let stretch = (norm(sub(pos[j + 1], pos[j])) - p.l0).max(0.0);
+            e += 0.5 * p.ea / p.l0 * stretch * stretch;
+        }
+        for r in &pos[1..n] {
+            e += p.weight * r[2] + p.seabed.energy(r[2], p.contact_area);
+        }
+        e
+    }
+
     /// Solve the discrete static equilibrium from the current node positions (fairlead and
     /// anchor fixed). See [`LumpedLine::place_at_rest`].
     fn relax(&mut self) -> Result<(), ModelError> {
@@ -370,12 +387,13 @@ impl LumpedLine {
         let mut f = vec![Vector3::zeros(); m];
         let mut f_trial = vec![Vector3::zeros(); m];
         let mut r = self.static_residual(&self.pos, &mut f);
+        let mut pi = self.static_energy(&self.pos);
         let mut lambda = 1e-9; // Levenberg damping, relative to EA / l0
         let k_axial = p.ea / p.l0;
         let mut trial = self.pos.clone();
         let mut diag = vec![Matrix3::zeros(); m];
         let mut off = vec![Matrix3::zeros(); m]; // off[i]: coupling of free node i and i+1
-        for _ in 0..200 {
+        for _ in 0..500 {
             if r <= tol {
                 return Ok(());
             }
@@ -387,14 +405,13 @@ impl LumpedLine {
                 let d = Vector3::from(sub(self.pos[j + 1], self.pos[j]));
                 let l = d.norm();
                 let strain = l / p.l0 - 1.0;
-                let kseg = if strain > 0.0 {
-                    let u = d / l;
-                    let t = p.ea * strain;
-                    let uu = u * u.transpose();
-                    uu * k_axial + (Matrix3::identity() - uu) * (t / l)
-                } else {
-                    Matrix3::zeros()
-                };
+                // A slack segment has no stiffness, but the search direction keeps its axial
+                // stiffness: with zero stiffness Newton could not find where it tightens
+                // (the residual, and so the solution, uses the true no-compression law).
+                let u = d / l;
+                let t = (p.ea * strain).max(0.0);
+                let uu = u * u.transpose();
+                let kseg = uu * k_axial + (Matrix3::identity() - uu) * (t / l);
                 // Segment j joins nodes j and j+1, i.e. free nodes j-1 and j.
                 if j >= 1 {
                     diag[j - 1] += kseg;
@@ -406,9 +423,9 @@ impl LumpedLine {
                     off[j - 1] = -kseg;
                 }
             }
-            for i in 0..m {
-                if p.seabed.penetration(self.pos[i + 1][2]) > 0.0 {
-                    diag[i][(2, 2)] += p.seabed.stiffness * p.contact_area;
+            for (d, r) in diag.iter_mut().zip(&self.pos[1..n]) {
+                if p.seabed.penetration(r[2]) > 0.0 {
+                    d[(2, 2)] += p.seabed.stiffness * p.contact_area;
                 }
             }
             // Levenberg-damped Newton step with backtracking on the damping.
@@ -424,10 +441,16 @@ impl LumpedLine {
                         }
                     }
                     let rt = self.static_residual(&trial, &mut f_trial);
-                    if rt < r {
+                    let pit = self.static_energy(&trial);
+                    // Accept when the force imbalance or the potential energy decreases:
+                    // the imbalance is flat while segments are slack (only weight acts), the
+                    // energy decreases along the (descent) direction there; near the solution
+                    // the imbalance converges quadratically.
+                    if rt < r || pit < pi {
                         self.pos.copy_from_slice(&trial);
                         std::mem::swap(&mut f, &mut f_trial);
                         r = rt;
+                        pi = pit;
                         lambda = (lambda * 0.1).max(1e-12);
                         accepted = true;
                         break;
@@ -495,14 +518,24 @@ impl LumpedLine {
     /// surge `x` [m], `v` [m/s] and the other nodes as in the state: the last segment's
     /// tension (elastic plus internal damping), see the module docs.
     pub fn fairlead_force_at(&self, x: f64, v: f64) -> V3 {
+        self.last_segment_force(self.fairlead_at(x), [v, 0.0, 0.0])
+    }
+
+    /// Force of the line on the fairlead [N] in the current state (fairlead node as stored).
+    pub fn fairlead_force(&self) -> V3 {
+        let n = self.params.segments;
+        self.last_segment_force(self.pos[n], self.vel[n])
+    }
+
+    /// Force of the last segment on a fairlead node at `fair` [m] moving at `vf` [m/s].
+    fn last_segment_force(&self, fair: V3, vf: V3) -> V3 {
         let n = self.params.segments;
         let p = &self.params;
-        let fair = self.fairlead_at(x);
         let d = sub(fair, self.pos[n - 1]);
         let l = norm(d);
         let strain = l / p.l0 - 1.0;
         if strain > 0.0 {
-            let dv = sub([v, 0.0, 0.0], self.vel[n - 1]);
+            let dv = sub(vf, self.vel[n - 1]);
             let rate = dot(d, dv) / l / p.l0;
             let t = (p.ea * strain + p.ba * rate).max(0.0);
             let s = -t / l;
@@ -510,14 +543,6 @@ impl LumpedLine {
         } else {
             [0.0; 3]
         }
-    }
-
-    /// Force of the line on the fairlead [N] in the current state (fairlead node as stored).
-    pub fn fairlead_force(&self) -> V3 {
-        let n = self.params.segments;
-        let p = self.pos[n];
-        let x = p[0] - self.fairlead_mean[0];
-        self.fairlead_force_at(x, self.vel[n][0])
     }
 
     /// Energies of the line [J]: `(kinetic, gravitational, elastic, seabed)`.
@@ -680,6 +705,37 @@ mod tests {
         for a in &acc[1..n] {
             assert!(norm(*a) < 1e-6, "{a:?}");
         }
+    }
+
+    /// Why the relaxation is needed: on the continuous catenary's points the chords are
+    /// shorter than the arcs, so the segment tensions are off and the line would ring.
+    #[test]
+    fn catenary_points_are_not_the_discrete_equilibrium() {
+        let cfg = slack();
+        let line = LumpedLine::new(&cfg, 0);
+        let p = line.params;
+        let props = LineProps {
+            length: p.l0 * p.segments as f64,
+            weight: p.weight / p.l0,
+            ea: p.ea,
+        };
+        let a = line.anchor;
+        let span = (line.fairlead_mean[0] - a[0]).abs();
+        let cat = Catenary::solve(props, span, line.fairlead_mean[2] - a[2]).unwrap();
+        let mut worst: f64 = 0.0;
+        for j in 0..p.segments {
+            let (x0, z0, _) = cat.point_at(j as f64 * p.l0);
+            let (x1, z1, _) = cat.point_at((j + 1) as f64 * p.l0);
+            let (_, _, t_mid) = cat.point_at((j as f64 + 0.5) * p.l0);
+            let chord = (x1 - x0).hypot(z1 - z0);
+            let t = p.ea * (chord / p.l0 - 1.0);
+            worst = worst.max((t / t_mid - 1.0).abs());
+        }
+        println!(
+            "largest segment tension error on the catenary's points: {:.1}%",
+            100.0 * worst
+        );
+        assert!(worst > 0.01, "{worst}");
     }
 
     #[test]

@@ -29,7 +29,7 @@
 //! for a damped oscillator (`w^2 dt^2 + 2 g dt < 4`), and, for the lightest free node
 //! (`m* = mu l0 + rho min(Can, Cat) A_b l0`),
 //! `w^2 = 4 EA/(l0 m*) + k_b d l0 / m*` (highest axial chain mode plus seabed contact spring)
-//! and `g = 4 BA/(l0^2 m*) + c_b d l0 / m*` (internal damping of that mode plus seabed
+//! and `g = 4 BA/(l0 m*) + c_b d l0 / m*` (internal damping of that mode plus seabed
 //! damper; without stiffness this is `dt < 2 m / c`). See
 //! [`crate::line::LineParams::critical_time_step`]. The factor 0.8 covers what the bound
 //! leaves out (transverse geometric stiffness `T/l`, drag, the mean-tangent mass matrix).
@@ -230,7 +230,7 @@ impl LumpedMass {
             }
             for l in &mut self.lines {
                 let health = l.step(dt, next.x, next.v);
-                let bad = if !(health.max_strain <= MAX_STRAIN) {
+                let bad = if health.max_strain.is_nan() || health.max_strain > MAX_STRAIN {
                     Some(format!(
                         "line `{}`: segment strain {:.4} (limit {MAX_STRAIN}); \
                          time step {dt:.3e} s (derived stable step {:.3e} s)",
@@ -238,7 +238,7 @@ impl LumpedMass {
                         health.max_strain,
                         l.params.critical_time_step() * TIME_STEP_SAFETY
                     ))
-                } else if !(health.max_speed <= MAX_NODE_SPEED) {
+                } else if health.max_speed.is_nan() || health.max_speed > MAX_NODE_SPEED {
                     Some(format!(
                         "line `{}`: node speed {:.4e} m/s (limit {MAX_NODE_SPEED} m/s); \
                          time step {dt:.3e} s (derived stable step {:.3e} s)",

@@ -66,7 +66,7 @@ fn std_dev(v: &[f64]) -> f64 {
     (v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / v.len() as f64).sqrt()
 }
 
-/// 1. Held still for 60 s, the dynamic fairlead force of each line equals the catenary's:
+/// (Test 1) Held still for 60 s, the dynamic fairlead force of each line equals the catenary's:
 /// the horizontal force (which makes R) within 1%, at the mean position and at a 15 m
 /// offset, and R at the offset within 1%. The vertical force is smaller by the fairlead
 /// node's half-segment weight w l0 / 2 (not included by the fairlead-force convention);
@@ -125,7 +125,7 @@ fn held_still_matches_catenary() {
     }
 }
 
-/// 2. Segment convergence: doubling the segments (20 -> 40) changes the standard deviation
+/// (Test 2) Segment convergence: doubling the segments (20 -> 40) changes the standard deviation
 /// of R under the 100 s / 20 m slow drift plus the multisine by less than 2%.
 #[test]
 fn segment_convergence() {
@@ -207,21 +207,24 @@ fn energy_drift(name: &str, step_factor: f64) -> (f64, f64) {
     (drift, spread)
 }
 
-/// 3. Without dissipation the total mechanical energy does not drift.
+/// (Test 3) Without dissipation the total mechanical energy does not drift.
 ///
 /// Added mass is set to zero: with the normal/tangential added mass following the line's
 /// mean tangent, the mass matrix depends on the positions and the equations
 /// `M(x) a = F(x)` lack the `dM/dt v` terms of a Lagrangian system, so `1/2 v^T M v + U` is
 /// not an invariant of the model equations themselves (MoorDyn has the same property).
+/// (Measured: for the taut system's small motions the tangent hardly turns and the drift
+/// with Can = 1 is as small as without, 2e-6 of the perturbation energy; the invariant is
+/// tested where it holds by construction.)
 ///
 /// * The taut system (fully suspended: no seabed contact, no slack segment) at the derived
 ///   step: the scheme is symplectic and the drift is below 1e-4 of the perturbation energy.
 /// * The slack system (its touchdown nodes lift off and land on the undamped penalty
 ///   seabed every cycle) at a quarter of the derived step: below 1%. At the derived step the
-///   undamped contact events pump energy in: +1% over 100 s here, and up to +13% with a
-///   slightly different sub-step (measured; the piecewise-linear contact makes the result
-///   sensitive to the step): an explicit penalty contact needs its contact oscillation
-///   resolved to conserve energy. With the configured seabed damping (40% of critical) this does not
+///   undamped contact events pump energy in: between +0.2% and +13% of the perturbation over
+///   100 s in our runs (printed; the piecewise-linear contact makes the number sensitive to
+///   the exact sub-step and start), so it is not asserted: an explicit penalty contact needs
+///   its contact oscillation resolved to conserve energy. With the configured seabed damping (40% of critical) this does not
 ///   matter; the test documents it rather than hiding it.
 #[test]
 fn energy_is_conserved_without_dissipation() {
@@ -242,7 +245,7 @@ fn energy_is_conserved_without_dissipation() {
     );
 }
 
-/// 4a. A step far above the stable one blows up and returns `Diverged`, never a force; the
+/// (Test 4a) A step far above the stable one blows up and returns `Diverged`, never a force; the
 /// derived step runs the same excitation.
 #[test]
 fn too_large_step_diverges() {
@@ -276,7 +279,7 @@ fn too_large_step_diverges() {
     assert!(m.reaction(still(0.0)).is_ok());
 }
 
-/// 4b. The seabed terms of the derived step matter. On a stiff seabed (1e8 N/m3) the step
+/// (Test 4b) The seabed terms of the derived step matter. On a stiff seabed (1e8 N/m3) the step
 /// that ignores the seabed (stable in the water column) blows up, the derived step does not
 /// and keeps the grounded nodes quiet; at 3x the derived step the one-sided contact stays
 /// bounded (nodes bounce off the seabed) but chatters with far more kinetic energy.
@@ -318,7 +321,7 @@ fn seabed_limits_the_time_step() {
     assert!(chatter > 100.0 * quiet);
 }
 
-/// 5. save_state / restore_state continue bit-identically; reaction() changes nothing.
+/// (Test 5) save_state / restore_state continue bit-identically; reaction() changes nothing.
 #[test]
 fn state_round_trip_is_bit_identical() {
     let cfg = load("moderate");
@@ -385,4 +388,117 @@ fn time_step_derivation_and_override() {
     assert_eq!(m.line_names(), vec!["west".to_string(), "east".to_string()]);
     let t = m.tensions();
     assert!(t.iter().all(|t| *t > 1e5), "{t:?}");
+}
+
+/// `mooring simulate` is the FMU host's calling pattern: initialize(sample 0), then per
+/// sample R_i = reaction(sample_i) and advance(sample_i, t_{i+1} - t_i). Its output equals
+/// that loop bit for bit (the numbers are written in shortest round-trip form).
+#[test]
+fn simulate_command_matches_the_host_loop() {
+    let dir = tempfile::tempdir().unwrap();
+    let motion = dir.path().join("motion.csv");
+    let out = dir.path().join("out.csv");
+    let ex = Excitation {
+        a_sd: 20.0,
+        t_sd: 100.0,
+        ramp: 5.0,
+    };
+    // Unequal sample intervals, acceleration column absent (estimated by the reader).
+    let mut text = String::from("x,t,v\n");
+    let mut t = 0.0;
+    for k in 0..150 {
+        let s = ex.at(t);
+        text.push_str(&format!("{},{t},{}\n", s.x, s.v));
+        t += if k % 3 == 0 { 0.05 } else { 0.1 };
+    }
+    std::fs::write(&motion, &text).unwrap();
+    let status = std::process::Command::new(env!("CARGO_BIN_EXE_mooring"))
+        .args(["simulate", "--system"])
+        .arg(format!(
+            "{}/examples/slack.json",
+            env!("CARGO_MANIFEST_DIR")
+        ))
+        .arg("--motion")
+        .arg(&motion)
+        .arg("-o")
+        .arg(&out)
+        .args(["--segments", "16"])
+        .status()
+        .unwrap();
+    assert!(status.success());
+    let csv = std::fs::read_to_string(&out).unwrap();
+    let mut rows = csv.lines();
+    assert_eq!(rows.next().unwrap(), "t,x,v,a,R,T_west,T_east");
+
+    let series =
+        mooring_fmu::motion::MotionSeries::from_csv_str(&text, std::path::Path::new("m")).unwrap();
+    let cfg = load("slack").with_segments(16);
+    let mut m = LumpedMass::new(&cfg).unwrap();
+    m.initialize(series.sample(0)).unwrap();
+    for i in 0..series.len() {
+        let now = series.sample(i);
+        let r = m.reaction(now).unwrap().newtons();
+        let tens = m.tensions_at(now);
+        let row: Vec<f64> = rows
+            .next()
+            .unwrap()
+            .split(',')
+            .map(|f| f.parse().unwrap())
+            .collect();
+        assert_eq!(row.len(), 7);
+        assert_eq!(row[0], series.t[i]);
+        assert_eq!(row[3], now.a);
+        assert_eq!(row[4].to_bits(), r.to_bits(), "R at sample {i}");
+        assert_eq!(row[5], tens[0]);
+        assert_eq!(row[6], tens[1]);
+        if i + 1 < series.len() {
+            m.advance(now, series.t[i + 1] - series.t[i]).unwrap();
+        }
+    }
+    assert!(rows.next().is_none());
+
+    // A bad motion file: non-zero exit and a message naming the file and line.
+    std::fs::write(&motion, "t,x,v\n0,0,0\n0,1,0\n").unwrap();
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_mooring"))
+        .args(["simulate", "--system"])
+        .arg(format!(
+            "{}/examples/slack.json",
+            env!("CARGO_MANIFEST_DIR")
+        ))
+        .arg("--motion")
+        .arg(&motion)
+        .output()
+        .unwrap();
+    assert!(!o.status.success());
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("motion.csv") && err.contains("line 3"),
+        "{err}"
+    );
+}
+
+/// From coarse to fine discretisations, at offsets both ways, the static relaxation finds
+/// the discrete equilibrium (also when the catenary's nodes leave segments slack, as at 2-5
+/// segments) and the derived step holds it: R moves by less than 1e-9 of itself in 2 s.
+/// (Regression: with the internal damping term of the step wrong by a factor l0, 150+
+/// segments blew up at rest.)
+#[test]
+fn rest_holds_from_coarse_to_fine() {
+    for name in ["slack", "taut"] {
+        for n in [2, 3, 5, 300] {
+            for x in [-50.0, 50.0] {
+                let cfg = load(name).with_segments(n);
+                let mut m = LumpedMass::new(&cfg).unwrap();
+                m.initialize(still(x)).unwrap();
+                let r0 = m.reaction(still(x)).unwrap().newtons();
+                m.advance(still(x), 2.0)
+                    .unwrap_or_else(|e| panic!("{name}, {n} segments, x = {x}: {e}"));
+                let r1 = m.reaction(still(x)).unwrap().newtons();
+                assert!(
+                    (r1 - r0).abs() < 1e-9 * r0.abs(),
+                    "{name}, {n} segments, x = {x}: R {r0} -> {r1}"
+                );
+            }
+        }
+    }
 }
