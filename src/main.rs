@@ -16,6 +16,12 @@ struct Cli {
 enum Command {
     /// Static horizontal reaction R(x) of the system versus surge offset (CSV `x,R`).
     Static(cli::static_cmd::Args),
+    /// Write an excitation motion (slow drift, Schroeder multisine, tones) as CSV `t,x,v,a`.
+    Signal(cli::signal::Args),
+    /// Identify the equivalent-force coefficients and write the coefficient file (JSON).
+    Identify(cli::identify::Args),
+    /// Compare an identified model with the lumped-mass model on a motion (CSV output).
+    Predict(cli::predict::Args),
     /// Lumped-mass dynamics driven by a fairlead motion file (CSV `t,x,v,a,R,T_<line>...`).
     Simulate(cli::simulate::Args),
     /// Reproduce the paper's study on the three example systems: identification, validation
@@ -27,6 +33,9 @@ fn main() -> std::process::ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Static(a) => cli::static_cmd::run(a),
+        Command::Signal(a) => cli::signal::run(a),
+        Command::Identify(a) => cli::identify::run(a),
+        Command::Predict(a) => cli::predict::run(a),
         Command::Simulate(a) => cli::simulate::run(a),
         Command::Report(a) => cli::report::run(a),
     };

@@ -1,5 +1,8 @@
 //! One module per subcommand; each has `Args` (clap) and `run`.
+pub mod identify;
 pub mod output;
+pub mod predict;
 pub mod report;
+pub mod signal;
 pub mod simulate;
 pub mod static_cmd;
