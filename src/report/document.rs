@@ -203,6 +203,48 @@ fn headline(report: &Report) -> Block {
     }
 }
 
+/// Mean and worst NRMSE of each model over the identification records and over the
+/// predictions (validation and cross-case).
+fn model_summary(report: &Report) -> Block {
+    let rows = ModelKind::ALL
+        .iter()
+        .map(|&k| {
+            let (mut ident, mut pred) = (Vec::new(), Vec::new());
+            for c in &report.cases {
+                for r in &c.runs {
+                    let v = r.metrics(k).nrmse;
+                    match r.kind {
+                        RunKind::Identification => ident.push(v),
+                        RunKind::Prediction(_) => pred.push(v),
+                    }
+                }
+            }
+            let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len().max(1) as f64;
+            let worst = |v: &[f64]| v.iter().copied().fold(0.0, f64::max);
+            vec![
+                k.label().to_string(),
+                pct_abs(mean(&ident)),
+                pct_abs(worst(&ident)),
+                pct_abs(mean(&pred)),
+                pct_abs(worst(&pred)),
+            ]
+        })
+        .collect();
+    Block::Table {
+        header: [
+            "model",
+            "identification NRMSE mean [%]",
+            "identification NRMSE worst [%]",
+            "prediction NRMSE mean [%]",
+            "prediction NRMSE worst [%]",
+        ]
+        .iter()
+        .map(|s| s.to_string())
+        .collect(),
+        rows,
+    }
+}
+
 /// One sentence on the hardest and easiest identification (order-3 NRMSE).
 fn findings(report: &Report) -> String {
     let nrmse = |c: &CaseResult| c.runs[0].metrics(ModelKind::Order3).nrmse;
@@ -357,6 +399,10 @@ pub fn build(report: &Report, figs: &Figures) -> Document {
     b.push(Block::Heading(2, "Summary: order-3 model".into()));
     b.push(Block::Paragraph(findings(report)));
     b.push(headline(report));
+    b.push(Block::Paragraph(
+        "All models, over the 9 identification records and the 15 predictions:".into(),
+    ));
+    b.push(model_summary(report));
 
     b.push(Block::Heading(2, "Systems".into()));
     b.push(Block::Table {

@@ -28,7 +28,7 @@ mod json;
 use crate::basis::{odd_terms, Term};
 use crate::config::SystemConfig;
 use crate::equivalent::EquivalentModel;
-use crate::identify::{fit, fit_pruned, metrics, Dataset, Fit, Metrics};
+use crate::identify::{fit, fit_pruned, metrics, simulate_setup, Dataset, Fit, Metrics, Setup};
 use crate::lumped;
 use crate::model::Surge;
 use crate::signal::Signal;
@@ -400,34 +400,22 @@ fn simulate(
             progress.advance(now - before);
         }
     };
-    let rec = lumped::simulate(
-        cfg,
-        &|t| signal.eval(t),
-        duration,
-        settings.output_dt,
-        &on_progress,
-    )
-    .map_err(|e| {
+    // Exactly as `mooring identify` does it (identify::identify_system): the same run and
+    // the same fitted window `[ramp, ramp + length)`.
+    let setup = Setup {
+        signal,
+        output_dt: settings.output_dt,
+        fit_start: settings.ramp,
+        fit_end: duration,
+    };
+    let all = simulate_setup(cfg, &setup, &on_progress).map_err(|e| {
         ReportError(format!(
             "lumped-mass run of {} under {}: {e}",
             cfg.name,
             excitation.describe()
         ))
     })?;
-    let data = Dataset {
-        surge: (0..rec.t.len())
-            .map(|k| Surge {
-                x: rec.x[k],
-                v: rec.v[k],
-                a: rec.a[k],
-            })
-            .collect(),
-        t: rec.t,
-        r: rec.r,
-    };
-    // Half-sample margins: exactly `length / dt` samples starting at the end of the ramp.
-    let half = 0.5 * settings.output_dt;
-    Ok(data.window(settings.ramp - half, settings.ramp + length - half))
+    Ok(all.window(setup.fit_start, setup.fit_end))
 }
 
 /// Odd polynomial fit of the catenary's R(x) over `[-range, range]` with `terms`.
