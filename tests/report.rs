@@ -114,7 +114,10 @@ fn quick_report_is_complete() {
             assert_eq!(models.len(), MODELS.len(), "{code} {key}");
             for model in MODELS {
                 for metric in METRICS {
-                    finite(&models[model][metric], &format!("{code} {key} {model} {metric}"));
+                    finite(
+                        &models[model][metric],
+                        &format!("{code} {key} {model} {metric}"),
+                    );
                 }
                 assert!(finite(&models[model]["std_reference"], "std") > 0.0);
             }
@@ -124,8 +127,15 @@ fn quick_report_is_complete() {
         let nrmse = |m: &str| finite(&id[m]["nrmse"], m);
         assert!(nrmse("order3") <= nrmse("linear") + 1e-9, "{code}");
         assert!(nrmse("order5") <= nrmse("order3") + 1e-9, "{code}");
-        assert!(nrmse("pruned") <= (1.0 + tol) * nrmse("order3") + 1e-9, "{code}");
-        assert!(nrmse("order3") < 0.5, "{code}: order-3 NRMSE {}", nrmse("order3"));
+        assert!(
+            nrmse("pruned") <= (1.0 + tol) * nrmse("order3") + 1e-9,
+            "{code}"
+        );
+        assert!(
+            nrmse("order3") < 0.5,
+            "{code}: order-3 NRMSE {}",
+            nrmse("order3")
+        );
     }
     // 9 identifications + 15 validation and cross-case predictions.
     assert_eq!(signals_total, 24);
@@ -142,7 +152,10 @@ fn quick_report_is_complete() {
         check_png(&p);
         let rel = format!("figures/{}", p.file_name().unwrap().to_string_lossy());
         assert!(md.contains(&format!("]({rel})")), "index.md lacks {rel}");
-        assert!(html.contains(&format!("src=\"{rel}\"")), "index.html lacks {rel}");
+        assert!(
+            html.contains(&format!("src=\"{rel}\"")),
+            "index.html lacks {rel}"
+        );
         figures.insert(rel);
     }
     assert_eq!(figures.len(), 2 * 24 + 2);
