@@ -322,6 +322,65 @@ mod tests {
     }
 
     #[test]
+    fn log_axis_and_stacked_panels() {
+        let dir = std::env::temp_dir().join(format!("mooring-plot-log-{}", std::process::id()));
+        let f: Vec<f64> = (0..200).map(|i| i as f64 * 0.01).collect();
+        let psd: Vec<f64> = f.iter().map(|f| 1e6 * (-f * 3.0).exp() + 1.0).collect();
+        let fig = Figure {
+            title: "log",
+            x_label: "f [Hz]",
+            y_label: "PSD [kN^2 s]",
+            ..Default::default()
+        };
+        let s = [Series {
+            label: "psd".into(),
+            x: &f,
+            y: &psd,
+        }];
+        let p = dir.join("log.png");
+        lines_styled(&p, &fig, &s, Style { log_y: true }).unwrap();
+        assert_eq!(&std::fs::read(&p).unwrap()[..8], b"\x89PNG\r\n\x1a\n");
+        // Nothing positive: nothing to draw on a log axis.
+        let neg: Vec<f64> = psd.iter().map(|v| -v).collect();
+        let s_neg = [Series {
+            label: "neg".into(),
+            x: &f,
+            y: &neg,
+        }];
+        assert!(lines_styled(&dir.join("neg.png"), &fig, &s_neg, Style { log_y: true }).is_err());
+        let p = dir.join("stacked.png");
+        stacked(
+            &p,
+            "stacked",
+            "t [s]",
+            None,
+            &[
+                Panel {
+                    y_label: "x [m]",
+                    series: vec![Series {
+                        label: "x".into(),
+                        x: &f,
+                        y: &psd,
+                    }],
+                },
+                Panel {
+                    y_label: "v [m/s]",
+                    series: vec![Series {
+                        label: "v".into(),
+                        x: &f,
+                        y: &neg,
+                    }],
+                },
+            ],
+            (600, 500),
+        )
+        .unwrap();
+        assert_eq!(&std::fs::read(&p).unwrap()[..8], b"\x89PNG\r\n\x1a\n");
+        assert!(stacked(&dir.join("none.png"), "t", "x", None, &[], (600, 500)).is_err());
+        std::fs::remove_dir_all(dir).ok();
+    }
+
+    #[test]
     fn refuses_empty_data() {
         let p = std::env::temp_dir().join("mooring-plot-empty.png");
         assert!(lines(&p, &Figure::default(), &[]).is_err());

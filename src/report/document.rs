@@ -485,3 +485,39 @@ pub fn build(report: &Report, figs: &Figures) -> Document {
     }
     Document { blocks: b }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn doc() -> Document {
+        Document {
+            blocks: vec![
+                Block::Heading(2, "a <b> & c".into()),
+                Block::Table {
+                    header: vec!["x".into(), "y".into()],
+                    rows: vec![vec!["1".into(), "<2>".into()]],
+                },
+                image(Path::new("figures/p.png"), "alt \"q\"".into()),
+            ],
+        }
+    }
+
+    #[test]
+    fn markdown_tables_and_images() {
+        let md = doc().markdown();
+        assert!(md.contains("## a <b> & c\n"));
+        assert!(md.contains("| x | y |\n|---|---|\n| 1 | <2> |\n"));
+        assert!(md.contains("![alt \"q\"](figures/p.png)"));
+    }
+
+    #[test]
+    fn html_is_escaped_and_complete() {
+        let h = doc().html("t & u");
+        assert!(h.contains("<title>t &amp; u</title>"));
+        assert!(h.contains("<h2>a &lt;b&gt; &amp; c</h2>"));
+        assert!(h.contains("<td>&lt;2&gt;</td>"));
+        assert!(h.contains("<img src=\"figures/p.png\" alt=\"alt &quot;q&quot;\""));
+        assert!(h.trim_end().ends_with("</html>"));
+    }
+}

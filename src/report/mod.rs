@@ -628,3 +628,27 @@ pub fn write(report: &Report, out: &Path, progress: &dyn Progress) -> Result<Out
         figures: figs.all(),
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// 9 identification records plus the distinct validation signals: the slack system's
+    /// three sinusoids and two-tone signal, the moderate system's two-tone signal; the other
+    /// predictions reuse identification records.
+    #[test]
+    fn every_record_is_simulated_once() {
+        let p = plan();
+        assert_eq!(p.len(), 14);
+        for (i, a) in p.iter().enumerate() {
+            assert!(!p[i + 1..].contains(a), "{a:?} planned twice");
+        }
+        assert_eq!(total_units(), 14 * SIM_UNITS + 24 + 50);
+    }
+
+    #[test]
+    fn model_keys_are_distinct() {
+        let keys: std::collections::BTreeSet<_> = ModelKind::ALL.iter().map(|m| m.key()).collect();
+        assert_eq!(keys.len(), 5);
+    }
+}
