@@ -179,7 +179,7 @@ fn data_ranges(fig: &Figure, series: &[Series], style: Style) -> Option<((f64, f
             y1 = y1.max(y);
         }
     }
-    if !(x0 < x1 && y0 <= y1) {
+    if x0 >= x1 || y0 > y1 {
         return None;
     }
     if y0 >= y1 {
