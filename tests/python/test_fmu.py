@@ -314,3 +314,48 @@ def test_bad_resources_fail_to_instantiate(fmu, unzipped, tmp_path, what):
                 "edited_system": "differs from resources/system.json", "wrong_guid": "GUID mismatch"}[what]
     assert expected in messages[-1], messages
     assert "%s" not in messages[-1]
+
+
+def test_lumped_divergence_is_an_error_and_reset_recovers(fmu, unzipped):
+    """A fairlead dragged 50 m per 0.1 s step tears the lumped-mass lines: fmi2DoStep returns
+    fmi2Error with the model's reason, no NaN is ever returned, fmi2Reset recovers."""
+    messages = []
+
+    def logger(env, name, status, category, message):
+        messages.append(message.decode())
+
+    cb = fmi2.fmi2CallbackFunctions()
+    cb.logger = fmi2.fmi2CallbackLoggerTYPE(logger)
+    cb.allocateMemory = fmi2.fmi2CallbackAllocateMemoryTYPE(fmi2.calloc)
+    cb.freeMemory = fmi2.fmi2CallbackFreeMemoryTYPE(fmi2.free)
+    addLoggerProxy(byref(cb))
+    md = read_model_description(str(fmu))
+    f = FMU2Slave(guid=md.guid, unzipDirectory=unzipped, modelIdentifier="Mooring", instanceName="div")
+    f.instantiate(callbacks=cb)
+    f.setInteger([VR_MODEL], [2])
+    f.setupExperiment(startTime=0.0)
+    f.enterInitializationMode()
+    f.exitInitializationMode()
+    t, failed = 0.0, False
+    for k in range(100):
+        f.setReal([VR_X, VR_V, VR_A], [50.0 * k, 500.0, 0.0])
+        try:
+            f.doStep(t, 0.1)
+        except Exception:
+            failed = True
+            break
+        assert np.isfinite(f.getReal([VR_FX])[0])
+        t += 0.1
+    assert failed, "the run must diverge"
+    assert any("diverged" in m for m in messages), messages
+    with pytest.raises(Exception):
+        f.getReal([VR_FX])  # the diverged model has no force: an error, not a NaN
+    f.reset()
+    f.setInteger([VR_MODEL], [2])
+    f.setupExperiment(startTime=0.0)
+    f.enterInitializationMode()
+    f.exitInitializationMode()
+    f.setReal([VR_X, VR_V, VR_A], [1.0, 0.0, 0.0])
+    assert f.getReal([VR_FX])[0] < 0.0
+    f.terminate()
+    f.freeInstance()
