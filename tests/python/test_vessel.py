@@ -1,0 +1,137 @@
+"""The moored-vessel co-simulation example (examples/vessel): both masters, both models.
+
+Mooring.fmu: env MOORING_FMU, default target/fmu/Mooring.fmu (build it with `make fmu`).
+A short case (DURATION s simulated, communication step 0.1 s); the whole file takes well under
+2 minutes. The tolerances are the differences measured on this case with margin (README.md,
+"Measured"), so a change of the models or of the coupling that moves the response fails here.
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(ROOT / "examples" / "vessel"))
+
+import build_fmus  # noqa: E402
+import masters  # noqa: E402
+import vessel_case as vc  # noqa: E402
+
+DURATION = 300.0  # s simulated
+DT = 0.1  # s communication step
+
+# Measured on this case (examples/vessel/README.md): lumped_mass - equivalent surge.
+# Tolerances = measured x 2 (rounded up), see the README.
+TOL_MODELS_RMS = 0.10  # m
+TOL_MODELS_PEAK = 0.25  # m
+# The two masters integrate the same discrete coupled system: round-off only.
+TOL_MASTERS = 1e-6  # m
+# Halving the communication step (equivalent model).
+TOL_STEP = 0.05  # m
+
+
+@pytest.fixture(scope="module")
+def mooring_fmu() -> str:
+    p = Path(os.environ.get("MOORING_FMU", ROOT / "target" / "fmu" / "Mooring.fmu"))
+    if not p.is_file():
+        pytest.fail(f"Mooring.fmu not found at {p}: build it with `make fmu` "
+                    "(or point the environment variable MOORING_FMU at it)", pytrace=False)
+    return str(p)
+
+
+@pytest.fixture(scope="module")
+def vessel_fmu(tmp_path_factory) -> str:
+    lib = build_fmus.cargo_build()
+    return str(build_fmus.build_vessel(lib, tmp_path_factory.mktemp("vessel"), vc.Case()))
+
+
+@pytest.fixture(scope="module")
+def runs(mooring_fmu, vessel_fmu) -> dict:
+    out = {}
+    for model in ("equivalent", "lumped_mass"):
+        out["python", model] = masters.run_python(mooring_fmu, model, "delayed", DT, DURATION)
+        out["libcosim", model] = masters.run_cosim(mooring_fmu, vessel_fmu, model, "delayed", DT, DURATION)
+    return out
+
+
+def test_mooring_fmu_interface(mooring_fmu):
+    info = masters.mooring_info(mooring_fmu)
+    for name in ("x", "v", "a", "Fx", "model", "use_acceleration_input", "a1", "a4"):
+        assert name in info.vr, f"Mooring.fmu has no variable {name}"
+
+
+@pytest.mark.parametrize("master", ["python", "libcosim"])
+@pytest.mark.parametrize("model", ["equivalent", "lumped_mass"])
+def test_run_completes_and_is_bounded(runs, master, model):
+    r = runs[master, model]
+    n = int(round(DURATION / DT))
+    assert len(r["t"]) == n + 1
+    for k in ("x", "v", "Fx"):
+        assert np.all(np.isfinite(r[k])), f"{master}/{model}: non-finite {k}"
+    # the vessel moves (the excitation reaches it) and stays within the case's envelope
+    assert np.ptp(r["x"]) > 1.0
+    assert np.max(np.abs(r["x"])) < 40.0
+    # the mooring restores: Fx opposes a large offset
+    big = np.abs(r["x"]) > 5.0
+    assert big.any() and np.all(np.sign(r["Fx"][big]) == -np.sign(r["x"][big]))
+    assert r["wall"] > 0
+
+
+@pytest.mark.parametrize("model", ["equivalent", "lumped_mass"])
+def test_masters_agree(runs, model):
+    c = masters.compare(runs["python", model], runs["libcosim", model], "x")
+    assert c["peak_diff"] < TOL_MASTERS, f"{model}: Python master and libcosim differ by {c['peak_diff']:.3g} m"
+
+
+@pytest.mark.parametrize("master", ["python", "libcosim"])
+def test_models_agree(runs, master):
+    c = masters.compare(runs[master, "equivalent"], runs[master, "lumped_mass"], "x")
+    assert c["rms_diff"] < TOL_MODELS_RMS, f"{master}: surge RMS difference {c['rms_diff']:.4g} m >= {TOL_MODELS_RMS} m"
+    assert c["peak_diff"] < TOL_MODELS_PEAK, f"{master}: surge peak difference {c['peak_diff']:.4g} m >= {TOL_MODELS_PEAK} m"
+
+
+def test_models_comparison_can_fail(mooring_fmu, runs):
+    """The tolerance discriminates: an equivalent model with a 30 % stiffer a1 is rejected."""
+    info = masters.mooring_info(mooring_fmu)
+    a1 = float(info.start["a1"])
+    r = masters.run_python(mooring_fmu, "equivalent", "delayed", DT, DURATION, coefficients={"a1": 1.3 * a1})
+    c = masters.compare(runs["python", "lumped_mass"], r, "x")
+    assert c["rms_diff"] > TOL_MODELS_RMS or c["peak_diff"] > TOL_MODELS_PEAK
+
+
+def test_coupling_stable_under_step_and_loop_handling(mooring_fmu, runs):
+    base = runs["python", "equivalent"]
+    half = masters.run_python(mooring_fmu, "equivalent", "delayed", DT / 2, DURATION)
+    c = masters.compare(base, half, "x")
+    assert c["peak_diff"] < TOL_STEP, f"dt/2 changes the surge by {c['peak_diff']:.3g} m"
+    mass = masters.run_python(mooring_fmu, "equivalent", "mass", DT, DURATION)
+    c = masters.compare(base, mass, "x")
+    assert c["peak_diff"] < TOL_STEP, f"a4 moved into the mass changes the surge by {c['peak_diff']:.3g} m"
+    est = masters.run_python(mooring_fmu, "equivalent", "estimate", DT, DURATION)
+    c = masters.compare(base, est, "x")
+    assert c["peak_diff"] < TOL_STEP, f"use_acceleration_input=false changes the surge by {c['peak_diff']:.3g} m"
+
+
+def test_mass_loop_refuses_lumped(mooring_fmu):
+    with pytest.raises(ValueError, match="equivalent model only"):
+        masters.run_python(mooring_fmu, "lumped_mass", "mass", DT, 1.0)
+
+
+def test_loop_criterion_light_vessel(mooring_fmu):
+    """The delayed acceleration is stable because |a4| << M + A11 (gain ~1e-3 here): a vessel of
+    mass a4 / 2 (gain 2) diverges with it, and is stable with a4 moved into its mass."""
+    import run
+
+    a4 = float(masters.mooring_info(mooring_fmu).start["a4"])
+    if not a4 > 0:
+        pytest.skip(f"a4 = {a4} is not positive: no inertia to move")
+    case = run.light_case(a4)
+    with pytest.raises(RuntimeError, match="diverged"):
+        masters.run_python(mooring_fmu, "equivalent", "delayed", DT, 100.0, case)
+    r = masters.run_python(mooring_fmu, "equivalent", "mass", DT, 100.0, case)
+    assert np.all(np.isfinite(r["x"])) and np.abs(r["x"]).max() < 10.0
