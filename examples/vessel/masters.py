@@ -21,9 +21,11 @@ from __future__ import annotations
 
 import math
 import os
+import re
 import shutil
 import tempfile
 import time
+import zipfile
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -74,12 +76,15 @@ def _check_loop(model: str, loop: str):
 
 
 def run_python(mooring_fmu: str, model: str = "equivalent", loop: str = "delayed", h: float = 0.1,
-               duration: float = 1800.0, case: vc.Case | None = None, coefficients: dict | None = None) -> dict:
+               duration: float = 1800.0, case: vc.Case | None = None, coefficients: dict | None = None,
+               hold: str = "zoh", read: str = "fresh") -> dict:
     """Python master: fmpy FMU2Slave for the mooring, the vessel integrated here."""
     from fmpy import extract
     from fmpy.fmi2 import FMU2Slave
 
     _check_loop(model, loop)
+    if read not in ("fresh", "stale"):
+        raise ValueError(f"read must be 'fresh' or 'stale', got {read!r}")
     case = case or vc.Case()
     comp = vc.components(case)
     info = mooring_info(mooring_fmu)
@@ -104,25 +109,39 @@ def run_python(mooring_fmu: str, model: str = "equivalent", loop: str = "delayed
         fmu.setReal([vx, vv, va], [vessel.x, vessel.v, 0.0])
         fmu.exitInitializationMode()
         fx = fmu.getReal([vf])[0]
+        fx_prev = fx
         a = vessel.accel(vessel.v, fx, fe[0])
         out = np.empty((n + 1, 5))
         out[0] = (vessel.x, vessel.v, a, fx, fe[0])
+        t_step = 0.0
+        clock = time.perf_counter
         for k in range(n):
             t = k * h
             a_in = a if loop == "delayed" else 0.0
             fmu.setReal([vx, vv, va], [vessel.x, vessel.v, a_in])
+            c0 = clock()
             fmu.doStep(currentCommunicationPoint=t, communicationStepSize=h)
-            a = vessel.step(h, fx, fe[2 * k], fe[2 * k + 1], fe[2 * k + 2])
+            t_step += clock() - c0
+            dfx = fx - fx_prev if (hold == "foh" and k > 0) else 0.0
+            a = vessel.step(h, fx, fe[2 * k], fe[2 * k + 1], fe[2 * k + 2], dfx)
+            fx_prev = fx
+            if read == "fresh":
+                # Fx is a feedthrough output (a function of the inputs and the state): give the
+                # FMU the motion at the new communication point before reading it
+                fmu.setReal([vx, vv, va], [vessel.x, vessel.v, a if loop == "delayed" else 0.0])
             fx = fmu.getReal([vf])[0]
             out[k + 1] = (vessel.x, vessel.v, a, fx, fe[2 * k + 2])
-            if not math.isfinite(vessel.x) or abs(vessel.x) > 1e3:
-                raise RuntimeError(f"python master: the coupled run diverged at t = {t + h} s (x = {vessel.x})")
+            if not (abs(vessel.x) < 1e3 and abs(a) < 1e2):
+                raise RuntimeError(f"python master: the coupled run diverged at t = {t + h:g} s (x = {vessel.x:.3g} m, a = {a:.3g} m/s2)")
         fmu.terminate()
         wall = time.perf_counter() - t_wall
         fmu.freeInstance()
     finally:
         shutil.rmtree(unzip, ignore_errors=True)
-    return _result("python", model, loop, h, n, out, wall, m_extra)
+    r = _result("python", model, loop, h, n, out, wall, m_extra)
+    r["wall_dostep"] = t_step
+    r["read"] = read
+    return r
 
 
 def run_cosim(mooring_fmu: str, vessel_fmu: str, model: str = "equivalent", loop: str = "delayed", h: float = 0.1,
@@ -142,10 +161,15 @@ def run_cosim(mooring_fmu: str, vessel_fmu: str, model: str = "equivalent", loop
     m_extra = inertia_a4(info) if loop == "mass" else 0.0
 
     log_output_level(CosimLogLevel.WARNING)
-    t_wall = time.perf_counter()
-    ex = CosimExecution.from_step_size(step_ns)
-    iv = ex.add_local_slave(CosimLocalSlave(fmu_path=str(Path(vessel_fmu).resolve()), instance_name="vessel"))
-    im = ex.add_local_slave(CosimLocalSlave(fmu_path=str(Path(mooring_fmu).resolve()), instance_name="mooring"))
+    tmp = tempfile.mkdtemp(prefix="vessel-cosim-")
+    try:
+        moor = enumeration_as_integer(str(Path(mooring_fmu).resolve()), tmp)
+        t_wall = time.perf_counter()
+        ex = CosimExecution.from_step_size(step_ns)
+        iv = ex.add_local_slave(CosimLocalSlave(fmu_path=str(Path(vessel_fmu).resolve()), instance_name="vessel"))
+        im = ex.add_local_slave(CosimLocalSlave(fmu_path=moor, instance_name="mooring"))
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
     if iv < 0 or im < 0:
         raise RuntimeError(f"libcosim could not load the FMUs (vessel index {iv}, mooring index {im})")
     ok = ex.integer_initial_value(im, info.vr["model"], MODELS[model])
@@ -166,9 +190,11 @@ def run_cosim(mooring_fmu: str, vessel_fmu: str, model: str = "equivalent", loop
     series = [(iv, vinfo["x"]), (iv, vinfo["v"]), (iv, vinfo["a"]), (im, info.vr["Fx"]), (iv, vinfo["F_exc"])]
     for s, r in series:
         obs.start_time_series(s, r, CosimVariableType.REAL)
+    t_sim = time.perf_counter()
     if not ex.simulate_until(n * step_ns):
         raise RuntimeError("libcosim: simulate_until failed (see the FMUs' messages above)")
     wall = time.perf_counter() - t_wall
+    wall_sim = time.perf_counter() - t_sim
     out = np.full((n + 1, 5), np.nan)
     for j, (s, r) in enumerate(series):
         # libcosimpy trims the returned samples by counting zero step numbers, which also counts
@@ -182,7 +208,31 @@ def run_cosim(mooring_fmu: str, vessel_fmu: str, model: str = "equivalent", loop
     missing = np.isnan(out).any(axis=1)
     if missing.any():
         raise RuntimeError(f"libcosim: {int(missing.sum())} samples missing from the time-series observer")
-    return _result("libcosim", model, loop, h, n, out, wall, m_extra)
+    r = _result("libcosim", model, loop, h, n, out, wall, m_extra)
+    r["wall_simulate"] = wall_sim  # simulate_until alone (initialization and all steps), no FMU loading
+    return r
+
+
+ENUM_RE = re.compile(r'<Enumeration\s+declaredType="[^"]*"\s*(start="(-?\d+)")?\s*/>')
+
+
+def enumeration_as_integer(fmu: str, out_dir: str) -> str:
+    """A copy of `fmu` whose Enumeration variables are declared Integer (same value references,
+    binary and resources untouched). libcosim 0.0.6 ignores FMI 2.0 Enumeration variables ("FMI
+    2.0 Enumeration variable type not supported, variable ... will be ignored"), so `model`
+    could not be set; FMI 2.0 accesses an Enumeration through fmi2SetInteger anyway, so declaring
+    it Integer changes nothing for the FMU. Returns `fmu` itself when it has no Enumeration."""
+    with zipfile.ZipFile(fmu) as z:
+        xml = z.read("modelDescription.xml").decode("utf-8")
+        if not ENUM_RE.search(xml):
+            return fmu
+        new = ENUM_RE.sub(lambda m: f'<Integer start="{m.group(2) or 1}"/>', xml)
+        path = Path(out_dir) / (Path(fmu).stem + "-integer-enum.fmu")
+        with zipfile.ZipFile(path, "w", zipfile.ZIP_DEFLATED) as o:
+            for info in z.infolist():
+                data = new.encode("utf-8") if info.filename == "modelDescription.xml" else z.read(info)
+                o.writestr(info, data)
+    return str(path)
 
 
 def mooring_vessel_vrs(vessel_fmu: str) -> dict:

@@ -54,52 +54,74 @@ def plot(path: Path, runs: dict, title: str):
     import matplotlib.pyplot as plt
 
     eq, lm = runs["python", "equivalent"], runs["python", "lumped_mass"]
-    fig, ax = plt.subplots(3, 1, figsize=(11, 9), sharex=True)
-    ax[0].plot(eq["t"], eq["x"], label="equivalent (Python master)", lw=1.0)
-    ax[0].plot(lm["t"], lm["x"], label="lumped_mass (Python master)", lw=1.0, ls="--")
-    if ("libcosim", "lumped_mass") in runs:
-        c = runs["libcosim", "lumped_mass"]
-        ax[0].plot(c["t"], c["x"], label="lumped_mass (libcosim)", lw=0.6, ls=":", color="k")
+    fig, ax = plt.subplots(4, 1, figsize=(11, 11.5), sharex=True)
+    ax[0].plot(eq["t"], eq["x"], label="equivalent", lw=1.0)
+    ax[0].plot(lm["t"], lm["x"], label="lumped_mass", lw=1.0, ls="--")
     ax[0].set_ylabel("surge x [m]")
-    ax[0].legend(loc="upper left", fontsize=8)
-    ax[0].grid(alpha=0.3)
+    ax[0].set_title("Python master (fmpy)", fontsize=9)
     ax[1].plot(eq["t"], eq["Fx"] / 1e3, label="equivalent", lw=0.8)
     ax[1].plot(lm["t"], lm["Fx"] / 1e3, label="lumped_mass", lw=0.8, ls="--")
     ax[1].set_ylabel("mooring force Fx [kN]")
-    ax[1].legend(loc="upper right", fontsize=8)
-    ax[1].grid(alpha=0.3)
+    ax[1].set_title("Python master (fmpy)", fontsize=9)
     ax[2].plot(eq["t"], lm["x"] - eq["x"], label="surge x: lumped_mass - equivalent", lw=0.8, color="C2")
     ax[2].set_ylabel("difference [m]")
-    ax[2].set_xlabel("time t [s]")
-    ax[2].legend(loc="upper right", fontsize=8)
-    ax[2].grid(alpha=0.3)
+    ax[2].set_title("Python master (fmpy)", fontsize=9)
+    ce, cl = runs["libcosim", "equivalent"], runs["libcosim", "lumped_mass"]
+    ax[3].plot(ce["t"], ce["x"], label="equivalent", lw=1.0)
+    ax[3].plot(cl["t"], cl["x"], label="lumped_mass", lw=1.0, ls="--")
+    ax[3].set_ylabel("surge x [m]")
+    ax[3].set_title("libcosim (reads Fx right after doStep, before the new inputs: see README)", fontsize=9)
+    ax[3].set_xlabel("time t [s]")
+    for x in ax:
+        x.legend(loc="upper left", fontsize=8)
+        x.grid(alpha=0.3)
     fig.suptitle(title, fontsize=10)
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    fig.savefig(path, dpi=100)
     plt.close(fig)
 
 
 def light_vessel_check(fmu: str, a4: float, h: float, duration: float = 100.0):
-    """The loop criterion made visible: a vessel lighter than the mooring's inertia (|a4| / (M +
-    A11) = 2) with the delayed acceleration diverges; with a4 moved into the mass it does not."""
-    if not (a4 > 0):
+    """The loop criterion made visible, on the linear part of the equivalent model (a1, a3, a4; the
+    other coefficients set to 0: the cubic terms in a would otherwise turn a divergence into a
+    large limit cycle). With the delayed acceleration an error in a is multiplied by
+    -a4 / (M + A11) per exchange: a vessel of mass |a4| / 2 (gain 2) must diverge, one of mass
+    2 |a4| (gain 0.5) must not; with a4 > 0 moved into the mass (loop `mass`) the light vessel is
+    stable too."""
+    if not (abs(a4) > 0):
         return None
-    case = light_case(a4)
-    out = dict(mass=case.M + case.A11, ratio_inv=2.0)
-    for loop, key in (("delayed", "delayed"), ("mass", "mass_loop")):
+    lin = linear_coefficients(fmu)
+    out = {}
+    runs = [("gain 2, delayed", 2.0, "delayed"), ("gain 0.5, delayed", 0.5, "delayed")]
+    if a4 > 0:
+        runs.append(("gain 2, mass", 2.0, "mass"))
+    for label, gain, loop in runs:
+        case = light_case(a4, gain)
         try:
-            r = masters.run_python(fmu, "equivalent", loop, h, duration, case)
-            out[key] = f"bounded, max |x| = {np.abs(r['x']).max():.3g} m"
+            r = masters.run_python(fmu, "equivalent", loop, h, duration, case, coefficients=lin)
+            out[label] = f"bounded, max |x| = {np.abs(r['x']).max():.3g} m"
         except RuntimeError as e:
-            out[key] = f"diverged ({e})"
+            out[label] = f"diverged ({e})"
     return out
 
 
-def light_case(a4: float) -> vc.Case:
-    """A vessel of mass a4 / 2 (no added mass) in a proportionally scaled sea."""
+def linear_coefficients(fmu: str) -> dict:
+    """Every coefficient but a1, a3, a4 set to 0."""
+    info = masters.mooring_info(fmu)
+    return {k: 0.0 for k in info.coefficients if k not in ("a1", "a3", "a4")}
+
+
+def light_case(a4: float, gain: float) -> vc.Case:
+    """A vessel of mass |a4| / gain (no added mass) in a proportionally scaled sea."""
     base = vc.Case()
-    m = 0.5 * a4
+    m = abs(a4) / gain
     return vc.Case(M=m, A11=0.0, B=base.B * m / (base.M + base.A11), D=base.D * m / (base.M + base.A11))
+
+
+def work(r: dict) -> float:
+    """Work of the mooring force on the vessel over the run [J] (trapezoid in x). A passive
+    mooring can only take energy: negative, unless the coupling itself injects energy."""
+    return float(np.sum(0.5 * (r["Fx"][1:] + r["Fx"][:-1]) * np.diff(r["x"])))
 
 
 def main(argv=None):
@@ -110,8 +132,6 @@ def main(argv=None):
     ap.add_argument("--standin", action="store_true", help="build and use MooringStandIn.fmu (placeholder)")
     ap.add_argument("--out", default=str(ROOT / "target" / "vessel"), help="output directory")
     ap.add_argument("--no-stability", action="store_true", help="skip the coupling-stability check")
-    ap.add_argument("--lumped-stability", action="store_true",
-                    help="also run lumped_mass at dt/2 in the stability check (costly)")
     a = ap.parse_args(argv)
 
     out = Path(a.out)
@@ -136,55 +156,66 @@ def main(argv=None):
 
     runs = {}
     for model in ("equivalent", "lumped_mass"):
-        r = masters.run_python(str(fmu), model, "delayed", a.dt, a.duration, case)
-        runs["python", model] = r
-        print(f"python   {model:12s} wall {r['wall']:8.3f} s   x in [{r['x'].min():7.2f}, {r['x'].max():7.2f}] m")
-        r = masters.run_cosim(str(fmu), str(vessel_fmu), model, "delayed", a.dt, a.duration)
-        runs["libcosim", model] = r
-        print(f"libcosim {model:12s} wall {r['wall']:8.3f} s   x in [{r['x'].min():7.2f}, {r['x'].max():7.2f}] m")
+        runs["python", model] = masters.run_python(str(fmu), model, "delayed", a.dt, a.duration, case)
+        runs["libcosim", model] = masters.run_cosim(str(fmu), str(vessel_fmu), model, "delayed", a.dt, a.duration)
+        # the Python master reading Fx as libcosim does (right after doStep): reproduces libcosim
+        runs["python-stale", model] = masters.run_python(str(fmu), model, "delayed", a.dt, a.duration, case, read="stale")
+    for key, r in runs.items():
+        print(f"{key[0]:12s} {key[1]:12s} wall {r['wall']:7.3f} s   x in [{r['x'].min():7.2f}, {r['x'].max():7.2f}] m   "
+              f"work of the mooring {work(r) / 1e6:8.2f} MJ")
     for (master, model), r in runs.items():
         write_csv(out / f"{master}-{model}.csv", r)
 
     res = dict(fmu=str(fmu), standin=a.standin, case=case.as_dict(), dt=a.dt, duration=a.duration, a4=a4,
                loop_gain=abs(a4) / mass, excitation=vc.stats(case, vc.components(case), a.duration),
-               runs=[summary(r) for r in runs.values()], models={}, masters={}, stability={})
+               runs={f"{k[0]}/{k[1]}": dict(summary(r), work_J=work(r)) for k, r in runs.items()},
+               models={}, masters={}, stability={})
     print("\nlumped_mass vs equivalent (surge x; Fx):")
     for master in ("python", "libcosim"):
         eq, lm = runs[master, "equivalent"], runs[master, "lumped_mass"]
         cx = masters.compare(eq, lm, "x")
         cf = masters.compare(eq, lm, "Fx")
         speed = lm["wall"] / eq["wall"]
-        res["models"][master] = dict(x=cx, Fx=cf, wall_equivalent_s=eq["wall"], wall_lumped_s=lm["wall"], speedup=speed)
+        d = dict(x=cx, Fx=cf, wall_equivalent_s=eq["wall"], wall_lumped_s=lm["wall"], speedup=speed)
         print(f"  {master:8s}: x RMS diff {cx['rms_diff']:.4g} m (x RMS {cx['rms_ref']:.4g} m), peak diff {cx['peak_diff']:.4g} m, "
-              f"peak |x| {cx['peak1']:.4g} / {cx['peak2']:.4g} m; Fx RMS diff {cf['rms_diff'] / 1e3:.4g} kN, peak diff {cf['peak_diff'] / 1e3:.4g} kN; "
-              f"wall {eq['wall']:.3f} s vs {lm['wall']:.3f} s: speed-up {speed:.3g}x")
-    print("python master vs libcosim (same model):")
+              f"peak |x| {cx['peak1']:.4g} / {cx['peak2']:.4g} m; Fx RMS diff {cf['rms_diff'] / 1e3:.4g} kN, peak diff {cf['peak_diff'] / 1e3:.4g} kN")
+        print(f"            wall {eq['wall']:.3f} s vs {lm['wall']:.3f} s: speed-up {speed:.3g}x")
+        if "wall_simulate" in eq:
+            d.update(simulate_equivalent_s=eq["wall_simulate"], simulate_lumped_s=lm["wall_simulate"],
+                     speedup_simulate=lm["wall_simulate"] / eq["wall_simulate"])
+            print(f"            simulate_until alone (no FMU loading): {eq['wall_simulate']:.3f} s vs {lm['wall_simulate']:.3f} s: "
+                  f"speed-up {lm['wall_simulate'] / eq['wall_simulate']:.3g}x")
+        if "wall_dostep" in eq:
+            d.update(dostep_equivalent_s=eq["wall_dostep"], dostep_lumped_s=lm["wall_dostep"],
+                     speedup_dostep=lm["wall_dostep"] / eq["wall_dostep"])
+            print(f"            time inside Mooring.fmu's doStep: {eq['wall_dostep']:.3f} s vs {lm['wall_dostep']:.3f} s: "
+                  f"speed-up {lm['wall_dostep'] / eq['wall_dostep']:.3g}x")
+        res["models"][master] = d
+    print("masters (surge x peak difference):")
     for model in ("equivalent", "lumped_mass"):
-        c = masters.compare(runs["python", model], runs["libcosim", model], "x")
-        res["masters"][model] = c
-        print(f"  {model:12s}: x peak diff {c['peak_diff']:.3g} m")
+        c1 = masters.compare(runs["python-stale", model], runs["libcosim", model], "x")
+        c2 = masters.compare(runs["python", model], runs["libcosim", model], "x")
+        res["masters"][model] = dict(libcosim_vs_python_stale=c1, libcosim_vs_python=c2)
+        print(f"  {model:12s}: libcosim vs Python master reading as libcosim {c1['peak_diff']:.3g} m; "
+              f"libcosim vs Python master {c2['peak_diff']:.4g} m")
 
     if not a.no_stability:
-        print("coupling stability (equivalent model, Python master; vs delayed at dt):")
-        base = runs["python", "equivalent"]
-        variants = [("delayed", a.dt / 2), ("delayed", 2 * a.dt), ("estimate", a.dt)]
+        print("coupling stability (Python master; vs the same model at dt):")
+        variants = [("lumped_mass", "delayed", a.dt / 2), ("lumped_mass", "delayed", 2 * a.dt),
+                    ("equivalent", "delayed", a.dt / 2), ("equivalent", "delayed", 2 * a.dt), ("equivalent", "estimate", a.dt)]
         if "a4" in info.start:
-            variants.insert(0, ("mass", a.dt))
-        for loop, h in variants:
-            r = masters.run_python(str(fmu), "equivalent", loop, h, a.duration, case)
-            c = masters.compare(base, r, "x")
-            res["stability"][f"equivalent/{loop}/dt={h:g}"] = c
-            print(f"  {loop:8s} dt = {h:5g} s: x peak diff {c['peak_diff']:.3g} m, RMS diff {c['rms_diff']:.3g} m, max |x| {c['peak2']:.4g} m")
+            variants.append(("equivalent", "mass", a.dt))
+        for model, loop, h in variants:
+            r = masters.run_python(str(fmu), model, loop, h, a.duration, case)
+            c = masters.compare(runs["python", model], r, "x")
+            res["stability"][f"{model}/{loop}/dt={h:g}"] = dict(c, work_J=work(r))
+            print(f"  {model:12s} {loop:8s} dt = {h:5g} s: x peak diff {c['peak_diff']:.3g} m, RMS diff {c['rms_diff']:.3g} m, "
+                  f"max |x| {c['peak2']:.4g} m, work {work(r) / 1e6:.2f} MJ")
         lv = light_vessel_check(str(fmu), a4, a.dt)
         if lv:
             res["stability"]["light_vessel"] = lv
-            print(f"  light vessel (M + A11 = {lv['mass']:.3g} kg = a4 / {lv['ratio_inv']:.3g}): delayed -> {lv['delayed']}; "
-                  f"mass -> {lv['mass_loop']}")
-        if a.lumped_stability:
-            r = masters.run_python(str(fmu), "lumped_mass", "delayed", a.dt / 2, a.duration, case)
-            c = masters.compare(runs["python", "lumped_mass"], r, "x")
-            res["stability"][f"lumped_mass/delayed/dt={a.dt / 2:g}"] = c
-            print(f"  lumped_mass delayed dt = {a.dt / 2:g} s: x peak diff {c['peak_diff']:.3g} m, wall {r['wall']:.2f} s")
+            for k, v in lv.items():
+                print(f"  light vessel, mass |a4| / gain, {k}: {v}")
 
     title = (f"Moored vessel (M = {case.M:.3g} kg, Hs = {case.Hs} m, Tp = {case.Tp} s), {fmu.name}, "
              f"dt = {a.dt} s" + ("  [STAND-IN mooring FMU]" if a.standin else ""))

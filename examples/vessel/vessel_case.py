@@ -134,20 +134,22 @@ class VesselRK4:
     def accel(self, v, fx, fe):
         return (fe - self.c.B * v + fx) / self.mass
 
-    def step(self, h, fx, f0, fm, f1):
-        """Advance by h with excitation f0, fm, f1 at t, t + h/2, t + h; returns the end-of-step
-        acceleration (with the held fx)."""
+    def step(self, h, fx, f0, fm, f1, dfx=0.0):
+        """Advance by h with excitation f0, fm, f1 at t, t + h/2, t + h and the mooring force
+        fx + dfx s / h (s the time into the step: dfx = 0 holds fx, dfx = fx - fx_previous
+        extrapolates it linearly); returns the end-of-step acceleration."""
         x, v = self.x, self.v
+        fxm, fx1 = fx + 0.5 * dfx, fx + dfx
         k1x, k1v = v, self.accel(v, fx, f0)
         k2x = v + 0.5 * h * k1v
-        k2v = self.accel(k2x, fx, fm)
+        k2v = self.accel(k2x, fxm, fm)
         k3x = v + 0.5 * h * k2v
-        k3v = self.accel(k3x, fx, fm)
+        k3v = self.accel(k3x, fxm, fm)
         k4x = v + h * k3v
-        k4v = self.accel(k4x, fx, f1)
+        k4v = self.accel(k4x, fx1, f1)
         self.x = x + h / 6.0 * (k1x + 2 * k2x + 2 * k3x + k4x)
         self.v = v + h / 6.0 * (k1v + 2 * k2v + 2 * k3v + k4v)
-        return self.accel(self.v, fx, f1)
+        return self.accel(self.v, fx1, f1)
 
 
 def stats(case: Case, comp: Components, duration: float = 1800.0) -> dict:
