@@ -5,9 +5,12 @@ is integrated with the mooring force Fx(t_n) held, while Mooring.fmu advances fr
 motion x(t_n), v(t_n), a(t_n); then Fx(t_n + h) is exchanged.
 
 * `run_python`: fmpy's low-level FMU2Slave for Mooring.fmu, the vessel's surge equation in
-  Python (vessel_case.VesselRK4).
+  Python (vessel_case.VesselRK4). `read="fresh"` (default): Fx(t_n + h) is read after the
+  vessel's new motion has been set as the FMU's inputs (Fx is a feedthrough output: a function of
+  the inputs and the state). `read="stale"`: read right after doStep, as libcosim does.
 * `run_cosim`: libcosim (libcosimpy), two FMUs, Vessel.fmu (build_fmus.py) and Mooring.fmu,
-  connected x, v (, a) -> Mooring.fmu, Fx -> Vessel.fmu.
+  connected x, v (, a) -> Mooring.fmu, Fx -> Vessel.fmu. libcosim reads outputs right after
+  fmi2DoStep, before the next inputs are set (the same as `read="stale"`).
 
 Loop handling (`loop`, see README.md):
 * `delayed` (default): a(t_n) fed to Mooring.fmu is the vessel's acceleration at the

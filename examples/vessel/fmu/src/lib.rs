@@ -14,7 +14,7 @@
 //! No dependency; FMI types declared here. Errors are reported on stderr and as fmi2Error.
 
 use std::ffi::{c_char, c_int, c_uint, c_void, CStr};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 type Status = c_int;
 const OK: Status = 0;
@@ -24,9 +24,10 @@ const ERROR: Status = 3;
 // Resources
 
 /// The lines of a resource CSV file, split on commas, comments (`#`) and blanks skipped.
-fn read_rows(dir: &PathBuf, name: &str) -> Result<Vec<Vec<String>>, String> {
+fn read_rows(dir: &Path, name: &str) -> Result<Vec<Vec<String>>, String> {
     let p = dir.join(name);
-    let text = std::fs::read_to_string(&p).map_err(|e| format!("cannot read {}: {e}", p.display()))?;
+    let text =
+        std::fs::read_to_string(&p).map_err(|e| format!("cannot read {}: {e}", p.display()))?;
     Ok(text
         .lines()
         .map(str::trim)
@@ -162,13 +163,15 @@ struct Vessel {
 }
 
 impl Vessel {
-    fn new(dir: &PathBuf) -> Result<Vessel, String> {
+    fn new(dir: &Path) -> Result<Vessel, String> {
         let mut exc = Excitation::default();
         let mut d = [1e8, 5e6, 1e5, 0.0, 0.0, 0.0, 1.0];
         for row in read_rows(dir, "vessel.csv")? {
             match row[0].as_str() {
                 "wf" => exc.wf.push((num(&row[1])?, num(&row[2])?, num(&row[3])?)),
-                "drift" => exc.drift.push((num(&row[1])?, num(&row[2])?, num(&row[3])?)),
+                "drift" => exc
+                    .drift
+                    .push((num(&row[1])?, num(&row[2])?, num(&row[3])?)),
                 "ramp" => exc.ramp = num(&row[1])?,
                 "param" => {
                     let i = ["M", "A11", "B", "m_extra", "x0", "v0", "excitation_scale"]
@@ -257,7 +260,7 @@ impl Model for Vessel {
         self.t = t0;
     }
     fn exit_initialization(&mut self) -> Result<(), String> {
-        if !(self.mass() > 0.0) {
+        if self.mass().is_nan() || self.mass() <= 0.0 {
             return Err(format!("total mass must be positive, got {}", self.mass()));
         }
         self.x = self.x0;
@@ -267,7 +270,7 @@ impl Model for Vessel {
         Ok(())
     }
     fn do_step(&mut self, t: f64, h: f64) -> Result<(), String> {
-        if !(h > 0.0) {
+        if h.is_nan() || h <= 0.0 {
             return Err(format!("step must be positive, got {h}"));
         }
         let fx = self.fx_in;
@@ -334,7 +337,7 @@ struct StandIn {
 }
 
 impl StandIn {
-    fn new(dir: &PathBuf) -> Result<StandIn, String> {
+    fn new(dir: &Path) -> Result<StandIn, String> {
         let mut table = Vec::new();
         let mut coef0 = [0.0; 5];
         let mut tau = 2.0;
@@ -528,7 +531,12 @@ pub extern "C" fn fmi2GetVersion() -> *const c_char {
 }
 
 #[no_mangle]
-pub extern "C" fn fmi2SetDebugLogging(_c: *mut c_void, _on: c_int, _n: usize, _cats: *const *const c_char) -> Status {
+pub extern "C" fn fmi2SetDebugLogging(
+    _c: *mut c_void,
+    _on: c_int,
+    _n: usize,
+    _cats: *const *const c_char,
+) -> Status {
     OK
 }
 
@@ -579,7 +587,14 @@ pub unsafe extern "C" fn fmi2FreeInstance(c: *mut c_void) {
 /// # Safety
 /// FMI 2.0 calling convention.
 #[no_mangle]
-pub unsafe extern "C" fn fmi2SetupExperiment(c: *mut c_void, _tol_def: c_int, _tol: f64, t0: f64, _stop_def: c_int, _stop: f64) -> Status {
+pub unsafe extern "C" fn fmi2SetupExperiment(
+    c: *mut c_void,
+    _tol_def: c_int,
+    _tol: f64,
+    t0: f64,
+    _stop_def: c_int,
+    _stop: f64,
+) -> Status {
     match inst(c) {
         Some(i) => {
             i.model.setup(t0);
@@ -634,7 +649,12 @@ macro_rules! getset {
         /// # Safety
         /// FMI 2.0 calling convention.
         #[no_mangle]
-        pub unsafe extern "C" fn $get(c: *mut c_void, vr: *const c_uint, n: usize, out: *mut $t) -> Status {
+        pub unsafe extern "C" fn $get(
+            c: *mut c_void,
+            vr: *const c_uint,
+            n: usize,
+            out: *mut $t,
+        ) -> Status {
             let Some(i) = inst(c) else { return ERROR };
             if n == 0 {
                 return OK;
@@ -652,7 +672,12 @@ macro_rules! getset {
         /// # Safety
         /// FMI 2.0 calling convention.
         #[no_mangle]
-        pub unsafe extern "C" fn $set(c: *mut c_void, vr: *const c_uint, n: usize, val: *const $t) -> Status {
+        pub unsafe extern "C" fn $set(
+            c: *mut c_void,
+            vr: *const c_uint,
+            n: usize,
+            val: *const $t,
+        ) -> Status {
             let Some(i) = inst(c) else { return ERROR };
             if n == 0 {
                 return OK;
@@ -669,14 +694,43 @@ macro_rules! getset {
     };
 }
 
-getset!(fmi2GetReal, fmi2SetReal, f64, get_real, set_real, |v| v, |v| v);
-getset!(fmi2GetInteger, fmi2SetInteger, c_int, get_integer, set_integer, |v| v, |v| v);
-getset!(fmi2GetBoolean, fmi2SetBoolean, c_int, get_boolean, set_boolean, |v: bool| v as c_int, |v: c_int| v != 0);
+getset!(
+    fmi2GetReal,
+    fmi2SetReal,
+    f64,
+    get_real,
+    set_real,
+    |v| v,
+    |v| v
+);
+getset!(
+    fmi2GetInteger,
+    fmi2SetInteger,
+    c_int,
+    get_integer,
+    set_integer,
+    |v| v,
+    |v| v
+);
+getset!(
+    fmi2GetBoolean,
+    fmi2SetBoolean,
+    c_int,
+    get_boolean,
+    set_boolean,
+    |v: bool| v as c_int,
+    |v: c_int| v != 0
+);
 
 /// # Safety
 /// FMI 2.0 calling convention.
 #[no_mangle]
-pub unsafe extern "C" fn fmi2GetString(c: *mut c_void, _vr: *const c_uint, n: usize, _out: *mut *const c_char) -> Status {
+pub unsafe extern "C" fn fmi2GetString(
+    c: *mut c_void,
+    _vr: *const c_uint,
+    n: usize,
+    _out: *mut *const c_char,
+) -> Status {
     if c.is_null() || n > 0 {
         ERROR
     } else {
@@ -687,7 +741,12 @@ pub unsafe extern "C" fn fmi2GetString(c: *mut c_void, _vr: *const c_uint, n: us
 /// # Safety
 /// FMI 2.0 calling convention.
 #[no_mangle]
-pub unsafe extern "C" fn fmi2SetString(c: *mut c_void, _vr: *const c_uint, n: usize, _v: *const *const c_char) -> Status {
+pub unsafe extern "C" fn fmi2SetString(
+    c: *mut c_void,
+    _vr: *const c_uint,
+    n: usize,
+    _v: *const *const c_char,
+) -> Status {
     if c.is_null() || n > 0 {
         ERROR
     } else {
@@ -725,15 +784,29 @@ pub extern "C" fn fmi2FreeFMUstate(_c: *mut c_void, _s: *mut *mut c_void) -> Sta
     ERROR
 }
 #[no_mangle]
-pub extern "C" fn fmi2SerializedFMUstateSize(_c: *mut c_void, _s: *mut c_void, _n: *mut usize) -> Status {
+pub extern "C" fn fmi2SerializedFMUstateSize(
+    _c: *mut c_void,
+    _s: *mut c_void,
+    _n: *mut usize,
+) -> Status {
     ERROR
 }
 #[no_mangle]
-pub extern "C" fn fmi2SerializeFMUstate(_c: *mut c_void, _s: *mut c_void, _b: *mut c_char, _n: usize) -> Status {
+pub extern "C" fn fmi2SerializeFMUstate(
+    _c: *mut c_void,
+    _s: *mut c_void,
+    _b: *mut c_char,
+    _n: usize,
+) -> Status {
     ERROR
 }
 #[no_mangle]
-pub extern "C" fn fmi2DeSerializeFMUstate(_c: *mut c_void, _b: *const c_char, _n: usize, _s: *mut *mut c_void) -> Status {
+pub extern "C" fn fmi2DeSerializeFMUstate(
+    _c: *mut c_void,
+    _b: *const c_char,
+    _n: usize,
+    _s: *mut *mut c_void,
+) -> Status {
     ERROR
 }
 #[no_mangle]
@@ -749,11 +822,23 @@ pub extern "C" fn fmi2GetDirectionalDerivative(
     ERROR
 }
 #[no_mangle]
-pub extern "C" fn fmi2SetRealInputDerivatives(_c: *mut c_void, _vr: *const c_uint, _n: usize, _o: *const c_int, _v: *const f64) -> Status {
+pub extern "C" fn fmi2SetRealInputDerivatives(
+    _c: *mut c_void,
+    _vr: *const c_uint,
+    _n: usize,
+    _o: *const c_int,
+    _v: *const f64,
+) -> Status {
     ERROR
 }
 #[no_mangle]
-pub extern "C" fn fmi2GetRealOutputDerivatives(_c: *mut c_void, _vr: *const c_uint, _n: usize, _o: *const c_int, _v: *mut f64) -> Status {
+pub extern "C" fn fmi2GetRealOutputDerivatives(
+    _c: *mut c_void,
+    _vr: *const c_uint,
+    _n: usize,
+    _o: *const c_int,
+    _v: *mut f64,
+) -> Status {
     ERROR
 }
 #[no_mangle]
@@ -773,6 +858,10 @@ pub extern "C" fn fmi2GetBooleanStatus(_c: *mut c_void, _k: c_int, _v: *mut c_in
     ERROR
 }
 #[no_mangle]
-pub extern "C" fn fmi2GetStringStatus(_c: *mut c_void, _k: c_int, _v: *mut *const c_char) -> Status {
+pub extern "C" fn fmi2GetStringStatus(
+    _c: *mut c_void,
+    _k: c_int,
+    _v: *mut *const c_char,
+) -> Status {
     ERROR
 }
