@@ -1,6 +1,6 @@
 """A moored vessel in co-simulation with Mooring.fmu: both masters, both models.
 
-    examples/vessel/run.sh [--duration S] [--dt H] [--fmu PATH] [--standin] [--out DIR]
+    examples/vessel/run.sh [--duration S] [--dt H] [--fmu PATH] [--standin] [--out DIR] [--repeat N]
 
 Builds Vessel.fmu (build_fmus.py), then runs the same case with model = equivalent and
 model = lumped_mass through
@@ -132,7 +132,10 @@ def main(argv=None):
     ap.add_argument("--standin", action="store_true", help="build and use MooringStandIn.fmu (placeholder)")
     ap.add_argument("--out", default=str(ROOT / "target" / "vessel"), help="output directory")
     ap.add_argument("--no-stability", action="store_true", help="skip the coupling-stability check")
+    ap.add_argument("--repeat", type=int, default=3, help="repetitions of the main runs; wall times are the minimum (default 3)")
     a = ap.parse_args(argv)
+    if a.repeat < 1:
+        ap.error("--repeat must be at least 1")
 
     out = Path(a.out)
     out.mkdir(parents=True, exist_ok=True)
@@ -155,9 +158,21 @@ def main(argv=None):
     print(f"loop gain of the delayed acceleration |a4| / (M + A11) = {abs(a4) / mass:.3g} (stable below 1)")
 
     runs = {}
+    timing_keys = ("wall", "wall_dostep", "wall_simulate")
+    for rep in range(a.repeat):
+        # wall times: the minimum over the repetitions (the machine is shared); the runs are
+        # deterministic, so every repetition gives the same time series
+        for model in ("equivalent", "lumped_mass"):
+            for key, fn in ((("python", model), lambda: masters.run_python(str(fmu), model, "delayed", a.dt, a.duration, case)),
+                            (("libcosim", model), lambda: masters.run_cosim(str(fmu), str(vessel_fmu), model, "delayed", a.dt, a.duration))):
+                r = fn()
+                if key in runs:
+                    for k in timing_keys:
+                        if k in r:
+                            runs[key][k] = min(runs[key][k], r[k])
+                else:
+                    runs[key] = r
     for model in ("equivalent", "lumped_mass"):
-        runs["python", model] = masters.run_python(str(fmu), model, "delayed", a.dt, a.duration, case)
-        runs["libcosim", model] = masters.run_cosim(str(fmu), str(vessel_fmu), model, "delayed", a.dt, a.duration)
         # the Python master reading Fx as libcosim does (right after doStep): reproduces libcosim
         runs["python-stale", model] = masters.run_python(str(fmu), model, "delayed", a.dt, a.duration, case, read="stale")
     for key, r in runs.items():

@@ -34,8 +34,11 @@ TOL_MODELS_PEAK = 2.0  # m
 # The two masters integrate the same discrete coupled system: round-off only.
 TOL_MASTERS = 1e-6  # m
 # Halving the communication step (measured 0.003 m for both models), the other loop
-# handlings (0.006 m), libcosim vs the Python master for the equivalent model.
+# handlings (0.006 m).
 TOL_STEP = 0.05  # m
+# libcosim (reads Fx right after doStep, i.e. the end-of-step force) vs the Python master (sets
+# the new inputs first): measured 2.4e-4 m (equivalent), 1.4e-5 m (lumped_mass).
+TOL_LIBCOSIM = 1e-3  # m
 
 
 @pytest.fixture(scope="module")
@@ -80,10 +83,8 @@ def test_run_completes_and_is_bounded(runs, master, model):
     # the vessel moves (the excitation reaches it) and stays within the case's envelope
     assert np.ptp(r["x"]) > 1.0
     assert np.max(np.abs(r["x"])) < 40.0
-    # the mooring restores: Fx is strongly anti-correlated with the offset (not asserted for
-    # libcosim + lumped_mass, whose Fx is distorted by the known defect: see the xfail below)
-    if (master, model) != ("libcosim", "lumped_mass"):
-        assert np.corrcoef(r["x"], r["Fx"])[0, 1] < -0.8
+    # the mooring restores: Fx is strongly anti-correlated with the offset
+    assert np.corrcoef(r["x"], r["Fx"])[0, 1] < -0.8
     assert r["wall"] > 0
 
 
@@ -95,17 +96,12 @@ def test_libcosim_reproduces_the_python_master(runs, model):
     assert c["peak_diff"] < TOL_MASTERS, f"{model}: Python master and libcosim differ by {c['peak_diff']:.3g} m"
 
 
-def test_libcosim_equivalent_close_to_python(runs):
-    """For the memoryless equivalent model, reading Fx before the new inputs is a one-step lag."""
-    c = masters.compare(runs["python", "equivalent"], runs["libcosim", "equivalent"], "x")
-    assert c["peak_diff"] < TOL_STEP, f"equivalent: libcosim and the Python master differ by {c['peak_diff']:.3g} m"
-
-
-@pytest.mark.xfail(strict=True, reason="Mooring.fmu evaluates Fx after fmi2DoStep at the step-start inputs while the "
-                   "lumped lines are at the step end; libcosim reads it there (README, 'libcosim and the lumped-mass model')")
-def test_libcosim_lumped_close_to_python(runs):
-    c = masters.compare(runs["python", "lumped_mass"], runs["libcosim", "lumped_mass"], "x")
-    assert c["peak_diff"] < TOL_STEP, f"lumped_mass: libcosim and the Python master differ by {c['peak_diff']:.3g} m"
+@pytest.mark.parametrize("model", ["equivalent", "lumped_mass"])
+def test_libcosim_close_to_python(runs, model):
+    """libcosim reads Fx right after doStep: Mooring.fmu must then give the end-of-step force
+    (fmi 235af09; before it, the lumped-mass run injected energy and diverged, README)."""
+    c = masters.compare(runs["python", model], runs["libcosim", model], "x")
+    assert c["peak_diff"] < TOL_LIBCOSIM, f"{model}: libcosim and the Python master differ by {c['peak_diff']:.3g} m"
 
 
 def test_models_agree(runs):
@@ -114,12 +110,13 @@ def test_models_agree(runs):
     assert c["peak_diff"] < TOL_MODELS_PEAK, f"surge peak difference {c['peak_diff']:.4g} m >= {TOL_MODELS_PEAK} m"
 
 
+@pytest.mark.parametrize("master", ["python", "libcosim"])
 @pytest.mark.parametrize("model", ["equivalent", "lumped_mass"])
-def test_mooring_dissipates(runs, model):
-    """A passive mooring only takes energy from the vessel (Python master)."""
+def test_mooring_dissipates(runs, master, model):
+    """A passive mooring only takes energy from the vessel."""
     import run
 
-    assert run.work(runs["python", model]) < 0.0
+    assert run.work(runs[master, model]) < 0.0
 
 
 def test_models_comparison_can_fail(mooring_fmu, runs):
