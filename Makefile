@@ -7,7 +7,7 @@ FMU := target/fmu/Mooring.fmu
 export MOORING_FMU := $(CURDIR)/$(FMU)
 export MOORING_BIN := $(CURDIR)/target/release/mooring
 
-.PHONY: setup fmu fmu-package test lint bench
+.PHONY: setup fmu fmu-package test lint bench vessel
 
 setup:
 	@tools/setup.sh
@@ -36,3 +36,7 @@ test: setup lint fmu-package
 ## Cost of one fmi2SetReal + fmi2DoStep + fmi2GetReal cycle in each mode.
 bench:
 	$(CARGO) bench --bench fmi_cycle
+
+## The moored-vessel co-simulation example (examples/vessel/README.md).
+vessel: fmu-package
+	examples/vessel/run.sh
