@@ -87,8 +87,10 @@ pub struct CoefficientFile {
     pub coefficients: Vec<f64>,
     /// Always [`SIGN_CONVENTION`] (free text for the reader).
     pub sign_convention: String,
-    /// The mooring system identified.
-    pub system: SystemConfig,
+    /// The mooring system identified; absent for a fit of a record of unknown origin
+    /// (`mooring identify --data` without `--system`, e.g. another cable code's run).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub system: Option<SystemConfig>,
     /// The identification signal.
     pub signal: SignalRecord,
     /// The fit report.
@@ -120,7 +122,7 @@ impl CoefficientFile {
     pub fn from_fit(
         fit: &Fit,
         order: u8,
-        system: SystemConfig,
+        system: Option<SystemConfig>,
         signal: SignalRecord,
     ) -> CoefficientFile {
         CoefficientFile {
@@ -247,7 +249,9 @@ impl CoefficientFile {
                 self.names[i], self.coefficients[i]
             ));
         }
-        self.system.validate().map_err(|e| format!("system: {e}"))?;
+        if let Some(system) = &self.system {
+            system.validate().map_err(|e| format!("system: {e}"))?;
+        }
         Ok(())
     }
 

@@ -266,7 +266,7 @@ fn sample_file() -> CoefficientFile {
     CoefficientFile::from_fit(
         &f,
         5,
-        slack(),
+        Some(slack()),
         SignalRecord::Generated {
             description: signal.describe(),
             signal,
@@ -441,6 +441,38 @@ fn cli_identify_data_round_trip_and_bad_input() {
     for n in 0..13 {
         assert!((file.coefficients[n] - c[n]).abs() < 4.5 * file.fit.standard_errors[n]);
     }
+    assert!(file.system.is_some());
+    // Without --system (a record of another cable code): the same fit, no system recorded,
+    // and `predict` asks for one.
+    let bare = dir.path().join("bare.json");
+    let run = std::process::Command::new(env!("CARGO_BIN_EXE_mooring"))
+        .args(["identify", "--data"])
+        .arg(&data)
+        .arg("-o")
+        .arg(&bare)
+        .output()
+        .unwrap();
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let bare_file = CoefficientFile::from_file(&bare).unwrap();
+    assert!(bare_file.system.is_none());
+    assert_eq!(bare_file.coefficients, file.coefficients);
+    let run = std::process::Command::new(env!("CARGO_BIN_EXE_mooring"))
+        .args(["predict", "--coefficients"])
+        .arg(&bare)
+        .arg("--motion")
+        .arg(&data)
+        .output()
+        .unwrap();
+    assert!(!run.status.success());
+    let err = String::from_utf8_lossy(&run.stderr);
+    assert!(
+        err.contains("bare.json") && err.contains("--system"),
+        "{err}"
+    );
     // A broken CSV: non-zero exit, the file and line named.
     std::fs::write(&data, "t,x,v,a,R\n0,0,0,0,0\n0.05,0,oops,0,0\n").unwrap();
     let run = std::process::Command::new(env!("CARGO_BIN_EXE_mooring"))
@@ -523,7 +555,7 @@ fn predict_cli_runs_both_models_and_refuses_bad_files() {
     let file = CoefficientFile::from_fit(
         &f,
         3,
-        slack(),
+        Some(slack()),
         SignalRecord::Generated {
             description: signal.describe(),
             signal,

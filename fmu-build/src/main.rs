@@ -115,7 +115,7 @@ fn identify(system: &SystemConfig, a: &Args) -> Result<CoefficientFile> {
     Ok(CoefficientFile::from_fit(
         &f,
         a.order,
-        system.clone(),
+        Some(system.clone()),
         record,
     ))
 }
@@ -143,14 +143,21 @@ fn run(a: Args) -> Result<()> {
     let coefficients = match &a.coefficients {
         Some(p) => {
             let c = CoefficientFile::from_file(p)?;
-            if c.system != system {
-                bail!(
+            match &c.system {
+                Some(identified) if *identified != system => bail!(
                     "{} was identified for the system `{}`, which differs from {} (`{}`)",
                     p.display(),
-                    c.system.name,
+                    identified.name,
                     a.system.display(),
                     system.name
-                );
+                ),
+                Some(_) => {}
+                None => eprintln!(
+                    "fmu-build: note: {} records no system (fitted to a record of unknown \
+                     origin); packaging it with {}",
+                    p.display(),
+                    a.system.display()
+                ),
             }
             c
         }

@@ -18,9 +18,10 @@ use std::path::PathBuf;
 
 #[derive(clap::Args)]
 pub struct Args {
-    /// System configuration (JSON), recorded in the coefficient file.
-    #[arg(long)]
-    system: PathBuf,
+    /// System configuration (JSON), recorded in the coefficient file. Required unless
+    /// `--data` is given (a record of unknown origin is identified without one).
+    #[arg(long, required_unless_present = "data")]
+    system: Option<PathBuf>,
     /// Fit this `t,x,v,a,R` CSV (SI units) instead of simulating.
     #[arg(long)]
     data: Option<PathBuf>,
@@ -183,16 +184,25 @@ pub fn fit_dataset(data: &Dataset, order: u8, prune: Option<f64>) -> Result<Fit>
 }
 
 pub fn run(a: Args) -> Result<()> {
-    let mut cfg = SystemConfig::from_file(&a.system)?;
-    if let Some(n) = a.segments {
-        cfg = cfg.with_segments(n);
-        cfg.validate().map_err(|mut e| {
-            e.file = Some(a.system.clone());
-            anyhow::anyhow!("with --segments {n}: {e}")
-        })?;
-    }
+    let cfg = match &a.system {
+        Some(path) => {
+            let mut cfg = SystemConfig::from_file(path)?;
+            if let Some(n) = a.segments {
+                cfg = cfg.with_segments(n);
+                cfg.validate().map_err(|mut e| {
+                    e.file = Some(path.clone());
+                    anyhow::anyhow!("with --segments {n}: {e}")
+                })?;
+            }
+            Some((path.clone(), cfg))
+        }
+        None => None,
+    };
     let Some(data_path) = &a.data else {
-        return run_simulated(&a, cfg);
+        let Some((path, cfg)) = cfg else {
+            bail!("--system is required unless --data is given");
+        };
+        return run_simulated(&a, &path, cfg);
     };
     let data = Dataset::read_csv(data_path).map_err(anyhow::Error::msg)?;
     let start = a.fit_start.unwrap_or(data.t[0]);
@@ -210,14 +220,14 @@ pub fn run(a: Args) -> Result<()> {
     };
     write_psd(a.psd.as_deref(), &f, &kept)
         .map_err(|e| anyhow::anyhow!("{}: {e}", data_path.display()))?;
-    let file = CoefficientFile::from_fit(&f, a.order, cfg, record);
+    let file = CoefficientFile::from_fit(&f, a.order, cfg.map(|(_, c)| c), record);
     super::output::write_text(Some(&a.output), &file.to_json_string())?;
     print!("{}", fit_table(&f));
     println!("wrote {}", a.output.display());
     Ok(())
 }
 
-fn run_simulated(a: &Args, cfg: SystemConfig) -> Result<()> {
+fn run_simulated(a: &Args, system: &std::path::Path, cfg: SystemConfig) -> Result<()> {
     let Some(terms) = odd_terms(a.order).filter(|_| a.order == 3 || a.order == 5) else {
         bail!("--order must be 3 or 5, got {}", a.order);
     };
@@ -243,7 +253,7 @@ fn run_simulated(a: &Args, cfg: SystemConfig) -> Result<()> {
     }
     eprintln!(
         "identify: {} under {}; {} s simulated, fit on [{}, {}) s every {} s",
-        a.system.display(),
+        system.display(),
         setup.signal.describe(),
         setup.fit_end,
         setup.fit_start,
@@ -258,7 +268,7 @@ fn run_simulated(a: &Args, cfg: SystemConfig) -> Result<()> {
     };
     let started = std::time::Instant::now();
     let (f, all) = identify_system(&cfg, &setup, &terms, a.prune, &progress)
-        .map_err(|e| anyhow::anyhow!("{}: {e}", a.system.display()))?;
+        .map_err(|e| anyhow::anyhow!("{}: {e}", system.display()))?;
     if let Some(b) = &bar {
         b.finish_and_clear();
     }
@@ -283,7 +293,7 @@ fn run_simulated(a: &Args, cfg: SystemConfig) -> Result<()> {
         fit_start: setup.fit_start,
         fit_end: setup.fit_end,
     };
-    let file = CoefficientFile::from_fit(&f, a.order, cfg, record);
+    let file = CoefficientFile::from_fit(&f, a.order, Some(cfg), record);
     super::output::write_text(Some(&a.output), &file.to_json_string())?;
     print!("{}", fit_table(&f));
     println!("wrote {}", a.output.display());

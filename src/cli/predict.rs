@@ -42,7 +42,12 @@ pub fn run(a: Args) -> Result<()> {
     let file = CoefficientFile::from_file(&a.coefficients)?;
     let cfg = match &a.system {
         Some(p) => SystemConfig::from_file(p)?,
-        None => file.system.clone(),
+        None => file.system.clone().ok_or_else(|| {
+            anyhow::anyhow!(
+                "{} records no system (it was fitted to a record of unknown origin): give --system",
+                a.coefficients.display()
+            )
+        })?,
     };
     let motion = MotionSeries::from_csv_file(&a.motion)?;
     if motion.len() < 2 {

@@ -39,11 +39,13 @@ impl MooringFactory {
             Some(std::path::Path::new("resources/coefficients.json")),
         )
         .map_err(|e| e.to_string())?;
-        if coeffs.system != system {
+        // A file fitted to a record of unknown origin carries no system; one that does must
+        // describe the packaged system.
+        if let Some(identified) = coeffs.system.as_ref().filter(|s| **s != system) {
             return Err(format!(
                 "resources/coefficients.json was identified for the system `{}`, which differs \
                  from resources/system.json (`{}`)",
-                coeffs.system.name, system.name
+                identified.name, system.name
             ));
         }
         Ok(MooringFactory {
