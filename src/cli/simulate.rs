@@ -33,9 +33,41 @@ pub struct Args {
     /// Integration time step [s] (overrides the configuration and the derived stable step).
     #[arg(long)]
     dt: Option<f64>,
+    /// Print timings to standard error: set-up (configuration, motion file, initial static
+    /// equilibrium), the time-stepping loop (`reaction`, tensions and `advance` of every
+    /// sample, CSV formatting excluded) and output, as CPU time of the process's main thread
+    /// (Linux `/proc/thread-self/schedstat`; wall time elsewhere) and wall time, plus the
+    /// integration step in use.
+    #[arg(long)]
+    timing: bool,
+}
+
+/// CPU time of the calling thread [s] (Linux), `None` where it cannot be read.
+fn thread_cpu_time() -> Option<f64> {
+    let s = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
+    let ns: f64 = s.split_whitespace().next()?.parse().ok()?;
+    Some(ns * 1e-9)
+}
+
+/// A point in time: thread CPU time (if available) and wall clock.
+struct Stamp(Option<f64>, std::time::Instant);
+
+impl Stamp {
+    fn now() -> Stamp {
+        Stamp(thread_cpu_time(), std::time::Instant::now())
+    }
+    /// `(cpu, wall)` [s] since `earlier` (cpu `NaN` when unavailable).
+    fn since(&self, earlier: &Stamp) -> (f64, f64) {
+        let cpu = match (self.0, earlier.0) {
+            (Some(b), Some(a)) => b - a,
+            _ => f64::NAN,
+        };
+        (cpu, (self.1 - earlier.1).as_secs_f64())
+    }
 }
 
 pub fn run(a: Args) -> Result<()> {
+    let t_start = Stamp::now();
     let mut cfg = SystemConfig::from_file(&a.system)?;
     if let Some(n) = a.segments {
         cfg = cfg.with_segments(n);
@@ -86,11 +118,10 @@ pub fn run(a: Args) -> Result<()> {
         ProgressBar::hidden()
     };
 
-    let mut out = String::from("t,x,v,a,R");
-    for name in &names {
-        write!(out, ",T_{name}")?;
-    }
-    out.push('\n');
+    // The loop records; the CSV is formatted afterwards (so that `--timing` can tell the
+    // model's cost from the formatting's).
+    let t_loop = Stamp::now();
+    let mut rows: Vec<(f64, Surge, f64, Vec<f64>)> = Vec::with_capacity(n);
     let tick = (n / 500).max(1);
     for i in 0..n {
         let now: Surge = motion.sample(i);
@@ -98,11 +129,7 @@ pub fn run(a: Args) -> Result<()> {
         let r = model
             .reaction(now)
             .with_context(|| format!("{}: at sample {} (t = {t} s)", a.motion.display(), i + 1))?;
-        write!(out, "{t},{},{},{},{}", now.x, now.v, now.a, r.newtons())?;
-        for tension in model.tensions_at(now) {
-            write!(out, ",{tension}")?;
-        }
-        out.push('\n');
+        rows.push((t, now, r.newtons(), model.tensions_at(now)));
         if i + 1 < n {
             model.advance(now, motion.t[i + 1] - t).with_context(|| {
                 format!(
@@ -118,5 +145,48 @@ pub fn run(a: Args) -> Result<()> {
         }
     }
     bar.finish_and_clear();
-    super::output::write_text(a.output.as_deref(), &out)
+    let t_out = Stamp::now();
+
+    let mut out = String::from("t,x,v,a,R");
+    for name in &names {
+        write!(out, ",T_{name}")?;
+    }
+    out.push('\n');
+    for (t, now, r, tensions) in &rows {
+        write!(out, "{t},{},{},{},{r}", now.x, now.v, now.a)?;
+        for tension in tensions {
+            write!(out, ",{tension}")?;
+        }
+        out.push('\n');
+    }
+    super::output::write_text(a.output.as_deref(), &out)?;
+    if a.timing {
+        let t_end = Stamp::now();
+        let (setup, stepping, output) = (
+            t_loop.since(&t_start),
+            t_out.since(&t_loop),
+            t_end.since(&t_out),
+        );
+        // The sub-step actually used on the (first) sample interval.
+        let dt = if n > 1 {
+            let h = motion.t[1] - motion.t[0];
+            h / (h / model.time_step()).ceil().max(1.0)
+        } else {
+            model.time_step()
+        };
+        let simulated = motion.t[n - 1] - motion.t[0];
+        eprintln!(
+            "timing: dt = {dt:.6e} s, {} segments/line, {simulated} s simulated; \
+             cpu [s]: setup {:.4}, stepping {:.4}, output {:.4}; \
+             wall [s]: setup {:.4}, stepping {:.4}, output {:.4}",
+            cfg.lines.first().map_or(0, |l| l.segments),
+            setup.0,
+            stepping.0,
+            output.0,
+            setup.1,
+            stepping.1,
+            output.1
+        );
+    }
+    Ok(())
 }
