@@ -3,7 +3,11 @@
 //! cost per simulated second, `cost ~ N^p` (least squares on log-log).
 //!
 //! `cargo bench --bench lumped` (criterion measures one simulated second per iteration; the
-//! summary after it times 200 simulated seconds per discretisation and prints the factors).
+//! summary after it times 200 simulated seconds per discretisation and prints, per segment
+//! count, the step in use, the thread CPU time and wall time per simulated second, the
+//! real-time factor on CPU time (simulated seconds per CPU second; wall time is inflated on a
+//! loaded machine, CPU time much less so) and the cost per node and step; then the fitted
+//! growth exponent). See `benches/PERFORMANCE.md`.
 use criterion::{BenchmarkId, Criterion};
 use mooring_fmu::config::SystemConfig;
 use mooring_fmu::lumped::LumpedMass;
@@ -36,6 +40,13 @@ fn advance_one_second(m: &mut LumpedMass) {
         .expect("no divergence");
 }
 
+/// CPU time of the calling thread [s] (Linux `/proc/thread-self/schedstat`), `None` elsewhere.
+fn thread_cpu_time() -> Option<f64> {
+    let s = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
+    let ns: f64 = s.split_whitespace().next()?.parse().ok()?;
+    Some(ns * 1e-9)
+}
+
 fn main() {
     let test_mode = std::env::args().any(|a| a == "--test");
     let mut c = Criterion::default()
@@ -58,10 +69,20 @@ fn main() {
         return;
     }
 
-    println!("\nreal-time factor of the slack system (200 simulated s, 20 m / 100 s drift + 2 m / 10 s):");
+    let sim = 200.0;
     println!(
-        "{:>9} {:>12} {:>14} {:>10}",
-        "segments", "dt [s]", "wall [s]", "RTF"
+        "\nlumped-mass model, slack system (2 lines), {sim} simulated s of a 20 m / 100 s drift \
+         + 2 m / 10 s surge, advanced 1 s per call:"
+    );
+    println!(
+        "{:>8} {:>11} {:>11} {:>15} {:>15} {:>12} {:>14}",
+        "segments",
+        "dt [s]",
+        "steps/s",
+        "CPU [ms/sim s]",
+        "wall [ms/sim s]",
+        "RTF (CPU)",
+        "ns/(node step)"
     );
     let mut pts = Vec::new();
     for n in SEGMENTS {
@@ -70,15 +91,28 @@ fn main() {
         for _ in 0..5 {
             advance_one_second(&mut m);
         }
-        let sim = 200.0;
+        let cpu0 = thread_cpu_time();
         let start = Instant::now();
         for _ in 0..sim as usize {
             advance_one_second(&mut m);
         }
         let wall = start.elapsed().as_secs_f64();
-        let rtf = sim / wall;
-        println!("{n:>9} {:>12.5} {wall:>14.4} {rtf:>10.0}", m.time_step());
-        pts.push(((n as f64).ln(), (1.0 / rtf).ln()));
+        // Wall time when the CPU time cannot be read.
+        let cpu = match (cpu0, thread_cpu_time()) {
+            (Some(a), Some(b)) => b - a,
+            _ => wall,
+        };
+        let steps_per_s = (1.0 / m.time_step()).ceil();
+        let node_steps = steps_per_s * sim * (n as f64 - 1.0) * cfg.lines.len() as f64;
+        println!(
+            "{n:>8} {:>11.5} {steps_per_s:>11.0} {:>15.3} {:>15.3} {:>12.0} {:>14.1}",
+            m.time_step(),
+            1e3 * cpu / sim,
+            1e3 * wall / sim,
+            sim / cpu,
+            1e9 * cpu / node_steps
+        );
+        pts.push(((n as f64).ln(), (cpu / sim).ln()));
     }
     let k = pts.len() as f64;
     let (mx, my) = (
@@ -87,5 +121,11 @@ fn main() {
     );
     let p = pts.iter().map(|q| (q.0 - mx) * (q.1 - my)).sum::<f64>()
         / pts.iter().map(|q| (q.0 - mx).powi(2)).sum::<f64>();
-    println!("fitted growth exponent: cost per simulated second ~ N^{p:.2}");
+    println!(
+        "fitted growth exponent (least squares on log-log, {:?} segments): \
+         CPU per simulated second ~ N^{p:.2} \
+         (N nodes times N/dt steps would be N^2 at a step ~ 1/N; the seabed-limited step \
+         of the coarse lines makes it smaller)",
+        SEGMENTS
+    );
 }

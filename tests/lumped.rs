@@ -279,6 +279,37 @@ fn too_large_step_diverges() {
     assert!(m.reaction(still(0.0)).is_ok());
 }
 
+/// (Test 4a') The derived step has a margin: 60 s of a 40 m drift + multisine at 1.5 times it
+/// (1.2 times the bound without the safety factor) run without divergence on the three
+/// systems and on a 30x stiffer seabed, from 10 to 80 segments.
+#[test]
+fn derived_step_has_a_margin() {
+    let ex = Excitation {
+        a_sd: 40.0,
+        t_sd: 100.0,
+        ramp: 10.0,
+    };
+    let mut stiff = load("slack");
+    stiff.seabed.stiffness = 1e8;
+    let cases = [
+        ("slack", load("slack")),
+        ("moderate", load("moderate")),
+        ("taut", load("taut")),
+        ("slack, seabed 1e8 N/m3", stiff),
+    ];
+    for (name, cfg) in cases {
+        for n in [10, 20, 80] {
+            let mut c = cfg.with_segments(n);
+            let dt = LumpedMass::stable_time_step(&c);
+            c.simulation.dt = Some(1.5 * dt);
+            let mut m = LumpedMass::new(&c).unwrap();
+            m.advance_with(60.0, &|s| ex.at(s))
+                .unwrap_or_else(|e| panic!("{name}, {n} segments, 1.5 x {dt:.3e} s: {e}"));
+            assert!(m.reaction(ex.at(60.0)).unwrap().newtons().is_finite());
+        }
+    }
+}
+
 /// (Test 4b) The seabed terms of the derived step matter. On a stiff seabed (1e8 N/m3) the step
 /// that ignores the seabed (stable in the water column) blows up, the derived step does not
 /// and keeps the grounded nodes quiet; at 3x the derived step the one-sided contact stays
