@@ -451,12 +451,41 @@ def cli_has(mooring: Path | None, sub: str) -> bool:
     return r.returncode == 0
 
 
+_TIMING_CACHE: dict = {}
+
+
+def cli_has_timing(mooring: Path) -> bool:
+    """Whether `mooring simulate` has `--timing` (CPU time of its stepping loop on stderr)."""
+    key = str(mooring)
+    if key not in _TIMING_CACHE:
+        try:
+            r = subprocess.run([key, "simulate", "--help"], capture_output=True, text=True, timeout=60)
+            _TIMING_CACHE[key] = r.returncode == 0 and "--timing" in r.stdout
+        except OSError:
+            _TIMING_CACHE[key] = False
+    return _TIMING_CACHE[key]
+
+
+def parse_timing(stderr: str) -> dict:
+    """`timing: dt = ... s, ...; cpu [s]: setup a, stepping b, output c; wall [s]: ...` -> dict."""
+    import re  # noqa: PLC0415
+    out: dict = {}
+    for kind in ("cpu", "wall"):
+        m = re.search(kind + r" \[s\]: setup ([0-9.eE+-]+|NaN), stepping ([0-9.eE+-]+|NaN), "
+                      r"output ([0-9.eE+-]+|NaN)", stderr)
+        if m:
+            out[kind] = dict(zip(("setup", "stepping", "output"), (float(v) for v in m.groups())))
+    return out
+
+
 def run_ours(mooring: Path, system: Path, motion_csv: Path, out_csv: Path, segments: int,
              dt: float | None, extra: list[str]) -> dict:
     cmd = [str(mooring), "simulate", "--system", str(system), "--motion", str(motion_csv),
            "-o", str(out_csv), "--segments", str(segments)]
     if dt is not None:
         cmd += ["--dt", f"{dt:.10g}"]
+    if cli_has_timing(mooring):
+        cmd += ["--timing"]
     cmd += extra
     import resource  # noqa: PLC0415
     ru0 = resource.getrusage(resource.RUSAGE_CHILDREN)
@@ -473,7 +502,10 @@ def run_ours(mooring: Path, system: Path, motion_csv: Path, out_csv: Path, segme
         if need not in col:
             raise RuntimeError(f"{out_csv}: no column {need!r} (has {header})")
     tcols = [c for c in header if c.startswith("T_")]
-    return {"t": data[:, col["t"]], "R": data[:, col["R"]],
+    timing = parse_timing(r.stderr)
+    return {"t": data[:, col["t"]], "R": data[:, col["R"]], "timing": timing,
+            "step_cpu": timing.get("cpu", {}).get("stepping", float("nan")),
+            "step_wall": timing.get("wall", {}).get("stepping", float("nan")),
             "T": data[:, [col[c] for c in tcols]] if tcols else None, "T_names": tcols,
             "wall": wall, "cpu": cpu, "cmd": " ".join(cmd), "stderr": r.stderr.strip()[-4000:],
             "stdout": r.stdout.strip()[-4000:], "segments": segments, "dt": dt}
@@ -705,7 +737,7 @@ def main(argv=None) -> int:
             r["wall"], r["cpu"] = min(walls), min(cpus)
             md[n] = r
             write_csv(out / f"moordyn_N{n}.csv", hdr, moordyn_series(r, args.md_force))
-            print(f"MoorDyn N={n:3d} dtM={r['dtM']:.5g} s: Step wall {r['wall']:.2f} s "
+            print(f"MoorDyn N={n:3d} dtM={r['dtM']:.5g} s: Step CPU {r['cpu']:.3f} s, Step wall {r['wall']:.2f} s "
                   f"(loop {r['loop_wall']:.2f} s, real-time factor {sim_time / r['wall']:.0f}), "
                   f"T0 {r['pretension'][0]:.5g} N", flush=True)
         dref = stab[nref]["used"] * args.ref_dt_factor
@@ -749,17 +781,19 @@ def main(argv=None) -> int:
             if dt is None and args.ours_dt_rule == "corrected":
                 dt = ours_dt_estimate(sysm, n, comm, corrected=True)
             o = run_ours(args.mooring, args.system, motion_csv, out / f"ours_N{n}.csv", n, dt, extra)
-            walls, cpus = [o["wall"]], [o["cpu"]]
+            walls, cpus, scpus = [o["wall"]], [o["cpu"]], [o["step_cpu"]]
             for _ in range(args.repeat - 1):
                 again = run_ours(args.mooring, args.system, motion_csv, out / f"ours_N{n}.csv", n, dt, extra)
                 walls.append(again["wall"])
                 cpus.append(again["cpu"])
-            o["walls"], o["cpus"] = walls, cpus
-            o["wall"], o["cpu"] = min(walls), min(cpus)
+                scpus.append(again["step_cpu"])
+            o["walls"], o["cpus"], o["step_cpus"] = walls, cpus, scpus
+            o["wall"], o["cpu"], o["step_cpu"] = min(walls), min(cpus), min(scpus)
             o["dt_used"] = dt or _reported_dt(o) or ours_dt_estimate(sysm, n, comm)
             ours[n] = o
             print(f"ours    N={n:3d} dt={o['dt_used']:.4g} s: wall {o['wall']:.2f} s "
-                  f"(real-time factor {sim_time / o['wall']:.0f})", flush=True)
+                  f"(real-time factor {sim_time / o['wall']:.0f}), CPU {o['cpu']:.3f} s "
+                  f"(stepping loop {o['step_cpu']:.3f} s)", flush=True)
         base = (args.ours_dt * args.segments / nref if args.ours_dt else None)
         if base is None and args.ours_dt_rule == "corrected":
             base = ours_dt_estimate(sysm, nref, comm, corrected=True)
@@ -826,6 +860,8 @@ def main(argv=None) -> int:
         if n in ours:
             o = ours_r(ours[n])
             row["ours"] = {"dt_s": ours[n]["dt_used"], "wall_s": ours[n]["wall"], "wall_all_s": ours[n]["walls"], "cpu_s": ours[n]["cpu"],
+                           "step_cpu_s": ours[n]["step_cpu"], "step_cpu_all_s": ours[n]["step_cpus"],
+                           "timing": ours[n]["timing"],
                            "real_time_factor": sim_time / ours[n]["wall"],
                            "std_R_N": float(np.std(o[win])),
                            "err_vs_own_ref": rel_rms(o[win], o_ref[win], std_r)}
@@ -835,6 +871,7 @@ def main(argv=None) -> int:
                 row["rms_diff_ours_vs_moordyn"] = rel_rms(o[win], md_r(md[n])[win], std_r)
                 row["wall_ratio_moordyn_over_ours"] = md[n]["wall"] / ours[n]["wall"]
                 row["cpu_ratio_moordyn_over_ours"] = md[n]["cpu"] / ours[n]["cpu"]
+                row["step_cpu_ratio_moordyn_over_ours"] = md[n]["cpu"] / ours[n]["step_cpu"]
                 if ours[n]["T"] is not None and ours[n]["T"].shape[1] == md[n]["T"].shape[1]:
                     tdiff = []
                     for j in range(md[n]["T"].shape[1]):
@@ -865,6 +902,7 @@ def main(argv=None) -> int:
     if md and ours:
         pts = [(res["per_segments"][str(n)]["ours"]["err_vs_own_ref"], ours[n]["wall"]) for n in sweep]
         pts_cpu = [(res["per_segments"][str(n)]["ours"]["err_vs_own_ref"], ours[n]["cpu"]) for n in sweep]
+        pts_step = [(res["per_segments"][str(n)]["ours"]["err_vs_own_ref"], ours[n]["step_cpu"]) for n in sweep]
         eq = {}
         for n in sweep:
             for key, runs in (("moordyn", md), ("moordyn_alt", md_alt)):
@@ -873,7 +911,10 @@ def main(argv=None) -> int:
                 e = res["per_segments"][str(n)][key]["err_vs_own_ref"]
                 w = interp_cost_at_error(pts, e)
                 c = interp_cost_at_error(pts_cpu, e)
+                cs = interp_cost_at_error(pts_step, e)
                 eq.setdefault(str(n), {})[key] = {
+                    "ours_step_cpu_at_same_err_s": cs,
+                    "step_cpu_ratio_moordyn_over_ours": (runs[n]["cpu"] / cs) if cs else None,
                     "moordyn_err": e, "moordyn_wall_s": runs[n]["wall"], "ours_wall_at_same_err_s": w,
                     "ratio_moordyn_over_ours": (runs[n]["wall"] / w) if w else None,
                     "moordyn_cpu_s": runs[n]["cpu"], "ours_cpu_at_same_err_s": c,
@@ -898,40 +939,44 @@ def markdown_table(summary, sweep) -> str:
     def f(v, fmt):
         return format(v, fmt) if isinstance(v, (int, float)) and not isinstance(v, bool) else "-"
     d1, d2 = summary["velocity"], summary.get("alt_velocity", "none")
-    lines = [f"| N | MoorDyn dtM [s] | MoorDyn wall [s] ({d1}) | MoorDyn RTF | MoorDyn err ({d1}) | "
-             f"MoorDyn wall [s] ({d2}) | MoorDyn err ({d2}) | ours dt [s] | ours wall [s] | ours RTF | ours err | "
-             f"ours vs MoorDyn ref | ours vs MoorDyn same N ({d1}) | wall MoorDyn/ours same N ({d1}) | "
-             f"CPU MoorDyn/ours same N | MoorDyn/ours at equal err ({d1} / {d2}) |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    lines = [f"| N | MoorDyn dtM [s] | MoorDyn wall [s] | MoorDyn CPU [s] | MoorDyn err | "
+             f"ours dt [s] | ours wall [s] | ours CPU, process [s] | ours CPU, stepping [s] | ours err | "
+             f"ours vs MoorDyn ref | ours vs MoorDyn same N | CPU MoorDyn/ours same N (process / stepping) | "
+             f"CPU MoorDyn/ours at equal err (process / stepping) |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for n in sweep:
         row = res["per_segments"][str(n)]
         m = row.get("moordyn", {})
-        m2 = row.get("moordyn_alt", {})
         o = row.get("ours", {})
-        eq = res.get("equal_accuracy", {}).get(str(n), {})
-        r1 = eq.get("moordyn", {}).get("ratio_moordyn_over_ours")
-        r2 = eq.get("moordyn_alt", {}).get("ratio_moordyn_over_ours")
+        eq = res.get("equal_accuracy", {}).get(str(n), {}).get("moordyn", {})
         lines.append(
-            f"| {n} | {f(m.get('dtM_s'), '.4g')} | {f(m.get('wall_s'), '.2f')} | {f(m.get('real_time_factor'), '.0f')} | "
-            f"{f(m.get('err_vs_own_ref'), '.2%')} | {f(m2.get('wall_s'), '.2f')} | {f(m2.get('err_vs_own_ref'), '.2%')} | "
-            f"{f(o.get('dt_s'), '.3g')} | {f(o.get('wall_s'), '.2f')} | "
-            f"{f(o.get('real_time_factor'), '.0f')} | {f(o.get('err_vs_own_ref'), '.2%')} | "
+            f"| {n} | {f(m.get('dtM_s'), '.4g')} | {f(m.get('wall_s'), '.2f')} | {f(m.get('cpu_s'), '.3f')} | "
+            f"{f(m.get('err_vs_own_ref'), '.2%')} | "
+            f"{f(o.get('dt_s'), '.3g')} | {f(o.get('wall_s'), '.2f')} | {f(o.get('cpu_s'), '.3f')} | "
+            f"{f(o.get('step_cpu_s'), '.3f')} | {f(o.get('err_vs_own_ref'), '.2%')} | "
             f"{f(o.get('err_vs_moordyn_ref'), '.2%')} | {f(row.get('rms_diff_ours_vs_moordyn'), '.2%')} | "
-            f"{f(row.get('wall_ratio_moordyn_over_ours'), '.2f')} | {f(row.get('cpu_ratio_moordyn_over_ours'), '.2f')} | "
-            f"{f(r1, '.1f')} / {f(r2, '.1f')} |")
+            f"{f(row.get('cpu_ratio_moordyn_over_ours'), '.1f')} / {f(row.get('step_cpu_ratio_moordyn_over_ours'), '.1f')} | "
+            f"{f(eq.get('cpu_ratio_moordyn_over_ours'), '.1f')} / {f(eq.get('step_cpu_ratio_moordyn_over_ours'), '.1f')} |")
     txt = "\n".join(lines) + "\n\n"
     txt += (f"R = horizontal fairlead reaction ({summary['md_force']} force for MoorDyn). Errors: RMS difference "
             f"over t in [{res['window_s'][0]:g}, {res['window_s'][1]:g}] s relative to std(R) = "
             f"{res['std_R_N'] / 1e3:.1f} kN ({res.get('std_source', '-')}); 'err' is each code's distance from its "
-            f"own converged reference. RTF = simulated time / wall time. MoorDyn wall = time inside moordyn.Step; "
-            f"ours = wall time of the `mooring simulate` process.\n")
+            f"own converged reference. MoorDyn wall/CPU = time inside moordyn.Step (driven '{d1}'); "
+            f"ours: 'process' = CPU time of the whole `mooring simulate` process (start, CSV read, initial "
+            f"equilibrium, stepping, CSV write), 'stepping' = CPU time of its sample loop (reaction, tensions, "
+            f"advance; `--timing`), wall = the process.\n")
+    for n in sweep:
+        m2 = res["per_segments"][str(n)].get("moordyn_alt")
+        if m2:
+            txt += (f"MoorDyn N={n} driven '{d2}': Step wall {m2['wall_s']:.2f} s, CPU {m2['cpu_s']:.3f} s, "
+                    f"err {m2['err_vs_own_ref']:.2%}.\n")
     if "moordyn_ref" in res:
         r = res["moordyn_ref"]
         txt += (f"\nMoorDyn reference: N={r['segments']}, dtM={r['dtM_s']:.4g} s, driven '{r['drive']}', "
                 f"wall {r['wall_s']:.1f} s. Sweep runs driven '{summary['velocity']}'.\n")
     txt += (f"Timing: fastest of the repeats; load average at the end {res['load_average_at_end'][0]:.1f} on "
-            f"{res['cpus']} CPUs (wall times on a loaded machine include waiting; CPU = process CPU time).\n")
-    txt += ("'MoorDyn/ours at equal err': MoorDyn's wall time at N over ours interpolated (log-log over the "
+            f"{res['cpus']} CPUs (wall times on a loaded machine include waiting; CPU times much less so).\n")
+    txt += ("'at equal err': MoorDyn's CPU time at N over ours interpolated (log-log over the "
             "sweep) at the error MoorDyn has there; '-' when that error is outside our sweep's range.\n")
     if "ours_ref" in res:
         r = res["ours_ref"]
@@ -970,31 +1015,40 @@ def plots(out, tg, md, ours, md_ref, ours_ref, force, sweep, n0, nref, res, md_a
     fig.savefig(out / "trace.png", dpi=110)
     plt.close(fig)
 
-    fig, axs = plt.subplots(1, 3, figsize=(15, 4.4))
+    fig, axs = plt.subplots(1, 3, figsize=(16, 4.8))
     per = res["per_segments"]
-    for code, runs, mk, key in ((f"MoorDyn ({d1})", md, "o-", "moordyn"), (f"MoorDyn ({d2})", md_alt, "^--", "moordyn_alt"),
-                                ("mooring-fmu", ours, "s-", "ours")):
-        ns = [n for n in sweep if n in runs]
+    sim = res["simulated_s"]
+    series = [(f"MoorDyn 2 (RK2), CPU in Step, driven '{d1}'", md, "o-", "moordyn", "cpu"),
+              (f"MoorDyn 2 (RK2), CPU in Step, driven '{d2}'", md_alt, "^--", "moordyn_alt", "cpu"),
+              ("mooring-fmu, CPU of the stepping loop", ours, "s-", "ours", "step_cpu"),
+              ("mooring-fmu, CPU of the whole process", ours, "s:", "ours", "cpu")]
+    for code, runs, mk, key, tkey in series:
+        ns = [n for n in sweep if n in runs and np.isfinite(runs[n].get(tkey, float("nan")))]
         if not ns:
             continue
-        walls = [runs[n]["wall"] for n in ns]
+        cost = [1e3 * runs[n][tkey] / sim for n in ns]
         errs = [per[str(n)][key]["err_vs_own_ref"] for n in ns]
-        axs[0].loglog(ns, walls, mk, label=code)
-        axs[1].loglog(ns, errs, mk, label=f"{code} (vs own N={nref} reference)")
-        axs[2].loglog(errs, walls, mk, label=code)
-        for n, e, w in zip(ns, errs, walls):
-            axs[2].annotate(str(n), (e, w), textcoords="offset points", xytext=(4, 4), fontsize=8)
-    axs[0].set_xlabel("segments per line")
-    axs[0].set_ylabel("wall time of the 840 s run [s]")
-    axs[1].set_xlabel("segments per line")
-    axs[1].set_ylabel("RMS(R - R_ref) / std(R)")
-    axs[2].set_xlabel("RMS(R - R_ref) / std(R)")
-    axs[2].set_ylabel("wall time [s]")
-    axs[2].set_title("cost at equal accuracy (labels: N)")
+        axs[0].loglog(ns, cost, mk, label=code)
+        if tkey != "cpu" or key != "ours":
+            axs[1].loglog(ns, errs, mk, label=code.split(",")[0])
+        axs[2].loglog(errs, cost, mk, label=code)
+        for n, e, c in zip(ns, errs, cost):
+            axs[2].annotate(str(n), (e, c), textcoords="offset points", xytext=(4, 4), fontsize=7)
+    axs[0].set_xlabel("segments per line N")
+    axs[0].set_ylabel("CPU time per simulated second [ms/s]")
+    axs[0].set_title("cost vs discretisation (2 lines)")
+    axs[1].set_xlabel("segments per line N")
+    axs[1].set_ylabel("RMS(R - R_ref) / std(R) [-]")
+    axs[1].set_title(f"error vs each code's own N={nref} reference")
+    axs[2].set_xlabel("RMS(R - R_ref) / std(R) [-]")
+    axs[2].set_ylabel("CPU time per simulated second [ms/s]")
+    axs[2].set_title("cost at equal accuracy (point labels: N)")
     for a in axs:
         a.grid(alpha=0.3, which="both")
         if a.get_legend_handles_labels()[0]:
-            a.legend(fontsize=8)
+            a.legend(fontsize=7)
+    fig.suptitle(f"Slack system, {sim:g} s of drift + multisine surge; CPU times on a shared, loaded machine "
+                 f"(fastest of the repeats)", fontsize=10)
     fig.tight_layout()
     fig.savefig(out / "cost.png", dpi=110)
     plt.close(fig)
