@@ -589,21 +589,40 @@ impl LumpedLine {
 
     /// One explicit step of `dt` [s] (symplectic Euler: `v += dt a(x, v)`, then
     /// `x += dt v`), the fairlead node being at its current position and velocity during the
-    /// force evaluation and moved to surge `(x_next, v_next)` at the end.
+    /// force evaluation and moved to surge `(x_next, v_next)` at the end; returns the health
+    /// of the state (largest strain before the update, largest speed after it).
+    pub fn step(&mut self, dt: f64, x_next: f64, v_next: f64) -> StepHealth {
+        // Limits no value meets: the health is always computed.
+        self.step_within(dt, x_next, v_next, f64::NEG_INFINITY, f64::NEG_INFINITY)
+            .expect("the health is reported when a limit is exceeded")
+    }
+
+    /// [`LumpedLine::step`], returning the health only when a segment strain exceeds
+    /// `strain_limit` [-] or a free node's squared speed exceeds `speed2_limit` [m2/s2]
+    /// (or a value is NaN): `None` for a healthy step.
     ///
     /// This is the hot loop of the whole program (see `benches/PERFORMANCE.md`). It computes
-    /// exactly the forces of [`accelerations`] (the reference implementation, still used by
-    /// [`LumpedLine::energy`] and compared with this one by the tests), in one fused pass over
-    /// the nodes: segment `i` (nodes `i`, `i+1`), then the acceleration of node `i` from
-    /// segments `i-1` (carried over from the previous iteration) and `i`, then the update of
-    /// node `i`. Segment `i+1`, computed next, reads nodes `i+1` and `i+2`, which are not yet
-    /// updated, so the result is the same as evaluating all forces first. No scratch arrays,
-    /// one square root and one division per segment, two square roots and one division per
-    /// node, and the per-step constants ([`StepConstants`]) hoisted out of the loop. Results
-    /// differ from [`accelerations`] only by rounding (reciprocals multiplied instead of
-    /// divisions, the mass-matrix inverse in the form `F/(m+a_n) + (q.F) q (1/(m+a_t) -
-    /// 1/(m+a_n))`).
-    pub fn step(&mut self, dt: f64, x_next: f64, v_next: f64) -> StepHealth {
+    /// the forces of [`accelerations`] (the reference implementation, still used by
+    /// [`LumpedLine::energy`] and compared with this one by the tests) in three passes over
+    /// contiguous arrays: segments (vector, tension and force on its first node, into
+    /// scratch), node accelerations, and the update. The per-step constants
+    /// ([`StepConstants`]) are hoisted out of the loops, no memory is allocated, each
+    /// segment costs one square root and one division, each node two square roots and one
+    /// division, and the health check is a compare-and-or per value: the exact largest strain
+    /// and speed are computed (from the scratch segment vectors and the updated velocities)
+    /// only when a limit is exceeded. Results differ from [`accelerations`] only by rounding
+    /// (reciprocals multiplied instead of divisions, the mass-matrix inverse in the form
+    /// `F/(m+a_n) + (q.F) q (1/(m+a_t) - 1/(m+a_n))`). (Measured: fusing the three passes
+    /// into one, or splitting the square roots into a loop of their own where they vectorise,
+    /// was slower or no faster.)
+    pub fn step_within(
+        &mut self,
+        dt: f64,
+        x_next: f64,
+        v_next: f64,
+        strain_limit: f64,
+        speed2_limit: f64,
+    ) -> Option<StepHealth> {
         let c = StepConstants::new(&self.params);
         let n = self.params.segments;
         let pos = &mut self.pos[..=n];
@@ -612,10 +631,10 @@ impl LumpedLine {
         let seg_f = &mut self.seg_f[..n];
         // Pass 1: segments (independent iterations: the square roots and divisions of
         // consecutive segments overlap in the pipeline).
-        let mut max_strain = f64::NEG_INFINITY;
+        let mut healthy = true;
         for j in 0..n {
             let (d, f, strain) = c.segment(pos[j], pos[j + 1], vel[j], vel[j + 1]);
-            max_strain = nan_max(max_strain, strain);
+            healthy &= strain <= strain_limit; // false for NaN
             seg_d[j] = d;
             seg_f[j] = f;
         }
@@ -632,7 +651,6 @@ impl LumpedLine {
             );
         }
         // Pass 3: symplectic Euler update.
-        let mut max_v2 = 0.0;
         for i in 1..n {
             let a = acc[i];
             let v = &mut vel[i];
@@ -640,17 +658,28 @@ impl LumpedLine {
             v[1] += dt * a[1];
             v[2] += dt * a[2];
             let vv = *v;
-            max_v2 = nan_max(max_v2, dot(vv, vv));
+            healthy &= dot(vv, vv) <= speed2_limit; // false for NaN
             let r = &mut pos[i];
             r[0] += dt * vv[0];
             r[1] += dt * vv[1];
             r[2] += dt * vv[2];
         }
+        let health = if healthy {
+            None
+        } else {
+            // The exact values, as pass 1 and pass 3 computed them.
+            let max_strain = seg_d
+                .iter()
+                .map(|d| norm(*d) * c.inv_l0 - 1.0)
+                .fold(f64::NEG_INFINITY, nan_max);
+            let max_v2 = vel[1..n].iter().map(|v| dot(*v, *v)).fold(0.0, nan_max);
+            Some(StepHealth {
+                max_strain,
+                max_speed: max_v2.sqrt(),
+            })
+        };
         self.set_fairlead(x_next, v_next);
-        StepHealth {
-            max_strain,
-            max_speed: max_v2.sqrt(),
-        }
+        health
     }
 
     /// Force of the line on the fairlead [N] (global frame) with the fairlead node at

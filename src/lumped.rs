@@ -229,7 +229,15 @@ impl LumpedMass {
                 )));
             }
             for l in &mut self.lines {
-                let health = l.step(dt, next.x, next.v);
+                let Some(health) = l.step_within(
+                    dt,
+                    next.x,
+                    next.v,
+                    MAX_STRAIN,
+                    MAX_NODE_SPEED * MAX_NODE_SPEED,
+                ) else {
+                    continue;
+                };
                 let bad = if health.max_strain.is_nan() || health.max_strain > MAX_STRAIN {
                     Some(format!(
                         "line `{}`: segment strain {:.4} (limit {MAX_STRAIN}); \
