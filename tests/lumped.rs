@@ -279,9 +279,13 @@ fn too_large_step_diverges() {
     assert!(m.reaction(still(0.0)).is_ok());
 }
 
-/// (Test 4a') The derived step has a margin: 60 s of a 40 m drift + multisine at 1.5 times it
-/// (1.2 times the bound without the safety factor) run without divergence on the three
-/// systems and on a 30x stiffer seabed, from 10 to 80 segments.
+/// (Test 4a') The derived step has a margin, in accuracy and not only in divergence: 60 s of a
+/// 40 m drift + multisine at 1.2 times the derived step (0.96 times the bound without the
+/// safety factor) give the same R, sampled every 0.5 s, as the derived step (RMS difference
+/// below 3% of std(R); measured 0.03-1.7%, the time-discretisation error) on the three
+/// systems and on a 30x stiffer seabed, from 10 to 80 segments. (Measured on the 840 s comparison run, slack, 80 segments: at 1.22 times the
+/// bound the run does not diverge, the no-compression law bounds the unstable overdamped
+/// axial mode, but R is 66% of std(R) off: "does not diverge" alone would be a weak test.)
 #[test]
 fn derived_step_has_a_margin() {
     let ex = Excitation {
@@ -297,15 +301,29 @@ fn derived_step_has_a_margin() {
         ("taut", load("taut")),
         ("slack, seabed 1e8 N/m3", stiff),
     ];
+    let run = |c: &SystemConfig| -> Vec<f64> {
+        let mut m = LumpedMass::new(c).unwrap();
+        let mut r = Vec::new();
+        for k in 0..120 {
+            let t0 = 0.5 * k as f64;
+            m.advance_with(0.5, &|s| ex.at(t0 + s)).unwrap();
+            r.push(m.reaction(ex.at(t0 + 0.5)).unwrap().newtons());
+        }
+        r
+    };
     for (name, cfg) in cases {
         for n in [10, 20, 80] {
-            let mut c = cfg.with_segments(n);
+            let c = cfg.with_segments(n);
             let dt = LumpedMass::stable_time_step(&c);
-            c.simulation.dt = Some(1.5 * dt);
-            let mut m = LumpedMass::new(&c).unwrap();
-            m.advance_with(60.0, &|s| ex.at(s))
-                .unwrap_or_else(|e| panic!("{name}, {n} segments, 1.5 x {dt:.3e} s: {e}"));
-            assert!(m.reaction(ex.at(60.0)).unwrap().newtons().is_finite());
+            let mut big = c.clone();
+            big.simulation.dt = Some(1.2 * dt);
+            let (a, b) = (run(&c), run(&big));
+            let rms = (a.iter().zip(&b).map(|(x, y)| (x - y).powi(2)).sum::<f64>()
+                / a.len() as f64)
+                .sqrt();
+            let rel = rms / std_dev(&a);
+            println!("{name}, {n} segments: R at 1.2 x {dt:.3e} s vs at the derived step: {:.3}% of std(R)", 100.0 * rel);
+            assert!(rel < 0.03, "{name}, {n} segments: {rel}");
         }
     }
 }
