@@ -40,11 +40,17 @@ fn advance_one_second(m: &mut LumpedMass) {
         .expect("no divergence");
 }
 
-/// CPU time of the calling thread [s] (Linux `/proc/thread-self/schedstat`), `None` elsewhere.
+/// CPU time of the calling thread [s] (Linux `CLOCK_THREAD_CPUTIME_ID`; `None` elsewhere).
 fn thread_cpu_time() -> Option<f64> {
-    let s = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
-    let ns: f64 = s.split_whitespace().next()?.parse().ok()?;
-    Some(ns * 1e-9)
+    #[cfg(target_os = "linux")]
+    {
+        let t = rustix::time::clock_gettime(rustix::time::ClockId::ThreadCPUTime);
+        Some(t.tv_sec as f64 + 1e-9 * t.tv_nsec as f64)
+    }
+    #[cfg(not(target_os = "linux"))]
+    {
+        None
+    }
 }
 
 fn main() {

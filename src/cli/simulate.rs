@@ -36,17 +36,23 @@ pub struct Args {
     /// Print timings to standard error: set-up (configuration, motion file, initial static
     /// equilibrium), the time-stepping loop (`reaction`, tensions and `advance` of every
     /// sample, CSV formatting excluded) and output, as CPU time of the process's main thread
-    /// (Linux `/proc/thread-self/schedstat`; wall time elsewhere) and wall time, plus the
+    /// (Linux `CLOCK_THREAD_CPUTIME_ID`; NaN elsewhere) and wall time, plus the
     /// integration step in use.
     #[arg(long)]
     timing: bool,
 }
 
-/// CPU time of the calling thread [s] (Linux), `None` where it cannot be read.
+/// CPU time of the calling thread [s] (Linux `CLOCK_THREAD_CPUTIME_ID`; `None` elsewhere).
 fn thread_cpu_time() -> Option<f64> {
-    let s = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
-    let ns: f64 = s.split_whitespace().next()?.parse().ok()?;
-    Some(ns * 1e-9)
+    #[cfg(target_os = "linux")]
+    {
+        let t = rustix::time::clock_gettime(rustix::time::ClockId::ThreadCPUTime);
+        Some(t.tv_sec as f64 + 1e-9 * t.tv_nsec as f64)
+    }
+    #[cfg(not(target_os = "linux"))]
+    {
+        None
+    }
 }
 
 /// A point in time: thread CPU time (if available) and wall clock.
