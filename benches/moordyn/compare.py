@@ -643,7 +643,16 @@ def main(argv=None) -> int:
     ap.add_argument("--skip-ours", action="store_true")
     ap.add_argument("--skip-moordyn", action="store_true")
     ap.add_argument("--no-plots", action="store_true")
+    ap.add_argument("--replot", type=Path, default=None,
+                    help="only redraw DIR/cost.png from DIR/summary.json (no runs)")
     args = ap.parse_args(argv)
+    if args.replot is not None:
+        summary = json.loads((args.replot / "summary.json").read_text())
+        res = summary["results"]
+        sweep = sorted(int(n) for n in res["per_segments"])
+        nref = res.get("ours_ref", res.get("moordyn_ref", {})).get("segments", args.ref_segments)
+        cost_plot(args.replot, res, sweep, nref, summary["velocity"], summary.get("alt_velocity", "none"))
+        return 0
 
     out = args.out
     out.mkdir(parents=True, exist_ok=True)
@@ -1015,32 +1024,47 @@ def plots(out, tg, md, ours, md_ref, ours_ref, force, sweep, n0, nref, res, md_a
     fig.savefig(out / "trace.png", dpi=110)
     plt.close(fig)
 
+    cost_plot(out, res, sweep, nref, d1, d2)
+
+
+def cost_plot(out, res, sweep, nref, d1, d2):
+    """cost.png from the summary alone (so that `--replot` can redraw it)."""
+    import matplotlib  # noqa: PLC0415
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt  # noqa: PLC0415
+    from matplotlib.ticker import NullFormatter, ScalarFormatter  # noqa: PLC0415
+
     fig, axs = plt.subplots(1, 3, figsize=(16, 4.8))
     per = res["per_segments"]
     sim = res["simulated_s"]
-    series = [(f"MoorDyn 2 (RK2), CPU in Step, driven '{d1}'", md, "o-", "moordyn", "cpu"),
-              (f"MoorDyn 2 (RK2), CPU in Step, driven '{d2}'", md_alt, "^--", "moordyn_alt", "cpu"),
-              ("mooring-fmu, CPU of the stepping loop", ours, "s-", "ours", "step_cpu"),
-              ("mooring-fmu, CPU of the whole process", ours, "s:", "ours", "cpu")]
-    for code, runs, mk, key, tkey in series:
-        ns = [n for n in sweep if n in runs and np.isfinite(runs[n].get(tkey, float("nan")))]
+    series = [(f"MoorDyn 2 (RK2), driven '{d1}': CPU in Step", "moordyn", "cpu_s", "o-", "C0"),
+              (f"MoorDyn 2 (RK2), driven '{d2}': CPU in Step", "moordyn_alt", "cpu_s", "^--", "C1"),
+              ("mooring-fmu: CPU of the stepping loop", "ours", "step_cpu_s", "s-", "C2"),
+              ("mooring-fmu: CPU of the whole process", "ours", "cpu_s", "s:", "C3")]
+    for label, key, tkey, mk, col in series:
+        ns = [n for n in sweep if key in per[str(n)]
+              and np.isfinite(per[str(n)][key].get(tkey, float("nan")))]
         if not ns:
             continue
-        cost = [1e3 * runs[n][tkey] / sim for n in ns]
+        cost = [1e3 * per[str(n)][key][tkey] / sim for n in ns]
         errs = [per[str(n)][key]["err_vs_own_ref"] for n in ns]
-        axs[0].loglog(ns, cost, mk, label=code)
-        if tkey != "cpu" or key != "ours":
-            axs[1].loglog(ns, errs, mk, label=code.split(",")[0])
-        axs[2].loglog(errs, cost, mk, label=code)
+        axs[0].loglog(ns, cost, mk, color=col, label=label)
+        if tkey != "cpu_s" or key != "ours":
+            axs[1].loglog(ns, [100 * e for e in errs], mk, color=col, label=label.split(":")[0])
+        axs[2].loglog([100 * e for e in errs], cost, mk, color=col, label=label)
         for n, e, c in zip(ns, errs, cost):
-            axs[2].annotate(str(n), (e, c), textcoords="offset points", xytext=(4, 4), fontsize=7)
+            axs[2].annotate(str(n), (100 * e, c), textcoords="offset points", xytext=(4, 4), fontsize=7)
+    for a in axs[:2]:
+        a.set_xticks(sweep)
+        a.xaxis.set_major_formatter(ScalarFormatter())
+        a.xaxis.set_minor_formatter(NullFormatter())
     axs[0].set_xlabel("segments per line N")
     axs[0].set_ylabel("CPU time per simulated second [ms/s]")
     axs[0].set_title("cost vs discretisation (2 lines)")
     axs[1].set_xlabel("segments per line N")
-    axs[1].set_ylabel("RMS(R - R_ref) / std(R) [-]")
+    axs[1].set_ylabel("RMS(R - R_ref) / std(R) [%]")
     axs[1].set_title(f"error vs each code's own N={nref} reference")
-    axs[2].set_xlabel("RMS(R - R_ref) / std(R) [-]")
+    axs[2].set_xlabel("RMS(R - R_ref) / std(R) [%]")
     axs[2].set_ylabel("CPU time per simulated second [ms/s]")
     axs[2].set_title("cost at equal accuracy (point labels: N)")
     for a in axs:
