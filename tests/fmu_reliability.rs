@@ -1,0 +1,1591 @@
+//! Reliability of the FMU as a guest in someone else's process: the exported FMI 2.0
+//! functions, called in-process through the rlib exactly as a host calls them through the
+//! shared library.
+//!
+//! * `random_call_sequences_*`: proptest of random FMI call sequences (out of order, random
+//!   value references and counts, NaN/inf/huge inputs and step sizes, random and corrupted
+//!   serialized states, states of another instance, of the other model and of another FMU)
+//!   checked against an oracle of the FMI 2.0 co-simulation state machine: no panic
+//!   (`fmi2Fatal`), every status as the standard demands, every `fmi2Error` with a logged
+//!   reason, no non-finite Real returned with `fmi2OK`, and after `fmi2Reset` the instance
+//!   gives bit for bit the outputs of a fresh one.
+//! * `threads_give_sequential_results`: instances on several threads at once (both models).
+//! * `hostile_resources_are_refused`: missing, truncated, wrong-version and hostile resource
+//!   files, each in a child process with a 2 GiB address-space limit and a time limit.
+//! * `lumped_mass_beyond_range_*`, `huge_step_*`: the lumped-mass model driven outside its range.
+//!
+//! The FMU: `$MOORING_FMU` (a `.fmu` file or an unzipped FMU directory), else
+//! `target/fmu/Mooring.fmu`, built with `fmu-build` (examples/slack.json) when missing.
+//! Case counts: `PROPTEST_CASES` overrides the defaults below (256 equivalent, 48 lumped mass).
+#![allow(clippy::missing_safety_doc)]
+
+use mooring_fmu::fmi2::exports::*;
+use mooring_fmu::fmi2::ffi::*;
+use proptest::prelude::*;
+use std::ffi::{c_char, c_void, CStr, CString};
+use std::path::{Path, PathBuf};
+use std::sync::{Mutex, OnceLock};
+use std::time::{Duration, Instant};
+
+const OK: u32 = 0;
+const DISCARD: u32 = 2;
+const ERROR: u32 = 3;
+const FATAL: u32 = 4;
+
+const VR_X: u32 = 0;
+const VR_V: u32 = 1;
+const VR_A: u32 = 2;
+const VR_FX: u32 = 3;
+const VR_A_USED: u32 = 4;
+const VR_MODEL: u32 = 10;
+const VR_USE_ACC: u32 = 11;
+const VR_COEF0: u32 = 100;
+
+// ------------------------------------------------------------------------------------------
+// The FMU under test
+
+/// An unzipped FMU: its root directory, GUID and the number of coefficient parameters.
+struct Fmu {
+    root: PathBuf,
+    guid: String,
+    n_coefficients: usize,
+    _tmp: Option<tempfile::TempDir>,
+}
+
+impl Fmu {
+    fn resources(&self) -> PathBuf {
+        self.root.join("resources")
+    }
+    fn uri(&self) -> String {
+        uri_of(&self.resources())
+    }
+}
+
+fn uri_of(dir: &Path) -> String {
+    format!("file://{}", dir.display())
+}
+
+fn target_dir() -> PathBuf {
+    // target/<profile>/deps/<test binary>
+    let exe = std::env::current_exe().unwrap();
+    exe.parent().and_then(Path::parent).and_then(Path::parent).unwrap().to_path_buf()
+}
+
+fn fmu() -> &'static Fmu {
+    static FMU: OnceLock<Fmu> = OnceLock::new();
+    FMU.get_or_init(|| {
+        let path = match std::env::var_os("MOORING_FMU") {
+            Some(p) => PathBuf::from(p),
+            None => {
+                let p = target_dir().join("fmu").join("Mooring.fmu");
+                if !p.exists() {
+                    build_fmu(&p);
+                }
+                p
+            }
+        };
+        let (root, tmp) = if path.is_dir() {
+            (path, None)
+        } else {
+            let tmp = tempfile::tempdir().unwrap();
+            let st = std::process::Command::new("unzip")
+                .arg("-q")
+                .arg(&path)
+                .arg("-d")
+                .arg(tmp.path())
+                .status()
+                .unwrap_or_else(|e| panic!("cannot run unzip for {}: {e}", path.display()));
+            assert!(st.success(), "cannot unzip {}", path.display());
+            (tmp.path().to_path_buf(), Some(tmp))
+        };
+        let md = std::fs::read_to_string(root.join("modelDescription.xml")).unwrap();
+        let guid = attribute(&md, "guid").expect("no guid in modelDescription.xml");
+        let n_coefficients = md
+            .match_indices("valueReference=\"")
+            .filter_map(|(i, m)| {
+                let rest = &md[i + m.len()..];
+                rest[..rest.find('"')?].parse::<u32>().ok()
+            })
+            .filter(|vr| *vr >= VR_COEF0)
+            .count();
+        Fmu { root, guid, n_coefficients, _tmp: tmp }
+    })
+}
+
+fn build_fmu(out: &Path) {
+    let root = env!("CARGO_MANIFEST_DIR");
+    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+    let st = std::process::Command::new(cargo)
+        .current_dir(root)
+        .args(["run", "--release", "-q", "-p", "fmu-build", "--", "--system", "examples/slack.json", "-o"])
+        .arg(out)
+        .status()
+        .expect("cannot run cargo");
+    assert!(st.success(), "fmu-build failed; set MOORING_FMU to a built Mooring.fmu");
+}
+
+fn attribute(xml: &str, name: &str) -> Option<String> {
+    let key = format!(" {name}=\"");
+    let i = xml.find(&key)? + key.len();
+    Some(xml[i..i + xml[i..].find('"')?].to_string())
+}
+
+// ------------------------------------------------------------------------------------------
+// A host: logger capture and an RAII instance
+
+/// What the FMU logged through the host's callback.
+#[derive(Default)]
+struct Log(Mutex<Vec<(u32, String)>>);
+
+impl Log {
+    fn len(&self) -> usize {
+        self.0.lock().unwrap().len()
+    }
+    fn errors_since(&self, n: usize) -> Vec<String> {
+        self.0.lock().unwrap()[n..]
+            .iter()
+            .filter(|(s, _)| *s >= ERROR)
+            .map(|(_, m)| m.clone())
+            .collect()
+    }
+    fn all(&self) -> Vec<String> {
+        self.0.lock().unwrap().iter().map(|(_, m)| m.clone()).collect()
+    }
+}
+
+/// The host's logger. FMI declares it variadic (`printf`-like); a Rust function cannot be, so
+/// this one takes the first variadic argument as a fixed `const char*` (the x86-64 and AArch64
+/// calling conventions pass it in the same register either way). The FMU always calls it with
+/// the format `"%s"` and one string; any other format is recorded as it is.
+unsafe extern "C" fn capture_logger(
+    env: *mut c_void,
+    _instance: *const c_char,
+    status: u32,
+    _category: *const c_char,
+    message: *const c_char,
+    arg: *const c_char,
+) {
+    if env.is_null() || message.is_null() {
+        return;
+    }
+    let log = unsafe { &*(env as *const Log) };
+    let fmt = unsafe { CStr::from_ptr(message) }.to_string_lossy().into_owned();
+    let text = if fmt == "%s" && !arg.is_null() {
+        unsafe { CStr::from_ptr(arg) }.to_string_lossy().into_owned()
+    } else {
+        fmt
+    };
+    log.0.lock().unwrap().push((status, text));
+}
+
+fn callbacks(log: &Log) -> fmi2CallbackFunctions {
+    type Fixed = unsafe extern "C" fn(
+        *mut c_void,
+        *const c_char,
+        u32,
+        *const c_char,
+        *const c_char,
+        *const c_char,
+    );
+    // SAFETY: see capture_logger.
+    let logger: fmi2CallbackLogger =
+        Some(unsafe { std::mem::transmute::<Fixed, _>(capture_logger as Fixed) });
+    fmi2CallbackFunctions {
+        logger,
+        allocateMemory: None,
+        freeMemory: None,
+        stepFinished: None,
+        componentEnvironment: log as *const Log as *mut c_void,
+    }
+}
+
+struct Inst {
+    c: fmi2Component,
+    log: Box<Log>,
+}
+
+// SAFETY: FMI 2.0 allows an instance to be used from any thread, one call at a time.
+unsafe impl Send for Inst {}
+
+impl Drop for Inst {
+    fn drop(&mut self) {
+        unsafe { fmi2FreeInstance(self.c) };
+    }
+}
+
+/// `fmi2Instantiate` with a capturing logger; the instance or the log of the refusal.
+fn instantiate_at(uri: &str, guid: &str, name: &str) -> Result<Inst, Box<Log>> {
+    let log = Box::<Log>::default();
+    let cb = callbacks(&log);
+    let (n, g, u) = (CString::new(name).unwrap(), CString::new(guid).unwrap(), CString::new(uri).unwrap());
+    let c = unsafe {
+        fmi2Instantiate(n.as_ptr(), fmi2Type_fmi2CoSimulation, g.as_ptr(), u.as_ptr(), &cb, 0, 0)
+    };
+    if c.is_null() {
+        Err(log)
+    } else {
+        Ok(Inst { c, log })
+    }
+}
+
+fn instantiate(name: &str) -> Inst {
+    let f = fmu();
+    instantiate_at(&f.uri(), &f.guid, name).unwrap_or_else(|log| {
+        panic!("fmi2Instantiate refused the FMU {}: {:?}", f.root.display(), log.all())
+    })
+}
+
+impl Inst {
+    fn set_real(&self, vr: &[u32], v: &[f64]) -> u32 {
+        assert_eq!(vr.len(), v.len());
+        unsafe { fmi2SetReal(self.c, vr.as_ptr(), vr.len(), v.as_ptr()) }
+    }
+    fn get_real(&self, vr: &[u32]) -> (u32, Vec<f64>) {
+        let mut out = vec![f64::from_bits(0x7ff8_dead_beef_0000); vr.len()];
+        let s = unsafe { fmi2GetReal(self.c, vr.as_ptr(), vr.len(), out.as_mut_ptr()) };
+        (s, out)
+    }
+    fn set_integer(&self, vr: &[u32], v: &[i32]) -> u32 {
+        unsafe { fmi2SetInteger(self.c, vr.as_ptr(), vr.len(), v.as_ptr()) }
+    }
+    fn get_integer(&self, vr: &[u32]) -> (u32, Vec<i32>) {
+        let mut out = vec![-7; vr.len()];
+        let s = unsafe { fmi2GetInteger(self.c, vr.as_ptr(), vr.len(), out.as_mut_ptr()) };
+        (s, out)
+    }
+    fn set_boolean(&self, vr: &[u32], v: &[i32]) -> u32 {
+        unsafe { fmi2SetBoolean(self.c, vr.as_ptr(), vr.len(), v.as_ptr()) }
+    }
+    fn get_boolean(&self, vr: &[u32]) -> (u32, Vec<i32>) {
+        let mut out = vec![-7; vr.len()];
+        let s = unsafe { fmi2GetBoolean(self.c, vr.as_ptr(), vr.len(), out.as_mut_ptr()) };
+        (s, out)
+    }
+    fn setup(&self, start: f64, stop: Option<f64>) -> u32 {
+        unsafe {
+            fmi2SetupExperiment(self.c, 0, 0.0, start, stop.is_some() as i32, stop.unwrap_or(0.0))
+        }
+    }
+    fn enter_init(&self) -> u32 {
+        unsafe { fmi2EnterInitializationMode(self.c) }
+    }
+    fn exit_init(&self) -> u32 {
+        unsafe { fmi2ExitInitializationMode(self.c) }
+    }
+    fn do_step(&self, t: f64, h: f64) -> u32 {
+        unsafe { fmi2DoStep(self.c, t, h, 1) }
+    }
+    fn terminate(&self) -> u32 {
+        unsafe { fmi2Terminate(self.c) }
+    }
+    fn reset(&self) -> u32 {
+        unsafe { fmi2Reset(self.c) }
+    }
+    fn get_state(&self, s: &mut fmi2FMUstate) -> u32 {
+        unsafe { fmi2GetFMUstate(self.c, s) }
+    }
+    fn set_state(&self, s: fmi2FMUstate) -> u32 {
+        unsafe { fmi2SetFMUstate(self.c, s) }
+    }
+    fn free_state(&self, s: &mut fmi2FMUstate) -> u32 {
+        unsafe { fmi2FreeFMUstate(self.c, s) }
+    }
+    fn serialize(&self, s: fmi2FMUstate) -> (u32, Vec<u8>) {
+        let mut n = 0usize;
+        let st = unsafe { fmi2SerializedFMUstateSize(self.c, s, &mut n) };
+        if st != OK {
+            return (st, vec![]);
+        }
+        let mut buf = vec![0u8; n];
+        let st = unsafe { fmi2SerializeFMUstate(self.c, s, buf.as_mut_ptr() as *mut c_char, n) };
+        (st, buf)
+    }
+    fn deserialize(&self, bytes: &[u8], s: &mut fmi2FMUstate) -> u32 {
+        unsafe { fmi2DeSerializeFMUstate(self.c, bytes.as_ptr() as *const c_char, bytes.len(), s) }
+    }
+
+    /// Model, setup, initialization at `x0`: the instance in stepComplete.
+    fn start(&self, model: i32, x0: f64) {
+        assert_eq!(self.set_integer(&[VR_MODEL], &[model]), OK, "{:?}", self.log.all());
+        assert_eq!(self.setup(0.0, None), OK, "{:?}", self.log.all());
+        assert_eq!(self.enter_init(), OK, "{:?}", self.log.all());
+        assert_eq!(self.set_real(&[VR_X, VR_V, VR_A], &[x0, 0.0, 0.0]), OK);
+        assert_eq!(self.exit_init(), OK, "{:?}", self.log.all());
+    }
+}
+
+/// A deterministic run: model `model`, `n` steps of 0.05 s under a surge of 2 m amplitude, with
+/// a state saved at step n/3, restored at 2n/3 and the remaining steps run again; the bits of
+/// every `Fx`.
+fn scenario(inst: &Inst, model: i32, n: usize) -> Vec<u64> {
+    let h = 0.05;
+    let w = 2.0 * std::f64::consts::PI / 10.0;
+    let kin = |t: f64| [2.0 * (w * t).sin(), 2.0 * w * (w * t).cos(), -2.0 * w * w * (w * t).sin()];
+    inst.start(model, 0.0);
+    let mut out = Vec::new();
+    let mut saved: fmi2FMUstate = std::ptr::null_mut();
+    let mut saved_k = 0;
+    let mut k = 0;
+    let mut restored = false;
+    while k < n {
+        let t = k as f64 * h;
+        assert_eq!(inst.set_real(&[VR_X, VR_V, VR_A], &kin(t)), OK);
+        let (s, fx) = inst.get_real(&[VR_FX]);
+        assert_eq!(s, OK, "{:?}", inst.log.all());
+        out.push(fx[0].to_bits());
+        if k == n / 3 && saved.is_null() {
+            assert_eq!(inst.get_state(&mut saved), OK);
+            saved_k = k;
+        }
+        assert_eq!(inst.do_step(t, h), OK, "step {k}: {:?}", inst.log.all());
+        k += 1;
+        if k == 2 * n / 3 && !restored {
+            assert_eq!(inst.set_state(saved), OK);
+            restored = true;
+            k = saved_k;
+        }
+    }
+    assert_eq!(inst.free_state(&mut saved), OK);
+    out
+}
+
+// ------------------------------------------------------------------------------------------
+// The oracle: FMI 2.0 co-simulation state machine (FMI 2.0.x, section 4.2.4)
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Mode {
+    Instantiated,
+    Init,
+    StepComplete,
+    StepFailed,
+    Terminated,
+    Error,
+}
+use Mode::*;
+
+/// Modes in which the standard allows each group of functions.
+const GET: &[Mode] = &[Init, StepComplete, StepFailed, Terminated, Error];
+const SET_INPUT: &[Mode] = &[Instantiated, Init, StepComplete];
+const SET_FIXED: &[Mode] = &[Instantiated, Init];
+const STATE: &[Mode] = &[Instantiated, Init, StepComplete, StepFailed, Terminated, Error];
+
+#[derive(Clone, Debug)]
+enum Call {
+    Lifecycle { model: i32, x0: f64 },
+    Setup { start: f64, stop: Option<f64> },
+    EnterInit,
+    ExitInit,
+    Terminate,
+    Reset,
+    SetReal(Vec<(u32, f64)>),
+    GetReal(Vec<u32>),
+    SetInteger(Vec<(u32, i32)>),
+    GetInteger(Vec<u32>),
+    SetBoolean(Vec<(u32, bool)>),
+    GetBoolean(Vec<u32>),
+    /// A getter or setter with `nvr = 1` and a null array (`which` selects the function).
+    NullArray(u8),
+    DoStep { off: f64, h: f64 },
+    GetState(usize),
+    SetState(usize),
+    FreeState(usize),
+    RoundTrip(usize),
+    Corrupt { idx: usize, pos: usize, xor: u8 },
+    Truncate { idx: usize, keep: usize },
+    RandomBytes(Vec<u8>),
+    /// Deserialize a state of another instance (model 1 or 2) of this FMU.
+    Donor(i32),
+    /// Deserialize a state of another FMU (other resources): must be refused.
+    ForeignFmu,
+    GetStatus,
+    GetLastTime,
+    DebugLogging(bool),
+}
+
+/// A known bug (see `lumped_mass_initializes_across_its_range`): the static relaxation of the
+/// lumped-mass lines fails at about 0.5% of the offsets in the working range. The property
+/// tests accept that refusal (it is a clean fmi2Error with a reason) so that they can go on
+/// exploring; the dedicated test fails until it is fixed.
+const KNOWN_BUG_LUMPED_INIT: &str = "the static equilibrium of the discretised line was not found";
+
+#[derive(Clone, Copy, Debug)]
+struct Tracked {
+    mode: Mode,
+    time: f64,
+    kind: i32,
+    inputs: [f64; 3],
+    /// Any input or coefficient set beyond what the models are meant for (|value| > 1e4):
+    /// the model may then refuse (fmi2Error), but never return a non-finite value.
+    extreme: bool,
+}
+
+impl Tracked {
+    fn fresh() -> Tracked {
+        Tracked { mode: Instantiated, time: 0.0, kind: 1, inputs: [0.0; 3], extreme: false }
+    }
+}
+
+struct Runner<'a> {
+    inst: &'a Inst,
+    /// The model the property test started on (for the statistics).
+    model: i32,
+    t: Tracked,
+    states: Vec<(fmi2FMUstate, Tracked)>,
+    n_coef: usize,
+    /// Allowed step sizes are bounded for the lumped model (its cost is proportional).
+    trace: Vec<String>,
+}
+
+/// Serialized states of donors: (model 1, model 2, another FMU).
+struct Donors {
+    model1: (Vec<u8>, Tracked),
+    model2: (Vec<u8>, Tracked),
+    foreign: Vec<u8>,
+}
+
+fn donors() -> &'static Donors {
+    static D: OnceLock<Donors> = OnceLock::new();
+    D.get_or_init(|| {
+        let take = |inst: &Inst, model: i32| {
+            inst.start(model, 0.5);
+            assert_eq!(inst.set_real(&[VR_V], &[0.2]), OK);
+            assert_eq!(inst.do_step(0.0, 0.1), OK);
+            let mut s = std::ptr::null_mut();
+            assert_eq!(inst.get_state(&mut s), OK);
+            let (st, bytes) = inst.serialize(s);
+            assert_eq!(st, OK);
+            inst.free_state(&mut s);
+            let t = Tracked {
+                mode: StepComplete,
+                time: 0.1,
+                kind: model,
+                inputs: [0.5, 0.2, 0.0],
+                extreme: false,
+            };
+            (bytes, t)
+        };
+        let model1 = take(&instantiate("donor1"), 1);
+        let model2 = take(&instantiate("donor2"), 2);
+        let other = other_fmu();
+        let inst = instantiate_at(&uri_of(other.path()), &other_guid(other.path()), "foreign")
+            .unwrap_or_else(|l| panic!("the other FMU is refused: {:?}", l.all()));
+        let foreign = take(&inst, 1).0;
+        Donors { model1, model2, foreign }
+    })
+}
+
+/// Resources of another FMU: the same files with another system description (another
+/// fingerprint).
+fn other_fmu() -> &'static tempfile::TempDir {
+    static D: OnceLock<tempfile::TempDir> = OnceLock::new();
+    D.get_or_init(|| {
+        let d = tempfile::tempdir().unwrap();
+        let src = fmu().resources();
+        copy_dir(&src, d.path());
+        // The coefficient file embeds the system: change the description in both.
+        for (file, pointer) in [("system.json", "/description"), ("coefficients.json", "/system/description")] {
+            let p = d.path().join(file);
+            let mut v: serde_json::Value =
+                serde_json::from_slice(&std::fs::read(&p).unwrap()).unwrap();
+            *v.pointer_mut(pointer).unwrap() = serde_json::Value::String("another FMU".into());
+            std::fs::write(&p, serde_json::to_vec_pretty(&v).unwrap()).unwrap();
+        }
+        d
+    })
+}
+
+fn other_guid(dir: &Path) -> String {
+    let s = std::fs::read(dir.join("system.json")).unwrap();
+    let c = std::fs::read(dir.join("coefficients.json")).unwrap();
+    mooring_fmu::fmi2::resources::guid(&s, &c)
+}
+
+fn copy_dir(src: &Path, dst: &Path) {
+    std::fs::create_dir_all(dst).unwrap();
+    for e in std::fs::read_dir(src).unwrap() {
+        let e = e.unwrap();
+        let to = dst.join(e.file_name());
+        if e.file_type().unwrap().is_dir() {
+            copy_dir(&e.path(), &to);
+        } else {
+            std::fs::copy(e.path(), to).unwrap();
+        }
+    }
+}
+
+fn finite_all(v: &[f64]) -> bool {
+    v.iter().all(|x| x.is_finite())
+}
+
+impl<'a> Runner<'a> {
+    fn real_settable(&self, vr: u32) -> bool {
+        vr <= VR_A || (vr >= VR_COEF0 && ((vr - VR_COEF0) as usize) < self.n_coef)
+    }
+    fn real_gettable(&self, vr: u32) -> bool {
+        self.real_settable(vr) || vr == VR_FX || vr == VR_A_USED
+    }
+
+    /// Check a status against the acceptable ones, the log, and move the oracle on.
+    fn check(&mut self, what: &str, got: u32, accept: &[u32], log_before: usize) -> u32 {
+        self.trace.push(format!("{what} -> {got} (mode {:?})", self.t.mode));
+        record(self.model, what, got);
+        assert_ne!(got, FATAL, "{what}: fmi2Fatal (a caught panic?)\n{}", self.dump());
+        assert!(
+            accept.contains(&got),
+            "{what}: status {got}, acceptable {accept:?} in mode {:?}\n{}",
+            self.t.mode,
+            self.dump()
+        );
+        if got == ERROR {
+            assert!(
+                !self.inst.log.errors_since(log_before).is_empty(),
+                "{what}: fmi2Error without a logged reason\n{}",
+                self.dump()
+            );
+            self.t.mode = Error;
+        }
+        got
+    }
+
+    fn dump(&self) -> String {
+        let log = self.inst.log.all();
+        let tail = &log[log.len().saturating_sub(8)..];
+        format!("calls:\n  {}\nlast log messages:\n  {}", self.trace.join("\n  "), tail.join("\n  "))
+    }
+
+    /// `OK` when `mode` allows the call, `ERROR` otherwise.
+    fn allowed(&self, modes: &[Mode]) -> bool {
+        modes.contains(&self.t.mode)
+    }
+
+    fn run(&mut self, call: &Call) {
+        let inst = self.inst;
+        let n0 = inst.log.len();
+        match call {
+            Call::Lifecycle { model, x0 } => {
+                if self.t.mode != Instantiated {
+                    let s = inst.reset();
+                    self.check("fmi2Reset", s, &[OK], n0);
+                    self.t = Tracked::fresh();
+                }
+                for c in [
+                    Call::SetInteger(vec![(VR_MODEL, *model)]),
+                    Call::Setup { start: 0.0, stop: None },
+                    Call::EnterInit,
+                    Call::SetReal(vec![(VR_X, *x0)]),
+                    Call::ExitInit,
+                ] {
+                    self.run(&c);
+                }
+            }
+            Call::Setup { start, stop } => {
+                let s = inst.setup(*start, *stop);
+                let valid = start.is_finite() && stop.is_none_or(|e| e.is_finite() && e >= *start);
+                let accept: &[u32] = if !self.allowed(&[Instantiated]) || !valid {
+                    &[ERROR]
+                } else {
+                    &[OK]
+                };
+                if self.check("fmi2SetupExperiment", s, accept, n0) == OK {
+                    self.t.time = *start;
+                }
+            }
+            Call::EnterInit => {
+                let s = inst.enter_init();
+                let accept: &[u32] = if self.allowed(&[Instantiated]) { &[OK] } else { &[ERROR] };
+                if self.check("fmi2EnterInitializationMode", s, accept, n0) == OK {
+                    self.t.mode = Init;
+                }
+            }
+            Call::ExitInit => {
+                let s = inst.exit_init();
+                let known_bug = self.t.kind == 2
+                    && s == ERROR
+                    && self.allowed(&[Init])
+                    && inst.log.errors_since(n0).iter().any(|m| m.contains(KNOWN_BUG_LUMPED_INIT));
+                let accept: &[u32] = if known_bug {
+                    record(self.model, "known bug: lumped-mass static equilibrium not found", ERROR);
+                    &[ERROR]
+                } else if !self.allowed(&[Init]) {
+                    &[ERROR]
+                } else if self.t.kind == 2
+                    && (self.t.extreme || self.t.inputs.iter().any(|u| u.abs() > 20.0))
+                {
+                    &[OK, ERROR] // the lumped-mass lines may not reach: refused with a reason
+                } else if self.t.extreme {
+                    &[OK, ERROR]
+                } else {
+                    &[OK]
+                };
+                if self.check("fmi2ExitInitializationMode", s, accept, n0) == OK {
+                    self.t.mode = StepComplete;
+                }
+            }
+            Call::Terminate => {
+                let s = inst.terminate();
+                let accept: &[u32] =
+                    if self.allowed(&[StepComplete, StepFailed]) { &[OK] } else { &[ERROR] };
+                if self.check("fmi2Terminate", s, accept, n0) == OK {
+                    self.t.mode = Terminated;
+                }
+            }
+            Call::Reset => {
+                let s = inst.reset();
+                self.check("fmi2Reset", s, &[OK], n0);
+                self.t = Tracked::fresh();
+            }
+            Call::SetReal(pairs) => {
+                let (vr, v): (Vec<u32>, Vec<f64>) = pairs.iter().copied().unzip();
+                let s = inst.set_real(&vr, &v);
+                let valid = vr.iter().all(|r| self.real_settable(*r));
+                let finite = finite_all(&v);
+                let accept: &[u32] = if !self.allowed(SET_INPUT) || !valid {
+                    &[ERROR]
+                } else if !finite {
+                    &[ERROR, OK] // refusing a NaN input is allowed, accepting it too
+                } else {
+                    &[OK]
+                };
+                let what = format!("fmi2SetReal({vr:?}, {v:?})");
+                if self.check(&what, s, accept, n0) == OK {
+                    for (r, x) in vr.iter().zip(&v) {
+                        if *r <= VR_A {
+                            self.t.inputs[*r as usize] = *x;
+                        }
+                        if !x.is_finite() || x.abs() > 1e4 {
+                            self.t.extreme = true;
+                        }
+                    }
+                }
+            }
+            Call::GetReal(vr) => {
+                let (s, out) = inst.get_real(vr);
+                let valid = vr.iter().all(|r| self.real_gettable(*r));
+                let model_output = vr.iter().any(|r| *r == VR_FX || *r == VR_A_USED);
+                let accept: &[u32] = if !self.allowed(GET) || !valid {
+                    &[ERROR]
+                } else if model_output
+                    && (self.t.extreme || self.t.mode != StepComplete || self.t.kind == 2)
+                {
+                    // The model may refuse: outside its range, diverged, in error.
+                    &[OK, ERROR]
+                } else {
+                    &[OK]
+                };
+                let what = format!("fmi2GetReal({vr:?}) = {out:?}");
+                if self.check(&what, s, accept, n0) == OK {
+                    for (r, x) in vr.iter().zip(&out) {
+                        if *r == VR_FX || *r == VR_A_USED {
+                            assert!(x.is_finite(), "{what}: non-finite output with fmi2OK\n{}", self.dump());
+                        }
+                        if *r <= VR_A {
+                            let want = self.t.inputs[*r as usize];
+                            assert!(
+                                x.to_bits() == want.to_bits() || (x.is_nan() && want.is_nan()),
+                                "{what}: input {r} reads back {x}, was set to {want}\n{}",
+                                self.dump()
+                            );
+                        }
+                    }
+                }
+            }
+            Call::SetInteger(pairs) => {
+                let (vr, v): (Vec<u32>, Vec<i32>) = pairs.iter().copied().unzip();
+                let s = inst.set_integer(&vr, &v);
+                let valid = pairs.iter().all(|(r, x)| *r == VR_MODEL && (*x == 1 || *x == 2));
+                let accept: &[u32] = if self.allowed(SET_FIXED) && valid { &[OK] } else { &[ERROR] };
+                if self.check(&format!("fmi2SetInteger({pairs:?})"), s, accept, n0) == OK {
+                    if let Some(k) = v.last() {
+                        self.t.kind = *k;
+                    }
+                }
+            }
+            Call::GetInteger(vr) => {
+                let (s, out) = inst.get_integer(vr);
+                let valid = vr.iter().all(|r| *r == VR_MODEL);
+                let accept: &[u32] = if self.allowed(GET) && valid { &[OK] } else { &[ERROR] };
+                if self.check(&format!("fmi2GetInteger({vr:?})"), s, accept, n0) == OK {
+                    assert!(out.iter().all(|k| *k == self.t.kind), "model reads {out:?}, is {}\n{}", self.t.kind, self.dump());
+                }
+            }
+            Call::SetBoolean(pairs) => {
+                let (vr, v): (Vec<u32>, Vec<i32>) =
+                    pairs.iter().map(|(r, b)| (*r, *b as i32)).unzip();
+                let s = inst.set_boolean(&vr, &v);
+                let valid = vr.iter().all(|r| *r == VR_USE_ACC);
+                let accept: &[u32] = if self.allowed(SET_FIXED) && valid { &[OK] } else { &[ERROR] };
+                self.check(&format!("fmi2SetBoolean({pairs:?})"), s, accept, n0);
+            }
+            Call::GetBoolean(vr) => {
+                let (s, out) = inst.get_boolean(vr);
+                let valid = vr.iter().all(|r| *r == VR_USE_ACC);
+                let accept: &[u32] = if self.allowed(GET) && valid { &[OK] } else { &[ERROR] };
+                if self.check(&format!("fmi2GetBoolean({vr:?})"), s, accept, n0) == OK {
+                    assert!(out.iter().all(|b| *b == 0 || *b == 1), "booleans {out:?}");
+                }
+            }
+            Call::NullArray(which) => {
+                let vr = [VR_X];
+                let s = unsafe {
+                    match which % 4 {
+                        0 => fmi2SetReal(inst.c, vr.as_ptr(), 1, std::ptr::null()),
+                        1 => fmi2GetReal(inst.c, vr.as_ptr(), 1, std::ptr::null_mut()),
+                        2 => fmi2SetReal(inst.c, std::ptr::null(), 1, [1.0].as_ptr()),
+                        _ => fmi2GetInteger(inst.c, std::ptr::null(), 1, [0].as_mut_ptr()),
+                    }
+                };
+                self.check(&format!("null array {which}"), s, &[ERROR], n0);
+            }
+            Call::DoStep { off, h } => {
+                // The lumped-mass model integrates with a stable sub-step of about 10 ms, at a
+                // cost proportional to h: long steps are tested apart, with a time limit
+                // (huge_step_lumped_mass_bounded_time).
+                let h = &if self.t.kind == 2 && h.is_finite() && *h > 2.0 && *h < 1e12 { 2.0 } else { *h };
+                let t = self.t.time + off;
+                let s = inst.do_step(t, *h);
+                let time_ok = (t - self.t.time).abs() <= 1e-12 * self.t.time.abs().max(1.0);
+                let h_ok = h.is_finite() && *h > 0.0;
+                let accept: &[u32] = if !self.allowed(&[StepComplete]) {
+                    &[ERROR]
+                } else if !h_ok || !time_ok {
+                    &[ERROR, DISCARD]
+                } else if self.t.kind == 2 || self.t.extreme {
+                    &[OK, ERROR, DISCARD] // divergence of the cable model is refused
+                } else {
+                    &[OK]
+                };
+                let what = format!("fmi2DoStep(t = {t}, h = {h})");
+                match self.check(&what, s, accept, n0) {
+                    OK => self.t.time = t + h,
+                    DISCARD => {
+                        assert!(self.inst.log.len() > n0, "{what}: fmi2Discard without a reason");
+                        self.t.mode = StepFailed;
+                    }
+                    _ => {}
+                }
+            }
+            Call::GetState(i) => {
+                let s = if let Some((p, _)) = self.states.get_mut(*i) {
+                    let st = inst.get_state(p);
+                    let t = self.t;
+                    let st = self.check("fmi2GetFMUstate (overwrite)", st, &[OK], n0);
+                    if st == OK {
+                        self.states[*i].1 = t;
+                    }
+                    return;
+                } else {
+                    let mut p = std::ptr::null_mut();
+                    let st = inst.get_state(&mut p);
+                    (st, p)
+                };
+                let accept: &[u32] = if self.allowed(STATE) { &[OK] } else { &[ERROR] };
+                if self.check("fmi2GetFMUstate", s.0, accept, n0) == OK {
+                    assert!(!s.1.is_null());
+                    self.states.push((s.1, self.t));
+                }
+            }
+            Call::SetState(i) => {
+                let Some((p, saved)) = self.states.get(*i).copied() else { return };
+                let s = inst.set_state(p);
+                let accept: &[u32] = if self.allowed(STATE) { &[OK] } else { &[ERROR] };
+                if self.check("fmi2SetFMUstate", s, accept, n0) == OK {
+                    self.t = saved;
+                }
+            }
+            Call::FreeState(i) => {
+                if *i >= self.states.len() {
+                    return;
+                }
+                let (mut p, _) = self.states.remove(*i);
+                let s = inst.free_state(&mut p);
+                self.check("fmi2FreeFMUstate", s, &[OK], n0);
+                assert!(p.is_null(), "fmi2FreeFMUstate must set *FMUstate to NULL");
+            }
+            Call::RoundTrip(i) => {
+                let Some((p, saved)) = self.states.get(*i).copied() else { return };
+                let (s, bytes) = inst.serialize(p);
+                let accept: &[u32] = if self.allowed(STATE) { &[OK] } else { &[ERROR] };
+                if self.check("fmi2SerializeFMUstate", s, accept, n0) != OK {
+                    return;
+                }
+                let mut q = std::ptr::null_mut();
+                let s = inst.deserialize(&bytes, &mut q);
+                if self.check("fmi2DeSerializeFMUstate", s, &[OK], n0) == OK {
+                    self.states.push((q, saved));
+                }
+            }
+            Call::Corrupt { idx, pos, xor } => {
+                let Some((p, _)) = self.states.get(*idx).copied() else { return };
+                if !self.allowed(STATE) {
+                    return;
+                }
+                let (s, mut bytes) = inst.serialize(p);
+                self.check("fmi2SerializeFMUstate", s, &[OK], n0);
+                let k = pos % bytes.len();
+                bytes[k] ^= xor;
+                let mut q = std::ptr::null_mut();
+                let s = inst.deserialize(&bytes, &mut q);
+                self.check(&format!("fmi2DeSerializeFMUstate(byte {k} ^= {xor:#x})"), s, &[ERROR], n0);
+                assert!(q.is_null(), "a refused state must not be allocated");
+            }
+            Call::Truncate { idx, keep } => {
+                let Some((p, _)) = self.states.get(*idx).copied() else { return };
+                if !self.allowed(STATE) {
+                    return;
+                }
+                let (s, mut bytes) = inst.serialize(p);
+                self.check("fmi2SerializeFMUstate", s, &[OK], n0);
+                let keep = keep % bytes.len();
+                bytes.truncate(keep);
+                let mut q = std::ptr::null_mut();
+                let s = inst.deserialize(&bytes, &mut q);
+                self.check(&format!("fmi2DeSerializeFMUstate({keep} bytes)"), s, &[ERROR], n0);
+                assert!(q.is_null());
+            }
+            Call::RandomBytes(bytes) => {
+                let mut q = std::ptr::null_mut();
+                let s = inst.deserialize(bytes, &mut q);
+                self.check(&format!("fmi2DeSerializeFMUstate(random {} bytes)", bytes.len()), s, &[ERROR], n0);
+                assert!(q.is_null());
+            }
+            Call::Donor(model) => {
+                let d = donors();
+                let (bytes, saved) = if *model == 1 { &d.model1 } else { &d.model2 };
+                let mut q = std::ptr::null_mut();
+                let s = inst.deserialize(bytes, &mut q);
+                let accept: &[u32] = if self.allowed(STATE) { &[OK] } else { &[ERROR] };
+                if self.check(&format!("fmi2DeSerializeFMUstate(donor model {model})"), s, accept, n0) == OK {
+                    self.states.push((q, *saved));
+                }
+            }
+            Call::ForeignFmu => {
+                let mut q = std::ptr::null_mut();
+                let s = inst.deserialize(&donors().foreign, &mut q);
+                self.check("fmi2DeSerializeFMUstate(another FMU)", s, &[ERROR], n0);
+                assert!(q.is_null());
+            }
+            Call::GetStatus => {
+                let mut v = 99u32;
+                let s = unsafe { fmi2GetStatus(inst.c, fmi2StatusKind_fmi2DoStepStatus, &mut v) };
+                let accept: &[u32] = match self.t.mode {
+                    StepComplete | StepFailed => &[OK],
+                    Terminated => &[OK, ERROR],
+                    _ => &[ERROR],
+                };
+                if self.check("fmi2GetStatus", s, accept, n0) == OK {
+                    assert!(v <= FATAL, "fmi2GetStatus value {v}");
+                }
+            }
+            Call::GetLastTime => {
+                let mut v = f64::NAN;
+                let s = unsafe {
+                    fmi2GetRealStatus(inst.c, fmi2StatusKind_fmi2LastSuccessfulTime, &mut v)
+                };
+                let accept: &[u32] = match self.t.mode {
+                    StepComplete | StepFailed => &[OK],
+                    Terminated => &[OK, ERROR],
+                    _ => &[ERROR],
+                };
+                if self.check("fmi2GetRealStatus(LastSuccessfulTime)", s, accept, n0) == OK
+                    && self.t.mode == StepComplete
+                {
+                    assert_eq!(v.to_bits(), self.t.time.to_bits(), "last successful time\n{}", self.dump());
+                }
+            }
+            Call::DebugLogging(on) => {
+                let s = unsafe { fmi2SetDebugLogging(inst.c, *on as i32, 0, std::ptr::null()) };
+                self.check("fmi2SetDebugLogging", s, &[OK], n0);
+            }
+        }
+    }
+
+    fn free_states(&mut self) {
+        for (mut p, _) in self.states.drain(..) {
+            let s = unsafe { fmi2FreeFMUstate(self.inst.c, &mut p) };
+            assert_eq!(s, OK);
+        }
+    }
+}
+
+/// The `Fx` bits of a fresh instance of `model` over a short clean run (cached).
+fn reference_run(model: i32) -> &'static Vec<u64> {
+    static R: OnceLock<[Vec<u64>; 2]> = OnceLock::new();
+    &R.get_or_init(|| [scenario(&instantiate("ref1"), 1, 12), scenario(&instantiate("ref2"), 2, 12)])
+        [(model - 1) as usize]
+}
+
+fn run_sequence(model: i32, calls: &[Call]) {
+    let inst = instantiate("proptest");
+    let mut r = Runner { inst: &inst, model, t: Tracked::fresh(), states: vec![], n_coef: fmu().n_coefficients, trace: vec![] };
+    for c in calls {
+        r.run(c);
+    }
+    // The instance is still usable: fmi2Reset gives it back as new.
+    let n0 = inst.log.len();
+    let s = inst.reset();
+    r.check("final fmi2Reset", s, &[OK], n0);
+    r.free_states();
+    let again = scenario(&inst, model, 12);
+    assert_eq!(&again, reference_run(model), "after fmi2Reset the outputs differ from a fresh instance\n{}", r.dump());
+}
+
+// ------------------------------------------------------------------------------------------
+// Strategies
+
+fn real_value() -> impl Strategy<Value = f64> {
+    prop_oneof![
+        40 => -5.0..5.0f64,
+        10 => -100.0..100.0f64,
+        1 => Just(f64::NAN),
+        1 => Just(f64::INFINITY),
+        1 => Just(f64::NEG_INFINITY),
+        1 => Just(1e300),
+        1 => Just(-1e300),
+        1 => Just(0.0),
+        1 => Just(-0.0),
+        1 => Just(5e-324),
+        1 => Just(500.0),
+        1 => any::<f64>(),
+    ]
+}
+
+/// Mostly valid Real value references (inputs, outputs, coefficients), sometimes another
+/// type's, one past the coefficients, or any number.
+fn value_reference(n_coef: u32) -> impl Strategy<Value = u32> {
+    prop_oneof![
+        30 => 0u32..=4,
+        10 => VR_COEF0..VR_COEF0 + n_coef,
+        1 => Just(VR_MODEL),
+        1 => Just(VR_USE_ACC),
+        1 => Just(VR_COEF0 + n_coef),
+        1 => any::<u32>(),
+    ]
+}
+
+fn step_size(model: i32) -> BoxedStrategy<f64> {
+    let common = prop_oneof![
+        10 => 0.001..0.5f64,
+        1 => Just(0.0),
+        1 => Just(-0.1),
+        1 => Just(f64::NAN),
+        1 => Just(f64::INFINITY),
+        1 => Just(f64::NEG_INFINITY),
+        1 => Just(1e300),
+        1 => Just(5e-324),
+    ];
+    if model == 1 {
+        prop_oneof![8 => common, 1 => 1.0..1e6f64].boxed()
+    } else {
+        // The lumped-mass model integrates with a stable sub-step of about a millisecond:
+        // long steps are tested apart (huge_step_*), with a time limit.
+        prop_oneof![8 => common, 1 => 0.5..2.0f64].boxed()
+    }
+}
+
+fn call(model: i32) -> impl Strategy<Value = Call> {
+    let n = fmu().n_coefficients as u32;
+    let vrs = move || prop::collection::vec(value_reference(n), 0..4);
+    prop_oneof![
+        6 => (prop_oneof![3 => Just(model), 1 => Just(3 - model)], -5.0..5.0f64)
+            .prop_map(|(model, x0)| Call::Lifecycle { model, x0 }),
+        1 => (prop_oneof![4 => Just(0.0), 1 => real_value()], prop::option::of(real_value()))
+            .prop_map(|(start, stop)| Call::Setup { start, stop }),
+        1 => Just(Call::EnterInit),
+        1 => Just(Call::ExitInit),
+        1 => Just(Call::Terminate),
+        1 => Just(Call::Reset),
+        8 => prop::collection::vec((prop_oneof![20 => 0u32..=2, 1 => value_reference(n)], real_value()), 0..4)
+            .prop_map(Call::SetReal),
+        6 => vrs().prop_map(Call::GetReal),
+        6 => prop_oneof![
+            Just(vec![VR_FX]),
+            Just(vec![VR_FX, VR_A_USED, VR_X]),
+        ].prop_map(Call::GetReal),
+        1 => prop::collection::vec((prop_oneof![Just(VR_MODEL), value_reference(n)], -1..4i32), 0..3)
+            .prop_map(Call::SetInteger),
+        1 => vrs().prop_map(Call::GetInteger),
+        1 => prop::collection::vec((prop_oneof![Just(VR_USE_ACC), value_reference(n)], any::<bool>()), 0..3)
+            .prop_map(Call::SetBoolean),
+        1 => vrs().prop_map(Call::GetBoolean),
+        1 => any::<u8>().prop_map(Call::NullArray),
+        10 => (prop_oneof![20 => Just(0.0), 1 => real_value()], step_size(model))
+            .prop_map(|(off, h)| Call::DoStep { off, h }),
+        2 => (0usize..4).prop_map(Call::GetState),
+        2 => (0usize..4).prop_map(Call::SetState),
+        1 => (0usize..4).prop_map(Call::FreeState),
+        1 => (0usize..4).prop_map(Call::RoundTrip),
+        1 => (0usize..4, any::<usize>(), 1u8..=255).prop_map(|(idx, pos, xor)| Call::Corrupt { idx, pos, xor }),
+        1 => (0usize..4, any::<usize>()).prop_map(|(idx, keep)| Call::Truncate { idx, keep }),
+        1 => prop::collection::vec(any::<u8>(), 0..300).prop_map(Call::RandomBytes),
+        1 => prop_oneof![Just(1), Just(2)].prop_map(Call::Donor),
+        1 => Just(Call::ForeignFmu),
+        1 => Just(Call::GetStatus),
+        1 => Just(Call::GetLastTime),
+        1 => any::<bool>().prop_map(Call::DebugLogging),
+    ]
+}
+
+fn cases(default: u32) -> u32 {
+    std::env::var("PROPTEST_CASES").ok().and_then(|s| s.parse().ok()).unwrap_or(default)
+}
+
+fn config(n: u32) -> ProptestConfig {
+    ProptestConfig { cases: cases(n), failure_persistence: None, ..ProptestConfig::default() }
+}
+
+/// Calls made by the property tests, by function and status (OK, Warning, Discard, Error).
+static STATS: Mutex<std::collections::BTreeMap<(i32, String), [u64; 4]>> =
+    Mutex::new(std::collections::BTreeMap::new());
+
+fn record(model: i32, what: &str, status: u32) {
+    let name = what.split(['(', ' ']).next().unwrap_or(what).to_string();
+    if let Some(c) = STATS.lock().unwrap().entry((model, name)).or_default().get_mut(status as usize) {
+        *c += 1;
+    }
+}
+
+fn run_proptest(model: i32, default_cases: u32, max_len: usize) {
+    let n = cases(default_cases);
+    let mut runner = proptest::test_runner::TestRunner::new(config(n));
+    let t = Instant::now();
+    // Most sequences start with a clean initialization, so that they go deep.
+    let start = prop_oneof![4 => (-5.0..5.0f64).prop_map(move |x0| Some(Call::Lifecycle { model, x0 })), 1 => Just(None)];
+    let strategy = (start, prop::collection::vec(call(model), 1..max_len));
+    let r = runner.run(&strategy, |(start, mut calls)| {
+        if let Some(c) = start {
+            calls.insert(0, c);
+        }
+        run_sequence(model, &calls);
+        Ok(())
+    });
+    let stats = STATS.lock().unwrap();
+    let mut total = 0;
+    let mut lines = vec![];
+    for ((m, name), c) in stats.iter().filter(|((m, _), _)| *m == model) {
+        let _ = m;
+        total += c.iter().sum::<u64>();
+        lines.push(format!("  {name:<40} ok {:>6}  discard {:>5}  error {:>6}", c[0], c[2], c[3]));
+    }
+    eprintln!(
+        "model {model}: {n} cases, {total} FMI calls checked against the oracle in {:.1} s\n{}",
+        t.elapsed().as_secs_f64(),
+        lines.join("\n")
+    );
+    drop(stats);
+    if let Err(e) = r {
+        panic!("{e}");
+    }
+}
+
+/// 5000 random call sequences of up to 60 calls, mostly on the equivalent model.
+#[test]
+fn random_call_sequences_equivalent() {
+    run_proptest(1, 5000, 60);
+}
+
+/// 1000 random call sequences of up to 60 calls, mostly on the lumped-mass model.
+#[test]
+fn random_call_sequences_lumped_mass() {
+    run_proptest(2, 1000, 60);
+}
+
+// ------------------------------------------------------------------------------------------
+// Deterministic checks
+
+#[test]
+fn calls_on_null_instance_are_errors() {
+    let vr = [VR_X];
+    let mut v = [0.0];
+    unsafe {
+        assert_eq!(fmi2DoStep(std::ptr::null_mut(), 0.0, 0.1, 1), ERROR);
+        assert_eq!(fmi2GetReal(std::ptr::null_mut(), vr.as_ptr(), 1, v.as_mut_ptr()), ERROR);
+        assert_eq!(fmi2Reset(std::ptr::null_mut()), ERROR);
+        fmi2FreeInstance(std::ptr::null_mut());
+    }
+}
+
+#[test]
+fn instantiate_refuses_bad_arguments() {
+    let f = fmu();
+    let log = Log::default();
+    let cb = callbacks(&log);
+    let name = CString::new("x").unwrap();
+    let guid = CString::new(f.guid.clone()).unwrap();
+    let uri = CString::new(f.uri()).unwrap();
+    let bad_guid = CString::new("{00000000-0000-8000-8000-000000000000}").unwrap();
+    let nowhere = CString::new("file:///nonexistent/resources").unwrap();
+    unsafe {
+        for (n, t, g, u, cbp) in [
+            (name.as_ptr(), fmi2Type_fmi2ModelExchange, guid.as_ptr(), uri.as_ptr(), &cb as *const _),
+            (name.as_ptr(), fmi2Type_fmi2CoSimulation, bad_guid.as_ptr(), uri.as_ptr(), &cb),
+            (name.as_ptr(), fmi2Type_fmi2CoSimulation, std::ptr::null(), uri.as_ptr(), &cb),
+            (name.as_ptr(), fmi2Type_fmi2CoSimulation, guid.as_ptr(), std::ptr::null(), &cb),
+            (name.as_ptr(), fmi2Type_fmi2CoSimulation, guid.as_ptr(), nowhere.as_ptr(), &cb),
+            (std::ptr::null(), fmi2Type_fmi2CoSimulation, guid.as_ptr(), uri.as_ptr(), &cb),
+            (name.as_ptr(), 77, guid.as_ptr(), uri.as_ptr(), &cb),
+            (name.as_ptr(), fmi2Type_fmi2CoSimulation, guid.as_ptr(), uri.as_ptr(), std::ptr::null()),
+        ] {
+            let n0 = log.len();
+            let c = fmi2Instantiate(n, t, g, u, cbp, 0, 0);
+            assert!(c.is_null(), "accepted");
+            if !cbp.is_null() {
+                assert!(!log.errors_since(n0).is_empty(), "refused without a reason");
+            }
+        }
+    }
+}
+
+#[test]
+fn threads_give_sequential_results() {
+    const STEPS: usize = 300;
+    let sequential: Vec<Vec<u64>> =
+        [1, 2].iter().map(|m| scenario(&instantiate("seq"), *m, STEPS)).collect();
+    // 6 instances at once: 3 of each model, created, run and freed on their own threads
+    // while the others run.
+    let handles: Vec<_> = (0..6)
+        .map(|k| {
+            let model = 1 + (k % 2) as i32;
+            std::thread::spawn(move || (model, scenario(&instantiate(&format!("thread{k}")), model, STEPS)))
+        })
+        .collect();
+    for h in handles {
+        let (model, out) = h.join().expect("a thread panicked");
+        assert_eq!(out, sequential[(model - 1) as usize], "model {model}: threaded run differs");
+    }
+    // And instances created on one thread, run on another (FMI allows it).
+    let inst = instantiate("moved");
+    let out = std::thread::spawn(move || scenario(&inst, 2, STEPS)).join().unwrap();
+    assert_eq!(out, sequential[1]);
+    eprintln!("threads: 6 concurrent + 1 moved instance, {STEPS} steps each, bit-identical to sequential");
+}
+
+/// The lumped-mass model at an offset its lines cannot reach: refused with a reason.
+#[test]
+fn lumped_mass_beyond_range_at_initialization() {
+    for x in [500.0, -500.0, 2000.0, 1e4, 1e6, 1e12] {
+        let inst = instantiate("far");
+        assert_eq!(inst.set_integer(&[VR_MODEL], &[2]), OK);
+        assert_eq!(inst.setup(0.0, None), OK);
+        assert_eq!(inst.enter_init(), OK);
+        assert_eq!(inst.set_real(&[VR_X], &[x]), OK);
+        let n0 = inst.log.len();
+        let t = Instant::now();
+        let s = inst.exit_init();
+        assert!(t.elapsed() < Duration::from_secs(5), "x = {x}: initialization took {:?}", t.elapsed());
+        assert_eq!(
+            s,
+            ERROR,
+            "x = {x}: the lumped-mass model initialised where its lines cannot reach (Fx then {:?})",
+            inst.get_real(&[VR_FX])
+        );
+        let why = inst.log.errors_since(n0);
+        assert!(!why.is_empty(), "x = {x}: no reason logged");
+        eprintln!("x = {x}: {}", why.last().unwrap());
+        let (s, fx) = inst.get_real(&[VR_FX]);
+        assert!(s != OK || fx[0].is_finite());
+        assert_eq!(inst.do_step(0.0, 0.1), ERROR);
+        assert_eq!(inst.reset(), OK);
+    }
+}
+
+/// `Fx` read in initialization mode at an offset the lines cannot reach: refused or finite.
+#[test]
+fn lumped_mass_beyond_range_in_initialization_mode() {
+    for x in [500.0, -500.0, 2000.0, 1e12] {
+        let inst = instantiate("far-init");
+        assert_eq!(inst.set_integer(&[VR_MODEL], &[2]), OK);
+        assert_eq!(inst.enter_init(), OK);
+        assert_eq!(inst.set_real(&[VR_X], &[x]), OK);
+        let n0 = inst.log.len();
+        let (s, fx) = inst.get_real(&[VR_FX]);
+        assert!(s == ERROR || (s == OK && fx[0].is_finite()), "x = {x}: Fx {fx:?} with status {s}");
+        assert!(s == OK || !inst.log.errors_since(n0).is_empty());
+    }
+}
+
+/// The lumped-mass model driven out of range during the run: fmi2Error (or fmi2Discard) with
+/// a reason, never a NaN with fmi2OK, and fmi2SetFMUstate of an earlier state restarts it.
+#[test]
+fn lumped_mass_beyond_range_while_stepping() {
+    for (x, v, a) in [(500.0, 0.0, 0.0), (0.0, 1e3, 0.0), (0.0, 0.0, 1e6), (50.0, 200.0, 0.0), (1e12, 0.0, 0.0)] {
+        let inst = instantiate("drift");
+        inst.start(2, 0.0);
+        let mut good = std::ptr::null_mut();
+        assert_eq!(inst.get_state(&mut good), OK);
+        assert_eq!(inst.set_real(&[VR_X, VR_V, VR_A], &[x, v, a]), OK);
+        let mut t = 0.0;
+        let mut refused = None;
+        for _ in 0..20 {
+            let n0 = inst.log.len();
+            let s = inst.do_step(t, 0.1);
+            let (gs, fx) = inst.get_real(&[VR_FX]);
+            assert!(gs != OK || fx[0].is_finite(), "({x}, {v}, {a}): Fx = {} with fmi2OK", fx[0]);
+            if s != OK {
+                assert!(s == ERROR || s == DISCARD, "status {s}");
+                refused = Some(inst.log.errors_since(n0).last().cloned().unwrap_or_default());
+                break;
+            }
+            t += 0.1;
+        }
+        let Some(why) = refused else {
+            panic!("({x}, {v}, {a}): 20 steps of 0.1 s accepted; last Fx {:?}", inst.get_real(&[VR_FX]));
+        };
+        assert!(!why.is_empty(), "no reason logged");
+        eprintln!("(x, v, a) = ({x}, {v}, {a}): refused at t = {t}: {why}");
+        // Restart from the good state.
+        assert_eq!(inst.set_state(good), OK, "{:?}", inst.log.all());
+        assert_eq!(inst.set_real(&[VR_X, VR_V, VR_A], &[0.0, 0.0, 0.0]), OK);
+        assert_eq!(inst.do_step(0.0, 0.1), OK, "{:?}", inst.log.all());
+        let (s, fx) = inst.get_real(&[VR_FX]);
+        assert!(s == OK && fx[0].is_finite());
+        assert_eq!(inst.free_state(&mut good), OK);
+    }
+}
+
+/// The equivalent model far outside its identification range: finite or refused.
+#[test]
+fn equivalent_far_outside_range() {
+    let inst = instantiate("eq-far");
+    inst.start(1, 0.0);
+    for x in [500.0, 1e5, 1e100, 1e300] {
+        assert_eq!(inst.set_real(&[VR_X, VR_V, VR_A], &[x, x, x]), OK);
+        let (s, fx) = inst.get_real(&[VR_FX]);
+        assert!(s == ERROR || (s == OK && fx[0].is_finite()), "x = {x}: Fx {fx:?}, status {s}");
+        if s == ERROR {
+            assert_eq!(inst.reset(), OK);
+            inst.start(1, 0.0);
+        }
+    }
+}
+
+// ------------------------------------------------------------------------------------------
+// Child processes: time and memory limits
+
+/// Run this test binary's `child_entry` with `RELIAB_CHILD=<case>`, a 2 GiB address-space
+/// limit (set in the child) and `timeout`. Returns (success, stdout+stderr, elapsed).
+fn run_child(case: &str, timeout: Duration) -> (bool, String, Duration) {
+    let exe = std::env::current_exe().unwrap();
+    let t = Instant::now();
+    let mut child = std::process::Command::new(exe)
+        .args(["child_entry", "--exact", "--ignored", "--nocapture", "--test-threads=1", "-q"])
+        .env("RELIAB_CHILD", case)
+        .env("MOORING_FMU", &fmu().root)
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    loop {
+        if let Some(st) = child.try_wait().unwrap() {
+            let out = child.wait_with_output().unwrap();
+            let text = format!(
+                "{}{}",
+                String::from_utf8_lossy(&out.stdout),
+                String::from_utf8_lossy(&out.stderr)
+            );
+            return (st.success(), text, t.elapsed());
+        }
+        if t.elapsed() > timeout {
+            let _ = child.kill();
+            let out = child.wait_with_output().unwrap();
+            let text = format!(
+                "TIMEOUT after {timeout:?}\n{}{}",
+                String::from_utf8_lossy(&out.stdout),
+                String::from_utf8_lossy(&out.stderr)
+            );
+            return (false, text, t.elapsed());
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    }
+}
+
+fn limit_memory(bytes: u64) {
+    let lim = libc::rlimit { rlim_cur: bytes, rlim_max: bytes };
+    // SAFETY: plain system call on this process.
+    assert_eq!(unsafe { libc::setrlimit(libc::RLIMIT_AS, &lim) }, 0);
+}
+
+fn max_rss_kb() -> i64 {
+    let mut u: libc::rusage = unsafe { std::mem::zeroed() };
+    // SAFETY: plain system call filling `u`.
+    unsafe { libc::getrusage(libc::RUSAGE_SELF, &mut u) };
+    u.ru_maxrss
+}
+
+const CHILD_MEMORY: u64 = 2 << 30;
+/// Time limit of one hostile instantiation (in the child, measured around fmi2Instantiate).
+const INSTANTIATE_LIMIT: Duration = Duration::from_secs(3);
+
+#[test]
+#[ignore = "entry point of the child processes of the other tests"]
+fn child_entry() {
+    let Ok(case) = std::env::var("RELIAB_CHILD") else { return };
+    limit_memory(CHILD_MEMORY);
+    if let Some(name) = case.strip_prefix("hostile:") {
+        hostile_child(name);
+    } else if let Some(h) = case.strip_prefix("hugestep:") {
+        huge_step_child(h.parse().unwrap());
+    } else {
+        panic!("unknown child case {case}");
+    }
+}
+
+// ---- hostile resources
+
+/// How a hostile case changes the resources.
+enum Edit {
+    System(Box<dyn Fn(&[u8]) -> Vec<u8>>),
+    Coefficients(Box<dyn Fn(&[u8]) -> Vec<u8>>),
+    /// Arbitrary change of the directory.
+    Dir(Box<dyn Fn(&Path)>),
+}
+
+fn json_edit(pointer: &'static str, value: serde_json::Value) -> Box<dyn Fn(&[u8]) -> Vec<u8>> {
+    Box::new(move |b| {
+        let mut v: serde_json::Value = serde_json::from_slice(b).unwrap();
+        *v.pointer_mut(pointer).unwrap_or_else(|| panic!("no {pointer} in the resource file")) = value.clone();
+        serde_json::to_vec(&v).unwrap()
+    })
+}
+
+fn json_map(f: fn(&mut serde_json::Value)) -> Box<dyn Fn(&[u8]) -> Vec<u8>> {
+    Box::new(move |b| {
+        let mut v: serde_json::Value = serde_json::from_slice(b).unwrap();
+        f(&mut v);
+        serde_json::to_vec(&v).unwrap()
+    })
+}
+
+fn nested(n: usize) -> Vec<u8> {
+    let mut s = vec![b'['; n];
+    s.extend(std::iter::repeat_n(b']', n));
+    s
+}
+
+/// Every hostile case: (name, edit, whether fmi2Instantiate must refuse).
+/// Cases with `false` must only finish in bounded time and memory (the FMU may accept them),
+/// and then compute finite outputs or refuse.
+fn hostile_cases() -> Vec<(&'static str, Edit, bool)> {
+    use serde_json::json;
+    let e_sys = |f: fn(&[u8]) -> Vec<u8>| Edit::System(Box::new(f));
+    let e_coef = |f: fn(&[u8]) -> Vec<u8>| Edit::Coefficients(Box::new(f));
+    vec![
+        ("missing_system", Edit::Dir(Box::new(|d| std::fs::remove_file(d.join("system.json")).unwrap())), true),
+        ("missing_coefficients", Edit::Dir(Box::new(|d| std::fs::remove_file(d.join("coefficients.json")).unwrap())), true),
+        ("missing_directory", Edit::Dir(Box::new(|d| std::fs::remove_dir_all(d).unwrap())), true),
+        ("system_is_a_directory", Edit::Dir(Box::new(|d| {
+            std::fs::remove_file(d.join("system.json")).unwrap();
+            std::fs::create_dir(d.join("system.json")).unwrap();
+        })), true),
+        ("system_is_dev_zero", Edit::Dir(Box::new(|d| {
+            std::fs::remove_file(d.join("system.json")).unwrap();
+            std::os::unix::fs::symlink("/dev/zero", d.join("system.json")).unwrap();
+        })), true),
+        ("empty_system", e_sys(|_| vec![]), true),
+        ("empty_coefficients", e_coef(|_| vec![]), true),
+        ("truncated_system", e_sys(|b| b[..b.len() / 2].to_vec()), true),
+        ("truncated_coefficients", e_coef(|b| b[..b.len() / 2].to_vec()), true),
+        ("not_utf8_system", e_sys(|_| vec![0xff, 0xfe, b'{', 0x80, b'}']), true),
+        ("system_is_json_null", e_sys(|_| b"null".to_vec()), true),
+        ("coefficients_wrong_version", Edit::Coefficients(json_edit("/version", json!(99))), true),
+        ("coefficients_wrong_format", Edit::Coefficients(json_edit("/format", json!("someone-else/v1"))), true),
+        ("coefficients_1e999", e_coef(|b| {
+            let mut v: serde_json::Value = serde_json::from_slice(b).unwrap();
+            v["coefficients"][0] = json!(1.0);
+            String::from_utf8(serde_json::to_vec(&v).unwrap()).unwrap()
+                .replacen("\"coefficients\":[1.0", "\"coefficients\":[1e999", 1).into_bytes()
+        }), true),
+        ("coefficients_length_mismatch", Edit::Coefficients(json_map(|v| {
+            v["coefficients"].as_array_mut().unwrap().pop();
+        })), true),
+        ("coefficients_even_term", Edit::Coefficients(json_map(|v| {
+            v["terms"][0] = json!([2, 0, 0]);
+        })), true),
+        ("coefficients_huge_exponent", Edit::Coefficients(json_map(|v| {
+            v["terms"][0] = json!([4_000_000_001u64, 0, 0]);
+        })), true),
+        ("coefficients_empty", Edit::Coefficients(json_map(|v| {
+            v["terms"] = json!([]);
+            v["names"] = json!([]);
+            v["coefficients"] = json!([]);
+        })), false),
+        ("coefficients_1e300", Edit::Coefficients(json_map(|v| {
+            for c in v["coefficients"].as_array_mut().unwrap() {
+                *c = json!(1e300);
+            }
+        })), false),
+        ("system_segments_1e9", Edit::System(json_edit("/lines/0/segments", json!(1_000_000_000u64))), true),
+        ("system_segments_u64_max", Edit::System(json_edit("/lines/0/segments", json!(u64::MAX))), true),
+        ("system_segments_0", Edit::System(json_edit("/lines/0/segments", json!(0))), true),
+        ("system_segments_negative", Edit::System(json_edit("/lines/0/segments", json!(-20))), true),
+        ("system_length_negative", Edit::System(json_edit("/lines/0/length", json!(-1200.0))), true),
+        ("system_length_1e300", Edit::System(json_edit("/lines/0/length", json!(1e300))), true),
+        ("system_depth_1e300", Edit::System(json_edit("/environment/water_depth", json!(1e300))), true),
+        ("system_depth_zero", Edit::System(json_edit("/environment/water_depth", json!(0.0))), true),
+        ("system_depth_string", Edit::System(json_edit("/environment/water_depth", json!("NaN"))), true),
+        ("system_no_lines", Edit::System(json_edit("/lines", json!([]))), true),
+        ("system_unknown_field", Edit::System(json_map(|v| {
+            v["lines"][0]["colour"] = json!("red");
+        })), true),
+        ("system_20000_lines", Edit::System(json_map(|v| {
+            let l = v["lines"][0].clone();
+            v["lines"] = serde_json::Value::Array(vec![l; 20000]);
+        })), false),
+        ("system_nested_100000", e_sys(|_| nested(100_000)), true),
+        ("coefficients_nested_100000", e_coef(|_| nested(100_000)), true),
+        ("system_nested_in_field", e_sys(|b| {
+            let s = String::from_utf8(b.to_vec()).unwrap();
+            let i = s.find('{').unwrap() + 1;
+            let mut out = s[..i].to_string().into_bytes();
+            out.extend(b"\"description\": ");
+            out.extend(nested(100_000));
+            out.extend(b", ");
+            out.extend(s[i..].as_bytes());
+            out
+        }), true),
+        ("system_15MiB_whitespace", e_sys(|b| {
+            let mut v = vec![b' '; 15 << 20];
+            v.extend_from_slice(b);
+            v.extend(b"x");
+            v
+        }), true),
+        ("coefficients_15MiB_array", e_coef(|b| {
+            let mut v: serde_json::Value = serde_json::from_slice(b).unwrap();
+            v["coefficients"] = serde_json::Value::Array(vec![json!(1.5); 2_000_000]);
+            serde_json::to_vec(&v).unwrap()
+        }), true),
+        ("system_17MiB", e_sys(|b| {
+            let mut v = b.to_vec();
+            v.resize(17 << 20, b' ');
+            v
+        }), true),
+    ]
+}
+
+fn hostile_child(name: &str) {
+    let f = fmu();
+    let (_, edit, must_refuse) = hostile_cases().into_iter().find(|c| c.0 == name).expect("case");
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("resources");
+    copy_dir(&f.resources(), &dir);
+    let apply = |file: &str, e: &dyn Fn(&[u8]) -> Vec<u8>| {
+        let p = dir.join(file);
+        let new = e(&std::fs::read(&p).unwrap());
+        std::fs::write(&p, new).unwrap();
+    };
+    match &edit {
+        Edit::System(e) => apply("system.json", e),
+        Edit::Coefficients(e) => apply("coefficients.json", e),
+        Edit::Dir(e) => e(&dir),
+    }
+    // The GUID of the edited files (so that the parsers, not the GUID check, are tested);
+    // the FMU's own when a file cannot be read.
+    let read = |n: &str| {
+        let p = dir.join(n);
+        std::fs::metadata(&p).ok().filter(|m| m.is_file()).and_then(|_| std::fs::read(&p).ok())
+    };
+    let guid = match (read("system.json"), read("coefficients.json")) {
+        (Some(s), Some(c)) => mooring_fmu::fmi2::resources::guid(&s, &c),
+        _ => f.guid.clone(),
+    };
+    let rss0 = max_rss_kb();
+    let t = Instant::now();
+    let r = instantiate_at(&uri_of(&dir), &guid, name);
+    let elapsed = t.elapsed();
+    let rss = max_rss_kb();
+    let outcome = match &r {
+        Ok(inst) => {
+            // Accepted: it must then compute finite outputs or refuse.
+            let s = inst.set_integer(&[VR_MODEL], &[1]);
+            let mut fin = s == OK && inst.setup(0.0, None) == OK && inst.enter_init() == OK;
+            fin = fin && inst.set_real(&[VR_X], &[1.0]) == OK && inst.exit_init() == OK;
+            let (s, fx) = inst.get_real(&[VR_FX]);
+            assert!(s != OK || fx[0].is_finite(), "{name}: Fx {fx:?} with fmi2OK");
+            format!("accepted (initialised: {fin}, Fx status {s})")
+        }
+        Err(log) => {
+            let reasons = log.errors_since(0);
+            assert!(!reasons.is_empty(), "{name}: refused without a logged reason");
+            format!("refused: {}", reasons.last().unwrap().chars().take(240).collect::<String>())
+        }
+    };
+    println!("RESULT {name}: {outcome} [{:.0} ms, max RSS {} MiB (+{} MiB)]", elapsed.as_secs_f64() * 1e3, rss / 1024, (rss - rss0) / 1024);
+    assert!(!must_refuse || r.is_err(), "{name}: fmi2Instantiate accepted hostile resources");
+    assert!(elapsed < INSTANTIATE_LIMIT, "{name}: fmi2Instantiate took {elapsed:?}");
+    assert!(rss - rss0 < 512 * 1024, "{name}: fmi2Instantiate grew the RSS by {} MiB", (rss - rss0) / 1024);
+}
+
+#[test]
+fn hostile_resources_are_refused() {
+    let _ = fmu();
+    let mut failures = vec![];
+    for (name, _, _) in hostile_cases() {
+        let (ok, out, elapsed) = run_child(&format!("hostile:{name}"), Duration::from_secs(30));
+        let result = out.lines().find(|l| l.starts_with("RESULT")).map(str::to_string);
+        eprintln!("{}", result.clone().unwrap_or_else(|| format!("RESULT {name}: (none) [{elapsed:?}]")));
+        if !ok {
+            let why: Vec<&str> = out.lines().filter(|l| !l.trim().is_empty()).take(12).collect();
+            failures.push(format!("{name}:\n    {}", why.join("\n    ")));
+        }
+    }
+    assert!(failures.is_empty(), "{} hostile resource case(s) failed:\n{}", failures.len(), failures.join("\n"));
+}
+
+// ---- huge steps of the lumped-mass model
+
+fn huge_step_child(h: f64) {
+    let inst = instantiate("huge");
+    inst.start(2, 0.0);
+    let n0 = inst.log.len();
+    let t = Instant::now();
+    let s = inst.do_step(0.0, h);
+    let elapsed = t.elapsed();
+    let (gs, fx) = inst.get_real(&[VR_FX]);
+    let why = inst.log.errors_since(n0);
+    let why_short: String = why.last().cloned().unwrap_or_default().chars().take(200).collect();
+    println!("RESULT h = {h:e} s: status {s} in {elapsed:?}, Fx {:?} ({gs}); {why_short}", fx[0]);
+    assert_ne!(s, FATAL);
+    assert!(gs != OK || fx[0].is_finite());
+    assert!(s == OK || !why.is_empty(), "refused without a reason");
+}
+
+/// A huge communication step of the lumped-mass model (fairlead at rest) is computed or
+/// refused in bounded time: an FMU must not hang its host for hours on one fmi2DoStep.
+#[test]
+fn huge_step_lumped_mass_bounded_time() {
+    let _ = fmu();
+    let mut failures = vec![];
+    for h in [100.0, 1e4, 1e6, 1e300] {
+        let (ok, out, elapsed) = run_child(&format!("hugestep:{h}"), Duration::from_secs(10));
+        let result = out.lines().find(|l| l.starts_with("RESULT")).map(str::to_string);
+        eprintln!("h = {h:e}: {} ({elapsed:?})", result.clone().unwrap_or_default());
+        if !ok {
+            failures.push(format!("h = {h:e} s: {}", out.lines().take(3).collect::<Vec<_>>().join(" | ")));
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+/// The lumped-mass model initialises at every offset of its working range (the
+/// identification drives it over +-23 m): `fmi2ExitInitializationMode` at x0 from -25 m to
+/// 25 m in steps of 0.025 m.
+#[test]
+fn lumped_mass_initializes_across_its_range() {
+    let inst = instantiate("range");
+    let mut failed = vec![];
+    let mut n = 0;
+    // A grid, plus offsets found refused by the property test.
+    let grid = (-1000..=1000).map(|k| k as f64 * 0.025);
+    for x0 in grid.chain([1.3080378942167952]) {
+        assert_eq!(inst.reset(), OK);
+        assert_eq!(inst.set_integer(&[VR_MODEL], &[2]), OK);
+        assert_eq!(inst.enter_init(), OK);
+        assert_eq!(inst.set_real(&[VR_X], &[x0]), OK);
+        let n0 = inst.log.len();
+        n += 1;
+        if inst.exit_init() != OK {
+            failed.push(format!("x0 = {x0}: {}", inst.log.errors_since(n0).join("; ")));
+        }
+    }
+    eprintln!("{} of {n} offsets refused", failed.len());
+    assert!(failed.is_empty(), "the lumped-mass model refuses {} of {n} offsets in [-25, 25] m:\n{}", failed.len(), failed[..failed.len().min(20)].join("\n"));
+}
