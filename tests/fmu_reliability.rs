@@ -68,7 +68,11 @@ fn uri_of(dir: &Path) -> String {
 fn target_dir() -> PathBuf {
     // target/<profile>/deps/<test binary>
     let exe = std::env::current_exe().unwrap();
-    exe.parent().and_then(Path::parent).and_then(Path::parent).unwrap().to_path_buf()
+    exe.parent()
+        .and_then(Path::parent)
+        .and_then(Path::parent)
+        .unwrap()
+        .to_path_buf()
 }
 
 fn fmu() -> &'static Fmu {
@@ -108,7 +112,12 @@ fn fmu() -> &'static Fmu {
             })
             .filter(|vr| *vr >= VR_COEF0)
             .count();
-        Fmu { root, guid, n_coefficients, _tmp: tmp }
+        Fmu {
+            root,
+            guid,
+            n_coefficients,
+            _tmp: tmp,
+        }
     })
 }
 
@@ -117,11 +126,24 @@ fn build_fmu(out: &Path) {
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
     let st = std::process::Command::new(cargo)
         .current_dir(root)
-        .args(["run", "--release", "-q", "-p", "fmu-build", "--", "--system", "examples/slack.json", "-o"])
+        .args([
+            "run",
+            "--release",
+            "-q",
+            "-p",
+            "fmu-build",
+            "--",
+            "--system",
+            "examples/slack.json",
+            "-o",
+        ])
         .arg(out)
         .status()
         .expect("cannot run cargo");
-    assert!(st.success(), "fmu-build failed; set MOORING_FMU to a built Mooring.fmu");
+    assert!(
+        st.success(),
+        "fmu-build failed; set MOORING_FMU to a built Mooring.fmu"
+    );
 }
 
 fn attribute(xml: &str, name: &str) -> Option<String> {
@@ -149,7 +171,12 @@ impl Log {
             .collect()
     }
     fn all(&self) -> Vec<String> {
-        self.0.lock().unwrap().iter().map(|(_, m)| m.clone()).collect()
+        self.0
+            .lock()
+            .unwrap()
+            .iter()
+            .map(|(_, m)| m.clone())
+            .collect()
     }
 }
 
@@ -169,9 +196,13 @@ unsafe extern "C" fn capture_logger(
         return;
     }
     let log = unsafe { &*(env as *const Log) };
-    let fmt = unsafe { CStr::from_ptr(message) }.to_string_lossy().into_owned();
+    let fmt = unsafe { CStr::from_ptr(message) }
+        .to_string_lossy()
+        .into_owned();
     let text = if fmt == "%s" && !arg.is_null() {
-        unsafe { CStr::from_ptr(arg) }.to_string_lossy().into_owned()
+        unsafe { CStr::from_ptr(arg) }
+            .to_string_lossy()
+            .into_owned()
     } else {
         fmt
     };
@@ -187,9 +218,11 @@ fn callbacks(log: &Log) -> fmi2CallbackFunctions {
         *const c_char,
         *const c_char,
     );
+    type Variadic =
+        unsafe extern "C" fn(*mut c_void, *const c_char, u32, *const c_char, *const c_char, ...);
     // SAFETY: see capture_logger.
     let logger: fmi2CallbackLogger =
-        Some(unsafe { std::mem::transmute::<Fixed, _>(capture_logger as Fixed) });
+        Some(unsafe { std::mem::transmute::<Fixed, Variadic>(capture_logger as Fixed) });
     fmi2CallbackFunctions {
         logger,
         allocateMemory: None,
@@ -217,9 +250,21 @@ impl Drop for Inst {
 fn instantiate_at(uri: &str, guid: &str, name: &str) -> Result<Inst, Box<Log>> {
     let log = Box::<Log>::default();
     let cb = callbacks(&log);
-    let (n, g, u) = (CString::new(name).unwrap(), CString::new(guid).unwrap(), CString::new(uri).unwrap());
+    let (n, g, u) = (
+        CString::new(name).unwrap(),
+        CString::new(guid).unwrap(),
+        CString::new(uri).unwrap(),
+    );
     let c = unsafe {
-        fmi2Instantiate(n.as_ptr(), fmi2Type_fmi2CoSimulation, g.as_ptr(), u.as_ptr(), &cb, 0, 0)
+        fmi2Instantiate(
+            n.as_ptr(),
+            fmi2Type_fmi2CoSimulation,
+            g.as_ptr(),
+            u.as_ptr(),
+            &cb,
+            0,
+            0,
+        )
     };
     if c.is_null() {
         Err(log)
@@ -231,7 +276,11 @@ fn instantiate_at(uri: &str, guid: &str, name: &str) -> Result<Inst, Box<Log>> {
 fn instantiate(name: &str) -> Inst {
     let f = fmu();
     instantiate_at(&f.uri(), &f.guid, name).unwrap_or_else(|log| {
-        panic!("fmi2Instantiate refused the FMU {}: {:?}", f.root.display(), log.all())
+        panic!(
+            "fmi2Instantiate refused the FMU {}: {:?}",
+            f.root.display(),
+            log.all()
+        )
     })
 }
 
@@ -263,7 +312,14 @@ impl Inst {
     }
     fn setup(&self, start: f64, stop: Option<f64>) -> u32 {
         unsafe {
-            fmi2SetupExperiment(self.c, 0, 0.0, start, stop.is_some() as i32, stop.unwrap_or(0.0))
+            fmi2SetupExperiment(
+                self.c,
+                0,
+                0.0,
+                start,
+                stop.is_some() as i32,
+                stop.unwrap_or(0.0),
+            )
         }
     }
     fn enter_init(&self) -> u32 {
@@ -306,7 +362,12 @@ impl Inst {
 
     /// Model, setup, initialization at `x0`: the instance in stepComplete.
     fn start(&self, model: i32, x0: f64) {
-        assert_eq!(self.set_integer(&[VR_MODEL], &[model]), OK, "{:?}", self.log.all());
+        assert_eq!(
+            self.set_integer(&[VR_MODEL], &[model]),
+            OK,
+            "{:?}",
+            self.log.all()
+        );
         assert_eq!(self.setup(0.0, None), OK, "{:?}", self.log.all());
         assert_eq!(self.enter_init(), OK, "{:?}", self.log.all());
         assert_eq!(self.set_real(&[VR_X, VR_V, VR_A], &[x0, 0.0, 0.0]), OK);
@@ -320,7 +381,13 @@ impl Inst {
 fn scenario(inst: &Inst, model: i32, n: usize) -> Vec<u64> {
     let h = 0.05;
     let w = 2.0 * std::f64::consts::PI / 10.0;
-    let kin = |t: f64| [2.0 * (w * t).sin(), 2.0 * w * (w * t).cos(), -2.0 * w * w * (w * t).sin()];
+    let kin = |t: f64| {
+        [
+            2.0 * (w * t).sin(),
+            2.0 * w * (w * t).cos(),
+            -2.0 * w * w * (w * t).sin(),
+        ]
+    };
     inst.start(model, 0.0);
     let mut out = Vec::new();
     let mut saved: fmi2FMUstate = std::ptr::null_mut();
@@ -367,12 +434,25 @@ use Mode::*;
 const GET: &[Mode] = &[Init, StepComplete, StepFailed, Terminated, Error];
 const SET_INPUT: &[Mode] = &[Instantiated, Init, StepComplete];
 const SET_FIXED: &[Mode] = &[Instantiated, Init];
-const STATE: &[Mode] = &[Instantiated, Init, StepComplete, StepFailed, Terminated, Error];
+const STATE: &[Mode] = &[
+    Instantiated,
+    Init,
+    StepComplete,
+    StepFailed,
+    Terminated,
+    Error,
+];
 
 #[derive(Clone, Debug)]
 enum Call {
-    Lifecycle { model: i32, x0: f64 },
-    Setup { start: f64, stop: Option<f64> },
+    Lifecycle {
+        model: i32,
+        x0: f64,
+    },
+    Setup {
+        start: f64,
+        stop: Option<f64>,
+    },
     EnterInit,
     ExitInit,
     Terminate,
@@ -385,13 +465,23 @@ enum Call {
     GetBoolean(Vec<u32>),
     /// A getter or setter with `nvr = 1` and a null array (`which` selects the function).
     NullArray(u8),
-    DoStep { off: f64, h: f64 },
+    DoStep {
+        off: f64,
+        h: f64,
+    },
     GetState(usize),
     SetState(usize),
     FreeState(usize),
     RoundTrip(usize),
-    Corrupt { idx: usize, pos: usize, xor: u8 },
-    Truncate { idx: usize, keep: usize },
+    Corrupt {
+        idx: usize,
+        pos: usize,
+        xor: u8,
+    },
+    Truncate {
+        idx: usize,
+        keep: usize,
+    },
     RandomBytes(Vec<u8>),
     /// Deserialize a state of another instance (model 1 or 2) of this FMU.
     Donor(i32),
@@ -421,7 +511,13 @@ struct Tracked {
 
 impl Tracked {
     fn fresh() -> Tracked {
-        Tracked { mode: Instantiated, time: 0.0, kind: 1, inputs: [0.0; 3], extreme: false }
+        Tracked {
+            mode: Instantiated,
+            time: 0.0,
+            kind: 1,
+            inputs: [0.0; 3],
+            extreme: false,
+        }
     }
 }
 
@@ -470,7 +566,11 @@ fn donors() -> &'static Donors {
         let inst = instantiate_at(&uri_of(other.path()), &other_guid(other.path()), "foreign")
             .unwrap_or_else(|l| panic!("the other FMU is refused: {:?}", l.all()));
         let foreign = take(&inst, 1).0;
-        Donors { model1, model2, foreign }
+        Donors {
+            model1,
+            model2,
+            foreign,
+        }
     })
 }
 
@@ -483,7 +583,10 @@ fn other_fmu() -> &'static tempfile::TempDir {
         let src = fmu().resources();
         copy_dir(&src, d.path());
         // The coefficient file embeds the system: change the description in both.
-        for (file, pointer) in [("system.json", "/description"), ("coefficients.json", "/system/description")] {
+        for (file, pointer) in [
+            ("system.json", "/description"),
+            ("coefficients.json", "/system/description"),
+        ] {
             let p = d.path().join(file);
             let mut v: serde_json::Value =
                 serde_json::from_slice(&std::fs::read(&p).unwrap()).unwrap();
@@ -527,9 +630,15 @@ impl<'a> Runner<'a> {
 
     /// Check a status against the acceptable ones, the log, and move the oracle on.
     fn check(&mut self, what: &str, got: u32, accept: &[u32], log_before: usize) -> u32 {
-        self.trace.push(format!("{what} -> {got} (mode {:?})", self.t.mode));
+        self.trace
+            .push(format!("{what} -> {got} (mode {:?})", self.t.mode));
         record(self.model, what, got);
-        assert_ne!(got, FATAL, "{what}: fmi2Fatal (a caught panic?)\n{}", self.dump());
+        assert_ne!(
+            got,
+            FATAL,
+            "{what}: fmi2Fatal (a caught panic?)\n{}",
+            self.dump()
+        );
         assert!(
             accept.contains(&got),
             "{what}: status {got}, acceptable {accept:?} in mode {:?}\n{}",
@@ -550,7 +659,11 @@ impl<'a> Runner<'a> {
     fn dump(&self) -> String {
         let log = self.inst.log.all();
         let tail = &log[log.len().saturating_sub(8)..];
-        format!("calls:\n  {}\nlast log messages:\n  {}", self.trace.join("\n  "), tail.join("\n  "))
+        format!(
+            "calls:\n  {}\nlast log messages:\n  {}",
+            self.trace.join("\n  "),
+            tail.join("\n  ")
+        )
     }
 
     /// `OK` when `mode` allows the call, `ERROR` otherwise.
@@ -570,7 +683,10 @@ impl<'a> Runner<'a> {
                 }
                 for c in [
                     Call::SetInteger(vec![(VR_MODEL, *model)]),
-                    Call::Setup { start: 0.0, stop: None },
+                    Call::Setup {
+                        start: 0.0,
+                        stop: None,
+                    },
                     Call::EnterInit,
                     Call::SetReal(vec![(VR_X, *x0)]),
                     Call::ExitInit,
@@ -592,7 +708,11 @@ impl<'a> Runner<'a> {
             }
             Call::EnterInit => {
                 let s = inst.enter_init();
-                let accept: &[u32] = if self.allowed(&[Instantiated]) { &[OK] } else { &[ERROR] };
+                let accept: &[u32] = if self.allowed(&[Instantiated]) {
+                    &[OK]
+                } else {
+                    &[ERROR]
+                };
                 if self.check("fmi2EnterInitializationMode", s, accept, n0) == OK {
                     self.t.mode = Init;
                 }
@@ -602,17 +722,24 @@ impl<'a> Runner<'a> {
                 let known_bug = self.t.kind == 2
                     && s == ERROR
                     && self.allowed(&[Init])
-                    && inst.log.errors_since(n0).iter().any(|m| m.contains(KNOWN_BUG_LUMPED_INIT));
+                    && inst
+                        .log
+                        .errors_since(n0)
+                        .iter()
+                        .any(|m| m.contains(KNOWN_BUG_LUMPED_INIT));
                 let accept: &[u32] = if known_bug {
-                    record(self.model, "known bug: lumped-mass static equilibrium not found", ERROR);
+                    record(
+                        self.model,
+                        "known bug: lumped-mass static equilibrium not found",
+                        ERROR,
+                    );
                     &[ERROR]
                 } else if !self.allowed(&[Init]) {
                     &[ERROR]
-                } else if self.t.kind == 2
-                    && (self.t.extreme || self.t.inputs.iter().any(|u| u.abs() > 20.0))
+                } else if self.t.extreme
+                    || (self.t.kind == 2 && self.t.inputs.iter().any(|u| u.abs() > 20.0))
                 {
-                    &[OK, ERROR] // the lumped-mass lines may not reach: refused with a reason
-                } else if self.t.extreme {
+                    // The lumped-mass lines may not reach: refused with a reason.
                     &[OK, ERROR]
                 } else {
                     &[OK]
@@ -623,8 +750,11 @@ impl<'a> Runner<'a> {
             }
             Call::Terminate => {
                 let s = inst.terminate();
-                let accept: &[u32] =
-                    if self.allowed(&[StepComplete, StepFailed]) { &[OK] } else { &[ERROR] };
+                let accept: &[u32] = if self.allowed(&[StepComplete, StepFailed]) {
+                    &[OK]
+                } else {
+                    &[ERROR]
+                };
                 if self.check("fmi2Terminate", s, accept, n0) == OK {
                     self.t.mode = Terminated;
                 }
@@ -676,7 +806,11 @@ impl<'a> Runner<'a> {
                 if self.check(&what, s, accept, n0) == OK {
                     for (r, x) in vr.iter().zip(&out) {
                         if *r == VR_FX || *r == VR_A_USED {
-                            assert!(x.is_finite(), "{what}: non-finite output with fmi2OK\n{}", self.dump());
+                            assert!(
+                                x.is_finite(),
+                                "{what}: non-finite output with fmi2OK\n{}",
+                                self.dump()
+                            );
                         }
                         if *r <= VR_A {
                             let want = self.t.inputs[*r as usize];
@@ -692,8 +826,14 @@ impl<'a> Runner<'a> {
             Call::SetInteger(pairs) => {
                 let (vr, v): (Vec<u32>, Vec<i32>) = pairs.iter().copied().unzip();
                 let s = inst.set_integer(&vr, &v);
-                let valid = pairs.iter().all(|(r, x)| *r == VR_MODEL && (*x == 1 || *x == 2));
-                let accept: &[u32] = if self.allowed(SET_FIXED) && valid { &[OK] } else { &[ERROR] };
+                let valid = pairs
+                    .iter()
+                    .all(|(r, x)| *r == VR_MODEL && (*x == 1 || *x == 2));
+                let accept: &[u32] = if self.allowed(SET_FIXED) && valid {
+                    &[OK]
+                } else {
+                    &[ERROR]
+                };
                 if self.check(&format!("fmi2SetInteger({pairs:?})"), s, accept, n0) == OK {
                     if let Some(k) = v.last() {
                         self.t.kind = *k;
@@ -703,9 +843,18 @@ impl<'a> Runner<'a> {
             Call::GetInteger(vr) => {
                 let (s, out) = inst.get_integer(vr);
                 let valid = vr.iter().all(|r| *r == VR_MODEL);
-                let accept: &[u32] = if self.allowed(GET) && valid { &[OK] } else { &[ERROR] };
+                let accept: &[u32] = if self.allowed(GET) && valid {
+                    &[OK]
+                } else {
+                    &[ERROR]
+                };
                 if self.check(&format!("fmi2GetInteger({vr:?})"), s, accept, n0) == OK {
-                    assert!(out.iter().all(|k| *k == self.t.kind), "model reads {out:?}, is {}\n{}", self.t.kind, self.dump());
+                    assert!(
+                        out.iter().all(|k| *k == self.t.kind),
+                        "model reads {out:?}, is {}\n{}",
+                        self.t.kind,
+                        self.dump()
+                    );
                 }
             }
             Call::SetBoolean(pairs) => {
@@ -713,13 +862,21 @@ impl<'a> Runner<'a> {
                     pairs.iter().map(|(r, b)| (*r, *b as i32)).unzip();
                 let s = inst.set_boolean(&vr, &v);
                 let valid = vr.iter().all(|r| *r == VR_USE_ACC);
-                let accept: &[u32] = if self.allowed(SET_FIXED) && valid { &[OK] } else { &[ERROR] };
+                let accept: &[u32] = if self.allowed(SET_FIXED) && valid {
+                    &[OK]
+                } else {
+                    &[ERROR]
+                };
                 self.check(&format!("fmi2SetBoolean({pairs:?})"), s, accept, n0);
             }
             Call::GetBoolean(vr) => {
                 let (s, out) = inst.get_boolean(vr);
                 let valid = vr.iter().all(|r| *r == VR_USE_ACC);
-                let accept: &[u32] = if self.allowed(GET) && valid { &[OK] } else { &[ERROR] };
+                let accept: &[u32] = if self.allowed(GET) && valid {
+                    &[OK]
+                } else {
+                    &[ERROR]
+                };
                 if self.check(&format!("fmi2GetBoolean({vr:?})"), s, accept, n0) == OK {
                     assert!(out.iter().all(|b| *b == 0 || *b == 1), "booleans {out:?}");
                 }
@@ -740,7 +897,11 @@ impl<'a> Runner<'a> {
                 // The lumped-mass model integrates with a stable sub-step of about 10 ms, at a
                 // cost proportional to h: long steps are tested apart, with a time limit
                 // (huge_step_lumped_mass_bounded_time).
-                let h = &if self.t.kind == 2 && h.is_finite() && *h > 2.0 && *h < 1e12 { 2.0 } else { *h };
+                let h = &if self.t.kind == 2 && h.is_finite() && *h > 2.0 && *h < 1e12 {
+                    2.0
+                } else {
+                    *h
+                };
                 let t = self.t.time + off;
                 let s = inst.do_step(t, *h);
                 let time_ok = (t - self.t.time).abs() <= 1e-12 * self.t.time.abs().max(1.0);
@@ -758,7 +919,10 @@ impl<'a> Runner<'a> {
                 match self.check(&what, s, accept, n0) {
                     OK => self.t.time = t + h,
                     DISCARD => {
-                        assert!(self.inst.log.len() > n0, "{what}: fmi2Discard without a reason");
+                        assert!(
+                            self.inst.log.len() > n0,
+                            "{what}: fmi2Discard without a reason"
+                        );
                         self.t.mode = StepFailed;
                     }
                     _ => {}
@@ -785,7 +949,9 @@ impl<'a> Runner<'a> {
                 }
             }
             Call::SetState(i) => {
-                let Some((p, saved)) = self.states.get(*i).copied() else { return };
+                let Some((p, saved)) = self.states.get(*i).copied() else {
+                    return;
+                };
                 let s = inst.set_state(p);
                 let accept: &[u32] = if self.allowed(STATE) { &[OK] } else { &[ERROR] };
                 if self.check("fmi2SetFMUstate", s, accept, n0) == OK {
@@ -802,7 +968,9 @@ impl<'a> Runner<'a> {
                 assert!(p.is_null(), "fmi2FreeFMUstate must set *FMUstate to NULL");
             }
             Call::RoundTrip(i) => {
-                let Some((p, saved)) = self.states.get(*i).copied() else { return };
+                let Some((p, saved)) = self.states.get(*i).copied() else {
+                    return;
+                };
                 let (s, bytes) = inst.serialize(p);
                 let accept: &[u32] = if self.allowed(STATE) { &[OK] } else { &[ERROR] };
                 if self.check("fmi2SerializeFMUstate", s, accept, n0) != OK {
@@ -815,7 +983,9 @@ impl<'a> Runner<'a> {
                 }
             }
             Call::Corrupt { idx, pos, xor } => {
-                let Some((p, _)) = self.states.get(*idx).copied() else { return };
+                let Some((p, _)) = self.states.get(*idx).copied() else {
+                    return;
+                };
                 if !self.allowed(STATE) {
                     return;
                 }
@@ -825,11 +995,18 @@ impl<'a> Runner<'a> {
                 bytes[k] ^= xor;
                 let mut q = std::ptr::null_mut();
                 let s = inst.deserialize(&bytes, &mut q);
-                self.check(&format!("fmi2DeSerializeFMUstate(byte {k} ^= {xor:#x})"), s, &[ERROR], n0);
+                self.check(
+                    &format!("fmi2DeSerializeFMUstate(byte {k} ^= {xor:#x})"),
+                    s,
+                    &[ERROR],
+                    n0,
+                );
                 assert!(q.is_null(), "a refused state must not be allocated");
             }
             Call::Truncate { idx, keep } => {
-                let Some((p, _)) = self.states.get(*idx).copied() else { return };
+                let Some((p, _)) = self.states.get(*idx).copied() else {
+                    return;
+                };
                 if !self.allowed(STATE) {
                     return;
                 }
@@ -839,13 +1016,23 @@ impl<'a> Runner<'a> {
                 bytes.truncate(keep);
                 let mut q = std::ptr::null_mut();
                 let s = inst.deserialize(&bytes, &mut q);
-                self.check(&format!("fmi2DeSerializeFMUstate({keep} bytes)"), s, &[ERROR], n0);
+                self.check(
+                    &format!("fmi2DeSerializeFMUstate({keep} bytes)"),
+                    s,
+                    &[ERROR],
+                    n0,
+                );
                 assert!(q.is_null());
             }
             Call::RandomBytes(bytes) => {
                 let mut q = std::ptr::null_mut();
                 let s = inst.deserialize(bytes, &mut q);
-                self.check(&format!("fmi2DeSerializeFMUstate(random {} bytes)", bytes.len()), s, &[ERROR], n0);
+                self.check(
+                    &format!("fmi2DeSerializeFMUstate(random {} bytes)", bytes.len()),
+                    s,
+                    &[ERROR],
+                    n0,
+                );
                 assert!(q.is_null());
             }
             Call::Donor(model) => {
@@ -854,7 +1041,13 @@ impl<'a> Runner<'a> {
                 let mut q = std::ptr::null_mut();
                 let s = inst.deserialize(bytes, &mut q);
                 let accept: &[u32] = if self.allowed(STATE) { &[OK] } else { &[ERROR] };
-                if self.check(&format!("fmi2DeSerializeFMUstate(donor model {model})"), s, accept, n0) == OK {
+                if self.check(
+                    &format!("fmi2DeSerializeFMUstate(donor model {model})"),
+                    s,
+                    accept,
+                    n0,
+                ) == OK
+                {
                     self.states.push((q, *saved));
                 }
             }
@@ -889,7 +1082,12 @@ impl<'a> Runner<'a> {
                 if self.check("fmi2GetRealStatus(LastSuccessfulTime)", s, accept, n0) == OK
                     && self.t.mode == StepComplete
                 {
-                    assert_eq!(v.to_bits(), self.t.time.to_bits(), "last successful time\n{}", self.dump());
+                    assert_eq!(
+                        v.to_bits(),
+                        self.t.time.to_bits(),
+                        "last successful time\n{}",
+                        self.dump()
+                    );
                 }
             }
             Call::DebugLogging(on) => {
@@ -910,13 +1108,24 @@ impl<'a> Runner<'a> {
 /// The `Fx` bits of a fresh instance of `model` over a short clean run (cached).
 fn reference_run(model: i32) -> &'static Vec<u64> {
     static R: OnceLock<[Vec<u64>; 2]> = OnceLock::new();
-    &R.get_or_init(|| [scenario(&instantiate("ref1"), 1, 12), scenario(&instantiate("ref2"), 2, 12)])
-        [(model - 1) as usize]
+    &R.get_or_init(|| {
+        [
+            scenario(&instantiate("ref1"), 1, 12),
+            scenario(&instantiate("ref2"), 2, 12),
+        ]
+    })[(model - 1) as usize]
 }
 
 fn run_sequence(model: i32, calls: &[Call]) {
     let inst = instantiate("proptest");
-    let mut r = Runner { inst: &inst, model, t: Tracked::fresh(), states: vec![], n_coef: fmu().n_coefficients, trace: vec![] };
+    let mut r = Runner {
+        inst: &inst,
+        model,
+        t: Tracked::fresh(),
+        states: vec![],
+        n_coef: fmu().n_coefficients,
+        trace: vec![],
+    };
     for c in calls {
         r.run(c);
     }
@@ -926,7 +1135,12 @@ fn run_sequence(model: i32, calls: &[Call]) {
     r.check("final fmi2Reset", s, &[OK], n0);
     r.free_states();
     let again = scenario(&inst, model, 12);
-    assert_eq!(&again, reference_run(model), "after fmi2Reset the outputs differ from a fresh instance\n{}", r.dump());
+    assert_eq!(
+        &again,
+        reference_run(model),
+        "after fmi2Reset the outputs differ from a fresh instance\n{}",
+        r.dump()
+    );
 }
 
 // ------------------------------------------------------------------------------------------
@@ -1026,11 +1240,18 @@ fn call(model: i32) -> impl Strategy<Value = Call> {
 }
 
 fn cases(default: u32) -> u32 {
-    std::env::var("PROPTEST_CASES").ok().and_then(|s| s.parse().ok()).unwrap_or(default)
+    std::env::var("PROPTEST_CASES")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(default)
 }
 
 fn config(n: u32) -> ProptestConfig {
-    ProptestConfig { cases: cases(n), failure_persistence: None, ..ProptestConfig::default() }
+    ProptestConfig {
+        cases: cases(n),
+        failure_persistence: None,
+        ..ProptestConfig::default()
+    }
 }
 
 /// Calls made by the property tests, by function and status (OK, Warning, Discard, Error).
@@ -1039,7 +1260,13 @@ static STATS: Mutex<std::collections::BTreeMap<(i32, String), [u64; 4]>> =
 
 fn record(model: i32, what: &str, status: u32) {
     let name = what.split(['(', ' ']).next().unwrap_or(what).to_string();
-    if let Some(c) = STATS.lock().unwrap().entry((model, name)).or_default().get_mut(status as usize) {
+    if let Some(c) = STATS
+        .lock()
+        .unwrap()
+        .entry((model, name))
+        .or_default()
+        .get_mut(status as usize)
+    {
         *c += 1;
     }
 }
@@ -1064,7 +1291,10 @@ fn run_proptest(model: i32, default_cases: u32, max_len: usize) {
     for ((m, name), c) in stats.iter().filter(|((m, _), _)| *m == model) {
         let _ = m;
         total += c.iter().sum::<u64>();
-        lines.push(format!("  {name:<40} ok {:>6}  discard {:>5}  error {:>6}", c[0], c[2], c[3]));
+        lines.push(format!(
+            "  {name:<40} ok {:>6}  discard {:>5}  error {:>6}",
+            c[0], c[2], c[3]
+        ));
     }
     eprintln!(
         "model {model}: {n} cases, {total} FMI calls checked against the oracle in {:.1} s\n{}",
@@ -1098,7 +1328,10 @@ fn calls_on_null_instance_are_errors() {
     let mut v = [0.0];
     unsafe {
         assert_eq!(fmi2DoStep(std::ptr::null_mut(), 0.0, 0.1, 1), ERROR);
-        assert_eq!(fmi2GetReal(std::ptr::null_mut(), vr.as_ptr(), 1, v.as_mut_ptr()), ERROR);
+        assert_eq!(
+            fmi2GetReal(std::ptr::null_mut(), vr.as_ptr(), 1, v.as_mut_ptr()),
+            ERROR
+        );
         assert_eq!(fmi2Reset(std::ptr::null_mut()), ERROR);
         fmi2FreeInstance(std::ptr::null_mut());
     }
@@ -1116,14 +1349,56 @@ fn instantiate_refuses_bad_arguments() {
     let nowhere = CString::new("file:///nonexistent/resources").unwrap();
     unsafe {
         for (n, t, g, u, cbp) in [
-            (name.as_ptr(), fmi2Type_fmi2ModelExchange, guid.as_ptr(), uri.as_ptr(), &cb as *const _),
-            (name.as_ptr(), fmi2Type_fmi2CoSimulation, bad_guid.as_ptr(), uri.as_ptr(), &cb),
-            (name.as_ptr(), fmi2Type_fmi2CoSimulation, std::ptr::null(), uri.as_ptr(), &cb),
-            (name.as_ptr(), fmi2Type_fmi2CoSimulation, guid.as_ptr(), std::ptr::null(), &cb),
-            (name.as_ptr(), fmi2Type_fmi2CoSimulation, guid.as_ptr(), nowhere.as_ptr(), &cb),
-            (std::ptr::null(), fmi2Type_fmi2CoSimulation, guid.as_ptr(), uri.as_ptr(), &cb),
+            (
+                name.as_ptr(),
+                fmi2Type_fmi2ModelExchange,
+                guid.as_ptr(),
+                uri.as_ptr(),
+                &cb as *const _,
+            ),
+            (
+                name.as_ptr(),
+                fmi2Type_fmi2CoSimulation,
+                bad_guid.as_ptr(),
+                uri.as_ptr(),
+                &cb,
+            ),
+            (
+                name.as_ptr(),
+                fmi2Type_fmi2CoSimulation,
+                std::ptr::null(),
+                uri.as_ptr(),
+                &cb,
+            ),
+            (
+                name.as_ptr(),
+                fmi2Type_fmi2CoSimulation,
+                guid.as_ptr(),
+                std::ptr::null(),
+                &cb,
+            ),
+            (
+                name.as_ptr(),
+                fmi2Type_fmi2CoSimulation,
+                guid.as_ptr(),
+                nowhere.as_ptr(),
+                &cb,
+            ),
+            (
+                std::ptr::null(),
+                fmi2Type_fmi2CoSimulation,
+                guid.as_ptr(),
+                uri.as_ptr(),
+                &cb,
+            ),
             (name.as_ptr(), 77, guid.as_ptr(), uri.as_ptr(), &cb),
-            (name.as_ptr(), fmi2Type_fmi2CoSimulation, guid.as_ptr(), uri.as_ptr(), std::ptr::null()),
+            (
+                name.as_ptr(),
+                fmi2Type_fmi2CoSimulation,
+                guid.as_ptr(),
+                uri.as_ptr(),
+                std::ptr::null(),
+            ),
         ] {
             let n0 = log.len();
             let c = fmi2Instantiate(n, t, g, u, cbp, 0, 0);
@@ -1138,25 +1413,40 @@ fn instantiate_refuses_bad_arguments() {
 #[test]
 fn threads_give_sequential_results() {
     const STEPS: usize = 300;
-    let sequential: Vec<Vec<u64>> =
-        [1, 2].iter().map(|m| scenario(&instantiate("seq"), *m, STEPS)).collect();
+    let sequential: Vec<Vec<u64>> = [1, 2]
+        .iter()
+        .map(|m| scenario(&instantiate("seq"), *m, STEPS))
+        .collect();
     // 6 instances at once: 3 of each model, created, run and freed on their own threads
     // while the others run.
     let handles: Vec<_> = (0..6)
         .map(|k| {
-            let model = 1 + (k % 2) as i32;
-            std::thread::spawn(move || (model, scenario(&instantiate(&format!("thread{k}")), model, STEPS)))
+            let model = 1 + (k % 2);
+            std::thread::spawn(move || {
+                (
+                    model,
+                    scenario(&instantiate(&format!("thread{k}")), model, STEPS),
+                )
+            })
         })
         .collect();
     for h in handles {
         let (model, out) = h.join().expect("a thread panicked");
-        assert_eq!(out, sequential[(model - 1) as usize], "model {model}: threaded run differs");
+        assert_eq!(
+            out,
+            sequential[(model - 1) as usize],
+            "model {model}: threaded run differs"
+        );
     }
     // And instances created on one thread, run on another (FMI allows it).
     let inst = instantiate("moved");
-    let out = std::thread::spawn(move || scenario(&inst, 2, STEPS)).join().unwrap();
+    let out = std::thread::spawn(move || scenario(&inst, 2, STEPS))
+        .join()
+        .unwrap();
     assert_eq!(out, sequential[1]);
-    eprintln!("threads: 6 concurrent + 1 moved instance, {STEPS} steps each, bit-identical to sequential");
+    eprintln!(
+        "threads: 6 concurrent + 1 moved instance, {STEPS} steps each, bit-identical to sequential"
+    );
 }
 
 /// The lumped-mass model at an offset its lines cannot reach: refused with a reason.
@@ -1171,7 +1461,11 @@ fn lumped_mass_beyond_range_at_initialization() {
         let n0 = inst.log.len();
         let t = Instant::now();
         let s = inst.exit_init();
-        assert!(t.elapsed() < Duration::from_secs(5), "x = {x}: initialization took {:?}", t.elapsed());
+        assert!(
+            t.elapsed() < Duration::from_secs(5),
+            "x = {x}: initialization took {:?}",
+            t.elapsed()
+        );
         assert_eq!(
             s,
             ERROR,
@@ -1198,7 +1492,10 @@ fn lumped_mass_beyond_range_in_initialization_mode() {
         assert_eq!(inst.set_real(&[VR_X], &[x]), OK);
         let n0 = inst.log.len();
         let (s, fx) = inst.get_real(&[VR_FX]);
-        assert!(s == ERROR || (s == OK && fx[0].is_finite()), "x = {x}: Fx {fx:?} with status {s}");
+        assert!(
+            s == ERROR || (s == OK && fx[0].is_finite()),
+            "x = {x}: Fx {fx:?} with status {s}"
+        );
         assert!(s == OK || !inst.log.errors_since(n0).is_empty());
     }
 }
@@ -1207,7 +1504,13 @@ fn lumped_mass_beyond_range_in_initialization_mode() {
 /// a reason, never a NaN with fmi2OK, and fmi2SetFMUstate of an earlier state restarts it.
 #[test]
 fn lumped_mass_beyond_range_while_stepping() {
-    for (x, v, a) in [(500.0, 0.0, 0.0), (0.0, 1e3, 0.0), (0.0, 0.0, 1e6), (50.0, 200.0, 0.0), (1e12, 0.0, 0.0)] {
+    for (x, v, a) in [
+        (500.0, 0.0, 0.0),
+        (0.0, 1e3, 0.0),
+        (0.0, 0.0, 1e6),
+        (50.0, 200.0, 0.0),
+        (1e12, 0.0, 0.0),
+    ] {
         let inst = instantiate("drift");
         inst.start(2, 0.0);
         let mut good = std::ptr::null_mut();
@@ -1219,16 +1522,29 @@ fn lumped_mass_beyond_range_while_stepping() {
             let n0 = inst.log.len();
             let s = inst.do_step(t, 0.1);
             let (gs, fx) = inst.get_real(&[VR_FX]);
-            assert!(gs != OK || fx[0].is_finite(), "({x}, {v}, {a}): Fx = {} with fmi2OK", fx[0]);
+            assert!(
+                gs != OK || fx[0].is_finite(),
+                "({x}, {v}, {a}): Fx = {} with fmi2OK",
+                fx[0]
+            );
             if s != OK {
                 assert!(s == ERROR || s == DISCARD, "status {s}");
-                refused = Some(inst.log.errors_since(n0).last().cloned().unwrap_or_default());
+                refused = Some(
+                    inst.log
+                        .errors_since(n0)
+                        .last()
+                        .cloned()
+                        .unwrap_or_default(),
+                );
                 break;
             }
             t += 0.1;
         }
         let Some(why) = refused else {
-            panic!("({x}, {v}, {a}): 20 steps of 0.1 s accepted; last Fx {:?}", inst.get_real(&[VR_FX]));
+            panic!(
+                "({x}, {v}, {a}): 20 steps of 0.1 s accepted; last Fx {:?}",
+                inst.get_real(&[VR_FX])
+            );
         };
         assert!(!why.is_empty(), "no reason logged");
         eprintln!("(x, v, a) = ({x}, {v}, {a}): refused at t = {t}: {why}");
@@ -1250,7 +1566,10 @@ fn equivalent_far_outside_range() {
     for x in [500.0, 1e5, 1e100, 1e300] {
         assert_eq!(inst.set_real(&[VR_X, VR_V, VR_A], &[x, x, x]), OK);
         let (s, fx) = inst.get_real(&[VR_FX]);
-        assert!(s == ERROR || (s == OK && fx[0].is_finite()), "x = {x}: Fx {fx:?}, status {s}");
+        assert!(
+            s == ERROR || (s == OK && fx[0].is_finite()),
+            "x = {x}: Fx {fx:?}, status {s}"
+        );
         if s == ERROR {
             assert_eq!(inst.reset(), OK);
             inst.start(1, 0.0);
@@ -1267,7 +1586,14 @@ fn run_child(case: &str, timeout: Duration) -> (bool, String, Duration) {
     let exe = std::env::current_exe().unwrap();
     let t = Instant::now();
     let mut child = std::process::Command::new(exe)
-        .args(["child_entry", "--exact", "--ignored", "--nocapture", "--test-threads=1", "-q"])
+        .args([
+            "child_entry",
+            "--exact",
+            "--ignored",
+            "--nocapture",
+            "--test-threads=1",
+            "-q",
+        ])
         .env("RELIAB_CHILD", case)
         .env("MOORING_FMU", &fmu().root)
         .stdout(std::process::Stdio::piped())
@@ -1299,7 +1625,10 @@ fn run_child(case: &str, timeout: Duration) -> (bool, String, Duration) {
 }
 
 fn limit_memory(bytes: u64) {
-    let lim = libc::rlimit { rlim_cur: bytes, rlim_max: bytes };
+    let lim = libc::rlimit {
+        rlim_cur: bytes,
+        rlim_max: bytes,
+    };
     // SAFETY: plain system call on this process.
     assert_eq!(unsafe { libc::setrlimit(libc::RLIMIT_AS, &lim) }, 0);
 }
@@ -1318,7 +1647,9 @@ const INSTANTIATE_LIMIT: Duration = Duration::from_secs(3);
 #[test]
 #[ignore = "entry point of the child processes of the other tests"]
 fn child_entry() {
-    let Ok(case) = std::env::var("RELIAB_CHILD") else { return };
+    let Ok(case) = std::env::var("RELIAB_CHILD") else {
+        return;
+    };
     limit_memory(CHILD_MEMORY);
     if let Some(name) = case.strip_prefix("hostile:") {
         hostile_child(name);
@@ -1331,23 +1662,27 @@ fn child_entry() {
 
 // ---- hostile resources
 
+/// A change of a resource file's bytes.
+type Rewrite = Box<dyn Fn(&[u8]) -> Vec<u8>>;
+
 /// How a hostile case changes the resources.
 enum Edit {
-    System(Box<dyn Fn(&[u8]) -> Vec<u8>>),
-    Coefficients(Box<dyn Fn(&[u8]) -> Vec<u8>>),
+    System(Rewrite),
+    Coefficients(Rewrite),
     /// Arbitrary change of the directory.
     Dir(Box<dyn Fn(&Path)>),
 }
 
-fn json_edit(pointer: &'static str, value: serde_json::Value) -> Box<dyn Fn(&[u8]) -> Vec<u8>> {
+fn json_edit(pointer: &'static str, value: serde_json::Value) -> Rewrite {
     Box::new(move |b| {
         let mut v: serde_json::Value = serde_json::from_slice(b).unwrap();
-        *v.pointer_mut(pointer).unwrap_or_else(|| panic!("no {pointer} in the resource file")) = value.clone();
+        *v.pointer_mut(pointer)
+            .unwrap_or_else(|| panic!("no {pointer} in the resource file")) = value.clone();
         serde_json::to_vec(&v).unwrap()
     })
 }
 
-fn json_map(f: fn(&mut serde_json::Value)) -> Box<dyn Fn(&[u8]) -> Vec<u8>> {
+fn json_map(f: fn(&mut serde_json::Value)) -> Rewrite {
     Box::new(move |b| {
         let mut v: serde_json::Value = serde_json::from_slice(b).unwrap();
         f(&mut v);
@@ -1369,101 +1704,269 @@ fn hostile_cases() -> Vec<(&'static str, Edit, bool)> {
     let e_sys = |f: fn(&[u8]) -> Vec<u8>| Edit::System(Box::new(f));
     let e_coef = |f: fn(&[u8]) -> Vec<u8>| Edit::Coefficients(Box::new(f));
     vec![
-        ("missing_system", Edit::Dir(Box::new(|d| std::fs::remove_file(d.join("system.json")).unwrap())), true),
-        ("missing_coefficients", Edit::Dir(Box::new(|d| std::fs::remove_file(d.join("coefficients.json")).unwrap())), true),
-        ("missing_directory", Edit::Dir(Box::new(|d| std::fs::remove_dir_all(d).unwrap())), true),
-        ("system_is_a_directory", Edit::Dir(Box::new(|d| {
-            std::fs::remove_file(d.join("system.json")).unwrap();
-            std::fs::create_dir(d.join("system.json")).unwrap();
-        })), true),
-        ("system_is_dev_zero", Edit::Dir(Box::new(|d| {
-            std::fs::remove_file(d.join("system.json")).unwrap();
-            std::os::unix::fs::symlink("/dev/zero", d.join("system.json")).unwrap();
-        })), true),
+        (
+            "missing_system",
+            Edit::Dir(Box::new(|d| {
+                std::fs::remove_file(d.join("system.json")).unwrap()
+            })),
+            true,
+        ),
+        (
+            "missing_coefficients",
+            Edit::Dir(Box::new(|d| {
+                std::fs::remove_file(d.join("coefficients.json")).unwrap()
+            })),
+            true,
+        ),
+        (
+            "missing_directory",
+            Edit::Dir(Box::new(|d| std::fs::remove_dir_all(d).unwrap())),
+            true,
+        ),
+        (
+            "system_is_a_directory",
+            Edit::Dir(Box::new(|d| {
+                std::fs::remove_file(d.join("system.json")).unwrap();
+                std::fs::create_dir(d.join("system.json")).unwrap();
+            })),
+            true,
+        ),
+        (
+            "system_is_dev_zero",
+            Edit::Dir(Box::new(|d| {
+                std::fs::remove_file(d.join("system.json")).unwrap();
+                std::os::unix::fs::symlink("/dev/zero", d.join("system.json")).unwrap();
+            })),
+            true,
+        ),
         ("empty_system", e_sys(|_| vec![]), true),
         ("empty_coefficients", e_coef(|_| vec![]), true),
-        ("truncated_system", e_sys(|b| b[..b.len() / 2].to_vec()), true),
-        ("truncated_coefficients", e_coef(|b| b[..b.len() / 2].to_vec()), true),
-        ("not_utf8_system", e_sys(|_| vec![0xff, 0xfe, b'{', 0x80, b'}']), true),
+        (
+            "truncated_system",
+            e_sys(|b| b[..b.len() / 2].to_vec()),
+            true,
+        ),
+        (
+            "truncated_coefficients",
+            e_coef(|b| b[..b.len() / 2].to_vec()),
+            true,
+        ),
+        (
+            "not_utf8_system",
+            e_sys(|_| vec![0xff, 0xfe, b'{', 0x80, b'}']),
+            true,
+        ),
         ("system_is_json_null", e_sys(|_| b"null".to_vec()), true),
-        ("coefficients_wrong_version", Edit::Coefficients(json_edit("/version", json!(99))), true),
-        ("coefficients_wrong_format", Edit::Coefficients(json_edit("/format", json!("someone-else/v1"))), true),
-        ("coefficients_1e999", e_coef(|b| {
-            let mut v: serde_json::Value = serde_json::from_slice(b).unwrap();
-            v["coefficients"][0] = json!(1.0);
-            String::from_utf8(serde_json::to_vec(&v).unwrap()).unwrap()
-                .replacen("\"coefficients\":[1.0", "\"coefficients\":[1e999", 1).into_bytes()
-        }), true),
-        ("coefficients_length_mismatch", Edit::Coefficients(json_map(|v| {
-            v["coefficients"].as_array_mut().unwrap().pop();
-        })), true),
-        ("coefficients_even_term", Edit::Coefficients(json_map(|v| {
-            v["terms"][0] = json!([2, 0, 0]);
-        })), true),
-        ("coefficients_huge_exponent", Edit::Coefficients(json_map(|v| {
-            v["terms"][0] = json!([4_000_000_001u64, 0, 0]);
-        })), true),
-        ("coefficients_empty", Edit::Coefficients(json_map(|v| {
-            v["terms"] = json!([]);
-            v["names"] = json!([]);
-            v["coefficients"] = json!([]);
-        })), false),
-        ("coefficients_1e300", Edit::Coefficients(json_map(|v| {
-            for c in v["coefficients"].as_array_mut().unwrap() {
-                *c = json!(1e300);
-            }
-        })), false),
-        ("system_segments_1e9", Edit::System(json_edit("/lines/0/segments", json!(1_000_000_000u64))), true),
-        ("system_segments_u64_max", Edit::System(json_edit("/lines/0/segments", json!(u64::MAX))), true),
-        ("system_segments_0", Edit::System(json_edit("/lines/0/segments", json!(0))), true),
-        ("system_segments_negative", Edit::System(json_edit("/lines/0/segments", json!(-20))), true),
-        ("system_length_negative", Edit::System(json_edit("/lines/0/length", json!(-1200.0))), true),
-        ("system_length_1e300", Edit::System(json_edit("/lines/0/length", json!(1e300))), true),
-        ("system_depth_1e300", Edit::System(json_edit("/environment/water_depth", json!(1e300))), true),
-        ("system_depth_zero", Edit::System(json_edit("/environment/water_depth", json!(0.0))), true),
-        ("system_depth_string", Edit::System(json_edit("/environment/water_depth", json!("NaN"))), true),
-        ("system_no_lines", Edit::System(json_edit("/lines", json!([]))), true),
-        ("system_unknown_field", Edit::System(json_map(|v| {
-            v["lines"][0]["colour"] = json!("red");
-        })), true),
-        ("system_20000_lines", Edit::System(json_map(|v| {
-            let l = v["lines"][0].clone();
-            v["lines"] = serde_json::Value::Array(vec![l; 20000]);
-        })), false),
+        (
+            "coefficients_wrong_version",
+            Edit::Coefficients(json_edit("/version", json!(99))),
+            true,
+        ),
+        (
+            "coefficients_wrong_format",
+            Edit::Coefficients(json_edit("/format", json!("someone-else/v1"))),
+            true,
+        ),
+        (
+            "coefficients_1e999",
+            e_coef(|b| {
+                let mut v: serde_json::Value = serde_json::from_slice(b).unwrap();
+                v["coefficients"][0] = json!(1.0);
+                String::from_utf8(serde_json::to_vec(&v).unwrap())
+                    .unwrap()
+                    .replacen("\"coefficients\":[1.0", "\"coefficients\":[1e999", 1)
+                    .into_bytes()
+            }),
+            true,
+        ),
+        (
+            "coefficients_length_mismatch",
+            Edit::Coefficients(json_map(|v| {
+                v["coefficients"].as_array_mut().unwrap().pop();
+            })),
+            true,
+        ),
+        (
+            "coefficients_even_term",
+            Edit::Coefficients(json_map(|v| {
+                v["terms"][0] = json!([2, 0, 0]);
+            })),
+            true,
+        ),
+        (
+            "coefficients_huge_exponent",
+            Edit::Coefficients(json_map(|v| {
+                v["terms"][0] = json!([4_000_000_001u64, 0, 0]);
+            })),
+            true,
+        ),
+        (
+            "coefficients_empty",
+            Edit::Coefficients(json_map(|v| {
+                v["terms"] = json!([]);
+                v["names"] = json!([]);
+                v["coefficients"] = json!([]);
+            })),
+            false,
+        ),
+        (
+            "coefficients_1e300",
+            Edit::Coefficients(json_map(|v| {
+                for c in v["coefficients"].as_array_mut().unwrap() {
+                    *c = json!(1e300);
+                }
+            })),
+            false,
+        ),
+        (
+            "system_segments_1e9",
+            Edit::System(json_edit("/lines/0/segments", json!(1_000_000_000u64))),
+            true,
+        ),
+        (
+            "system_segments_u64_max",
+            Edit::System(json_edit("/lines/0/segments", json!(u64::MAX))),
+            true,
+        ),
+        (
+            "system_segments_0",
+            Edit::System(json_edit("/lines/0/segments", json!(0))),
+            true,
+        ),
+        (
+            "system_segments_negative",
+            Edit::System(json_edit("/lines/0/segments", json!(-20))),
+            true,
+        ),
+        (
+            "system_length_negative",
+            Edit::System(json_edit("/lines/0/length", json!(-1200.0))),
+            true,
+        ),
+        (
+            "system_length_1e300",
+            Edit::System(json_edit("/lines/0/length", json!(1e300))),
+            true,
+        ),
+        (
+            "system_depth_1e300",
+            Edit::System(json_edit("/environment/water_depth", json!(1e300))),
+            true,
+        ),
+        (
+            "system_depth_zero",
+            Edit::System(json_edit("/environment/water_depth", json!(0.0))),
+            true,
+        ),
+        (
+            "system_depth_string",
+            Edit::System(json_edit("/environment/water_depth", json!("NaN"))),
+            true,
+        ),
+        (
+            "system_no_lines",
+            Edit::System(json_edit("/lines", json!([]))),
+            true,
+        ),
+        (
+            "system_unknown_field",
+            Edit::System(json_map(|v| {
+                v["lines"][0]["colour"] = json!("red");
+            })),
+            true,
+        ),
+        (
+            "system_20000_lines",
+            Edit::System(json_map(|v| {
+                let l = v["lines"][0].clone();
+                v["lines"] = serde_json::Value::Array(vec![l; 20000]);
+            })),
+            false,
+        ),
         ("system_nested_100000", e_sys(|_| nested(100_000)), true),
-        ("coefficients_nested_100000", e_coef(|_| nested(100_000)), true),
-        ("system_nested_in_field", e_sys(|b| {
-            let s = String::from_utf8(b.to_vec()).unwrap();
-            let i = s.find('{').unwrap() + 1;
-            let mut out = s[..i].to_string().into_bytes();
-            out.extend(b"\"description\": ");
-            out.extend(nested(100_000));
-            out.extend(b", ");
-            out.extend(s[i..].as_bytes());
-            out
-        }), true),
-        ("system_15MiB_whitespace", e_sys(|b| {
-            let mut v = vec![b' '; 15 << 20];
-            v.extend_from_slice(b);
-            v.extend(b"x");
-            v
-        }), true),
-        ("coefficients_15MiB_array", e_coef(|b| {
-            let mut v: serde_json::Value = serde_json::from_slice(b).unwrap();
-            v["coefficients"] = serde_json::Value::Array(vec![json!(1.5); 2_000_000]);
-            serde_json::to_vec(&v).unwrap()
-        }), true),
-        ("system_17MiB", e_sys(|b| {
-            let mut v = b.to_vec();
-            v.resize(17 << 20, b' ');
-            v
-        }), true),
+        (
+            "coefficients_nested_100000",
+            e_coef(|_| nested(100_000)),
+            true,
+        ),
+        (
+            "system_nested_in_field",
+            e_sys(|b| {
+                let s = String::from_utf8(b.to_vec()).unwrap();
+                let i = s.find('{').unwrap() + 1;
+                let mut out = s[..i].to_string().into_bytes();
+                out.extend(b"\"description\": ");
+                out.extend(nested(100_000));
+                out.extend(b", ");
+                out.extend(&s.as_bytes()[i..]);
+                out
+            }),
+            true,
+        ),
+        (
+            "system_trailing_garbage",
+            e_sys(|b| {
+                let mut v = b.to_vec();
+                v.extend(b"\n{\"lines\": []} this is not JSON");
+                v
+            }),
+            true,
+        ),
+        (
+            "coefficients_trailing_garbage",
+            e_coef(|b| {
+                let mut v = b.to_vec();
+                v.extend(b"\n[1, 2, 3]");
+                v
+            }),
+            true,
+        ),
+        (
+            "system_15MiB_padded",
+            e_sys(|b| {
+                let mut v = vec![b' '; 15 << 20];
+                v.extend_from_slice(b);
+                v
+            }),
+            false,
+        ),
+        (
+            "system_15MiB_invalid",
+            e_sys(|b| {
+                let mut v = vec![b' '; 15 << 20];
+                v.extend(b"[");
+                v.extend_from_slice(b);
+                v
+            }),
+            true,
+        ),
+        (
+            "coefficients_15MiB_array",
+            e_coef(|b| {
+                let mut v: serde_json::Value = serde_json::from_slice(b).unwrap();
+                v["coefficients"] = serde_json::Value::Array(vec![json!(1.5); 2_000_000]);
+                serde_json::to_vec(&v).unwrap()
+            }),
+            true,
+        ),
+        (
+            "system_17MiB",
+            e_sys(|b| {
+                let mut v = b.to_vec();
+                v.resize(17 << 20, b' ');
+                v
+            }),
+            true,
+        ),
     ]
 }
 
 fn hostile_child(name: &str) {
     let f = fmu();
-    let (_, edit, must_refuse) = hostile_cases().into_iter().find(|c| c.0 == name).expect("case");
+    let (_, edit, must_refuse) = hostile_cases()
+        .into_iter()
+        .find(|c| c.0 == name)
+        .expect("case");
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path().join("resources");
     copy_dir(&f.resources(), &dir);
@@ -1481,7 +1984,10 @@ fn hostile_child(name: &str) {
     // the FMU's own when a file cannot be read.
     let read = |n: &str| {
         let p = dir.join(n);
-        std::fs::metadata(&p).ok().filter(|m| m.is_file()).and_then(|_| std::fs::read(&p).ok())
+        std::fs::metadata(&p)
+            .ok()
+            .filter(|m| m.is_file())
+            .and_then(|_| std::fs::read(&p).ok())
     };
     let guid = match (read("system.json"), read("coefficients.json")) {
         (Some(s), Some(c)) => mooring_fmu::fmi2::resources::guid(&s, &c),
@@ -1499,19 +2005,48 @@ fn hostile_child(name: &str) {
             let mut fin = s == OK && inst.setup(0.0, None) == OK && inst.enter_init() == OK;
             fin = fin && inst.set_real(&[VR_X], &[1.0]) == OK && inst.exit_init() == OK;
             let (s, fx) = inst.get_real(&[VR_FX]);
-            assert!(s != OK || fx[0].is_finite(), "{name}: Fx {fx:?} with fmi2OK");
+            assert!(
+                s != OK || fx[0].is_finite(),
+                "{name}: Fx {fx:?} with fmi2OK"
+            );
             format!("accepted (initialised: {fin}, Fx status {s})")
         }
         Err(log) => {
             let reasons = log.errors_since(0);
-            assert!(!reasons.is_empty(), "{name}: refused without a logged reason");
-            format!("refused: {}", reasons.last().unwrap().chars().take(240).collect::<String>())
+            assert!(
+                !reasons.is_empty(),
+                "{name}: refused without a logged reason"
+            );
+            format!(
+                "refused: {}",
+                reasons
+                    .last()
+                    .unwrap()
+                    .chars()
+                    .take(240)
+                    .collect::<String>()
+            )
         }
     };
-    println!("RESULT {name}: {outcome} [{:.0} ms, max RSS {} MiB (+{} MiB)]", elapsed.as_secs_f64() * 1e3, rss / 1024, (rss - rss0) / 1024);
-    assert!(!must_refuse || r.is_err(), "{name}: fmi2Instantiate accepted hostile resources");
-    assert!(elapsed < INSTANTIATE_LIMIT, "{name}: fmi2Instantiate took {elapsed:?}");
-    assert!(rss - rss0 < 512 * 1024, "{name}: fmi2Instantiate grew the RSS by {} MiB", (rss - rss0) / 1024);
+    println!(
+        "RESULT {name}: {outcome} [{:.0} ms, max RSS {} MiB (+{} MiB)]",
+        elapsed.as_secs_f64() * 1e3,
+        rss / 1024,
+        (rss - rss0) / 1024
+    );
+    assert!(
+        !must_refuse || r.is_err(),
+        "{name}: fmi2Instantiate accepted hostile resources"
+    );
+    assert!(
+        elapsed < INSTANTIATE_LIMIT,
+        "{name}: fmi2Instantiate took {elapsed:?}"
+    );
+    assert!(
+        rss - rss0 < 512 * 1024,
+        "{name}: fmi2Instantiate grew the RSS by {} MiB",
+        (rss - rss0) / 1024
+    );
 }
 
 #[test]
@@ -1520,14 +2055,31 @@ fn hostile_resources_are_refused() {
     let mut failures = vec![];
     for (name, _, _) in hostile_cases() {
         let (ok, out, elapsed) = run_child(&format!("hostile:{name}"), Duration::from_secs(30));
-        let result = out.lines().find(|l| l.starts_with("RESULT")).map(str::to_string);
-        eprintln!("{}", result.clone().unwrap_or_else(|| format!("RESULT {name}: (none) [{elapsed:?}]")));
+        let result = out
+            .lines()
+            .find(|l| l.starts_with("RESULT"))
+            .map(str::to_string);
+        eprintln!(
+            "{}",
+            result
+                .clone()
+                .unwrap_or_else(|| format!("RESULT {name}: (none) [{elapsed:?}]"))
+        );
         if !ok {
-            let why: Vec<&str> = out.lines().filter(|l| !l.trim().is_empty()).take(12).collect();
+            let why: Vec<&str> = out
+                .lines()
+                .filter(|l| !l.trim().is_empty())
+                .take(12)
+                .collect();
             failures.push(format!("{name}:\n    {}", why.join("\n    ")));
         }
     }
-    assert!(failures.is_empty(), "{} hostile resource case(s) failed:\n{}", failures.len(), failures.join("\n"));
+    assert!(
+        failures.is_empty(),
+        "{} hostile resource case(s) failed:\n{}",
+        failures.len(),
+        failures.join("\n")
+    );
 }
 
 // ---- huge steps of the lumped-mass model
@@ -1541,8 +2093,17 @@ fn huge_step_child(h: f64) {
     let elapsed = t.elapsed();
     let (gs, fx) = inst.get_real(&[VR_FX]);
     let why = inst.log.errors_since(n0);
-    let why_short: String = why.last().cloned().unwrap_or_default().chars().take(200).collect();
-    println!("RESULT h = {h:e} s: status {s} in {elapsed:?}, Fx {:?} ({gs}); {why_short}", fx[0]);
+    let why_short: String = why
+        .last()
+        .cloned()
+        .unwrap_or_default()
+        .chars()
+        .take(200)
+        .collect();
+    println!(
+        "RESULT h = {h:e} s: status {s} in {elapsed:?}, Fx {:?} ({gs}); {why_short}",
+        fx[0]
+    );
     assert_ne!(s, FATAL);
     assert!(gs != OK || fx[0].is_finite());
     assert!(s == OK || !why.is_empty(), "refused without a reason");
@@ -1556,10 +2117,19 @@ fn huge_step_lumped_mass_bounded_time() {
     let mut failures = vec![];
     for h in [100.0, 1e4, 1e6, 1e300] {
         let (ok, out, elapsed) = run_child(&format!("hugestep:{h}"), Duration::from_secs(10));
-        let result = out.lines().find(|l| l.starts_with("RESULT")).map(str::to_string);
-        eprintln!("h = {h:e}: {} ({elapsed:?})", result.clone().unwrap_or_default());
+        let result = out
+            .lines()
+            .find(|l| l.starts_with("RESULT"))
+            .map(str::to_string);
+        eprintln!(
+            "h = {h:e}: {} ({elapsed:?})",
+            result.clone().unwrap_or_default()
+        );
         if !ok {
-            failures.push(format!("h = {h:e} s: {}", out.lines().take(3).collect::<Vec<_>>().join(" | ")));
+            failures.push(format!(
+                "h = {h:e} s: {}",
+                out.lines().take(3).collect::<Vec<_>>().join(" | ")
+            ));
         }
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
@@ -1583,9 +2153,42 @@ fn lumped_mass_initializes_across_its_range() {
         let n0 = inst.log.len();
         n += 1;
         if inst.exit_init() != OK {
-            failed.push(format!("x0 = {x0}: {}", inst.log.errors_since(n0).join("; ")));
+            failed.push(format!(
+                "x0 = {x0}: {}",
+                inst.log.errors_since(n0).join("; ")
+            ));
         }
     }
     eprintln!("{} of {n} offsets refused", failed.len());
-    assert!(failed.is_empty(), "the lumped-mass model refuses {} of {n} offsets in [-25, 25] m:\n{}", failed.len(), failed[..failed.len().min(20)].join("\n"));
+    assert!(
+        failed.is_empty(),
+        "the lumped-mass model refuses {} of {n} offsets in [-25, 25] m:\n{}",
+        failed.len(),
+        failed[..failed.len().min(20)].join("\n")
+    );
+}
+
+/// `use_acceleration_input = false`: the acceleration is estimated from the velocity; a
+/// legal but tiny communication step (here the smallest positive double) must not turn that
+/// estimate into an infinite `a_used` or `Fx` returned with fmi2OK.
+#[test]
+fn estimated_acceleration_after_tiny_step_is_finite_or_refused() {
+    for (model, h) in [(1, 5e-324), (1, 1e-300), (2, 5e-324), (1, 1e-12)] {
+        let inst = instantiate("estimator");
+        assert_eq!(inst.set_integer(&[VR_MODEL], &[model]), OK);
+        assert_eq!(inst.set_boolean(&[VR_USE_ACC], &[0]), OK);
+        assert_eq!(inst.enter_init(), OK);
+        assert_eq!(inst.set_real(&[VR_V], &[0.0]), OK);
+        assert_eq!(inst.exit_init(), OK, "{:?}", inst.log.all());
+        assert_eq!(inst.do_step(0.0, h), OK, "{:?}", inst.log.all());
+        assert_eq!(inst.set_real(&[VR_V], &[1.0]), OK);
+        for vr in [VR_A_USED, VR_FX] {
+            let (s, v) = inst.get_real(&[vr]);
+            assert!(
+                s != OK || v[0].is_finite(),
+                "model {model}, step {h:e} s, then v = 1 m/s: value reference {vr} = {} returned with fmi2OK",
+                v[0]
+            );
+        }
+    }
 }
