@@ -153,14 +153,34 @@ pub fn read_resources(dir: &Path) -> Result<ResourceFiles, String> {
         let p = dir.join(name);
         let meta = std::fs::metadata(&p)
             .map_err(|e| format!("cannot read resource {}: {e}", p.display()))?;
-        if meta.len() > MAX_RESOURCE_BYTES {
-            return Err(format!(
-                "resource {} is {} bytes, more than the {MAX_RESOURCE_BYTES} accepted",
-                p.display(),
-                meta.len()
-            ));
+        // Only a regular file: a device (/dev/zero), FIFO or /proc file reports length 0 and
+        // would be read without end (or block) in the host's process.
+        if !meta.is_file() {
+            return Err(format!("resource {} is not a regular file", p.display()));
         }
-        std::fs::read(&p).map_err(|e| format!("cannot read resource {}: {e}", p.display()))
+        let too_big = |n: u64| {
+            format!(
+                "resource {} is {n} bytes or more, more than the {MAX_RESOURCE_BYTES} accepted",
+                p.display()
+            )
+        };
+        if meta.len() > MAX_RESOURCE_BYTES {
+            return Err(too_big(meta.len()));
+        }
+        // Bounded read, should the file grow after the check.
+        let mut bytes = Vec::with_capacity(meta.len() as usize);
+        std::fs::File::open(&p)
+            .and_then(|f| {
+                std::io::Read::read_to_end(
+                    &mut std::io::Read::take(f, MAX_RESOURCE_BYTES + 1),
+                    &mut bytes,
+                )
+            })
+            .map_err(|e| format!("cannot read resource {}: {e}", p.display()))?;
+        if bytes.len() as u64 > MAX_RESOURCE_BYTES {
+            return Err(too_big(bytes.len() as u64));
+        }
+        Ok(bytes)
     };
     Ok(ResourceFiles {
         system: read("system.json")?,
