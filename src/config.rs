@@ -187,13 +187,20 @@ impl SystemConfig {
     /// Parse and validate a configuration from JSON text; `file` names its origin in errors.
     pub fn from_json_str(text: &str, file: Option<&Path>) -> Result<SystemConfig, ConfigError> {
         let de = &mut serde_json::Deserializer::from_str(text);
-        let cfg: SystemConfig = serde_path_to_error::deserialize(de).map_err(|e| {
+        let cfg: SystemConfig = serde_path_to_error::deserialize(&mut *de).map_err(|e| {
             let field = e.path().to_string();
             ConfigError {
                 file: file.map(Path::to_path_buf),
                 field: if field == "." { String::new() } else { field },
                 message: e.into_inner().to_string(),
             }
+        })?;
+        // Nothing but whitespace may follow the configuration (a second document, or the
+        // rest of a file that was overwritten in place, is refused rather than ignored).
+        de.end().map_err(|e| ConfigError {
+            file: file.map(Path::to_path_buf),
+            field: String::new(),
+            message: e.to_string(),
         })?;
         cfg.validate().map_err(|mut e| {
             e.file = file.map(Path::to_path_buf);
