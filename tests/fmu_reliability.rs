@@ -904,12 +904,18 @@ impl<'a> Runner<'a> {
                 };
                 let t = self.t.time + off;
                 let s = inst.do_step(t, *h);
-                let time_ok = (t - self.t.time).abs() <= 1e-12 * self.t.time.abs().max(1.0);
+                // The communication point must be the FMU's time; a rounding difference
+                // (here up to 1e-6 relative) may be tolerated.
+                let scale = self.t.time.abs().max(1.0);
+                let time_exact = t == self.t.time;
+                let time_close = t.is_finite() && (t - self.t.time).abs() <= 1e-6 * scale;
                 let h_ok = h.is_finite() && *h > 0.0;
                 let accept: &[u32] = if !self.allowed(&[StepComplete]) {
                     &[ERROR]
-                } else if !h_ok || !time_ok {
+                } else if !h_ok || !time_close {
                     &[ERROR, DISCARD]
+                } else if !time_exact {
+                    &[OK, ERROR, DISCARD]
                 } else if self.t.kind == 2 || self.t.extreme {
                     &[OK, ERROR, DISCARD] // divergence of the cable model is refused
                 } else {
@@ -917,7 +923,17 @@ impl<'a> Runner<'a> {
                 };
                 let what = format!("fmi2DoStep(t = {t}, h = {h})");
                 match self.check(&what, s, accept, n0) {
-                    OK => self.t.time = t + h,
+                    OK => {
+                        self.t.time = t + h;
+                        // Until the next input, the FMU holds the fairlead where the step
+                        // left it (constant-acceleration extrapolation): far away after a
+                        // long step, where the model may refuse.
+                        let [x, v, a] = self.t.inputs;
+                        let end = [x + h * (v + 0.5 * h * a), v + h * a];
+                        if end.iter().any(|u| u.is_nan() || u.abs() > 1e4) {
+                            self.t.extreme = true;
+                        }
+                    }
                     DISCARD => {
                         assert!(
                             self.inst.log.len() > n0,
@@ -2190,5 +2206,35 @@ fn estimated_acceleration_after_tiny_step_is_finite_or_refused() {
                 v[0]
             );
         }
+    }
+}
+
+/// A step so long that the fairlead's extrapolated end kinematics overflow (x + v h + a h^2/2
+/// is infinite): refused, or else the FMU state taken after it must serialize and deserialize
+/// (a state that fmi2SerializeFMUstate writes must be one that fmi2DeSerializeFMUstate reads).
+#[test]
+fn long_step_state_round_trips() {
+    for (v, a, h) in [(0.0, -1.49, 1e300), (3.65, 0.0, 1e300), (0.0, 1.0, 1e160)] {
+        let inst = instantiate("long-step");
+        inst.start(1, 0.0);
+        assert_eq!(inst.set_real(&[VR_V, VR_A], &[v, a]), OK);
+        let s = inst.do_step(0.0, h);
+        assert_ne!(s, FATAL);
+        if s != OK {
+            continue; // refused: fine
+        }
+        let mut st = std::ptr::null_mut();
+        assert_eq!(inst.get_state(&mut st), OK);
+        let (s, bytes) = inst.serialize(st);
+        assert_eq!(s, OK);
+        let mut back = std::ptr::null_mut();
+        assert_eq!(
+            inst.deserialize(&bytes, &mut back),
+            OK,
+            "v = {v}, a = {a}, step {h:e} s accepted, its state serialized, but refused when read back: {:?}",
+            inst.log.all().last()
+        );
+        inst.free_state(&mut back);
+        inst.free_state(&mut st);
     }
 }
