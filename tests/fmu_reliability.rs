@@ -910,13 +910,17 @@ impl<'a> Runner<'a> {
                 let time_exact = t == self.t.time;
                 let time_close = t.is_finite() && (t - self.t.time).abs() <= 1e-6 * scale;
                 let h_ok = h.is_finite() && *h > 0.0;
+                // Where the step takes the fairlead (constant acceleration).
+                let [x, v, a] = self.t.inputs;
+                let end = [x + h * (v + 0.5 * h * a), v + h * a];
+                let far = end.iter().any(|u| u.is_nan() || u.abs() > 1e4);
                 let accept: &[u32] = if !self.allowed(&[StepComplete]) {
                     &[ERROR]
                 } else if !h_ok || !time_close {
                     &[ERROR, DISCARD]
                 } else if !time_exact {
                     &[OK, ERROR, DISCARD]
-                } else if self.t.kind == 2 || self.t.extreme {
+                } else if self.t.kind == 2 || self.t.extreme || far {
                     &[OK, ERROR, DISCARD] // divergence of the cable model is refused
                 } else {
                     &[OK]
@@ -926,11 +930,8 @@ impl<'a> Runner<'a> {
                     OK => {
                         self.t.time = t + h;
                         // Until the next input, the FMU holds the fairlead where the step
-                        // left it (constant-acceleration extrapolation): far away after a
-                        // long step, where the model may refuse.
-                        let [x, v, a] = self.t.inputs;
-                        let end = [x + h * (v + 0.5 * h * a), v + h * a];
-                        if end.iter().any(|u| u.is_nan() || u.abs() > 1e4) {
+                        // left it: far away after a long step, where the model may refuse.
+                        if far {
                             self.t.extreme = true;
                         }
                     }
