@@ -524,6 +524,17 @@ impl Instance {
             return s;
         }
         let start = self.surge();
+        // The fairlead is held at the end of the step until the next input: refuse a step
+        // that takes it to non-finite kinematics (it could be saved in an FMU state, but
+        // never read back, and no force exists there).
+        let end = start.extrapolate(h);
+        if !end.is_finite() {
+            return self.fail(&format!(
+                "fmi2DoStep: a step of {h:e} s from x = {} m, v = {} m/s, a = {} m/s2 takes the \
+                 fairlead to non-finite kinematics",
+                start.x, start.v, start.a
+            ));
+        }
         let Some(built) = self.model.as_mut() else {
             return self.fail("fmi2DoStep: no model (internal error)");
         };
@@ -535,7 +546,7 @@ impl Instance {
             }
         }
         self.estimator.record(t, start.v);
-        self.held = Some(start.extrapolate(h));
+        self.held = Some(end);
         self.time = t + h;
         self.last_step = Status::Ok;
         Status::Ok
