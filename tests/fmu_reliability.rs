@@ -498,6 +498,11 @@ enum Call {
 /// exploring; the dedicated test fails until it is fixed.
 const KNOWN_BUG_LUMPED_INIT: &str = "the static equilibrium of the discretised line was not found";
 
+/// A known bug (see `state_saved_after_divergence_round_trips`): after the lumped-mass model
+/// diverged (fmi2Error), fmi2GetFMUstate and fmi2SerializeFMUstate succeed but the state holds
+/// the non-finite node positions, so fmi2SetFMUstate / fmi2DeSerializeFMUstate refuse it.
+const KNOWN_BUG_DIVERGED_STATE: &str = "non-finite";
+
 #[derive(Clone, Copy, Debug)]
 struct Tracked {
     mode: Mode,
@@ -970,7 +975,13 @@ impl<'a> Runner<'a> {
                     return;
                 };
                 let s = inst.set_state(p);
-                let accept: &[u32] = if self.allowed(STATE) { &[OK] } else { &[ERROR] };
+                let accept: &[u32] = if self.known_bug_diverged_state(&saved, s, n0) {
+                    &[ERROR]
+                } else if self.allowed(STATE) {
+                    &[OK]
+                } else {
+                    &[ERROR]
+                };
                 if self.check("fmi2SetFMUstate", s, accept, n0) == OK {
                     self.t = saved;
                 }
@@ -995,7 +1006,12 @@ impl<'a> Runner<'a> {
                 }
                 let mut q = std::ptr::null_mut();
                 let s = inst.deserialize(&bytes, &mut q);
-                if self.check("fmi2DeSerializeFMUstate", s, &[OK], n0) == OK {
+                let accept: &[u32] = if self.known_bug_diverged_state(&saved, s, n0) {
+                    &[ERROR]
+                } else {
+                    &[OK]
+                };
+                if self.check("fmi2DeSerializeFMUstate", s, accept, n0) == OK {
                     self.states.push((q, saved));
                 }
             }
@@ -1112,6 +1128,28 @@ impl<'a> Runner<'a> {
                 self.check("fmi2SetDebugLogging", s, &[OK], n0);
             }
         }
+    }
+
+    /// The known bug of [`KNOWN_BUG_DIVERGED_STATE`]: a state saved in the error state after a
+    /// divergence, refused when set or read back.
+    fn known_bug_diverged_state(&self, saved: &Tracked, status: u32, n0: usize) -> bool {
+        let hit = saved.mode == Error
+            && status == ERROR
+            && self.allowed(STATE)
+            && self
+                .inst
+                .log
+                .errors_since(n0)
+                .iter()
+                .any(|m| m.contains(KNOWN_BUG_DIVERGED_STATE));
+        if hit {
+            record(
+                self.model,
+                "known bug: state saved after a divergence refused",
+                ERROR,
+            );
+        }
+        hit
     }
 
     fn free_states(&mut self) {
@@ -2238,4 +2276,36 @@ fn long_step_state_round_trips() {
         inst.free_state(&mut back);
         inst.free_state(&mut st);
     }
+}
+
+/// After the lumped-mass model diverged (fmi2DoStep returned fmi2Error), fmi2GetFMUstate is
+/// allowed (FMI 2.0, error state); the state it returns must then be usable: set back and
+/// serialized/deserialized, or fmi2GetFMUstate must refuse it.
+#[test]
+fn state_saved_after_divergence_round_trips() {
+    let inst = instantiate("diverged");
+    inst.start(2, 0.0);
+    assert_eq!(inst.set_real(&[VR_X], &[1e300]), OK);
+    assert_eq!(inst.do_step(0.0, 0.001), ERROR);
+    let mut st = std::ptr::null_mut();
+    if inst.get_state(&mut st) != OK {
+        return; // refused: fine
+    }
+    let n0 = inst.log.len();
+    let s = inst.set_state(st);
+    let (ss, bytes) = inst.serialize(st);
+    let mut back = std::ptr::null_mut();
+    let ds = if ss == OK {
+        inst.deserialize(&bytes, &mut back)
+    } else {
+        ss
+    };
+    let why = inst.log.errors_since(n0);
+    inst.free_state(&mut back);
+    inst.free_state(&mut st);
+    assert!(
+        s == OK && ds == OK,
+        "fmi2GetFMUstate after a divergence returned a state that fmi2SetFMUstate ({s}) / \
+         fmi2DeSerializeFMUstate ({ds}) refuse: {why:?}"
+    );
 }
