@@ -735,7 +735,7 @@ impl<'a> Runner<'a> {
                 let accept: &[u32] = if known_bug {
                     record(
                         self.model,
-                        "known bug: lumped-mass static equilibrium not found",
+                        "known-bug:lumped-init-static-equilibrium",
                         ERROR,
                     );
                     &[ERROR]
@@ -923,10 +923,10 @@ impl<'a> Runner<'a> {
                     &[ERROR]
                 } else if !h_ok || !time_close {
                     &[ERROR, DISCARD]
-                } else if !time_exact {
+                } else if !time_exact || self.t.kind == 2 || self.t.extreme || far {
+                    // A rounding difference of the time may be tolerated; a divergence of the
+                    // cable model, or a step far out of range, is refused.
                     &[OK, ERROR, DISCARD]
-                } else if self.t.kind == 2 || self.t.extreme || far {
-                    &[OK, ERROR, DISCARD] // divergence of the cable model is refused
                 } else {
                     &[OK]
                 };
@@ -1143,11 +1143,7 @@ impl<'a> Runner<'a> {
                 .iter()
                 .any(|m| m.contains(KNOWN_BUG_DIVERGED_STATE));
         if hit {
-            record(
-                self.model,
-                "known bug: state saved after a divergence refused",
-                ERROR,
-            );
+            record(self.model, "known-bug:diverged-state-refused", ERROR);
         }
         hit
     }
