@@ -28,10 +28,13 @@ lint: setup
 	$(CARGO) fmt --all -- --check
 	$(CARGO) clippy --workspace --all-targets --release -- -D warnings
 
-## Every test: Rust (unit, integration, the FMU through the fmi crate) and Python (fmpy).
+## Every test: Rust (unit, integration, the FMU through the fmi crate), Python (fmpy,
+## libcosim) and the leak check under valgrind (reduced counts; the full check is
+## `tests/leak/run.sh 10000 1000`).
 test: setup lint fmu-package
 	$(CARGO) test --workspace --release
 	$(PY) -m pytest -q tests/python
+	tests/leak/run.sh 200 100
 
 ## Cost of one fmi2SetReal + fmi2DoStep + fmi2GetReal cycle in each mode.
 bench:

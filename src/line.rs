@@ -44,7 +44,8 @@ use crate::model::ModelError;
 use crate::seabed::SeabedContact;
 use nalgebra::{Matrix3, Vector3};
 
-type V3 = [f64; 3];
+/// A 3-vector in the global frame (position [m], velocity [m/s] or force [N]).
+pub type V3 = [f64; 3];
 
 #[inline]
 fn sub(a: V3, b: V3) -> V3 {
@@ -388,6 +389,14 @@ impl LumpedLine {
     /// Node positions [m] (node 0 the anchor, the last the fairlead).
     pub fn positions(&self) -> &[V3] {
         &self.pos
+    }
+
+    /// The largest segment strain of the current shape [-] (NaN-propagating).
+    pub fn max_strain(&self) -> f64 {
+        self.pos
+            .windows(2)
+            .map(|w| norm(sub(w[1], w[0])) / self.params.l0 - 1.0)
+            .fold(f64::NEG_INFINITY, nan_max)
     }
 
     /// Node velocities [m/s].

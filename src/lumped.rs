@@ -38,15 +38,19 @@
 //! # Initial state
 //! [`ForceModel::initialize`] puts each line on its catenary at the start offset and then
 //! solves the discrete static equilibrium (see [`crate::line::LumpedLine::place_at_rest`]), so a
-//! fairlead held still sees a constant force from `t = 0` on.
+//! fairlead held still sees a constant force from `t = 0` on. An offset at which the lines
+//! cannot reach (the static shape would strain a segment beyond [`MAX_STRAIN`]) is refused
+//! with [`ModelError::OutOfRange`].
 //!
 //! # Divergence
 //! A non-finite state, a node faster than 1e3 m/s or a segment strain above 50% ends the
-//! run with [`ModelError::Diverged`]; the model then refuses [`ForceModel::reaction`] and
-//! [`ForceModel::advance`] until it is initialised or restored again.
+//! run with [`ModelError::Diverged`]; the lines are put back as they were at the start of the
+//! failed [`ForceModel::advance`] (so a saved state is always finite), and the model refuses
+//! [`ForceModel::reaction`] and [`ForceModel::advance`] until it is initialised or restored
+//! again. A communication step needing more than [`MAX_SUBSTEPS`] sub-steps is refused.
 
 use crate::config::SystemConfig;
-use crate::line::{LineParams, LumpedLine};
+use crate::line::{LineParams, LumpedLine, V3};
 use crate::model::{ForceModel, ModelError, Reaction, Surge};
 
 /// Safety factor on the critical time step.
@@ -55,6 +59,10 @@ pub const TIME_STEP_SAFETY: f64 = 0.8;
 pub const MAX_NODE_SPEED: f64 = 1e3;
 /// A segment strain above this [-] means the integration blew up.
 pub const MAX_STRAIN: f64 = 0.5;
+/// The most sub-steps one [`LumpedMass::advance_with`] call takes: a longer step is refused
+/// before any work (about 1 to 10 s of CPU time, depending on the segment count), so that a
+/// host's single communication step cannot hang it for hours.
+pub const MAX_SUBSTEPS: f64 = 2e6;
 /// First number of a saved state (format tag).
 const STATE_TAG: f64 = 7_150_001.0;
 
@@ -85,6 +93,9 @@ pub struct LumpedMass {
     dt_max: f64,
     t: f64,
     diverged: Option<(f64, String)>,
+    /// The node positions and velocities at the start of the current
+    /// [`LumpedMass::advance_with`] call, line after line (reused buffer).
+    checkpoint: Vec<V3>,
 }
 
 impl LumpedMass {
@@ -103,6 +114,7 @@ impl LumpedMass {
                 .unwrap_or_else(|| Self::stable_time_step(cfg)),
             t: 0.0,
             diverged: None,
+            checkpoint: Vec::new(),
         };
         m.initialize(Surge::default())?;
         Ok(m)
@@ -190,9 +202,62 @@ impl LumpedMass {
         }
     }
 
+    /// Each line at rest at `start`; refuses an offset the lines cannot reach.
+    fn place_lines(&mut self, start: Surge) -> Result<(), ModelError> {
+        for l in &mut self.lines {
+            // Quick refusal of an offset no stretch the model accepts can reach.
+            let fair = l.fairlead_at(start.x);
+            let d = (0..3)
+                .map(|i| (fair[i] - l.anchor[i]).powi(2))
+                .sum::<f64>()
+                .sqrt();
+            let reach = l.params.l0 * l.params.segments as f64 * (1.0 + MAX_STRAIN);
+            if d.is_nan() || d > reach {
+                return Err(ModelError::OutOfRange(format!(
+                    "line `{}`: at offset {:.4e} m the fairlead is {d:.4e} m from the anchor, \
+                     beyond the {reach:.4e} m the line reaches at the strain limit {MAX_STRAIN}",
+                    l.name, start.x
+                )));
+            }
+            l.place_at_rest(start.x, start.v)?;
+            let strain = l.max_strain();
+            if strain.is_nan() || strain > MAX_STRAIN {
+                return Err(ModelError::OutOfRange(format!(
+                    "line `{}`: at offset {:.4e} m the static shape has a segment strain of \
+                     {strain:.4} (limit {MAX_STRAIN})",
+                    l.name, start.x
+                )));
+            }
+        }
+        Ok(())
+    }
+
+    fn save_checkpoint(&mut self) {
+        self.checkpoint.clear();
+        for l in &self.lines {
+            self.checkpoint.extend_from_slice(&l.pos);
+            self.checkpoint.extend_from_slice(&l.vel);
+        }
+    }
+
+    fn restore_checkpoint(&mut self) {
+        let mut k = 0;
+        for l in &mut self.lines {
+            let n = l.pos.len();
+            l.pos.copy_from_slice(&self.checkpoint[k..k + n]);
+            l.vel.copy_from_slice(&self.checkpoint[k + n..k + 2 * n]);
+            k += 2 * n;
+        }
+    }
+
     /// Advance by `h` [s] with the fairlead following `path(s)` for `s` in `[0, h]` (`s` the
     /// time since the start of this call): `n = ceil(h / dt_max)` sub-steps of
     /// `dt = h / n`, the fairlead at `path(k dt)` during sub-step `k`.
+    ///
+    /// A step needing more than [`MAX_SUBSTEPS`] sub-steps is refused before any work. On an
+    /// error the lines are put back as they were at the start of the call (time included),
+    /// so the state stays finite and can be saved; after a divergence the model still
+    /// refuses to go on until it is initialised or restored.
     pub fn advance_with(&mut self, h: f64, path: &dyn Fn(f64) -> Surge) -> Result<(), ModelError> {
         self.check_usable()?;
         if !(h.is_finite() && h > 0.0) {
@@ -201,9 +266,10 @@ impl LumpedMass {
             )));
         }
         let ratio = (h / self.dt_max).ceil();
-        if ratio > 1e9 {
+        if ratio > MAX_SUBSTEPS {
             return Err(ModelError::InvalidInput(format!(
-                "the step {h} s needs more than 1e9 sub-steps of {} s",
+                "the step {h:.4e} s needs {ratio:.4e} sub-steps of {:.4e} s, more than the \
+                 {MAX_SUBSTEPS:e} one step may take; use shorter communication steps",
                 self.dt_max
             )));
         }
@@ -216,6 +282,7 @@ impl LumpedMass {
                 self.t
             )));
         }
+        self.save_checkpoint();
         for l in &mut self.lines {
             l.set_fairlead(start.x, start.v);
         }
@@ -223,6 +290,7 @@ impl LumpedMass {
             let s = if k + 1 == n { h } else { (k + 1) as f64 * dt };
             let next = path(s);
             if !next.is_finite() {
+                self.restore_checkpoint();
                 return Err(ModelError::InvalidInput(format!(
                     "non-finite fairlead kinematics {next:?} at t = {} s",
                     self.t + s
@@ -259,6 +327,7 @@ impl LumpedMass {
                 };
                 if let Some(reason) = bad {
                     let t = self.t + s;
+                    self.restore_checkpoint();
                     self.diverged = Some((t, reason.clone()));
                     return Err(ModelError::Diverged { t, reason });
                 }
@@ -282,12 +351,13 @@ impl ForceModel for LumpedMass {
                 "non-finite initial kinematics {start:?}"
             )));
         }
-        for l in &mut self.lines {
-            l.place_at_rest(start.x, start.v)?;
+        let placed = self.place_lines(start);
+        match &placed {
+            Ok(()) => self.diverged = None,
+            Err(e) => self.diverged = Some((0.0, format!("initialisation failed: {e}"))),
         }
         self.t = 0.0;
-        self.diverged = None;
-        Ok(())
+        placed
     }
 
     /// `R` with the fairlead node at `now`, the other nodes as in the state.

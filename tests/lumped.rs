@@ -279,6 +279,59 @@ fn too_large_step_diverges() {
     assert!(m.reaction(still(0.0)).is_ok());
 }
 
+/// A divergence puts the lines back as they were at the start of the failed call: the saved
+/// state is finite and equal to the one saved before the call, and restoring it makes the
+/// model usable again.
+#[test]
+fn divergence_rolls_back_to_the_start_of_the_call() {
+    let cfg = load("slack");
+    let mut m = LumpedMass::new(&cfg).unwrap();
+    m.advance(still(1.0), 5.0).unwrap();
+    let before = m.save_state();
+    let e = m.advance(still(1e6), 0.01).unwrap_err();
+    println!("fairlead jumped by 1e6 m: {e}");
+    assert!(matches!(e, ModelError::Diverged { .. }), "{e}");
+    let after = m.save_state();
+    assert_eq!(after, before, "the failed call changed the state");
+    assert!(after.iter().all(|v| v.is_finite()));
+    assert!(m.reaction(still(1.0)).is_err());
+    m.restore_state(&after).unwrap();
+    m.advance(still(1.0), 1.0).unwrap();
+    assert!(m.reaction(still(1.0)).unwrap().newtons().is_finite());
+}
+
+/// Offsets the lines cannot reach are refused at initialisation (no stretch beyond the
+/// strain limit), and the model refuses to go on until initialised at a reachable offset.
+#[test]
+fn unreachable_offset_is_refused_at_initialisation() {
+    let cfg = load("slack");
+    let mut m = LumpedMass::new(&cfg).unwrap();
+    for x in [-1e12, -2000.0, 500.0, 1e6] {
+        let e = m.initialize(still(x)).unwrap_err();
+        println!("x = {x:e}: {e}");
+        assert!(matches!(e, ModelError::OutOfRange(_)), "x = {x}: {e}");
+        assert!(m.reaction(still(0.0)).is_err());
+        assert!(m.advance(still(0.0), 0.1).is_err());
+    }
+    m.initialize(still(20.0)).unwrap();
+    assert!(m.reaction(still(20.0)).unwrap().newtons() > 0.0);
+}
+
+/// A step that needs more than MAX_SUBSTEPS sub-steps is refused before any work, and the
+/// model is still usable afterwards.
+#[test]
+fn too_long_step_is_refused_up_front() {
+    let cfg = load("slack");
+    let mut m = LumpedMass::new(&cfg).unwrap();
+    let h = (mooring_fmu::lumped::MAX_SUBSTEPS + 10.0) * m.time_step();
+    let before = m.save_state();
+    let e = m.advance(still(0.0), h).unwrap_err();
+    println!("{e}");
+    assert!(matches!(e, ModelError::InvalidInput(_)), "{e}");
+    assert_eq!(m.save_state(), before);
+    m.advance(still(0.0), 1.0).unwrap();
+}
+
 /// (Test 4a') The derived step has a margin, in accuracy and not only in divergence: 60 s of a
 /// 40 m drift + multisine at 1.2 times the derived step (0.96 times the bound without the
 /// safety factor) give the same R, sampled every 0.5 s, as the derived step (RMS difference

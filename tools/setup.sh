@@ -2,13 +2,19 @@
 # Installs what a fresh Debian machine lacks for building and testing, idempotently:
 #  - libclang-dev (bindgen in fmi-sys, a dev-dependency, needs libclang);
 #  - binutils (nm: the FMU test checks the library's exported symbols);
+#  - valgrind, a C compiler and unzip (tests/leak: the leak check of the FMU's library);
 #  - python3-venv when the Python has no venv/ensurepip;
 #  - a Python venv in .venv with the pinned packages of tests/requirements.txt.
 # Fast when everything is already present.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-if ! ldconfig -p 2>/dev/null | grep -q 'libclang[-.0-9]*\.so' && ! ls /usr/lib/llvm-*/lib/libclang*.so* >/dev/null 2>&1; then
+# bindgen loads libclang.so / libclang-N.so (libclang-cpp.so, which other packages pull in, is not it).
+have_libclang() {
+    ldconfig -p 2>/dev/null | grep -Eq '[[:space:]]libclang(-[0-9.]+)?\.so' && return 0
+    ls /usr/lib/llvm-*/lib/libclang.so* /usr/lib/llvm-*/lib/libclang-[0-9]*.so* >/dev/null 2>&1
+}
+if ! have_libclang; then
     echo "setup: installing libclang-dev (needed by fmi-sys's bindgen)"
     export DEBIAN_FRONTEND=noninteractive
     apt-get update -qq
@@ -23,6 +29,14 @@ apt_install() {
 if ! command -v nm >/dev/null 2>&1; then
     echo "setup: installing binutils (nm)"
     apt_install binutils
+fi
+if ! command -v valgrind >/dev/null 2>&1 || ! command -v cc >/dev/null 2>&1; then
+    echo "setup: installing valgrind and a C compiler (tests/leak)"
+    apt_install valgrind gcc libc6-dev
+fi
+if ! command -v unzip >/dev/null 2>&1; then
+    echo "setup: installing unzip (tests/leak unpacks the FMU)"
+    apt_install unzip
 fi
 if [ ! -x .venv/bin/python ] && ! python3 -c 'import venv, ensurepip' >/dev/null 2>&1; then
     echo "setup: installing python3-venv"
