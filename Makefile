@@ -7,7 +7,7 @@ FMU := target/fmu/Mooring.fmu
 export MOORING_FMU := $(CURDIR)/$(FMU)
 export MOORING_BIN := $(CURDIR)/target/release/mooring
 
-.PHONY: setup fmu fmu-package test lint bench vessel
+.PHONY: setup fmu fmu-package test lint bench vessel moordyn-compare
 
 setup:
 	@tools/setup.sh
@@ -39,6 +39,14 @@ test: setup lint fmu-package
 ## Cost of one fmi2SetReal + fmi2DoStep + fmi2GetReal cycle in each mode.
 bench:
 	$(CARGO) bench --bench fmi_cycle
+
+## Side by side with MoorDyn (benches/moordyn/README.md): installs moordyn into .venv, about
+## 8 minutes; options through ARGS, e.g. make moordyn-compare ARGS="--sweep 10,20 --repeat 1".
+moordyn-compare: setup
+	$(PY) -m pip install -q --disable-pip-version-check -r benches/moordyn/requirements.txt
+	$(CARGO) build --release --bin mooring
+	MPLBACKEND=Agg $(PY) benches/moordyn/compare.py --mooring target/release/mooring \
+		--out target/moordyn $(ARGS)
 
 ## The moored-vessel co-simulation example (examples/vessel/README.md).
 vessel: fmu-package

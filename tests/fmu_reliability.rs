@@ -492,17 +492,6 @@ enum Call {
     DebugLogging(bool),
 }
 
-/// A known bug (see `lumped_mass_initializes_across_its_range`): the static relaxation of the
-/// lumped-mass lines fails at about 0.5% of the offsets in the working range. The property
-/// tests accept that refusal (it is a clean fmi2Error with a reason) so that they can go on
-/// exploring; the dedicated test fails until it is fixed.
-const KNOWN_BUG_LUMPED_INIT: &str = "the static equilibrium of the discretised line was not found";
-
-/// A known bug (see `state_saved_after_divergence_round_trips`): after the lumped-mass model
-/// diverged (fmi2Error), fmi2GetFMUstate and fmi2SerializeFMUstate succeed but the state holds
-/// the non-finite node positions, so fmi2SetFMUstate / fmi2DeSerializeFMUstate refuse it.
-const KNOWN_BUG_DIVERGED_STATE: &str = "non-finite";
-
 #[derive(Clone, Copy, Debug)]
 struct Tracked {
     mode: Mode,
@@ -724,22 +713,7 @@ impl<'a> Runner<'a> {
             }
             Call::ExitInit => {
                 let s = inst.exit_init();
-                let known_bug = self.t.kind == 2
-                    && s == ERROR
-                    && self.allowed(&[Init])
-                    && inst
-                        .log
-                        .errors_since(n0)
-                        .iter()
-                        .any(|m| m.contains(KNOWN_BUG_LUMPED_INIT));
-                let accept: &[u32] = if known_bug {
-                    record(
-                        self.model,
-                        "known-bug:lumped-init-static-equilibrium",
-                        ERROR,
-                    );
-                    &[ERROR]
-                } else if !self.allowed(&[Init]) {
+                let accept: &[u32] = if !self.allowed(&[Init]) {
                     &[ERROR]
                 } else if self.t.extreme
                     || (self.t.kind == 2 && self.t.inputs.iter().any(|u| u.abs() > 20.0))
@@ -975,13 +949,7 @@ impl<'a> Runner<'a> {
                     return;
                 };
                 let s = inst.set_state(p);
-                let accept: &[u32] = if self.known_bug_diverged_state(&saved, s, n0) {
-                    &[ERROR]
-                } else if self.allowed(STATE) {
-                    &[OK]
-                } else {
-                    &[ERROR]
-                };
+                let accept: &[u32] = if self.allowed(STATE) { &[OK] } else { &[ERROR] };
                 if self.check("fmi2SetFMUstate", s, accept, n0) == OK {
                     self.t = saved;
                 }
@@ -1006,12 +974,7 @@ impl<'a> Runner<'a> {
                 }
                 let mut q = std::ptr::null_mut();
                 let s = inst.deserialize(&bytes, &mut q);
-                let accept: &[u32] = if self.known_bug_diverged_state(&saved, s, n0) {
-                    &[ERROR]
-                } else {
-                    &[OK]
-                };
-                if self.check("fmi2DeSerializeFMUstate", s, accept, n0) == OK {
+                if self.check("fmi2DeSerializeFMUstate", s, &[OK], n0) == OK {
                     self.states.push((q, saved));
                 }
             }
@@ -1128,24 +1091,6 @@ impl<'a> Runner<'a> {
                 self.check("fmi2SetDebugLogging", s, &[OK], n0);
             }
         }
-    }
-
-    /// The known bug of [`KNOWN_BUG_DIVERGED_STATE`]: a state saved in the error state after a
-    /// divergence, refused when set or read back.
-    fn known_bug_diverged_state(&self, saved: &Tracked, status: u32, n0: usize) -> bool {
-        let hit = saved.mode == Error
-            && status == ERROR
-            && self.allowed(STATE)
-            && self
-                .inst
-                .log
-                .errors_since(n0)
-                .iter()
-                .any(|m| m.contains(KNOWN_BUG_DIVERGED_STATE));
-        if hit {
-            record(self.model, "known-bug:diverged-state-refused", ERROR);
-        }
-        hit
     }
 
     fn free_states(&mut self) {
