@@ -40,19 +40,6 @@ fn advance_one_second(m: &mut LumpedMass) {
         .expect("no divergence");
 }
 
-/// CPU time of the calling thread [s] (Linux `CLOCK_THREAD_CPUTIME_ID`; `None` elsewhere).
-fn thread_cpu_time() -> Option<f64> {
-    #[cfg(target_os = "linux")]
-    {
-        let t = rustix::time::clock_gettime(rustix::time::ClockId::ThreadCPUTime);
-        Some(t.tv_sec as f64 + 1e-9 * t.tv_nsec as f64)
-    }
-    #[cfg(not(target_os = "linux"))]
-    {
-        None
-    }
-}
-
 fn main() {
     let test_mode = std::env::args().any(|a| a == "--test");
     let mut c = Criterion::default()
@@ -97,14 +84,14 @@ fn main() {
         for _ in 0..5 {
             advance_one_second(&mut m);
         }
-        let cpu0 = thread_cpu_time();
+        let cpu0 = mooring_fmu::cputime::thread();
         let start = Instant::now();
         for _ in 0..sim as usize {
             advance_one_second(&mut m);
         }
         let wall = start.elapsed().as_secs_f64();
         // Wall time when the CPU time cannot be read.
-        let cpu = match (cpu0, thread_cpu_time()) {
+        let cpu = match (cpu0, mooring_fmu::cputime::thread()) {
             (Some(a), Some(b)) => b - a,
             _ => wall,
         };

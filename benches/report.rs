@@ -7,19 +7,6 @@
 use mooring_fmu::report::{self, NoProgress, Settings};
 use std::time::Instant;
 
-/// CPU time of the whole process, all threads [s] (Linux; `None` elsewhere).
-fn process_cpu_time() -> Option<f64> {
-    #[cfg(target_os = "linux")]
-    {
-        let t = rustix::time::clock_gettime(rustix::time::ClockId::ProcessCPUTime);
-        Some(t.tv_sec as f64 + 1e-9 * t.tv_nsec as f64)
-    }
-    #[cfg(not(target_os = "linux"))]
-    {
-        None
-    }
-}
-
 fn main() {
     let args: Vec<String> = std::env::args().collect();
     // `cargo test --benches` passes `--test`: one quick run only, to check the bench works.
@@ -44,11 +31,11 @@ fn main() {
     let label = if quick { "quick" } else { "full" };
     let mut best = f64::INFINITY;
     for run in 1..=runs {
-        let cpu0 = process_cpu_time();
+        let cpu0 = mooring_fmu::cputime::process();
         let t0 = Instant::now();
         let rep = report::generate(&settings, &out, &NoProgress).expect("the report runs");
         let wall = t0.elapsed().as_secs_f64();
-        let cpu = cpu0.and_then(|c0| process_cpu_time().map(|c1| c1 - c0));
+        let cpu = cpu0.and_then(|c0| mooring_fmu::cputime::process().map(|c1| c1 - c0));
         best = best.min(wall);
         println!(
             "report ({label}) run {run}/{runs}: {} cases, {} lumped-mass simulations, \

@@ -13,6 +13,7 @@ pub mod basis;
 pub mod catenary;
 pub mod coefficients;
 pub mod config;
+pub mod cputime;
 pub mod equivalent;
 pub mod estimator;
 pub mod fmi2;

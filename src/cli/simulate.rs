@@ -42,25 +42,12 @@ pub struct Args {
     timing: bool,
 }
 
-/// CPU time of the calling thread [s] (Linux `CLOCK_THREAD_CPUTIME_ID`; `None` elsewhere).
-fn thread_cpu_time() -> Option<f64> {
-    #[cfg(target_os = "linux")]
-    {
-        let t = rustix::time::clock_gettime(rustix::time::ClockId::ThreadCPUTime);
-        Some(t.tv_sec as f64 + 1e-9 * t.tv_nsec as f64)
-    }
-    #[cfg(not(target_os = "linux"))]
-    {
-        None
-    }
-}
-
 /// A point in time: thread CPU time (if available) and wall clock.
 struct Stamp(Option<f64>, std::time::Instant);
 
 impl Stamp {
     fn now() -> Stamp {
-        Stamp(thread_cpu_time(), std::time::Instant::now())
+        Stamp(mooring_fmu::cputime::thread(), std::time::Instant::now())
     }
     /// `(cpu, wall)` [s] since `earlier` (cpu `NaN` when unavailable).
     fn since(&self, earlier: &Stamp) -> (f64, f64) {
