@@ -7,6 +7,7 @@
 //! Every value is checked when the file is read; an error names the file and the field
 //! (as a JSON path such as `lines[1].length`) and says what is wrong.
 
+use crate::number::{Num, Vec3};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::fmt;
@@ -252,7 +253,7 @@ impl SystemConfig {
             if !v.is_finite() || v <= 0.0 || v > max {
                 Err(err(
                     field.to_string(),
-                    format!("must be positive and at most {max:e}, got {v}"),
+                    format!("must be positive and at most {max:e}, got {}", Num(v)),
                 ))
             } else {
                 Ok(())
@@ -262,7 +263,7 @@ impl SystemConfig {
             if !v.is_finite() || v < 0.0 || v > max {
                 Err(err(
                     field.to_string(),
-                    format!("must be between 0 and {max:e}, got {v}"),
+                    format!("must be between 0 and {max:e}, got {}", Num(v)),
                 ))
             } else {
                 Ok(())
@@ -354,7 +355,10 @@ impl SystemConfig {
                 if p.iter().any(|c| !c.is_finite() || c.abs() > 1e6) {
                     return Err(err(
                         f(k),
-                        format!("coordinates must be finite and within 1e6 m, got {p:?}"),
+                        format!(
+                            "coordinates must be finite and within 1e6 m, got {}",
+                            Vec3(*p)
+                        ),
                     ));
                 }
             }

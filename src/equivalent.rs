@@ -6,6 +6,7 @@
 
 use crate::basis::{Basis, BasisError, Term};
 use crate::model::{ForceModel, ModelError, Reaction, Surge};
+use crate::number::Num;
 
 /// The polynomial model (terms and coefficients in N-m-s units).
 #[derive(Clone, Debug, PartialEq)]
@@ -63,8 +64,9 @@ impl EquivalentModel {
                 "coefficient index {i} out of range (the model has {n} terms)"
             ))),
             Some(_) if !value.is_finite() => Err(ModelError::InvalidInput(format!(
-                "coefficient {} must be finite, got {value}",
-                i + 1
+                "coefficient {} must be finite, got {}",
+                i + 1,
+                Num(value)
             ))),
             Some(c) => {
                 *c = value;
@@ -109,7 +111,8 @@ impl ForceModel for EquivalentModel {
             Ok(())
         } else {
             Err(ModelError::InvalidInput(format!(
-                "the step must be positive and finite, got {h} s"
+                "the step must be positive and finite, got {} s",
+                Num(h)
             )))
         }
     }

@@ -21,6 +21,7 @@ use crate::basis::{canonical_name, check_terms, default_name, monomial, Basis, T
 use crate::config::SystemConfig;
 use crate::lumped::{simulate, Record};
 use crate::model::{ForceModel, ModelError, Surge};
+use crate::number::Num;
 use crate::signal::Signal;
 use nalgebra::{DMatrix, DVector};
 use serde::{Deserialize, Serialize};
@@ -335,7 +336,8 @@ pub fn fit_pruned(
 ) -> Result<Fit, IdentifyError> {
     if !(tol.is_finite() && tol >= 0.0) {
         return Err(IdentifyError(format!(
-            "the pruning tolerance must be a non-negative number, got {tol}"
+            "the pruning tolerance must be a non-negative number, got {}",
+            Num(tol)
         )));
     }
     let p = build(surge, r, terms)?;

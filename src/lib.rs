@@ -22,6 +22,7 @@ pub mod line;
 pub mod lumped;
 pub mod model;
 pub mod motion;
+pub mod number;
 pub mod plot;
 pub mod report;
 pub mod seabed;

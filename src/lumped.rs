@@ -52,6 +52,7 @@
 use crate::config::SystemConfig;
 use crate::line::{LineParams, LumpedLine, V3};
 use crate::model::{ForceModel, ModelError, Reaction, Surge};
+use crate::number::Num;
 
 /// Safety factor on the critical time step.
 pub const TIME_STEP_SAFETY: f64 = 0.8;
@@ -262,7 +263,8 @@ impl LumpedMass {
         self.check_usable()?;
         if !(h.is_finite() && h > 0.0) {
             return Err(ModelError::InvalidInput(format!(
-                "the step must be positive and finite, got {h} s"
+                "the step must be positive and finite, got {} s",
+                Num(h)
             )));
         }
         let ratio = (h / self.dt_max).ceil();
@@ -485,12 +487,14 @@ pub fn simulate(
 ) -> Result<Record, ModelError> {
     if !(duration.is_finite() && duration >= 0.0) {
         return Err(ModelError::InvalidInput(format!(
-            "the duration must be non-negative and finite, got {duration} s"
+            "the duration must be non-negative and finite, got {} s",
+            Num(duration)
         )));
     }
     if !(output_dt.is_finite() && output_dt > 0.0) {
         return Err(ModelError::InvalidInput(format!(
-            "the output interval must be positive and finite, got {output_dt} s"
+            "the output interval must be positive and finite, got {} s",
+            Num(output_dt)
         )));
     }
     let samples = (duration / output_dt * (1.0 + 1e-12)).floor() as usize + 1;

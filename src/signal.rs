@@ -12,6 +12,7 @@
 //! recorded in a coefficient file.
 
 use crate::model::Surge;
+use crate::number::Num;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
@@ -186,7 +187,10 @@ impl Component {
                 phase,
             } => {
                 if bad(*period) || *period <= 0.0 {
-                    return Err(format!("a sine period must be positive, got {period} s"));
+                    return Err(format!(
+                        "a sine period must be positive, got {} s",
+                        Num(*period)
+                    ));
                 }
                 if bad(*amplitude) || bad(*phase) {
                     return Err("a sine amplitude and phase must be finite".into());
@@ -259,7 +263,7 @@ impl Signal {
         if !self.ramp.is_finite() || self.ramp < 0.0 {
             return Err(format!(
                 "the ramp must be a non-negative duration, got {} s",
-                self.ramp
+                Num(self.ramp)
             ));
         }
         if self.components.is_empty() {

@@ -135,6 +135,10 @@ impl Checker {
         if r.stderr.trim().is_empty() {
             bad.push("no message".into());
         }
+        // A number in a message is readable: 1e300 is `1e300`, not three hundred digits.
+        if r.stderr.contains(&"0".repeat(40)) {
+            bad.push("a number in the message is printed with 40 or more zeros".into());
+        }
         if expect == Expect::NamesFile && !r.stderr.contains(&name) {
             bad.push(format!("the message does not name the file `{name}`"));
         }

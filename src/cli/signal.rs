@@ -1,5 +1,6 @@
 //! `mooring signal`: write an excitation motion as CSV `t,x,v,a` (m, m/s, m/s2).
 use anyhow::{bail, Context, Result};
+use mooring_fmu::number::Num;
 use mooring_fmu::signal::{Component, Multisine, Signal, DEFAULT_MULTISINE_PEAK};
 use std::fmt::Write;
 use std::path::PathBuf;
@@ -34,7 +35,7 @@ fn finite(name: &str, v: f64) -> Result<f64> {
     if v.is_finite() {
         Ok(v)
     } else {
-        bail!("{name} must be a finite number, got {v}")
+        bail!("{name} must be a finite number, got {}", Num(v))
     }
 }
 
@@ -45,7 +46,10 @@ impl SignalArgs {
         match (self.drift_period, self.drift_amplitude) {
             (Some(p), Some(a)) => {
                 if !(p.is_finite() && p > 0.0) {
-                    bail!("--drift-period must be a positive number of seconds, got {p}");
+                    bail!(
+                        "--drift-period must be a positive number of seconds, got {}",
+                        Num(p)
+                    );
                 }
                 components.push(Component::Sine {
                     period: p,
@@ -115,10 +119,13 @@ pub struct Args {
 /// Sample times `0, dt, ..., <= duration` (computed as `k dt`, no accumulated rounding).
 pub fn sample_times(duration: f64, dt: f64) -> Result<Vec<f64>> {
     if !(dt.is_finite() && dt > 0.0) {
-        bail!("--dt must be a positive number of seconds, got {dt}");
+        bail!("--dt must be a positive number of seconds, got {}", Num(dt));
     }
     if !(duration.is_finite() && duration > 0.0) {
-        bail!("--duration must be a positive number of seconds, got {duration}");
+        bail!(
+            "--duration must be a positive number of seconds, got {}",
+            Num(duration)
+        );
     }
     let n = (duration / dt + 1e-9).floor() as usize;
     if n > 50_000_000 {

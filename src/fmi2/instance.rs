@@ -11,6 +11,7 @@ use super::state::{Mode, Snapshot};
 use super::variables::{ModelKind, RealVar, VR_MODEL, VR_USE_ACCELERATION};
 use crate::estimator::AccelerationEstimator;
 use crate::model::{ForceModel, ModelError, Surge};
+use crate::number::Num;
 
 /// The result of a call, mapped to `fmi2Status` at the C ABI.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
@@ -511,7 +512,8 @@ impl Instance {
         }
         if !h.is_finite() || h <= 0.0 {
             return self.fail(&format!(
-                "fmi2DoStep: the communication step size must be positive and finite, got {h}"
+                "fmi2DoStep: the communication step size must be positive and finite, got {}",
+                Num(h)
             ));
         }
         if !t.is_finite() || (t - self.time).abs() > TIME_TOLERANCE * t.abs().max(1.0) {
