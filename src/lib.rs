@@ -1,7 +1,7 @@
 //! mooring-fmu: a mooring system as a fast, embeddable force model.
 //!
 //! Data flows one way:
-//! [`config`] -> ([`catenary`], [`statics`] | [`line`], [`lumped`]) -> [`signal`] ->
+//! [`config`] -> ([`catenary`], [`statics`] | [`line`](mod@line), [`lumped`]) -> [`signal`] ->
 //! [`identify`] (with [`basis`]) -> [`coefficients`] -> [`equivalent`] -> [`fmi2`].
 //! Every force model implements [`model::ForceModel`]; the FMI layer ([`fmi2`]) is a thin
 //! adapter over that trait and nothing below it knows of FMI.

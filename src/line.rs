@@ -611,15 +611,15 @@ impl LumpedLine {
     /// (or a value is NaN): `None` for a healthy step.
     ///
     /// This is the hot loop of the whole program (see `benches/PERFORMANCE.md`). It computes
-    /// the forces of [`accelerations`] (the reference implementation, still used by
+    /// the forces of `accelerations` (the reference implementation, still used by
     /// [`LumpedLine::energy`] and compared with this one by the tests) in three passes over
     /// contiguous arrays: segments (vector, tension and force on its first node, into
     /// scratch), node accelerations, and the update. The per-step constants
-    /// ([`StepConstants`]) are hoisted out of the loops, no memory is allocated, each
+    /// (`StepConstants`) are hoisted out of the loops, no memory is allocated, each
     /// segment costs one square root and one division, each node two square roots and one
     /// division, and the health check is a compare-and-or per value: the exact largest strain
     /// and speed are computed (from the scratch segment vectors and the updated velocities)
-    /// only when a limit is exceeded. Results differ from [`accelerations`] only by rounding
+    /// only when a limit is exceeded. Results differ from `accelerations` only by rounding
     /// (reciprocals multiplied instead of divisions, the mass-matrix inverse in the form
     /// `F/(m+a_n) + (q.F) q (1/(m+a_t) - 1/(m+a_n))`). (Measured: fusing the three passes
     /// into one, or splitting the square roots into a loop of their own where they vectorise,

@@ -12,7 +12,7 @@
 //!    record ([`cases::predictions`]), each model (order 3, order 5, pruned, quasi-static
 //!    catenary `R(x(t))`, linear) with the lumped-mass reaction, by
 //!    [`crate::identify::metrics`] (the numbers of `mooring predict`);
-//! 5. writes `index.md`, `index.html`, `results.json` and the PNG figures ([`write`]).
+//! 5. writes `index.md`, `index.html`, `results.json` and the PNG figures ([`write`](fn@write)).
 //!
 //! Every record starts from rest with the C2 ramp-in of [`crate::signal`]; the ramp is
 //! dropped before fitting and comparing. Units: SI in the data and JSON (N, m, s); kN in the
@@ -595,7 +595,7 @@ pub fn run(settings: &Settings, progress: &dyn Progress) -> Result<Report, Repor
     })
 }
 
-/// Paths of the files [`write`] produces, relative to the output directory.
+/// Paths of the files [`write`](fn@write) produces, relative to the output directory.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Outputs {
     /// `index.md`, `index.html`, `results.json`.
