@@ -142,7 +142,7 @@ impl CoefficientFile {
     /// Read and validate a file.
     pub fn from_file(path: impl AsRef<Path>) -> Result<CoefficientFile, CoefficientError> {
         let path = path.as_ref();
-        let text = std::fs::read_to_string(path).map_err(|e| CoefficientError {
+        let text = crate::textfile::read(path).map_err(|e| CoefficientError {
             file: Some(path.to_path_buf()),
             message: format!("cannot read the file: {e}"),
         })?;

@@ -177,7 +177,7 @@ impl SystemConfig {
     /// Read and validate a configuration file.
     pub fn from_file(path: impl AsRef<Path>) -> Result<SystemConfig, ConfigError> {
         let path = path.as_ref();
-        let text = std::fs::read_to_string(path).map_err(|e| ConfigError {
+        let text = crate::textfile::read(path).map_err(|e| ConfigError {
             file: Some(path.to_path_buf()),
             field: String::new(),
             message: format!("cannot read the file: {e}"),

@@ -476,7 +476,7 @@ impl Dataset {
 
     /// Read a `t,x,v,a,R` CSV file.
     pub fn read_csv(path: &Path) -> Result<Dataset, IdentifyError> {
-        let text = std::fs::read_to_string(path)
+        let text = crate::textfile::read(path)
             .map_err(|e| IdentifyError(format!("{}: cannot read the file: {e}", path.display())))?;
         Dataset::from_csv_str(&text, &path.display().to_string())
     }

@@ -29,3 +29,4 @@ pub mod seabed;
 pub mod signal;
 pub mod spectrum;
 pub mod statics;
+pub mod textfile;

@@ -84,7 +84,7 @@ impl MotionSeries {
     /// Read a CSV file (see the module docs for the format).
     pub fn from_csv_file(path: impl AsRef<Path>) -> Result<MotionSeries, MotionError> {
         let path = path.as_ref();
-        let text = std::fs::read_to_string(path).map_err(|e| MotionError {
+        let text = crate::textfile::read(path).map_err(|e| MotionError {
             file: path.to_path_buf(),
             line: None,
             message: format!("cannot read the motion file: {e}"),

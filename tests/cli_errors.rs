@@ -297,11 +297,17 @@ fn bad_systems(dir: &Path) -> Vec<(String, PathBuf, Expect)> {
     let d = dir.join("system_directory.json");
     std::fs::create_dir_all(&d).unwrap();
     out.push(("directory".into(), d, Expect::NamesFile));
-    let z = dir.join("system_dev_zero.json");
+    out.push(dev_zero(dir, "system_dev_zero.json"));
+    out
+}
+
+/// A file name that is a symbolic link to `/dev/zero` (endless zeros: must be refused, not
+/// read until the memory is full).
+fn dev_zero(dir: &Path, name: &str) -> (String, PathBuf, Expect) {
+    let z = dir.join(name);
     let _ = std::fs::remove_file(&z);
     std::os::unix::fs::symlink("/dev/zero", &z).unwrap();
-    out.push(("dev_zero".into(), z, Expect::NamesFile));
-    out
+    ("dev_zero".into(), z, Expect::NamesFile)
 }
 
 /// A good motion file: 2 s of a gentle surge at 0.1 s.
@@ -406,6 +412,7 @@ fn bad_motions(dir: &Path) -> Vec<(String, PathBuf, Expect)> {
         dir.join("motion_missing.csv"),
         Expect::NamesFile,
     ));
+    out.push(dev_zero(dir, "motion_dev_zero.csv"));
     out
 }
 
@@ -491,6 +498,7 @@ fn bad_data(dir: &Path) -> Vec<(String, PathBuf, Expect)> {
         dir.join("data_missing.csv"),
         Expect::NamesFile,
     ));
+    out.push(dev_zero(dir, "data_dev_zero.csv"));
     out
 }
 
@@ -577,6 +585,7 @@ fn bad_coefficients(dir: &Path, good: &Path) -> Vec<(String, PathBuf, Expect)> {
         dir.join("coefficients_missing.json"),
         Expect::NamesFile,
     ));
+    out.push(dev_zero(dir, "coefficients_dev_zero.json"));
     out
 }
 
