@@ -505,10 +505,12 @@ fn slack_s10020(order: u8) -> mooring_fmu::identify::Fit {
 /// quasi-static restoring curve `R(x, 0, 0)` with the catenary's `R(x)` over the drift range.
 ///
 /// Measured (see README): a1 is +8.1% above the static stiffness at order 3 and -4.4% at
-/// order 5. At order 3 the fit puts the catenary's hardening (its x^3 part) into a1 rather
-/// than a2 (a2 is insignificant), so the brief's 5% holds at order 5 only and the order-3
-/// bound here is 10%. The order-3 quasi-static curve `R(x, 0, 0)` is within 2% of the
-/// catenary at the drift amplitude (20 m), 8% near zero; order 5 within 3% throughout.
+/// order 5, so the brief's 5% holds at order 5 only and the order-3 bound here is 10%. The
+/// catenary is nearly linear over +-23 m (its cubic fit: a1 10 689 N/m, a2 1.4 N/m3), so the
+/// excess is not hardening: a 100 s drift is not quasi-static for the slack lines (see
+/// `slack_a1_approaches_the_static_fit_as_the_drift_slows`). The order-3 quasi-static curve
+/// `R(x, 0, 0)` is within 2% of the catenary at the drift amplitude (20 m), 8% near zero;
+/// order 5 within 3% throughout.
 #[test]
 fn slack_identified_restoring_approaches_the_catenary() {
     use mooring_fmu::statics::StaticSystem;
@@ -545,6 +547,47 @@ fn slack_identified_restoring_approaches_the_catenary() {
         );
         assert!(f.report.metrics.relative_std_error.abs() < 0.06);
     }
+}
+
+/// Why the slack system's identified a1 exceeds the static stiffness: the drift is not
+/// quasi-static for the slack lines (the drag on the lines at the drift velocity stiffens
+/// their response), and the slower the drift, the closer a1 comes to the static value. With
+/// the same 40 m amplitude and multisine, a 200 s drift (case S20040) identifies an order-3
+/// a1 within 5% of the order-3 static fit of the catenary over the case's range (+-43 m;
+/// measured -2.7%), a 100 s drift (S10040) one far above it (measured +42%).
+#[test]
+fn slack_a1_approaches_the_static_fit_as_the_drift_slows() {
+    use mooring_fmu::identify::{identify_system, Setup, DEFAULT_OUTPUT_DT};
+    use mooring_fmu::statics::StaticSystem;
+    let cfg = slack();
+    let curve = StaticSystem::new(&cfg).curve(43.0, 401).unwrap();
+    let surge: Vec<Surge> = curve
+        .iter()
+        .map(|&(x, _)| Surge {
+            x,
+            ..Surge::default()
+        })
+        .collect();
+    let r: Vec<f64> = curve.iter().map(|p| p.1).collect();
+    let a1_static = fit(&surge, &r, &[[1, 0, 0], [3, 0, 0]])
+        .unwrap()
+        .coefficients[0];
+    let a1_for = |period: f64| {
+        let signal = Signal::identification(period, 40.0, Some(Multisine::with_peak(3.0)), 40.0);
+        let setup = Setup::new(signal, DEFAULT_OUTPUT_DT, 800.0);
+        let (f, _) = identify_system(&cfg, &setup, &odd_terms(3).unwrap(), None, &|_| {}).unwrap();
+        assert_eq!(f.names[0], "a1");
+        f.coefficients[0]
+    };
+    let (slow, fast) = (a1_for(200.0), a1_for(100.0));
+    println!(
+        "static cubic fit over +-43 m: a1 {a1_static:.0} N/m; identified a1: 200 s drift \
+         {slow:.0} N/m ({:+.1}%), 100 s drift {fast:.0} N/m ({:+.1}%)",
+        100.0 * (slow / a1_static - 1.0),
+        100.0 * (fast / a1_static - 1.0)
+    );
+    assert!((slow / a1_static - 1.0).abs() < 0.05);
+    assert!(fast > 1.2 * a1_static);
 }
 
 #[test]
