@@ -6,6 +6,7 @@
 //! Subcommands covered: `static --system`, `simulate --system --motion`,
 //! `identify --system --data`, `predict --coefficients --motion [--system]`; a subcommand
 //! missing from the binary is reported and skipped.
+use std::ffi::OsStr;
 use std::os::unix::process::CommandExt;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
@@ -101,6 +102,25 @@ struct Checker {
 }
 
 impl Checker {
+    fn new() -> Checker {
+        Checker {
+            failures: vec![],
+            cases: 0,
+        }
+    }
+
+    /// One `mooring` run per case: `args` (the subcommand first, then the good files) plus
+    /// `flag <the case's file>`, each checked as [`Checker::check`] does.
+    fn each(&mut self, cases: Vec<(String, PathBuf, Expect)>, args: &[&OsStr], flag: &str) {
+        for (name, file, expect) in cases {
+            let mut all = args.to_vec();
+            all.extend([os(flag), os(&file)]);
+            let r = mooring(&all);
+            let label = format!("{} {flag} {name}", args[0].to_string_lossy());
+            self.check(&label, &file, expect, &r);
+        }
+    }
+
     fn check(&mut self, label: &str, file: &Path, expect: Expect, r: &Run) {
         self.cases += 1;
         let name = file
@@ -592,23 +612,13 @@ fn bad_coefficients(dir: &Path, good: &Path) -> Vec<(String, PathBuf, Expect)> {
 #[test]
 fn static_malformed_system() {
     let tmp = tempfile::tempdir().unwrap();
-    let mut c = Checker {
-        failures: vec![],
-        cases: 0,
-    };
+    let mut c = Checker::new();
     let out = tmp.path().join("out.csv");
-    for (name, file, expect) in bad_systems(tmp.path()) {
-        let r = mooring(&[
-            os("static"),
-            os("--system"),
-            os(&file),
-            os("--points"),
-            os("5"),
-            os("-o"),
-            os(&out),
-        ]);
-        c.check(&format!("static --system {name}"), &file, expect, &r);
-    }
+    c.each(
+        bad_systems(tmp.path()),
+        &[os("static"), os("--points"), os("5"), os("-o"), os(&out)],
+        "--system",
+    );
     c.finish("static");
 }
 
@@ -619,10 +629,7 @@ fn simulate_malformed_inputs() {
         return;
     }
     let tmp = tempfile::tempdir().unwrap();
-    let mut c = Checker {
-        failures: vec![],
-        cases: 0,
-    };
+    let mut c = Checker::new();
     let out = tmp.path().join("out.csv");
     let motion = good_motion(tmp.path());
     let ok = mooring(&[
@@ -640,30 +647,28 @@ fn simulate_malformed_inputs() {
         "simulate of good files fails: {}",
         ok.stderr
     );
-    for (name, file, expect) in bad_systems(tmp.path()) {
-        let r = mooring(&[
+    c.each(
+        bad_systems(tmp.path()),
+        &[
             os("simulate"),
-            os("--system"),
-            os(&file),
             os("--motion"),
             os(&motion),
             os("-o"),
             os(&out),
-        ]);
-        c.check(&format!("simulate --system {name}"), &file, expect, &r);
-    }
-    for (name, file, expect) in bad_motions(tmp.path()) {
-        let r = mooring(&[
+        ],
+        "--system",
+    );
+    c.each(
+        bad_motions(tmp.path()),
+        &[
             os("simulate"),
             os("--system"),
             os(&good_system()),
-            os("--motion"),
-            os(&file),
             os("-o"),
             os(&out),
-        ]);
-        c.check(&format!("simulate --motion {name}"), &file, expect, &r);
-    }
+        ],
+        "--motion",
+    );
     c.finish("simulate");
 }
 
@@ -674,10 +679,7 @@ fn identify_malformed_data() {
         return;
     }
     let tmp = tempfile::tempdir().unwrap();
-    let mut c = Checker {
-        failures: vec![],
-        cases: 0,
-    };
+    let mut c = Checker::new();
     let out = tmp.path().join("coef.json");
     for (name, file, expect) in bad_data(tmp.path()) {
         let _ = std::fs::remove_file(&out);
@@ -710,18 +712,11 @@ fn identify_malformed_data() {
     }
     let data = tmp.path().join("data_good.csv");
     std::fs::write(&data, data_csv(600)).unwrap();
-    for (name, file, expect) in bad_systems(tmp.path()) {
-        let r = mooring(&[
-            os("identify"),
-            os("--system"),
-            os(&file),
-            os("--data"),
-            os(&data),
-            os("-o"),
-            os(&out),
-        ]);
-        c.check(&format!("identify --system {name}"), &file, expect, &r);
-    }
+    c.each(
+        bad_systems(tmp.path()),
+        &[os("identify"), os("--data"), os(&data), os("-o"), os(&out)],
+        "--system",
+    );
     c.finish("identify");
 }
 
@@ -751,47 +746,41 @@ fn predict_malformed_inputs() {
         "predict of good files fails: {}",
         ok.stderr
     );
-    let mut c = Checker {
-        failures: vec![],
-        cases: 0,
-    };
-    for (name, file, expect) in bad_coefficients(tmp.path(), &good) {
-        let r = mooring(&[
+    let mut c = Checker::new();
+    c.each(
+        bad_coefficients(tmp.path(), &good),
+        &[
             os("predict"),
-            os("--coefficients"),
-            os(&file),
             os("--motion"),
             os(&motion),
             os("-o"),
             os(&out),
-        ]);
-        c.check(&format!("predict --coefficients {name}"), &file, expect, &r);
-    }
-    for (name, file, expect) in bad_motions(tmp.path()) {
-        let r = mooring(&[
+        ],
+        "--coefficients",
+    );
+    c.each(
+        bad_motions(tmp.path()),
+        &[
             os("predict"),
             os("--coefficients"),
             os(&good),
-            os("--motion"),
-            os(&file),
             os("-o"),
             os(&out),
-        ]);
-        c.check(&format!("predict --motion {name}"), &file, expect, &r);
-    }
-    for (name, file, expect) in bad_systems(tmp.path()) {
-        let r = mooring(&[
+        ],
+        "--motion",
+    );
+    c.each(
+        bad_systems(tmp.path()),
+        &[
             os("predict"),
             os("--coefficients"),
             os(&good),
-            os("--system"),
-            os(&file),
             os("--motion"),
             os(&motion),
             os("-o"),
             os(&out),
-        ]);
-        c.check(&format!("predict --system {name}"), &file, expect, &r);
-    }
+        ],
+        "--system",
+    );
     c.finish("predict");
 }
