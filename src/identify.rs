@@ -288,6 +288,21 @@ pub fn fit(surge: &[Surge], r: &[f64], terms: &[Term]) -> Result<Fit, IdentifyEr
     finish(surge, r, terms, &p, &cols, None, Vec::new())
 }
 
+/// Fit `terms` (powers of `x` only, e.g. `[[1, 0, 0], [3, 0, 0]]`) to a force-offset curve
+/// `(x [m], R [N])`, such as the catenary's [`crate::statics::StaticSystem::curve`]: the
+/// "static" coefficients of method.md, with `v = a = 0` at every point.
+pub fn fit_curve(curve: &[(f64, f64)], terms: &[Term]) -> Result<Fit, IdentifyError> {
+    let surge: Vec<Surge> = curve
+        .iter()
+        .map(|&(x, _)| Surge {
+            x,
+            ..Surge::default()
+        })
+        .collect();
+    let r: Vec<f64> = curve.iter().map(|p| p.1).collect();
+    fit(&surge, &r, terms)
+}
+
 fn finish(
     surge: &[Surge],
     r: &[f64],

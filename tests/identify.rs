@@ -4,7 +4,7 @@ use mooring_fmu::basis::{odd_terms, Term};
 use mooring_fmu::coefficients::{CoefficientFile, SignalRecord};
 use mooring_fmu::config::SystemConfig;
 use mooring_fmu::equivalent::EquivalentModel;
-use mooring_fmu::identify::{fit, fit_pruned, metrics};
+use mooring_fmu::identify::{fit, fit_curve, fit_pruned, metrics};
 use mooring_fmu::model::{ForceModel, Surge};
 use mooring_fmu::signal::{Multisine, Signal};
 use mooring_fmu::spectrum::periodogram;
@@ -561,15 +561,7 @@ fn slack_a1_approaches_the_static_fit_as_the_drift_slows() {
     use mooring_fmu::statics::StaticSystem;
     let cfg = slack();
     let curve = StaticSystem::new(&cfg).curve(43.0, 401).unwrap();
-    let surge: Vec<Surge> = curve
-        .iter()
-        .map(|&(x, _)| Surge {
-            x,
-            ..Surge::default()
-        })
-        .collect();
-    let r: Vec<f64> = curve.iter().map(|p| p.1).collect();
-    let a1_static = fit(&surge, &r, &[[1, 0, 0], [3, 0, 0]])
+    let a1_static = fit_curve(&curve, &[[1, 0, 0], [3, 0, 0]])
         .unwrap()
         .coefficients[0];
     let a1_for = |period: f64| {

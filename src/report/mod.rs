@@ -28,9 +28,10 @@ mod json;
 use crate::basis::{odd_terms, Term};
 use crate::config::SystemConfig;
 use crate::equivalent::EquivalentModel;
-use crate::identify::{fit, fit_pruned, metrics, simulate_setup, Dataset, Fit, Metrics, Setup};
+use crate::identify::{
+    fit, fit_curve, fit_pruned, metrics, simulate_setup, Dataset, Fit, Metrics, Setup,
+};
 use crate::lumped;
-use crate::model::Surge;
 use crate::signal::Signal;
 use crate::statics::StaticSystem;
 use cases::{Case, Excitation, Prediction, PredictionKind, System};
@@ -423,15 +424,7 @@ fn static_fit(sys: &StaticSystem, range: f64, terms: &[Term]) -> Result<Fit, Rep
     let curve = sys
         .curve(range, 401)
         .map_err(|e| ReportError(format!("static curve: {e}")))?;
-    let surge: Vec<Surge> = curve
-        .iter()
-        .map(|&(x, _)| Surge {
-            x,
-            ..Surge::default()
-        })
-        .collect();
-    let r: Vec<f64> = curve.iter().map(|p| p.1).collect();
-    fit(&surge, &r, terms).map_err(|e| ReportError(format!("static fit: {e}")))
+    fit_curve(&curve, terms).map_err(|e| ReportError(format!("static fit: {e}")))
 }
 
 fn identify_case(
