@@ -868,17 +868,7 @@ mod tests {
         assert!(r < 1e-6 * line.params.weight, "imbalance {r} N");
         // Accelerations at rest vanish (no damping or drag at rest).
         let n = line.params.segments;
-        let mut sd = vec![[0.0; 3]; n];
-        let mut sf = vec![[0.0; 3]; n];
-        let mut acc = vec![[0.0; 3]; n + 1];
-        accelerations(
-            &line.params,
-            &line.pos,
-            &line.vel,
-            &mut sd,
-            &mut sf,
-            &mut acc,
-        );
+        let acc = node_accelerations(&line);
         for a in &acc[1..n] {
             assert!(norm(*a) < 1e-6, "{a:?}");
         }
@@ -915,8 +905,9 @@ mod tests {
         assert!(worst > 0.01, "{worst}");
     }
 
-    /// The reference step: all forces by [`accelerations`], then symplectic Euler.
-    fn reference_step(line: &mut LumpedLine, dt: f64, x_next: f64, v_next: f64) {
+    /// The accelerations of all nodes [m/s2] (anchor and fairlead entries 0) of the line's
+    /// current state, by the reference routine [`accelerations`].
+    fn node_accelerations(line: &LumpedLine) -> Vec<V3> {
         let n = line.params.segments;
         let mut sd = vec![[0.0; 3]; n];
         let mut sf = vec![[0.0; 3]; n];
@@ -929,6 +920,13 @@ mod tests {
             &mut sf,
             &mut acc,
         );
+        acc
+    }
+
+    /// The reference step: all forces by [`accelerations`], then symplectic Euler.
+    fn reference_step(line: &mut LumpedLine, dt: f64, x_next: f64, v_next: f64) {
+        let n = line.params.segments;
+        let acc = node_accelerations(line);
         let free = line.pos[1..n].iter_mut().zip(&mut line.vel[1..n]);
         for ((r, v), a) in free.zip(&acc[1..n]) {
             for c in 0..3 {
@@ -986,17 +984,7 @@ mod tests {
         }
         // With EA = 0 there is no force: set a force via a pseudo weight and check a.
         line.params.weight = 1000.0;
-        let mut sd = vec![[0.0; 3]; n];
-        let mut sf = vec![[0.0; 3]; n];
-        let mut acc = vec![[0.0; 3]; n + 1];
-        accelerations(
-            &line.params,
-            &line.pos,
-            &line.vel,
-            &mut sd,
-            &mut sf,
-            &mut acc,
-        );
+        let acc = node_accelerations(&line);
         let d = sub(line.pos[3], line.pos[1]);
         let q = {
             let l = norm(d);
