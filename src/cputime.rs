@@ -4,35 +4,33 @@
 
 /// CPU time of the calling thread [s] (`CLOCK_THREAD_CPUTIME_ID`, ns resolution).
 pub fn thread() -> Option<f64> {
-    #[cfg(target_os = "linux")]
-    {
-        Some(seconds(rustix::time::clock_gettime(
-            rustix::time::ClockId::ThreadCPUTime,
-        )))
-    }
-    #[cfg(not(target_os = "linux"))]
-    {
-        None
-    }
+    read(Clock::Thread)
 }
 
 /// CPU time of the process, all threads [s] (`CLOCK_PROCESS_CPUTIME_ID`).
 pub fn process() -> Option<f64> {
-    #[cfg(target_os = "linux")]
-    {
-        Some(seconds(rustix::time::clock_gettime(
-            rustix::time::ClockId::ProcessCPUTime,
-        )))
-    }
-    #[cfg(not(target_os = "linux"))]
-    {
-        None
-    }
+    read(Clock::Process)
+}
+
+#[derive(Clone, Copy)]
+enum Clock {
+    Thread,
+    Process,
 }
 
 #[cfg(target_os = "linux")]
-fn seconds(t: rustix::time::Timespec) -> f64 {
-    t.tv_sec as f64 + 1e-9 * t.tv_nsec as f64
+fn read(clock: Clock) -> Option<f64> {
+    use rustix::time::{clock_gettime, ClockId};
+    let t = clock_gettime(match clock {
+        Clock::Thread => ClockId::ThreadCPUTime,
+        Clock::Process => ClockId::ProcessCPUTime,
+    });
+    Some(t.tv_sec as f64 + 1e-9 * t.tv_nsec as f64)
+}
+
+#[cfg(not(target_os = "linux"))]
+fn read(_: Clock) -> Option<f64> {
+    None
 }
 
 #[cfg(test)]
