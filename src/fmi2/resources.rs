@@ -3,6 +3,7 @@
 
 use super::variables::ModelKind;
 use crate::model::ForceModel;
+use crate::textfile::{read_bytes, Accept};
 use std::path::{Path, PathBuf};
 
 /// Builds the models of one FMU. An instance holds one factory (shared by nothing else), and
@@ -149,38 +150,12 @@ pub const MAX_RESOURCE_BYTES: u64 = 16 << 20;
 
 /// Read `system.json` and `coefficients.json` from the resource directory.
 pub fn read_resources(dir: &Path) -> Result<ResourceFiles, String> {
+    // Only a regular file, bounded: a device (/dev/zero), FIFO or /proc file reports length 0
+    // and would be read without end (or block) in the host's process.
     let read = |name: &str| -> Result<Vec<u8>, String> {
         let p = dir.join(name);
-        let meta = std::fs::metadata(&p)
-            .map_err(|e| format!("cannot read resource {}: {e}", p.display()))?;
-        // Only a regular file: a device (/dev/zero), FIFO or /proc file reports length 0 and
-        // would be read without end (or block) in the host's process.
-        if !meta.is_file() {
-            return Err(format!("resource {} is not a regular file", p.display()));
-        }
-        let too_big = |n: u64| {
-            format!(
-                "resource {} is {n} bytes or more, more than the {MAX_RESOURCE_BYTES} accepted",
-                p.display()
-            )
-        };
-        if meta.len() > MAX_RESOURCE_BYTES {
-            return Err(too_big(meta.len()));
-        }
-        // Bounded read, should the file grow after the check.
-        let mut bytes = Vec::with_capacity(meta.len() as usize);
-        std::fs::File::open(&p)
-            .and_then(|f| {
-                std::io::Read::read_to_end(
-                    &mut std::io::Read::take(f, MAX_RESOURCE_BYTES + 1),
-                    &mut bytes,
-                )
-            })
-            .map_err(|e| format!("cannot read resource {}: {e}", p.display()))?;
-        if bytes.len() as u64 > MAX_RESOURCE_BYTES {
-            return Err(too_big(bytes.len() as u64));
-        }
-        Ok(bytes)
+        read_bytes(&p, MAX_RESOURCE_BYTES, Accept::RegularFiles)
+            .map_err(|e| format!("cannot read resource {}: {e}", p.display()))
     };
     Ok(ResourceFiles {
         system: read("system.json")?,
