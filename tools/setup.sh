@@ -9,6 +9,13 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
+# apt-get install, with one apt-get update per run at most.
+apt_install() {
+    export DEBIAN_FRONTEND=noninteractive
+    if [ -z "${APT_UPDATED:-}" ]; then apt-get update -qq; APT_UPDATED=1; fi
+    apt-get install -y -qq "$@" >/dev/null
+}
+
 # bindgen loads libclang.so / libclang-N.so (libclang-cpp.so, which other packages pull in, is not it).
 have_libclang() {
     ldconfig -p 2>/dev/null | grep -Eq '[[:space:]]libclang(-[0-9.]+)?\.so' && return 0
@@ -16,16 +23,9 @@ have_libclang() {
 }
 if ! have_libclang; then
     echo "setup: installing libclang-dev (needed by fmi-sys's bindgen)"
-    export DEBIAN_FRONTEND=noninteractive
-    apt-get update -qq
-    apt-get install -y -qq libclang-dev >/dev/null
+    apt_install libclang-dev
 fi
 
-apt_install() {
-    export DEBIAN_FRONTEND=noninteractive
-    if [ -z "${APT_UPDATED:-}" ]; then apt-get update -qq; APT_UPDATED=1; fi
-    apt-get install -y -qq "$@" >/dev/null
-}
 if ! command -v nm >/dev/null 2>&1; then
     echo "setup: installing binutils (nm)"
     apt_install binutils
