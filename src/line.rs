@@ -47,16 +47,18 @@ use nalgebra::{Matrix3, Vector3};
 /// A 3-vector in the global frame (position [m], velocity [m/s] or force [N]).
 pub type V3 = [f64; 3];
 
+/// `a - b`.
 #[inline]
-fn sub(a: V3, b: V3) -> V3 {
+pub(crate) fn sub(a: V3, b: V3) -> V3 {
     [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
 }
 #[inline]
 fn dot(a: V3, b: V3) -> f64 {
     a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 }
+/// The Euclidean length of `a`.
 #[inline]
-fn norm(a: V3) -> f64 {
+pub(crate) fn norm(a: V3) -> f64 {
     dot(a, a).sqrt()
 }
 

@@ -50,7 +50,7 @@
 //! again. A communication step needing more than [`MAX_SUBSTEPS`] sub-steps is refused.
 
 use crate::config::SystemConfig;
-use crate::line::{LineParams, LumpedLine, V3};
+use crate::line::{norm, sub, LineParams, LumpedLine, V3};
 use crate::model::{ForceModel, ModelError, Reaction, Surge};
 use crate::number::Num;
 
@@ -161,17 +161,14 @@ impl LumpedMass {
 
     /// Fairlead tension magnitude of each line [N], in the current state.
     pub fn tensions(&self) -> Vec<f64> {
-        self.fairlead_forces()
-            .iter()
-            .map(|f| magnitude(*f))
-            .collect()
+        self.fairlead_forces().iter().map(|f| norm(*f)).collect()
     }
 
     /// Fairlead tension magnitude of each line [N] with the fairlead at `now`.
     pub fn tensions_at(&self, now: Surge) -> Vec<f64> {
         self.fairlead_forces_at(now)
             .iter()
-            .map(|f| magnitude(*f))
+            .map(|f| norm(*f))
             .collect()
     }
 
@@ -207,11 +204,7 @@ impl LumpedMass {
     fn place_lines(&mut self, start: Surge) -> Result<(), ModelError> {
         for l in &mut self.lines {
             // Quick refusal of an offset no stretch the model accepts can reach.
-            let fair = l.fairlead_at(start.x);
-            let d = (0..3)
-                .map(|i| (fair[i] - l.anchor[i]).powi(2))
-                .sum::<f64>()
-                .sqrt();
+            let d = norm(sub(l.fairlead_at(start.x), l.anchor));
             let reach = l.params.l0 * l.params.segments as f64 * (1.0 + MAX_STRAIN);
             if d.is_nan() || d > reach {
                 return Err(ModelError::OutOfRange(format!(
@@ -338,11 +331,6 @@ impl LumpedMass {
         self.t += h;
         Ok(())
     }
-}
-
-#[inline]
-fn magnitude(f: [f64; 3]) -> f64 {
-    (f[0] * f[0] + f[1] * f[1] + f[2] * f[2]).sqrt()
 }
 
 impl ForceModel for LumpedMass {
