@@ -18,7 +18,7 @@ fmu-package: setup
 
 ## The main job: the FMU, simulated once in each mode through fmpy, and a plot of Fx.
 fmu: fmu-package
-	$(CARGO) build --release -p mooring_fmu -p fmu-build
+	$(CARGO) build --release -p mooring_fmu -p mooring-cli -p fmu-build
 	target/release/mooring signal --drift-period 100 --drift-amplitude 20 --ramp 20 \
 		--duration 400 --dt 0.1 -o target/fmu/motion.csv
 	MPLBACKEND=Agg $(PY) tools/fmpy_demo.py --fmu $(FMU) --motion target/fmu/motion.csv \

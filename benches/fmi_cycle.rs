@@ -12,9 +12,9 @@
 use criterion::{criterion_group, criterion_main, Criterion};
 use fmi::fmi2::import::Fmi2Import;
 use fmi::traits::FmiImport;
-use mooring_fmu::fmi2::exports::*;
-use mooring_fmu::fmi2::ffi::{fmi2CallbackFunctions, fmi2Status_fmi2OK, fmi2Type_fmi2CoSimulation};
-use mooring_fmu::fmi2::variables::{VR_A, VR_FX, VR_MODEL, VR_V, VR_X};
+use mooring_fmu::fmu::exports::*;
+use mooring_fmu::fmu::ffi::{fmi2CallbackFunctions, fmi2Status_fmi2OK, fmi2Type_fmi2CoSimulation};
+use mooring_fmu::fmu::variables::{VR_A, VR_FX, VR_MODEL, VR_V, VR_X};
 use std::ffi::CString;
 use std::hint::black_box;
 

@@ -3,12 +3,12 @@
 //!
 //! `cargo bench --bench identify`
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
-use mooring_fmu::basis::odd_terms;
-use mooring_fmu::config::SystemConfig;
-use mooring_fmu::equivalent::EquivalentModel;
-use mooring_fmu::identify::{identify_system, Setup, DEFAULT_OUTPUT_DT};
+use mooring_fmu::identification::basis::odd_terms;
+use mooring_fmu::identification::equivalent::EquivalentModel;
+use mooring_fmu::identification::identify::{identify_system, Setup, DEFAULT_OUTPUT_DT};
+use mooring_fmu::identification::signal::{Multisine, Signal};
+use mooring_fmu::io::config::SystemConfig;
 use mooring_fmu::model::Surge;
-use mooring_fmu::signal::{Multisine, Signal};
 use std::time::Duration;
 
 fn evaluation(c: &mut Criterion) {

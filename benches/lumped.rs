@@ -9,9 +9,9 @@
 //! loaded machine, CPU time much less so) and the cost per node and step; then the fitted
 //! growth exponent). See `benches/PERFORMANCE.md`.
 use criterion::{BenchmarkId, Criterion};
-use mooring_fmu::config::SystemConfig;
-use mooring_fmu::lumped::LumpedMass;
+use mooring_fmu::io::config::SystemConfig;
 use mooring_fmu::model::Surge;
+use mooring_fmu::physics::lumped::LumpedMass;
 use std::f64::consts::PI;
 use std::time::{Duration, Instant};
 

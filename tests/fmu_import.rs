@@ -5,17 +5,19 @@
 //! `cargo run --release -p fmu-build -- --system examples/slack.json -o target/fmu/Mooring.fmu`).
 //! A missing FMU is a test failure, not a skip.
 
+mod common;
+
 use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
 use fmi::fmi2::Fmi2Error;
 use fmi::traits::FmiStatus;
-use mooring_fmu::coefficients::CoefficientFile;
-use mooring_fmu::fmi2::variables::{
+use mooring_fmu::fmu::variables::{
     VR_A, VR_A_USED, VR_COEFFICIENT0, VR_FX, VR_MODEL, VR_USE_ACCELERATION, VR_V, VR_X,
 };
+use mooring_fmu::identification::coefficients::CoefficientFile;
+use mooring_fmu::identification::signal::{Multisine, Signal};
+use mooring_fmu::io::motion::MotionSeries;
 use mooring_fmu::model::Surge;
-use mooring_fmu::motion::MotionSeries;
-use mooring_fmu::signal::{Multisine, Signal};
 use std::path::PathBuf;
 
 fn fmu_path() -> PathBuf {
@@ -141,7 +143,7 @@ fn lumped_mode_equals_mooring_simulate() {
     m.write_csv_file(&motion_csv).unwrap();
     use fmi::traits::FmiImport;
     let system = imp.archive_path().join("resources/system.json");
-    let st = std::process::Command::new(env!("CARGO_BIN_EXE_mooring"))
+    let st = std::process::Command::new(common::mooring_bin())
         .arg("simulate")
         .arg("--system")
         .arg(&system)

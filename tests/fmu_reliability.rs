@@ -19,8 +19,8 @@
 //! Case counts: `PROPTEST_CASES` overrides the defaults below (256 equivalent, 48 lumped mass).
 #![allow(clippy::missing_safety_doc)]
 
-use mooring_fmu::fmi2::exports::*;
-use mooring_fmu::fmi2::ffi::*;
+use mooring_fmu::fmu::exports::*;
+use mooring_fmu::fmu::ffi::*;
 use proptest::prelude::*;
 use std::ffi::{c_char, c_void, CStr, CString};
 use std::path::{Path, PathBuf};
@@ -594,7 +594,7 @@ fn other_fmu() -> &'static tempfile::TempDir {
 fn other_guid(dir: &Path) -> String {
     let s = std::fs::read(dir.join("system.json")).unwrap();
     let c = std::fs::read(dir.join("coefficients.json")).unwrap();
-    mooring_fmu::fmi2::resources::guid(&s, &c)
+    mooring_fmu::fmu::resources::guid(&s, &c)
 }
 
 fn copy_dir(src: &Path, dst: &Path) {
@@ -1986,7 +1986,7 @@ fn hostile_child(name: &str) {
             .and_then(|_| std::fs::read(&p).ok())
     };
     let guid = match (read("system.json"), read("coefficients.json")) {
-        (Some(s), Some(c)) => mooring_fmu::fmi2::resources::guid(&s, &c),
+        (Some(s), Some(c)) => mooring_fmu::fmu::resources::guid(&s, &c),
         _ => f.guid.clone(),
     };
     let rss0 = max_rss_kb();

@@ -1,13 +1,15 @@
 //! Identification: signals, least squares, coefficient files, spectra.
 #![allow(clippy::needless_range_loop)] // parallel arrays (terms, coefficients, errors) by index
-use mooring_fmu::basis::{odd_terms, Term};
-use mooring_fmu::coefficients::{CoefficientFile, SignalRecord};
-use mooring_fmu::config::SystemConfig;
-use mooring_fmu::equivalent::EquivalentModel;
-use mooring_fmu::identify::{fit, fit_curve, fit_pruned, metrics};
+mod common;
+
+use mooring_fmu::identification::basis::{odd_terms, Term};
+use mooring_fmu::identification::coefficients::{CoefficientFile, SignalRecord};
+use mooring_fmu::identification::equivalent::EquivalentModel;
+use mooring_fmu::identification::identify::{fit, fit_curve, fit_pruned, metrics};
+use mooring_fmu::identification::signal::{Multisine, Signal};
+use mooring_fmu::identification::spectrum::periodogram;
+use mooring_fmu::io::config::SystemConfig;
 use mooring_fmu::model::{ForceModel, Surge};
-use mooring_fmu::signal::{Multisine, Signal};
-use mooring_fmu::spectrum::periodogram;
 use std::path::Path;
 
 const DT: f64 = 0.05;
@@ -221,17 +223,17 @@ fn multisine_has_161_harmonics_and_the_stated_peak() {
 fn analytic_velocity_and_acceleration_match_differences() {
     let s = Signal {
         components: vec![
-            mooring_fmu::signal::Component::Sine {
+            mooring_fmu::identification::signal::Component::Sine {
                 period: 100.0,
                 amplitude: 20.0,
                 phase: 0.0,
             },
-            mooring_fmu::signal::Component::Sine {
+            mooring_fmu::identification::signal::Component::Sine {
                 period: 10.0,
                 amplitude: 2.0,
                 phase: 0.3,
             },
-            mooring_fmu::signal::Component::Multisine(Multisine::with_peak(3.0)),
+            mooring_fmu::identification::signal::Component::Multisine(Multisine::with_peak(3.0)),
         ],
         ramp: 40.0,
     };
@@ -419,7 +421,7 @@ fn cli_identify_data_round_trip_and_bad_input() {
     std::fs::write(&data, csv).unwrap();
     let out = dir.path().join("c.json");
     let system = format!("{}/examples/slack.json", env!("CARGO_MANIFEST_DIR"));
-    let run = std::process::Command::new(env!("CARGO_BIN_EXE_mooring"))
+    let run = std::process::Command::new(common::mooring_bin())
         .args(["identify", "--system", &system, "--data"])
         .arg(&data)
         .arg("-o")
@@ -445,7 +447,7 @@ fn cli_identify_data_round_trip_and_bad_input() {
     // Without --system (a record of another cable code): the same fit, no system recorded,
     // and `predict` asks for one.
     let bare = dir.path().join("bare.json");
-    let run = std::process::Command::new(env!("CARGO_BIN_EXE_mooring"))
+    let run = std::process::Command::new(common::mooring_bin())
         .args(["identify", "--data"])
         .arg(&data)
         .arg("-o")
@@ -460,7 +462,7 @@ fn cli_identify_data_round_trip_and_bad_input() {
     let bare_file = CoefficientFile::from_file(&bare).unwrap();
     assert!(bare_file.system.is_none());
     assert_eq!(bare_file.coefficients, file.coefficients);
-    let run = std::process::Command::new(env!("CARGO_BIN_EXE_mooring"))
+    let run = std::process::Command::new(common::mooring_bin())
         .args(["predict", "--coefficients"])
         .arg(&bare)
         .arg("--motion")
@@ -475,7 +477,7 @@ fn cli_identify_data_round_trip_and_bad_input() {
     );
     // A broken CSV: non-zero exit, the file and line named.
     std::fs::write(&data, "t,x,v,a,R\n0,0,0,0,0\n0.05,0,oops,0,0\n").unwrap();
-    let run = std::process::Command::new(env!("CARGO_BIN_EXE_mooring"))
+    let run = std::process::Command::new(common::mooring_bin())
         .args(["identify", "--system", &system, "--data"])
         .arg(&data)
         .arg("-o")
@@ -488,8 +490,8 @@ fn cli_identify_data_round_trip_and_bad_input() {
 }
 
 /// The slack system's S10020 identification (lumped-mass run + fit), at order 3 and 5.
-fn slack_s10020(order: u8) -> mooring_fmu::identify::Fit {
-    use mooring_fmu::identify::{identify_system, Setup, DEFAULT_OUTPUT_DT};
+fn slack_s10020(order: u8) -> mooring_fmu::identification::identify::Fit {
+    use mooring_fmu::identification::identify::{identify_system, Setup, DEFAULT_OUTPUT_DT};
     let signal = Signal::identification(100.0, 20.0, Some(Multisine::with_peak(3.0)), 40.0);
     let setup = Setup::new(signal, DEFAULT_OUTPUT_DT, 800.0);
     assert_eq!((setup.fit_start, setup.fit_end), (40.0, 840.0));
@@ -513,7 +515,7 @@ fn slack_s10020(order: u8) -> mooring_fmu::identify::Fit {
 /// order 5 within 3% throughout.
 #[test]
 fn slack_identified_restoring_approaches_the_catenary() {
-    use mooring_fmu::statics::StaticSystem;
+    use mooring_fmu::physics::statics::StaticSystem;
     let st = StaticSystem::new(&slack());
     let k0 = st.stiffness(0.0).unwrap();
     // (order, a1 bound, curve bound on |x| <= 20 m, curve bound at |x| = 20 m)
@@ -557,8 +559,8 @@ fn slack_identified_restoring_approaches_the_catenary() {
 /// measured -2.7%), a 100 s drift (S10040) one far above it (measured +42%).
 #[test]
 fn slack_a1_approaches_the_static_fit_as_the_drift_slows() {
-    use mooring_fmu::identify::{identify_system, Setup, DEFAULT_OUTPUT_DT};
-    use mooring_fmu::statics::StaticSystem;
+    use mooring_fmu::identification::identify::{identify_system, Setup, DEFAULT_OUTPUT_DT};
+    use mooring_fmu::physics::statics::StaticSystem;
     let cfg = slack();
     let curve = StaticSystem::new(&cfg).curve(43.0, 401).unwrap();
     let a1_static = fit_curve(&curve, &[[1, 0, 0], [3, 0, 0]])
@@ -603,7 +605,7 @@ fn predict_cli_runs_both_models_and_refuses_bad_files() {
     let c = dir.path().join("c.json");
     std::fs::write(&c, file.to_json_string()).unwrap();
     let motion = dir.path().join("m.csv");
-    let exe = env!("CARGO_BIN_EXE_mooring");
+    let exe = common::mooring_bin();
     let st = std::process::Command::new(exe)
         .args(["signal", "--drift-period", "100", "--drift-amplitude", "20"])
         .args([

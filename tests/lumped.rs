@@ -1,10 +1,12 @@
 //! The lumped-mass model against the catenary, itself (segment convergence, energy,
 //! stability, state) and its failure modes. Run with `cargo test --release --test lumped
 //! -- --nocapture` to see the measured numbers.
-use mooring_fmu::config::SystemConfig;
-use mooring_fmu::lumped::{simulate, LumpedMass};
+mod common;
+
+use mooring_fmu::io::config::SystemConfig;
 use mooring_fmu::model::{ForceModel, ModelError, Surge};
-use mooring_fmu::statics::StaticSystem;
+use mooring_fmu::physics::lumped::{simulate, LumpedMass};
+use mooring_fmu::physics::statics::StaticSystem;
 use std::f64::consts::PI;
 
 fn load(name: &str) -> SystemConfig {
@@ -323,7 +325,7 @@ fn unreachable_offset_is_refused_at_initialisation() {
 fn too_long_step_is_refused_up_front() {
     let cfg = load("slack");
     let mut m = LumpedMass::new(&cfg).unwrap();
-    let h = (mooring_fmu::lumped::MAX_SUBSTEPS + 10.0) * m.time_step();
+    let h = (mooring_fmu::physics::lumped::MAX_SUBSTEPS + 10.0) * m.time_step();
     let before = m.save_state();
     let e = m.advance(still(0.0), h).unwrap_err();
     println!("{e}");
@@ -514,7 +516,7 @@ fn simulate_command_matches_the_host_loop() {
         t += if k % 3 == 0 { 0.05 } else { 0.1 };
     }
     std::fs::write(&motion, &text).unwrap();
-    let status = std::process::Command::new(env!("CARGO_BIN_EXE_mooring"))
+    let status = std::process::Command::new(common::mooring_bin())
         .args(["simulate", "--system"])
         .arg(format!(
             "{}/examples/slack.json",
@@ -533,7 +535,8 @@ fn simulate_command_matches_the_host_loop() {
     assert_eq!(rows.next().unwrap(), "t,x,v,a,R,T_west,T_east");
 
     let series =
-        mooring_fmu::motion::MotionSeries::from_csv_str(&text, std::path::Path::new("m")).unwrap();
+        mooring_fmu::io::motion::MotionSeries::from_csv_str(&text, std::path::Path::new("m"))
+            .unwrap();
     let cfg = load("slack").with_segments(16);
     let mut m = LumpedMass::new(&cfg).unwrap();
     m.initialize(series.sample(0)).unwrap();
@@ -561,7 +564,7 @@ fn simulate_command_matches_the_host_loop() {
 
     // A bad motion file: non-zero exit and a message naming the file and line.
     std::fs::write(&motion, "t,x,v\n0,0,0\n0,1,0\n").unwrap();
-    let o = std::process::Command::new(env!("CARGO_BIN_EXE_mooring"))
+    let o = std::process::Command::new(common::mooring_bin())
         .args(["simulate", "--system"])
         .arg(format!(
             "{}/examples/slack.json",

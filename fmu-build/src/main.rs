@@ -15,19 +15,19 @@
 //!    `resources/system.json`, `resources/coefficients.json`.
 //!
 //! The GUID is derived from the two resource files' bytes and the library version
-//! ([`mooring_fmu::fmi2::resources::guid`]); `fmi2Instantiate` recomputes it from the
+//! ([`mooring_fmu::fmu::resources::guid`]); `fmi2Instantiate` recomputes it from the
 //! resources it reads and refuses a mismatch.
 
 use anyhow::{bail, Context, Result};
 use clap::Parser;
-use mooring_fmu::basis::{coefficient_unit, degree, monomial, odd_terms, Term};
-use mooring_fmu::coefficients::{CoefficientFile, SignalRecord};
-use mooring_fmu::config::SystemConfig;
-use mooring_fmu::fmi2::resources::guid;
-use mooring_fmu::fmi2::variables::VR_COEFFICIENT0;
-use mooring_fmu::fmi2::MODEL_IDENTIFIER;
-use mooring_fmu::identify::{identify_system, Setup, DEFAULT_OUTPUT_DT};
-use mooring_fmu::signal::{Multisine, Signal};
+use mooring_fmu::fmu::resources::guid;
+use mooring_fmu::fmu::variables::VR_COEFFICIENT0;
+use mooring_fmu::fmu::MODEL_IDENTIFIER;
+use mooring_fmu::identification::basis::{coefficient_unit, degree, monomial, odd_terms, Term};
+use mooring_fmu::identification::coefficients::{CoefficientFile, SignalRecord};
+use mooring_fmu::identification::identify::{identify_system, Setup, DEFAULT_OUTPUT_DT};
+use mooring_fmu::identification::signal::{Multisine, Signal};
+use mooring_fmu::io::config::SystemConfig;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -169,7 +169,7 @@ fn run(a: Args) -> Result<()> {
         None => coefficients.to_json_string().into_bytes(),
     };
     // The FMU reads exactly these bytes back: check they parse there too.
-    mooring_fmu::fmi2::models::MooringFactory::from_json(&system_bytes, &coefficient_bytes)
+    mooring_fmu::fmu::models::MooringFactory::from_json(&system_bytes, &coefficient_bytes)
         .map_err(anyhow::Error::msg)?;
 
     // 2. The library.

@@ -1,0 +1,304 @@
+//! `mooring identify`: fit the equivalent-force coefficients and write the coefficient file.
+//!
+//! Without `--data`: the lumped-mass model of `--system` is driven from rest by the
+//! identification signal (slow drift + Schroeder multisine, ramped in over `--ramp` s) for
+//! `ramp + 800` s, sampled every `--output-dt` s (0.05 s); the samples of
+//! `[ramp, ramp + 800)` (exactly one multisine period, 16000 samples) are fitted.
+use super::signal::SignalArgs;
+use anyhow::{bail, Context, Result};
+use indicatif::{ProgressBar, ProgressStyle};
+use mooring_fmu::identification::basis::{coefficient_unit, monomial, odd_terms};
+use mooring_fmu::identification::coefficients::{CoefficientFile, SignalRecord};
+use mooring_fmu::identification::identify::{fit, fit_pruned, Dataset, Fit, Metrics};
+use mooring_fmu::identification::identify::{identify_system, Setup, DEFAULT_OUTPUT_DT};
+use mooring_fmu::io::config::SystemConfig;
+use std::fmt::Write;
+use std::io::IsTerminal;
+use std::path::PathBuf;
+
+#[derive(clap::Args)]
+pub struct Args {
+    /// System configuration (JSON), recorded in the coefficient file. Required unless
+    /// `--data` is given (a record of unknown origin is identified without one).
+    #[arg(long, required_unless_present = "data")]
+    system: Option<PathBuf>,
+    /// Fit this `t,x,v,a,R` CSV (SI units) instead of simulating.
+    #[arg(long)]
+    data: Option<PathBuf>,
+    /// Order of the odd polynomial basis: 3 (13 terms) or 5 (34 terms).
+    #[arg(long, default_value_t = 3)]
+    order: u8,
+    /// Prune terms by backward elimination while the NRMSE stays within (1 + TOL) times the
+    /// full model's.
+    #[arg(long, value_name = "TOL")]
+    prune: Option<f64>,
+    /// Samples before this time are not fitted [s] (default: the signal's ramp; 0 for --data).
+    #[arg(long)]
+    fit_start: Option<f64>,
+    #[command(flatten)]
+    signal: SignalArgs,
+    /// Sample interval of the simulated record [s].
+    #[arg(long, default_value_t = DEFAULT_OUTPUT_DT)]
+    output_dt: f64,
+    /// Record length without a multisine [s] (with one, the record is one multisine period).
+    #[arg(long, default_value_t = 800.0)]
+    record: f64,
+    /// Segments per line (overrides the configuration).
+    #[arg(long)]
+    segments: Option<usize>,
+    /// Also write the simulated record (CSV `t,x,v,a,R`, ramp-in included) here.
+    #[arg(long)]
+    save_record: Option<PathBuf>,
+    /// Also write the periodograms of the reference and fitted force on the fitted window
+    /// (CSV `f,PSD_reference,PSD_model`; Hz, N^2 s).
+    #[arg(long)]
+    psd: Option<PathBuf>,
+    /// Output coefficient file (JSON).
+    #[arg(short, long)]
+    output: PathBuf,
+}
+
+/// Periodograms of `reference` and `model` (sampled every `dt` s) as CSV
+/// `f,PSD_reference,PSD_model` (Hz, N^2 s), up to `fmax` Hz.
+pub fn psd_csv(reference: &[f64], model: &[f64], dt: f64, fmax: f64) -> String {
+    let (a, b) = (
+        mooring_fmu::identification::spectrum::periodogram(reference, dt),
+        mooring_fmu::identification::spectrum::periodogram(model, dt),
+    );
+    let mut s = String::from("f,PSD_reference,PSD_model\n");
+    for k in 0..a.frequency.len() {
+        if a.frequency[k] > fmax {
+            break;
+        }
+        let _ = writeln!(s, "{},{},{}", a.frequency[k], a.density[k], b.density[k]);
+    }
+    s
+}
+
+/// The fitted model's force at the samples of `d`.
+fn model_force(f: &Fit, d: &Dataset) -> Result<Vec<f64>> {
+    let m = mooring_fmu::identification::equivalent::EquivalentModel::new(
+        f.terms.clone(),
+        f.coefficients.clone(),
+    )
+    .map_err(anyhow::Error::msg)?;
+    Ok(d.surge.iter().map(|&s| m.evaluate(s).0).collect())
+}
+
+/// Write the PSD CSV of the fitted window when asked; the sample interval is taken from the
+/// data (which must then be uniform).
+fn write_psd(path: Option<&std::path::Path>, f: &Fit, d: &Dataset) -> Result<()> {
+    let Some(p) = path else { return Ok(()) };
+    let n = d.t.len();
+    let dt = (d.t[n - 1] - d.t[0]) / (n - 1) as f64;
+    if d.t
+        .windows(2)
+        .any(|w| ((w[1] - w[0]) / dt - 1.0).abs() > 1e-6)
+    {
+        bail!("--psd needs uniformly sampled data");
+    }
+    let text = psd_csv(&d.r, &model_force(f, d)?, dt, 1.0);
+    super::output::write_text(Some(p), &text)
+}
+
+/// A progress bar on standard error when it is a terminal.
+pub fn progress_bar(what: &str) -> Option<ProgressBar> {
+    if !std::io::stderr().is_terminal() {
+        return None;
+    }
+    let b = ProgressBar::new(1000);
+    b.set_style(
+        ProgressStyle::with_template(&format!("{what} {{bar:40}} {{percent}}%, ETA {{eta}}"))
+            .expect("valid template"),
+    );
+    Some(b)
+}
+
+/// The fit and the metrics as a text table.
+pub fn metrics_table(m: &Metrics) -> String {
+    let mut s = String::new();
+    let _ = writeln!(s, "  samples                 {}", m.samples);
+    let _ = writeln!(s, "  std R reference   [kN]  {:.3}", m.std_reference / 1e3);
+    let _ = writeln!(s, "  std R model       [kN]  {:.3}", m.std_model / 1e3);
+    let _ = writeln!(
+        s,
+        "  relative std error [%]  {:+.3}",
+        100.0 * m.relative_std_error
+    );
+    let _ = writeln!(s, "  peak |R| reference[kN]  {:.3}", m.peak_reference / 1e3);
+    let _ = writeln!(s, "  peak |R| model    [kN]  {:.3}", m.peak_model / 1e3);
+    let _ = writeln!(
+        s,
+        "  relative peak error [%] {:+.3}",
+        100.0 * m.relative_peak_error
+    );
+    let _ = writeln!(s, "  RMS error         [kN]  {:.3}", m.rms_error / 1e3);
+    let _ = writeln!(s, "  NRMSE              [%]  {:.3}", 100.0 * m.nrmse);
+    let _ = writeln!(s, "  R^2                     {:.6}", m.r_squared);
+    s
+}
+
+/// The coefficient table and the fit report.
+pub fn fit_table(f: &Fit) -> String {
+    let mut s = String::from("coef  term        value            std error        unit\n");
+    for (n, ((name, t), c)) in f
+        .names
+        .iter()
+        .zip(&f.terms)
+        .zip(&f.coefficients)
+        .enumerate()
+    {
+        let _ = writeln!(
+            s,
+            "{name:<5} {:<11} {c:>+16.6e} {:>16.6e}  {}",
+            monomial(*t),
+            f.report.standard_errors[n],
+            coefficient_unit(*t)
+        );
+    }
+    if !f.report.pruned.is_empty() {
+        let _ = writeln!(
+            s,
+            "pruned (tolerance {}): {}",
+            f.report.prune_tolerance.unwrap_or(0.0),
+            f.report.pruned.join(", ")
+        );
+    }
+    let _ = writeln!(s, "fit:");
+    s.push_str(&metrics_table(&f.report.metrics));
+    let _ = writeln!(
+        s,
+        "  condition number (scaled) {:.3e}",
+        f.report.condition_number
+    );
+    s
+}
+
+/// Fit `data` with the options of `a`.
+pub fn fit_dataset(data: &Dataset, order: u8, prune: Option<f64>) -> Result<Fit> {
+    let Some(terms) = odd_terms(order).filter(|_| order == 3 || order == 5) else {
+        bail!("--order must be 3 or 5, got {order}");
+    };
+    let f = match prune {
+        None => fit(&data.surge, &data.r, &terms),
+        Some(tol) => fit_pruned(&data.surge, &data.r, &terms, tol),
+    };
+    f.map_err(anyhow::Error::msg)
+}
+
+pub fn run(a: Args) -> Result<()> {
+    let cfg = match &a.system {
+        Some(path) => {
+            let mut cfg = SystemConfig::from_file(path)?;
+            if let Some(n) = a.segments {
+                cfg = cfg.with_segments(n);
+                cfg.validate().map_err(|mut e| {
+                    e.file = Some(path.clone());
+                    anyhow::anyhow!("with --segments {n}: {e}")
+                })?;
+            }
+            Some((path.clone(), cfg))
+        }
+        None => None,
+    };
+    let Some(data_path) = &a.data else {
+        let Some((path, cfg)) = cfg else {
+            bail!("--system is required unless --data is given");
+        };
+        return run_simulated(&a, &path, cfg);
+    };
+    let data = Dataset::read_csv(data_path).map_err(anyhow::Error::msg)?;
+    let start = a.fit_start.unwrap_or(data.t[0]);
+    let kept = data.after(start);
+    let f = fit_dataset(&kept, a.order, a.prune)
+        .map_err(|e| anyhow::anyhow!("{}: {e}", data_path.display()))?;
+    let record = SignalRecord::Data {
+        file: data_path.display().to_string(),
+        fit_start: start,
+        description: format!(
+            "{} samples of {} from t = {start} s",
+            kept.t.len(),
+            data_path.display()
+        ),
+    };
+    write_psd(a.psd.as_deref(), &f, &kept)
+        .map_err(|e| anyhow::anyhow!("{}: {e}", data_path.display()))?;
+    let file = CoefficientFile::from_fit(&f, a.order, cfg.map(|(_, c)| c), record);
+    super::output::write_text(Some(&a.output), &file.to_json_string())?;
+    print!("{}", fit_table(&f));
+    println!("wrote {}", a.output.display());
+    Ok(())
+}
+
+fn run_simulated(a: &Args, system: &std::path::Path, cfg: SystemConfig) -> Result<()> {
+    let Some(terms) = odd_terms(a.order).filter(|_| a.order == 3 || a.order == 5) else {
+        bail!("--order must be 3 or 5, got {}", a.order);
+    };
+    if !(a.output_dt.is_finite() && a.output_dt > 0.0) {
+        bail!(
+            "--output-dt must be a positive number of seconds, got {}",
+            a.output_dt
+        );
+    }
+    if !(a.record.is_finite() && a.record > 0.0) {
+        bail!(
+            "--record must be a positive number of seconds, got {}",
+            a.record
+        );
+    }
+    let signal = a.signal.signal()?;
+    let mut setup = Setup::new(signal, a.output_dt, a.record);
+    if let Some(s) = a.fit_start {
+        if !(s.is_finite() && s >= 0.0 && s < setup.fit_end) {
+            bail!("--fit-start must be in [0, {}) s, got {s}", setup.fit_end);
+        }
+        setup.fit_start = s;
+    }
+    eprintln!(
+        "identify: {} under {}; {} s simulated, fit on [{}, {}) s every {} s",
+        system.display(),
+        setup.signal.describe(),
+        setup.fit_end,
+        setup.fit_start,
+        setup.fit_end,
+        setup.output_dt
+    );
+    let bar = progress_bar("lumped-mass");
+    let progress = |f: f64| {
+        if let Some(b) = &bar {
+            b.set_position((f * 1000.0) as u64);
+        }
+    };
+    let started = std::time::Instant::now();
+    let (f, all) = identify_system(&cfg, &setup, &terms, a.prune, &progress)
+        .map_err(|e| anyhow::anyhow!("{}: {e}", system.display()))?;
+    if let Some(b) = &bar {
+        b.finish_and_clear();
+    }
+    eprintln!(
+        "identify: simulation and fit took {:.1} s",
+        started.elapsed().as_secs_f64()
+    );
+    if let Some(p) = &a.save_record {
+        super::output::write_text(Some(p), &all.to_csv_string())
+            .with_context(|| format!("cannot save the record to {}", p.display()))?;
+    }
+    write_psd(
+        a.psd.as_deref(),
+        &f,
+        &all.window(setup.fit_start, setup.fit_end),
+    )?;
+    let record = SignalRecord::Generated {
+        description: setup.signal.describe(),
+        signal: setup.signal.clone(),
+        duration: setup.fit_end,
+        output_dt: setup.output_dt,
+        fit_start: setup.fit_start,
+        fit_end: setup.fit_end,
+    };
+    let file = CoefficientFile::from_fit(&f, a.order, Some(cfg), record);
+    super::output::write_text(Some(&a.output), &file.to_json_string())?;
+    print!("{}", fit_table(&f));
+    println!("wrote {}", a.output.display());
+    Ok(())
+}

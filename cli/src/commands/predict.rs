@@ -1,0 +1,121 @@
+//! `mooring predict`: the lumped-mass model and an identified model on the same motion.
+//!
+//! Both models are driven through the samples of the motion file exactly as `mooring
+//! simulate` (and an FMU host) drives a model: initialise at sample 0, then per sample the
+//! reaction, then an advance over the sample interval with constant-acceleration
+//! extrapolation ([`mooring_fmu::identification::identify::run_samples`]).
+use anyhow::{bail, Context, Result};
+use mooring_fmu::identification::coefficients::CoefficientFile;
+use mooring_fmu::identification::identify::{metrics, run_samples};
+use mooring_fmu::io::config::SystemConfig;
+use mooring_fmu::io::motion::MotionSeries;
+use mooring_fmu::model::Surge;
+use mooring_fmu::physics::lumped::LumpedMass;
+use std::fmt::Write;
+use std::path::PathBuf;
+
+#[derive(clap::Args)]
+pub struct Args {
+    /// Coefficient file (JSON) written by `mooring identify`.
+    #[arg(long)]
+    coefficients: PathBuf,
+    /// System configuration (JSON) of the reference lumped-mass model (default: the system
+    /// recorded in the coefficient file).
+    #[arg(long)]
+    system: Option<PathBuf>,
+    /// Fairlead motion (CSV `t,x,v[,a]`, e.g. from `mooring signal`).
+    #[arg(long)]
+    motion: PathBuf,
+    /// Samples before this time are left out of the metrics [s] (default: 0).
+    #[arg(long, default_value_t = 0.0)]
+    skip: f64,
+    /// Also write the periodograms of both forces over the compared samples (CSV
+    /// `f,PSD_reference,PSD_model`; Hz, N^2 s; needs a uniformly sampled motion).
+    #[arg(long)]
+    psd: Option<PathBuf>,
+    /// Output CSV `t,x,v,a,R_reference,R_model` (s, m, m/s, m/s2, N).
+    #[arg(short, long)]
+    output: Option<PathBuf>,
+}
+
+pub fn run(a: Args) -> Result<()> {
+    let file = CoefficientFile::from_file(&a.coefficients)?;
+    let cfg = match &a.system {
+        Some(p) => SystemConfig::from_file(p)?,
+        None => file.system.clone().ok_or_else(|| {
+            anyhow::anyhow!(
+                "{} records no system (it was fitted to a record of unknown origin): give --system",
+                a.coefficients.display()
+            )
+        })?,
+    };
+    let motion = MotionSeries::from_csv_file(&a.motion)?;
+    if motion.len() < 2 {
+        bail!("{}: at least 2 samples are needed", a.motion.display());
+    }
+    if !(a.skip.is_finite() && a.skip >= 0.0) {
+        bail!(
+            "--skip must be a non-negative number of seconds, got {}",
+            a.skip
+        );
+    }
+    let samples: Vec<Surge> = (0..motion.len()).map(|i| motion.sample(i)).collect();
+    let mut reference = LumpedMass::new(&cfg).context("cannot set up the lumped-mass model")?;
+    let bar = super::identify::progress_bar("lumped-mass");
+    let progress = |f: f64| {
+        if let Some(b) = &bar {
+            b.set_position((f * 1000.0) as u64);
+        }
+    };
+    let r_ref = run_samples(&mut reference, &motion.t, &samples, &progress)
+        .with_context(|| format!("lumped-mass model on {}", a.motion.display()))?;
+    if let Some(b) = &bar {
+        b.finish_and_clear();
+    }
+    let mut model = file.model();
+    let r_mod = run_samples(&mut model, &motion.t, &samples, &|_| {})
+        .with_context(|| format!("identified model on {}", a.motion.display()))?;
+    let k = motion.t.partition_point(|&t| t < a.skip);
+    if motion.len() - k < 2 {
+        bail!("--skip {} leaves fewer than 2 samples", a.skip);
+    }
+    let m = metrics(&r_ref[k..], &r_mod[k..]).map_err(anyhow::Error::msg)?;
+    println!(
+        "predict: {} ({} terms) against the lumped-mass model of `{}` on {} (t >= {} s):",
+        a.coefficients.display(),
+        file.terms.len(),
+        cfg.name,
+        a.motion.display(),
+        a.skip
+    );
+    print!("{}", super::identify::metrics_table(&m));
+    if let Some(p) = &a.psd {
+        let t = &motion.t[k..];
+        let dt = (t[t.len() - 1] - t[0]) / (t.len() - 1) as f64;
+        if t.windows(2)
+            .any(|w| ((w[1] - w[0]) / dt - 1.0).abs() > 1e-6)
+        {
+            bail!(
+                "{}: --psd needs uniformly sampled motion",
+                a.motion.display()
+            );
+        }
+        let text = super::identify::psd_csv(&r_ref[k..], &r_mod[k..], dt, 1.0);
+        super::output::write_text(Some(p), &text)?;
+        println!("wrote {}", p.display());
+    }
+    if let Some(p) = &a.output {
+        let mut out = String::from("t,x,v,a,R_reference,R_model\n");
+        for i in 0..motion.len() {
+            let s = samples[i];
+            writeln!(
+                out,
+                "{},{},{},{},{},{}",
+                motion.t[i], s.x, s.v, s.a, r_ref[i], r_mod[i]
+            )?;
+        }
+        super::output::write_text(Some(p), &out)?;
+        println!("wrote {}", p.display());
+    }
+    Ok(())
+}

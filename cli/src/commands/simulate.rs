@@ -1,0 +1,185 @@
+//! `mooring simulate`: the lumped-mass model driven by a motion file, exactly as an FMU host
+//! drives it.
+//!
+//! The model starts with `initialize(sample 0)`; then for each sample `i` the row
+//! `t_i, x_i, v_i, a_i, R_i, T_line...` is written, with `R_i = reaction(sample_i)` and the
+//! tensions for the fairlead at sample `i`, and the model is advanced with
+//! `advance(sample_i, t_{i+1} - t_i)` (constant-acceleration extrapolation of sample `i`
+//! inside the interval, [`Surge::extrapolate`]).
+use anyhow::{bail, Context, Result};
+use indicatif::{ProgressBar, ProgressStyle};
+use mooring_fmu::io::config::SystemConfig;
+use mooring_fmu::io::motion::MotionSeries;
+use mooring_fmu::model::{ForceModel, Surge};
+use mooring_fmu::physics::lumped::LumpedMass;
+use std::fmt::Write;
+use std::io::IsTerminal;
+use std::path::PathBuf;
+
+#[derive(clap::Args)]
+pub struct Args {
+    /// System configuration (JSON).
+    #[arg(long)]
+    system: PathBuf,
+    /// Fairlead motion (CSV with header `t,x,v` and optionally `a`; s, m, m/s, m/s2).
+    #[arg(long)]
+    motion: PathBuf,
+    /// Output CSV (`t,x,v,a,R,T_<line>...`; s, m, m/s, m/s2, N); standard output when absent.
+    #[arg(short, long)]
+    output: Option<PathBuf>,
+    /// Segments per line (overrides the configuration).
+    #[arg(long)]
+    segments: Option<usize>,
+    /// Integration time step [s] (overrides the configuration and the derived stable step).
+    #[arg(long)]
+    dt: Option<f64>,
+    /// Print timings to standard error: set-up (configuration, motion file, initial static
+    /// equilibrium), the time-stepping loop (`reaction`, tensions and `advance` of every
+    /// sample, CSV formatting excluded) and output, as CPU time of the process's main thread
+    /// (Linux `CLOCK_THREAD_CPUTIME_ID`; NaN elsewhere) and wall time, plus the
+    /// integration step in use.
+    #[arg(long)]
+    timing: bool,
+}
+
+/// A point in time: thread CPU time (if available) and wall clock.
+struct Stamp(Option<f64>, std::time::Instant);
+
+impl Stamp {
+    fn now() -> Stamp {
+        Stamp(mooring_fmu::cputime::thread(), std::time::Instant::now())
+    }
+    /// `(cpu, wall)` [s] since `earlier` (cpu `NaN` when unavailable).
+    fn since(&self, earlier: &Stamp) -> (f64, f64) {
+        let cpu = match (self.0, earlier.0) {
+            (Some(b), Some(a)) => b - a,
+            _ => f64::NAN,
+        };
+        (cpu, (self.1 - earlier.1).as_secs_f64())
+    }
+}
+
+pub fn run(a: Args) -> Result<()> {
+    let t_start = Stamp::now();
+    let mut cfg = SystemConfig::from_file(&a.system)?;
+    if let Some(n) = a.segments {
+        cfg = cfg.with_segments(n);
+    }
+    if let Some(dt) = a.dt {
+        cfg.simulation.dt = Some(dt);
+    }
+    if a.segments.is_some() || a.dt.is_some() {
+        cfg.validate().map_err(|mut e| {
+            e.file = Some(a.system.clone());
+            anyhow::anyhow!("with the command-line overrides: {e}")
+        })?;
+    }
+    let motion = MotionSeries::from_csv_file(&a.motion)?;
+    let names: Vec<String> = cfg.lines.iter().map(|l| l.name.clone()).collect();
+    for (i, n) in names.iter().enumerate() {
+        if n.contains(',') || n.contains('"') || n.contains('\n') {
+            bail!(
+                "{}: lines[{i}].name `{n}` cannot be a CSV column name",
+                a.system.display()
+            );
+        }
+    }
+    let mut model = LumpedMass::new(&cfg).with_context(|| {
+        format!(
+            "cannot set up the lumped-mass model of {}",
+            a.system.display()
+        )
+    })?;
+    let n = motion.len();
+    model.initialize(motion.sample(0)).with_context(|| {
+        format!(
+            "cannot initialise at the first sample of {}",
+            a.motion.display()
+        )
+    })?;
+
+    let bar = if std::io::stderr().is_terminal() {
+        let b = ProgressBar::new(n as u64);
+        b.set_style(
+            ProgressStyle::with_template(
+                "{bar:40} {pos}/{len} samples, {elapsed} elapsed, ETA {eta}",
+            )
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+        );
+        b
+    } else {
+        ProgressBar::hidden()
+    };
+
+    // The loop records; the CSV is formatted afterwards (so that `--timing` can tell the
+    // model's cost from the formatting's).
+    let t_loop = Stamp::now();
+    let mut rows: Vec<(f64, Surge, f64, Vec<f64>)> = Vec::with_capacity(n);
+    let tick = (n / 500).max(1);
+    for i in 0..n {
+        let now: Surge = motion.sample(i);
+        let t = motion.t[i];
+        let r = model
+            .reaction(now)
+            .with_context(|| format!("{}: at sample {} (t = {t} s)", a.motion.display(), i + 1))?;
+        rows.push((t, now, r.newtons(), model.tensions_at(now)));
+        if i + 1 < n {
+            model.advance(now, motion.t[i + 1] - t).with_context(|| {
+                format!(
+                    "{}: advancing from sample {} (t = {t} s) to t = {} s",
+                    a.motion.display(),
+                    i + 1,
+                    motion.t[i + 1]
+                )
+            })?;
+        }
+        if i % tick == 0 {
+            bar.set_position(i as u64 + 1);
+        }
+    }
+    bar.finish_and_clear();
+    let t_out = Stamp::now();
+
+    let mut out = String::from("t,x,v,a,R");
+    for name in &names {
+        write!(out, ",T_{name}")?;
+    }
+    out.push('\n');
+    for (t, now, r, tensions) in &rows {
+        write!(out, "{t},{},{},{},{r}", now.x, now.v, now.a)?;
+        for tension in tensions {
+            write!(out, ",{tension}")?;
+        }
+        out.push('\n');
+    }
+    super::output::write_text(a.output.as_deref(), &out)?;
+    if a.timing {
+        let t_end = Stamp::now();
+        let (setup, stepping, output) = (
+            t_loop.since(&t_start),
+            t_out.since(&t_loop),
+            t_end.since(&t_out),
+        );
+        // The sub-step actually used on the (first) sample interval.
+        let dt = if n > 1 {
+            let h = motion.t[1] - motion.t[0];
+            h / (h / model.time_step()).ceil().max(1.0)
+        } else {
+            model.time_step()
+        };
+        let simulated = motion.t[n - 1] - motion.t[0];
+        eprintln!(
+            "timing: dt = {dt:.6e} s, {} segments/line, {simulated} s simulated; \
+             cpu [s]: setup {:.4}, stepping {:.4}, output {:.4}; \
+             wall [s]: setup {:.4}, stepping {:.4}, output {:.4}",
+            cfg.lines.first().map_or(0, |l| l.segments),
+            setup.0,
+            stepping.0,
+            output.0,
+            setup.1,
+            stepping.1,
+            output.1
+        );
+    }
+    Ok(())
+}

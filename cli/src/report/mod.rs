@@ -1,0 +1,647 @@
+//! `mooring report`: the paper's study reproduced end to end.
+//!
+//! On the three example systems ([`cases::System`]) the report
+//! 1. simulates, once each, every distinct (system, excitation) of the study with the
+//!    lumped-mass model ([`mooring_fmu::physics::lumped::simulate`]), in parallel (rayon);
+//! 2. identifies, on each of the nine identification records ([`cases::cases`]), the order-3,
+//!    order-5 and pruned order-3 models ([`mooring_fmu::identification::identify`]) and the linear baseline
+//!    (`a1 x + a3 v + a4 a`, fitted on the same record);
+//! 3. fits the static coefficients: odd polynomials (x, x^3 and x, x^3, x^5) of the
+//!    catenary's `R(x)` over the case's offset range (drift amplitude + multisine peak);
+//! 4. compares, on the identification record and on every validation and cross-case
+//!    record ([`cases::predictions`]), each model (order 3, order 5, pruned, quasi-static
+//!    catenary `R(x(t))`, linear) with the lumped-mass reaction, by
+//!    [`mooring_fmu::identification::identify::metrics`] (the numbers of `mooring predict`);
+//! 5. writes `index.md`, `index.html`, `results.json` and the PNG figures ([`write`](fn@write)).
+//!
+//! Every record starts from rest with the C2 ramp-in of [`mooring_fmu::identification::signal`]; the ramp is
+//! dropped before fitting and comparing. Units: SI in the data and JSON (N, m, s); kN in the
+//! figures and tables where marked.
+//!
+//! The module sits at the end of the data flow: nothing else in the library uses it.
+
+pub mod cases;
+mod document;
+mod figures;
+mod json;
+
+use cases::{Case, Excitation, Prediction, PredictionKind, System};
+use mooring_fmu::identification::basis::{odd_terms, Term};
+use mooring_fmu::identification::equivalent::EquivalentModel;
+use mooring_fmu::identification::identify::{
+    fit, fit_curve, fit_pruned, metrics, simulate_setup, Dataset, Fit, Metrics, Setup,
+};
+use mooring_fmu::identification::signal::Signal;
+use mooring_fmu::io::config::SystemConfig;
+use mooring_fmu::physics::lumped;
+use mooring_fmu::physics::statics::StaticSystem;
+use rayon::prelude::*;
+use std::collections::BTreeMap;
+use std::fmt;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicU64, Ordering};
+
+/// Why the report could not be made.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ReportError(pub String);
+
+impl fmt::Display for ReportError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for ReportError {}
+
+fn err(context: &str) -> impl Fn(&dyn fmt::Display) -> ReportError + '_ {
+    move |e| ReportError(format!("{context}: {e}"))
+}
+
+/// Where progress goes (e.g. a progress bar). Called from several threads.
+pub trait Progress: Sync {
+    /// The total amount of work, in the units of [`Progress::advance`].
+    fn set_total(&self, total: u64);
+    /// `amount` more units are done.
+    fn advance(&self, amount: u64);
+}
+
+/// Progress that goes nowhere.
+pub struct NoProgress;
+
+impl Progress for NoProgress {
+    fn set_total(&self, _: u64) {}
+    fn advance(&self, _: u64) {}
+}
+
+/// Progress units of one lumped-mass simulation.
+const SIM_UNITS: u64 = 100;
+
+/// The parameters of a report.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Settings {
+    /// Smoke-test mode (short records, coarse lines).
+    pub quick: bool,
+    /// Ramp-in duration [s], dropped before fitting and comparing.
+    pub ramp: f64,
+    /// Record length after the ramp of a signal with the multisine [s] (800 s: one period).
+    pub multisine_record: f64,
+    /// Least record length after the ramp of a pure-sinusoid signal [s] (rounded up to whole
+    /// periods of its longest tone).
+    pub sine_record: f64,
+    /// Sample interval of the records [s].
+    pub output_dt: f64,
+    /// Segments per line (overrides the examples' 20), when set.
+    pub segments: Option<usize>,
+    /// Peak of the identification multisine [m].
+    pub multisine_peak: f64,
+    /// Pruning tolerance: the pruned model's NRMSE is at most `(1 + tol)` times the full
+    /// order-3 model's [-].
+    pub prune_tolerance: f64,
+    /// Length of the time-trace window of the figures, from the end of the ramp [s].
+    pub trace_window: f64,
+    /// Upper frequency of the spectrum figures [Hz].
+    pub psd_max_frequency: f64,
+}
+
+impl Settings {
+    /// The full study: method.md's records (one 800 s multisine period; sinusoids over at
+    /// least 600 s), the examples' 20 segments per line.
+    pub fn full() -> Settings {
+        Settings {
+            quick: false,
+            ramp: 40.0,
+            multisine_record: 800.0,
+            sine_record: 600.0,
+            output_dt: 0.05,
+            segments: None,
+            multisine_peak: mooring_fmu::identification::signal::DEFAULT_MULTISINE_PEAK,
+            prune_tolerance: 0.05,
+            trace_window: 200.0,
+            psd_max_frequency: 0.3,
+        }
+    }
+
+    /// The smoke test: 200 s records after the ramp, 10 segments per line, 0.1 s samples.
+    pub fn quick() -> Settings {
+        Settings {
+            quick: true,
+            multisine_record: 200.0,
+            sine_record: 200.0,
+            output_dt: 0.1,
+            segments: Some(10),
+            ..Settings::full()
+        }
+    }
+}
+
+/// The five models compared.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum ModelKind {
+    /// Identified, all 13 odd terms up to degree 3.
+    Order3,
+    /// Identified, all 34 odd terms up to degree 5.
+    Order5,
+    /// Identified order 3, pruned by backward elimination.
+    Pruned,
+    /// Quasi-static: the catenary's `R(x(t))`.
+    Static,
+    /// `a1 x + a3 v + a4 a`, fitted on the identification record.
+    Linear,
+}
+
+impl ModelKind {
+    /// All five, in table order.
+    pub const ALL: [ModelKind; 5] = [
+        ModelKind::Order3,
+        ModelKind::Order5,
+        ModelKind::Pruned,
+        ModelKind::Static,
+        ModelKind::Linear,
+    ];
+
+    /// Key in `results.json`.
+    pub fn key(self) -> &'static str {
+        match self {
+            ModelKind::Order3 => "order3",
+            ModelKind::Order5 => "order5",
+            ModelKind::Pruned => "pruned",
+            ModelKind::Static => "static",
+            ModelKind::Linear => "linear",
+        }
+    }
+
+    /// Name in tables and legends.
+    pub fn label(self) -> &'static str {
+        match self {
+            ModelKind::Order3 => "order 3",
+            ModelKind::Order5 => "order 5",
+            ModelKind::Pruned => "order 3 pruned",
+            ModelKind::Static => "quasi-static",
+            ModelKind::Linear => "linear",
+        }
+    }
+}
+
+/// A system's static properties.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SystemSummary {
+    /// The system.
+    pub system: System,
+    /// Horizontal anchor-fairlead distance of the first line, HD [m].
+    pub anchor_distance: f64,
+    /// Pretension of the first line at the mean position, T0 [N].
+    pub pretension: f64,
+    /// `T0 / (m g H)` with m the mass in air [-].
+    pub pretension_ratio: f64,
+    /// Static surge stiffness at the mean position [N/m].
+    pub stiffness: f64,
+    /// The static curve `(x [m], R [N])` over the largest offset range of the study.
+    pub curve: Vec<(f64, f64)>,
+}
+
+/// What is compared on one record.
+#[derive(Clone, Debug, PartialEq)]
+pub enum RunKind {
+    /// The case's identification record.
+    Identification,
+    /// A validation signal or a cross-case prediction.
+    Prediction(PredictionKind),
+}
+
+/// One record and every model's response to it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Run {
+    /// Key within the case: `identification`, `signal1`..., or a case code (cross-case).
+    pub key: String,
+    /// Label for tables.
+    pub label: String,
+    /// What it is.
+    pub kind: RunKind,
+    /// The excitation.
+    pub excitation: Excitation,
+    /// The imposed signal (with its ramp).
+    pub signal: Signal,
+    /// The analysed record after the ramp (lumped-mass reaction `r` [N]).
+    pub data: Dataset,
+    /// Each model's reaction [N] on the record's samples and its metrics against the
+    /// lumped-mass reaction, in [`ModelKind::ALL`] order.
+    pub models: Vec<(ModelKind, Vec<f64>, Metrics)>,
+}
+
+impl Run {
+    /// The metrics of `model`.
+    pub fn metrics(&self, model: ModelKind) -> &Metrics {
+        &self
+            .models
+            .iter()
+            .find(|m| m.0 == model)
+            .expect("every model is evaluated on every run")
+            .2
+    }
+
+    /// The reaction history of `model` [N].
+    pub fn response(&self, model: ModelKind) -> &[f64] {
+        &self
+            .models
+            .iter()
+            .find(|m| m.0 == model)
+            .expect("every model is evaluated on every run")
+            .1
+    }
+}
+
+/// The identified and static coefficients of a case.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CaseModels {
+    /// Order 3 (13 terms).
+    pub order3: Fit,
+    /// Order 5 (34 terms).
+    pub order5: Fit,
+    /// Order 3, pruned.
+    pub pruned: Fit,
+    /// Linear (a1, a3, a4).
+    pub linear: Fit,
+    /// Static cubic: x, x^3 fitted to the catenary's R(x).
+    pub static3: Fit,
+    /// Static quintic: x, x^3, x^5 fitted to the catenary's R(x).
+    pub static5: Fit,
+}
+
+impl CaseModels {
+    /// The fit behind an identified `model` (`None` for the quasi-static one).
+    pub fn identified(&self, model: ModelKind) -> Option<&Fit> {
+        match model {
+            ModelKind::Order3 => Some(&self.order3),
+            ModelKind::Order5 => Some(&self.order5),
+            ModelKind::Pruned => Some(&self.pruned),
+            ModelKind::Linear => Some(&self.linear),
+            ModelKind::Static => None,
+        }
+    }
+}
+
+/// Everything about one identification case.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CaseResult {
+    /// The case.
+    pub case: Case,
+    /// Its offset range [m] (static fits are over `[-range, range]`).
+    pub offset_range: f64,
+    /// The coefficients.
+    pub models: CaseModels,
+    /// The identification run first, then the case's predictions.
+    pub runs: Vec<Run>,
+}
+
+/// The whole study.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Report {
+    /// The parameters.
+    pub settings: Settings,
+    /// Lumped-mass time step used for each system [s].
+    pub time_steps: BTreeMap<System, f64>,
+    /// The systems' static properties.
+    pub systems: Vec<SystemSummary>,
+    /// The nine cases.
+    pub cases: Vec<CaseResult>,
+    /// Number of distinct lumped-mass simulations run.
+    pub simulations: usize,
+    /// Wall time of the computation (not of writing the files) [s].
+    pub compute_seconds: f64,
+}
+
+/// A distinct lumped-mass simulation: system and excitation.
+#[derive(Clone, Debug, PartialEq)]
+struct SimKey {
+    system: System,
+    excitation: Excitation,
+}
+
+/// The distinct simulations of the study, in first-use order.
+fn plan() -> Vec<SimKey> {
+    let mut keys: Vec<SimKey> = Vec::new();
+    let case_list = cases::cases();
+    let system_of = |code: &str| {
+        case_list
+            .iter()
+            .find(|c| c.code == code)
+            .map(|c| c.system)
+            .expect("predictions name known cases")
+    };
+    let wanted = case_list.iter().map(|c| (c.system, c.excitation())).chain(
+        cases::predictions()
+            .into_iter()
+            .map(|p| (system_of(&p.case), p.excitation)),
+    );
+    for (system, excitation) in wanted {
+        let k = SimKey { system, excitation };
+        if !keys.contains(&k) {
+            keys.push(k);
+        }
+    }
+    keys
+}
+
+/// Number of figures [`write`] draws for a report with `runs` runs.
+fn figure_count(runs: usize) -> u64 {
+    2 * runs as u64 + 2
+}
+
+/// Total progress units of [`generate`].
+fn total_units() -> u64 {
+    let runs = cases::cases().len() + cases::predictions().len();
+    plan().len() as u64 * SIM_UNITS + runs as u64 + figure_count(runs)
+}
+
+/// Run the whole study (in the current rayon pool) and write it to `out`; returns the report.
+pub fn generate(
+    settings: &Settings,
+    out: &Path,
+    progress: &dyn Progress,
+) -> Result<Report, ReportError> {
+    progress.set_total(total_units());
+    let report = run(settings, progress)?;
+    write(&report, out, progress)?;
+    Ok(report)
+}
+
+fn load_systems(settings: &Settings) -> Result<BTreeMap<System, SystemConfig>, ReportError> {
+    System::ALL
+        .iter()
+        .map(|&s| {
+            let mut cfg = s
+                .config()
+                .map_err(|e| ReportError(format!("example {}: {e}", s.name())))?;
+            if let Some(n) = settings.segments {
+                cfg = cfg.with_segments(n);
+                cfg.validate()
+                    .map_err(|e| ReportError(format!("example {}: {e}", s.name())))?;
+            }
+            Ok((s, cfg))
+        })
+        .collect()
+}
+
+/// Simulate `excitation` on `cfg` and keep the record after the ramp.
+fn simulate(
+    cfg: &SystemConfig,
+    excitation: &Excitation,
+    settings: &Settings,
+    progress: &dyn Progress,
+) -> Result<Dataset, ReportError> {
+    let signal = excitation.signal(settings.ramp, settings.multisine_peak);
+    signal.validate().map_err(|e| ReportError(e.to_string()))?;
+    let length = excitation.record_length(settings.multisine_record, settings.sine_record);
+    let duration = settings.ramp + length;
+    let reported = AtomicU64::new(0);
+    let on_progress = |f: f64| {
+        let now = (f.clamp(0.0, 1.0) * SIM_UNITS as f64) as u64;
+        let before = reported.fetch_max(now, Ordering::Relaxed);
+        if now > before {
+            progress.advance(now - before);
+        }
+    };
+    // Exactly as `mooring identify` does it (identify::identify_system): the same run and
+    // the same fitted window `[ramp, ramp + length)`.
+    let setup = Setup {
+        signal,
+        output_dt: settings.output_dt,
+        fit_start: settings.ramp,
+        fit_end: duration,
+    };
+    let all = simulate_setup(cfg, &setup, &on_progress).map_err(|e| {
+        ReportError(format!(
+            "lumped-mass run of {} under {}: {e}",
+            cfg.name,
+            excitation.describe()
+        ))
+    })?;
+    Ok(all.window(setup.fit_start, setup.fit_end))
+}
+
+/// Odd polynomial fit of the catenary's R(x) over `[-range, range]` with `terms`.
+fn static_fit(sys: &StaticSystem, range: f64, terms: &[Term]) -> Result<Fit, ReportError> {
+    let curve = sys
+        .curve(range, 401)
+        .map_err(|e| ReportError(format!("static curve: {e}")))?;
+    fit_curve(&curve, terms).map_err(|e| ReportError(format!("static fit: {e}")))
+}
+
+fn identify_case(
+    data: &Dataset,
+    sys: &StaticSystem,
+    case: &Case,
+    settings: &Settings,
+) -> Result<CaseModels, ReportError> {
+    let ctx = format!("identification of {}", case.code);
+    let terms = |order: u8| odd_terms(order).expect("orders 1, 3 and 5 exist");
+    let range = case.offset_range(settings.multisine_peak);
+    Ok(CaseModels {
+        order3: fit(&data.surge, &data.r, &terms(3)).map_err(|e| err(&ctx)(&e))?,
+        order5: fit(&data.surge, &data.r, &terms(5)).map_err(|e| err(&ctx)(&e))?,
+        pruned: fit_pruned(&data.surge, &data.r, &terms(3), settings.prune_tolerance)
+            .map_err(|e| err(&ctx)(&e))?,
+        linear: fit(&data.surge, &data.r, &terms(1)).map_err(|e| err(&ctx)(&e))?,
+        static3: static_fit(sys, range, &[[1, 0, 0], [3, 0, 0]])?,
+        static5: static_fit(sys, range, &[[1, 0, 0], [3, 0, 0], [5, 0, 0]])?,
+    })
+}
+
+/// Every model's response to `data` and its metrics.
+fn evaluate(
+    models: &CaseModels,
+    sys: &StaticSystem,
+    data: &Dataset,
+    ctx: &str,
+) -> Result<Vec<(ModelKind, Vec<f64>, Metrics)>, ReportError> {
+    ModelKind::ALL
+        .iter()
+        .map(|&kind| {
+            let response: Vec<f64> = match models.identified(kind) {
+                Some(f) => {
+                    let m = EquivalentModel::new(f.terms.clone(), f.coefficients.clone())
+                        .map_err(|e| err(ctx)(&e))?;
+                    data.surge
+                        .iter()
+                        .map(|&s| m.evaluate(s).newtons())
+                        .collect()
+                }
+                None => data
+                    .surge
+                    .iter()
+                    .map(|s| sys.reaction(s.x))
+                    .collect::<Result<_, _>>()
+                    .map_err(|e| err(ctx)(&e))?,
+            };
+            let m = metrics(&data.r, &response).map_err(|e| err(ctx)(&e))?;
+            Ok((kind, response, m))
+        })
+        .collect()
+}
+
+/// Run the study (simulations, fits, comparisons) in the current rayon pool.
+pub fn run(settings: &Settings, progress: &dyn Progress) -> Result<Report, ReportError> {
+    let start = std::time::Instant::now();
+    let configs = load_systems(settings)?;
+    let statics: BTreeMap<System, StaticSystem> = configs
+        .iter()
+        .map(|(&s, c)| (s, StaticSystem::new(c)))
+        .collect();
+    let keys = plan();
+    let records: Vec<Dataset> = keys
+        .par_iter()
+        .map(|k| simulate(&configs[&k.system], &k.excitation, settings, progress))
+        .collect::<Result<_, _>>()?;
+    let record = |system: System, ex: &Excitation| -> &Dataset {
+        let i = keys
+            .iter()
+            .position(|k| k.system == system && &k.excitation == ex)
+            .expect("every record of the study is planned");
+        &records[i]
+    };
+
+    let all_predictions = cases::predictions();
+    let case_list = cases::cases();
+    let results: Vec<CaseResult> = case_list
+        .par_iter()
+        .map(|case| {
+            let sys = &statics[&case.system];
+            let ex = case.excitation();
+            let data = record(case.system, &ex);
+            let models = identify_case(data, sys, case, settings)?;
+            let mut runs = Vec::new();
+            let ident = Run {
+                key: "identification".into(),
+                label: "identification".into(),
+                kind: RunKind::Identification,
+                signal: ex.signal(settings.ramp, settings.multisine_peak),
+                models: evaluate(&models, sys, data, &case.code)?,
+                excitation: ex,
+                data: data.clone(),
+            };
+            progress.advance(1);
+            runs.push(ident);
+            let mine: Vec<&Prediction> = all_predictions
+                .iter()
+                .filter(|p| p.case == case.code)
+                .collect();
+            let predicted: Vec<Run> = mine
+                .par_iter()
+                .map(|p| {
+                    let data = record(case.system, &p.excitation);
+                    let ctx = format!("{} predicting {}", case.code, p.key);
+                    let r = Run {
+                        key: p.key.clone(),
+                        label: p.label.clone(),
+                        kind: RunKind::Prediction(p.kind),
+                        signal: p.excitation.signal(settings.ramp, settings.multisine_peak),
+                        models: evaluate(&models, sys, data, &ctx)?,
+                        excitation: p.excitation.clone(),
+                        data: data.clone(),
+                    };
+                    progress.advance(1);
+                    Ok(r)
+                })
+                .collect::<Result<_, ReportError>>()?;
+            runs.extend(predicted);
+            Ok(CaseResult {
+                offset_range: case.offset_range(settings.multisine_peak),
+                case: case.clone(),
+                models,
+                runs,
+            })
+        })
+        .collect::<Result<_, ReportError>>()?;
+
+    let largest = results.iter().map(|c| c.offset_range).fold(0.0, f64::max);
+    let systems = System::ALL
+        .iter()
+        .map(|&s| {
+            let cfg = &configs[&s];
+            let st = &statics[&s];
+            let ctx = format!("static properties of {}", s.name());
+            let pretension = st.pretensions().map_err(|e| err(&ctx)(&e))?[0];
+            let lt = cfg.line_type(0);
+            let mgh = lt.mass_per_length * cfg.environment.gravity * cfg.environment.water_depth;
+            let line = &cfg.lines[0];
+            Ok(SystemSummary {
+                system: s,
+                anchor_distance: (line.fairlead[0] - line.anchor[0])
+                    .hypot(line.fairlead[1] - line.anchor[1]),
+                pretension,
+                pretension_ratio: pretension / mgh,
+                stiffness: st.stiffness(0.0).map_err(|e| err(&ctx)(&e))?,
+                curve: st.curve(largest, 181).map_err(|e| err(&ctx)(&e))?,
+            })
+        })
+        .collect::<Result<_, ReportError>>()?;
+    Ok(Report {
+        settings: settings.clone(),
+        time_steps: configs
+            .iter()
+            .map(|(&s, c)| (s, lumped::LumpedMass::stable_time_step(c)))
+            .collect(),
+        systems,
+        cases: results,
+        simulations: keys.len(),
+        compute_seconds: start.elapsed().as_secs_f64(),
+    })
+}
+
+/// Paths of the files [`write`](fn@write) produces, relative to the output directory.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Outputs {
+    /// `index.md`, `index.html`, `results.json`.
+    pub documents: Vec<PathBuf>,
+    /// `figures/*.png`.
+    pub figures: Vec<PathBuf>,
+}
+
+/// Write the figures, `index.md`, `index.html` and `results.json` into `out` (created).
+pub fn write(report: &Report, out: &Path, progress: &dyn Progress) -> Result<Outputs, ReportError> {
+    std::fs::create_dir_all(out.join("figures"))
+        .map_err(|e| ReportError(format!("cannot create {}: {e}", out.display())))?;
+    let figs = figures::draw_all(report, out, progress)?;
+    let doc = document::build(report, &figs);
+    let files = [
+        ("index.md", doc.markdown()),
+        (
+            "index.html",
+            doc.html("mooring-fmu: equivalent-force model study"),
+        ),
+        ("results.json", json::results(report).to_string()),
+    ];
+    for (name, text) in &files {
+        let p = out.join(name);
+        std::fs::write(&p, text)
+            .map_err(|e| ReportError(format!("cannot write {}: {e}", p.display())))?;
+    }
+    Ok(Outputs {
+        documents: files.iter().map(|f| PathBuf::from(f.0)).collect(),
+        figures: figs.all(),
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// 9 identification records plus the distinct validation signals: the slack system's
+    /// three sinusoids and two-tone signal, the moderate system's two-tone signal; the other
+    /// predictions reuse identification records.
+    #[test]
+    fn every_record_is_simulated_once() {
+        let p = plan();
+        assert_eq!(p.len(), 14);
+        for (i, a) in p.iter().enumerate() {
+            assert!(!p[i + 1..].contains(a), "{a:?} planned twice");
+        }
+        assert_eq!(total_units(), 14 * SIM_UNITS + 24 + 50);
+    }
+
+    #[test]
+    fn model_keys_are_distinct() {
+        let keys: std::collections::BTreeSet<_> = ModelKind::ALL.iter().map(|m| m.key()).collect();
+        assert_eq!(keys.len(), 5);
+    }
+}

@@ -1,0 +1,360 @@
+//! Fairlead surge excitation signals with exact analytic velocity and acceleration.
+//!
+//! A [`Signal`] is a sum of [`Component`]s (sinusoids and Schroeder multisines, method.md's
+//! "Excitation") multiplied by a smooth ramp-in window `w(t)`:
+//!
+//! * `x(t) = w(t) y(t)`, `v = w' y + w y'`, `a = w'' y + 2 w' y' + w y''` (product rule, exact),
+//! * `w(t) = 10 s^3 - 15 s^4 + 6 s^5` with `s = t / ramp` clamped to `[0, 1]` (the C2 "smootherstep":
+//!   `w`, `w'` and `w''` are continuous and vanish at `t = 0`, so the fairlead starts at rest at
+//!   its mean position with zero acceleration; `w = 1` from `t = ramp` on).
+//!
+//! Lengths in m, times in s, frequencies in Hz. The type is serde-serialisable so that it can be
+//! recorded in a coefficient file.
+
+use crate::io::number::Num;
+use crate::model::Surge;
+use serde::{Deserialize, Serialize};
+use std::f64::consts::PI;
+
+/// Number of harmonics of method.md's identification multisine.
+pub const MULTISINE_HARMONICS: usize = 161;
+/// Lowest frequency of the identification multisine [Hz].
+pub const MULTISINE_F0: f64 = 0.05;
+/// Harmonic spacing of the identification multisine [Hz] (period 800 s).
+pub const MULTISINE_DF: f64 = 0.00125;
+/// Default peak of the identification multisine [m] (method.md).
+pub const DEFAULT_MULTISINE_PEAK: f64 = 3.0;
+
+/// One additive part of a signal.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum Component {
+    /// `amplitude sin(2 pi t / period + phase)`: the slow drift, or any tone.
+    Sine {
+        /// Period [s] (> 0).
+        period: f64,
+        /// Amplitude [m].
+        amplitude: f64,
+        /// Phase [rad].
+        #[serde(default)]
+        phase: f64,
+    },
+    /// A flat-spectrum multisine with Schroeder phases.
+    Multisine(Multisine),
+}
+
+/// `sum_{k=1..harmonics} amplitude cos(2 pi f_k t + phi_k)`, `f_k = f0 + (k-1) df`,
+/// `phi_k = -pi k (k-1) / harmonics` (Schroeder phases, method.md).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Multisine {
+    /// Number of harmonics.
+    pub harmonics: usize,
+    /// Frequency of the first harmonic [Hz].
+    pub f0: f64,
+    /// Harmonic spacing [Hz]; the signal repeats every `1 / df` s when `f0 / df` is an integer.
+    pub df: f64,
+    /// Amplitude of each harmonic [m].
+    pub amplitude: f64,
+}
+
+impl Multisine {
+    /// The identification multisine of method.md (161 harmonics, 0.05-0.25 Hz, 0.00125 Hz
+    /// apart, period 800 s) with amplitude `amplitude` [m] per harmonic.
+    pub fn schroeder(amplitude: f64) -> Multisine {
+        Multisine {
+            harmonics: MULTISINE_HARMONICS,
+            f0: MULTISINE_F0,
+            df: MULTISINE_DF,
+            amplitude,
+        }
+    }
+
+    /// The identification multisine scaled so that its largest excursion `max |x|` over one
+    /// period is `peak` [m]. The peak of the unit-amplitude sum is found numerically
+    /// ([`Multisine::unit_peak`]), not assumed.
+    pub fn with_peak(peak: f64) -> Multisine {
+        let unit = Multisine::schroeder(1.0);
+        Multisine::schroeder(peak / unit.unit_peak())
+    }
+
+    /// The identification multisine with RMS value `rms` [m]: each harmonic has amplitude
+    /// `rms / sqrt(harmonics / 2)` (exact for distinct frequencies over one period).
+    pub fn with_rms(rms: f64) -> Multisine {
+        Multisine::schroeder(rms / (MULTISINE_HARMONICS as f64 / 2.0).sqrt())
+    }
+
+    /// Frequency of harmonic `k` (1-based) [Hz].
+    pub fn frequency(&self, k: usize) -> f64 {
+        self.f0 + (k as f64 - 1.0) * self.df
+    }
+
+    /// Schroeder phase of harmonic `k` (1-based) [rad].
+    pub fn phase(&self, k: usize) -> f64 {
+        let kf = k as f64;
+        -PI * kf * (kf - 1.0) / self.harmonics as f64
+    }
+
+    /// Period [s]: `1 / df`.
+    pub fn period(&self) -> f64 {
+        1.0 / self.df
+    }
+
+    /// RMS value over one period [m].
+    pub fn rms(&self) -> f64 {
+        self.amplitude.abs() * (self.harmonics as f64 / 2.0).sqrt()
+    }
+
+    /// `max |x(t)| / amplitude` over one period, i.e. the peak of the sum with unit harmonic
+    /// amplitude: sampled every 0.02 / f_max s, then refined by Newton iterations on `x' = 0`
+    /// around the largest samples.
+    pub fn unit_peak(&self) -> f64 {
+        let unit = Multisine {
+            amplitude: 1.0,
+            ..self.clone()
+        };
+        let fmax = unit.frequency(unit.harmonics).max(unit.f0).abs().max(1e-12);
+        let step = 0.02 / fmax;
+        let n = (unit.period() / step).ceil() as usize;
+        let mut samples: Vec<(f64, f64)> = (0..n)
+            .map(|i| {
+                let t = i as f64 * step;
+                (t, unit.eval(t)[0].abs())
+            })
+            .collect();
+        samples.sort_by(|a, b| b.1.total_cmp(&a.1));
+        samples
+            .iter()
+            .take(8)
+            .map(|&(t0, _)| {
+                let mut t = t0;
+                for _ in 0..20 {
+                    let d = unit.eval(t);
+                    if d[2] == 0.0 {
+                        break;
+                    }
+                    let dt = -d[1] / d[2];
+                    if !dt.is_finite() || dt.abs() > step {
+                        break;
+                    }
+                    t += dt;
+                    if dt.abs() < 1e-13 {
+                        break;
+                    }
+                }
+                unit.eval(t)[0].abs().max(unit.eval(t0)[0].abs())
+            })
+            .fold(0.0, f64::max)
+    }
+
+    /// `[x, x', x'']` at `t` [s].
+    pub fn eval(&self, t: f64) -> [f64; 3] {
+        let mut out = [0.0; 3];
+        for k in 1..=self.harmonics {
+            let w = 2.0 * PI * self.frequency(k);
+            let (s, c) = (w * t + self.phase(k)).sin_cos();
+            out[0] += c;
+            out[1] -= w * s;
+            out[2] -= w * w * c;
+        }
+        out.map(|q| q * self.amplitude)
+    }
+}
+
+impl Component {
+    /// `[y, y', y'']` at `t` [s].
+    pub fn eval(&self, t: f64) -> [f64; 3] {
+        match self {
+            Component::Sine {
+                period,
+                amplitude,
+                phase,
+            } => {
+                let w = 2.0 * PI / period;
+                let (s, c) = (w * t + phase).sin_cos();
+                [amplitude * s, amplitude * w * c, -amplitude * w * w * s]
+            }
+            Component::Multisine(m) => m.eval(t),
+        }
+    }
+
+    fn check(&self) -> Result<(), String> {
+        let bad = |v: f64| !v.is_finite();
+        match self {
+            Component::Sine {
+                period,
+                amplitude,
+                phase,
+            } => {
+                if bad(*period) || *period <= 0.0 {
+                    return Err(format!(
+                        "a sine period must be positive, got {} s",
+                        Num(*period)
+                    ));
+                }
+                if bad(*amplitude) || bad(*phase) {
+                    return Err("a sine amplitude and phase must be finite".into());
+                }
+            }
+            Component::Multisine(m) => {
+                if m.harmonics == 0 || m.harmonics > 100_000 {
+                    return Err(format!(
+                        "a multisine needs 1 to 100000 harmonics, got {}",
+                        m.harmonics
+                    ));
+                }
+                if bad(m.f0) || bad(m.df) || m.f0 <= 0.0 || m.df <= 0.0 || bad(m.amplitude) {
+                    return Err(
+                        "a multisine needs positive f0 and df and a finite amplitude".into(),
+                    );
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+/// A fairlead surge motion: a sum of components with a smooth ramp-in.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Signal {
+    /// The parts summed.
+    pub components: Vec<Component>,
+    /// Ramp-in duration [s] (0: none; the signal then starts abruptly at `t = 0`).
+    pub ramp: f64,
+}
+
+/// The C2 ramp window `[w, w', w'']` at `t` [s] for ramp duration `ramp` [s].
+pub fn ramp_window(t: f64, ramp: f64) -> [f64; 3] {
+    if ramp <= 0.0 || t >= ramp {
+        return [1.0, 0.0, 0.0];
+    }
+    if t <= 0.0 {
+        return [0.0, 0.0, 0.0];
+    }
+    let s = t / ramp;
+    let s2 = s * s;
+    let w = s2 * s * (10.0 - 15.0 * s + 6.0 * s2);
+    let dw = 30.0 * s2 * (1.0 - s) * (1.0 - s) / ramp;
+    let ddw = 60.0 * s * (1.0 - s) * (1.0 - 2.0 * s) / (ramp * ramp);
+    [w, dw, ddw]
+}
+
+impl Signal {
+    /// method.md's identification signal: slow drift `A_sd sin(2 pi t / T_sd)` plus the
+    /// Schroeder multisine `multisine` (when given), ramped in over `ramp` s.
+    pub fn identification(
+        drift_period: f64,
+        drift_amplitude: f64,
+        multisine: Option<Multisine>,
+        ramp: f64,
+    ) -> Signal {
+        let mut components = vec![Component::Sine {
+            period: drift_period,
+            amplitude: drift_amplitude,
+            phase: 0.0,
+        }];
+        components.extend(multisine.map(Component::Multisine));
+        Signal { components, ramp }
+    }
+
+    /// Check every parameter; the message says what is wrong.
+    pub fn validate(&self) -> Result<(), String> {
+        if !self.ramp.is_finite() || self.ramp < 0.0 {
+            return Err(format!(
+                "the ramp must be a non-negative duration, got {} s",
+                Num(self.ramp)
+            ));
+        }
+        if self.components.is_empty() {
+            return Err("a signal needs at least one component".into());
+        }
+        self.components.iter().try_for_each(Component::check)
+    }
+
+    /// The unramped sum `[y, y', y'']` at `t` [s].
+    pub fn raw(&self, t: f64) -> [f64; 3] {
+        let mut y = [0.0; 3];
+        for c in &self.components {
+            let d = c.eval(t);
+            for q in 0..3 {
+                y[q] += d[q];
+            }
+        }
+        y
+    }
+
+    /// Fairlead kinematics at `t` [s]: offset [m], velocity [m/s], acceleration [m/s2].
+    pub fn eval(&self, t: f64) -> Surge {
+        let [w, dw, ddw] = ramp_window(t, self.ramp);
+        if w == 0.0 && dw == 0.0 && ddw == 0.0 {
+            return Surge::default();
+        }
+        let [y, dy, ddy] = self.raw(t);
+        Surge {
+            x: w * y,
+            v: dw * y + w * dy,
+            a: ddw * y + 2.0 * dw * dy + w * ddy,
+        }
+    }
+
+    /// The longest period among the multisines (their repetition period) [s], or `None` when
+    /// there is no multisine.
+    pub fn multisine_period(&self) -> Option<f64> {
+        self.components
+            .iter()
+            .filter_map(|c| match c {
+                Component::Multisine(m) => Some(m.period()),
+                _ => None,
+            })
+            .reduce(f64::max)
+    }
+
+    /// One-line human description, e.g. `sine 100 s / 20 m + multisine 161 x 0.1769 m`.
+    pub fn describe(&self) -> String {
+        let parts: Vec<String> = self
+            .components
+            .iter()
+            .map(|c| match c {
+                Component::Sine {
+                    period, amplitude, ..
+                } => format!("sine {period} s / {amplitude} m"),
+                Component::Multisine(m) => format!(
+                    "multisine {} x {:.4} m ({}-{} Hz, RMS {:.3} m)",
+                    m.harmonics,
+                    m.amplitude,
+                    m.f0,
+                    m.frequency(m.harmonics),
+                    m.rms()
+                ),
+            })
+            .collect();
+        format!("{}, ramp {} s", parts.join(" + "), self.ramp)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ramp_window_is_c2() {
+        let r = 40.0;
+        let h = 1e-4;
+        for &t in &[0.0, 1.0, 13.0, 20.0, 39.0, 40.0] {
+            let [w, dw, ddw] = ramp_window(t, r);
+            assert!((0.0..=1.0).contains(&w));
+            let fd = (ramp_window(t + h, r)[0] - ramp_window(t - h, r)[0]) / (2.0 * h);
+            assert!((fd - dw).abs() < 1e-6, "{t}");
+            let fdd = (ramp_window(t + h, r)[1] - ramp_window(t - h, r)[1]) / (2.0 * h);
+            assert!((fdd - ddw).abs() < 1e-6, "{t}");
+        }
+        assert_eq!(ramp_window(40.0, r), [1.0, 0.0, 0.0]);
+    }
+
+    #[test]
+    fn rms_scaling() {
+        let m = Multisine::with_rms(1.5);
+        assert!((m.rms() - 1.5).abs() < 1e-12);
+    }
+}

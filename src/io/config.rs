@@ -1,0 +1,504 @@
+//! The mooring-system configuration file (JSON).
+//!
+//! Frame: global, right-handed, `z` up, `z = 0` at the still-water surface, seabed at
+//! `z = -water_depth`. Positions in m, forces in N, masses in kg, times in s.
+//! A vessel surge offset `x` moves every fairlead by `x` along the global x axis.
+//!
+//! Every value is checked when the file is read; an error names the file and the field
+//! (as a JSON path such as `lines[1].length`) and says what is wrong.
+
+use crate::io::number::{Num, Vec3};
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+use std::fmt;
+use std::path::{Path, PathBuf};
+
+/// Largest accepted segment count per line (bounds memory and run time of a hostile file).
+pub const MAX_SEGMENTS: usize = 2000;
+/// Largest accepted strain of the straight anchor-fairlead chord relative to the
+/// unstretched length: a line that would need more is "too short to reach its anchor".
+pub const MAX_CHORD_STRAIN: f64 = 0.05;
+
+/// A whole mooring system.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SystemConfig {
+    /// Short name, e.g. `slack`.
+    pub name: String,
+    /// Free text: where the numbers come from.
+    #[serde(default)]
+    pub description: String,
+    pub environment: Environment,
+    pub seabed: Seabed,
+    /// Line types by name.
+    pub line_types: BTreeMap<String, LineType>,
+    pub lines: Vec<Line>,
+    /// Numerical settings of the lumped-mass model.
+    #[serde(default)]
+    pub simulation: Simulation,
+}
+
+/// Water and gravity.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Environment {
+    /// Water depth [m] (seabed at `z = -water_depth`).
+    pub water_depth: f64,
+    /// Water density [kg/m3].
+    pub water_density: f64,
+    /// Gravitational acceleration [m/s2].
+    pub gravity: f64,
+}
+
+/// Seabed contact: a vertical spring-damper per unit contact area, no friction
+/// (the same parametrisation as MoorDyn's `kBot`, `cBot`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Seabed {
+    /// Contact stiffness per unit area [N/m3]: pressure per metre of penetration.
+    pub stiffness: f64,
+    /// Contact damping per unit area [N s/m3]: pressure per m/s of penetration rate.
+    pub damping: f64,
+}
+
+/// Properties of one kind of line. Give exactly one of `axial_stiffness` (EA) and
+/// `youngs_modulus` (E, with EA = E pi d^2 / 4).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LineType {
+    /// Hydrodynamic diameter [m]: sets the drag area, and the cross-section of
+    /// `youngs_modulus`.
+    pub diameter: f64,
+    /// Volume-equivalent diameter [m] for buoyancy and added mass; `diameter` when absent.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub buoyancy_diameter: Option<f64>,
+    /// Mass per unit length in air [kg/m].
+    pub mass_per_length: f64,
+    /// Axial stiffness EA [N].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub axial_stiffness: Option<f64>,
+    /// Young's modulus E [N/m2].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub youngs_modulus: Option<f64>,
+    /// Normal drag coefficient [-] (on `diameter` x length).
+    pub cdn: f64,
+    /// Tangential drag coefficient [-] (on `pi diameter` x length, as in MoorDyn).
+    pub cdt: f64,
+    /// Normal added-mass coefficient [-] (on the displaced volume).
+    pub can: f64,
+    /// Tangential added-mass coefficient [-] (on the displaced volume).
+    pub cat: f64,
+    /// Internal axial damping [N s]: axial force per unit strain rate (MoorDyn's `BA`).
+    pub internal_damping: f64,
+}
+
+/// One line from its anchor to its fairlead.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Line {
+    /// Name used in outputs (e.g. `west`).
+    pub name: String,
+    /// Key into [`SystemConfig::line_types`].
+    pub line_type: String,
+    /// Anchor position [m], on the seabed.
+    pub anchor: [f64; 3],
+    /// Fairlead position at the mean (zero-offset) vessel position [m].
+    pub fairlead: [f64; 3],
+    /// Unstretched length [m].
+    pub length: f64,
+    /// Number of segments of the lumped-mass discretisation.
+    pub segments: usize,
+}
+
+/// Numerical settings of the lumped-mass model.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Simulation {
+    /// Integration time step [s]; `None` derives the stable step from the discretisation.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub dt: Option<f64>,
+}
+
+/// A configuration that cannot be used, with the file and the field at fault.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ConfigError {
+    /// The file it came from, when there is one.
+    pub file: Option<PathBuf>,
+    /// The JSON path of the field at fault (empty when the whole document is at fault).
+    pub field: String,
+    /// What is wrong.
+    pub message: String,
+}
+
+impl fmt::Display for ConfigError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let origin = match &self.file {
+            Some(p) => p.display().to_string(),
+            None => "system config".to_string(),
+        };
+        if self.field.is_empty() {
+            write!(f, "{origin}: {}", self.message)
+        } else {
+            write!(f, "{origin}: field `{}`: {}", self.field, self.message)
+        }
+    }
+}
+
+impl std::error::Error for ConfigError {}
+
+impl LineType {
+    /// Axial stiffness EA [N].
+    pub fn ea(&self) -> f64 {
+        match (self.axial_stiffness, self.youngs_modulus) {
+            (Some(ea), _) => ea,
+            (None, Some(e)) => e * self.area(),
+            (None, None) => f64::NAN, // refused by validation
+        }
+    }
+
+    /// Cross-section area pi d^2 / 4 [m2].
+    pub fn area(&self) -> f64 {
+        std::f64::consts::PI * self.diameter * self.diameter / 4.0
+    }
+
+    /// Displaced volume per unit length [m2]: pi d_b^2 / 4 with the buoyancy diameter.
+    pub fn displaced_area(&self) -> f64 {
+        let d = self.buoyancy_diameter.unwrap_or(self.diameter);
+        std::f64::consts::PI * d * d / 4.0
+    }
+
+    /// Weight in water per unit length [N/m] (positive: the line sinks).
+    pub fn weight_in_water(&self, env: &Environment) -> f64 {
+        (self.mass_per_length - env.water_density * self.displaced_area()) * env.gravity
+    }
+}
+
+impl SystemConfig {
+    /// Read and validate a configuration file.
+    pub fn from_file(path: impl AsRef<Path>) -> Result<SystemConfig, ConfigError> {
+        let path = path.as_ref();
+        let text = crate::io::textfile::read(path).map_err(|e| ConfigError {
+            file: Some(path.to_path_buf()),
+            field: String::new(),
+            message: format!("cannot read the file: {e}"),
+        })?;
+        Self::from_json_str(&text, Some(path))
+    }
+
+    /// Parse and validate a configuration from JSON text; `file` names its origin in errors.
+    pub fn from_json_str(text: &str, file: Option<&Path>) -> Result<SystemConfig, ConfigError> {
+        let de = &mut serde_json::Deserializer::from_str(text);
+        let cfg: SystemConfig = serde_path_to_error::deserialize(&mut *de).map_err(|e| {
+            let field = e.path().to_string();
+            ConfigError {
+                file: file.map(Path::to_path_buf),
+                field: if field == "." { String::new() } else { field },
+                message: e.into_inner().to_string(),
+            }
+        })?;
+        // Nothing but whitespace may follow the configuration (a second document, or the
+        // rest of a file that was overwritten in place, is refused rather than ignored).
+        de.end().map_err(|e| ConfigError {
+            file: file.map(Path::to_path_buf),
+            field: String::new(),
+            message: e.to_string(),
+        })?;
+        cfg.validate().map_err(|mut e| {
+            e.file = file.map(Path::to_path_buf);
+            e
+        })?;
+        Ok(cfg)
+    }
+
+    /// Parse and validate a configuration from an already parsed JSON value.
+    pub fn from_json_value(
+        value: serde_json::Value,
+        file: Option<&Path>,
+    ) -> Result<SystemConfig, ConfigError> {
+        let cfg: SystemConfig =
+            serde_path_to_error::deserialize(value).map_err(|e| ConfigError {
+                file: file.map(Path::to_path_buf),
+                field: e.path().to_string(),
+                message: e.into_inner().to_string(),
+            })?;
+        cfg.validate().map_err(|mut e| {
+            e.file = file.map(Path::to_path_buf);
+            e
+        })?;
+        Ok(cfg)
+    }
+
+    /// The line type of line `i` (valid after validation).
+    pub fn line_type(&self, i: usize) -> &LineType {
+        &self.line_types[&self.lines[i].line_type]
+    }
+
+    /// A copy with every line discretised into `segments` segments.
+    pub fn with_segments(&self, segments: usize) -> SystemConfig {
+        let mut c = self.clone();
+        for l in &mut c.lines {
+            l.segments = segments;
+        }
+        c
+    }
+
+    /// Check every value; the returned error has no file set.
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        let err = |field: String, message: String| ConfigError {
+            file: None,
+            field,
+            message,
+        };
+        let positive = |field: &str, v: f64, max: f64| -> Result<(), ConfigError> {
+            if !v.is_finite() || v <= 0.0 || v > max {
+                Err(err(
+                    field.to_string(),
+                    format!("must be positive and at most {max:e}, got {}", Num(v)),
+                ))
+            } else {
+                Ok(())
+            }
+        };
+        let non_negative = |field: &str, v: f64, max: f64| -> Result<(), ConfigError> {
+            if !v.is_finite() || v < 0.0 || v > max {
+                Err(err(
+                    field.to_string(),
+                    format!("must be between 0 and {max:e}, got {}", Num(v)),
+                ))
+            } else {
+                Ok(())
+            }
+        };
+
+        if self.name.trim().is_empty() {
+            return Err(err("name".into(), "must not be empty".into()));
+        }
+        let env = &self.environment;
+        positive("environment.water_depth", env.water_depth, 1.2e4)?;
+        positive("environment.water_density", env.water_density, 2.0e4)?;
+        positive("environment.gravity", env.gravity, 100.0)?;
+        non_negative("seabed.stiffness", self.seabed.stiffness, 1e12)?;
+        non_negative("seabed.damping", self.seabed.damping, 1e12)?;
+        if let Some(dt) = self.simulation.dt {
+            positive("simulation.dt", dt, 10.0)?;
+        }
+
+        if self.line_types.is_empty() {
+            return Err(err(
+                "line_types".into(),
+                "at least one line type is needed".into(),
+            ));
+        }
+        for (name, lt) in &self.line_types {
+            let f = |s: &str| format!("line_types.{name}.{s}");
+            positive(&f("diameter"), lt.diameter, 100.0)?;
+            if let Some(db) = lt.buoyancy_diameter {
+                positive(&f("buoyancy_diameter"), db, 100.0)?;
+            }
+            positive(&f("mass_per_length"), lt.mass_per_length, 1e6)?;
+            match (lt.axial_stiffness, lt.youngs_modulus) {
+                (Some(ea), None) => positive(&f("axial_stiffness"), ea, 1e14)?,
+                (None, Some(e)) => positive(&f("youngs_modulus"), e, 1e15)?,
+                (Some(_), Some(_)) => {
+                    return Err(err(
+                        f("axial_stiffness"),
+                        "give either axial_stiffness (EA) or youngs_modulus (E), not both".into(),
+                    ))
+                }
+                (None, None) => {
+                    return Err(err(
+                        f("axial_stiffness"),
+                        "missing: give axial_stiffness (EA, N) or youngs_modulus (E, N/m2)".into(),
+                    ))
+                }
+            }
+            non_negative(&f("cdn"), lt.cdn, 100.0)?;
+            non_negative(&f("cdt"), lt.cdt, 100.0)?;
+            non_negative(&f("can"), lt.can, 100.0)?;
+            non_negative(&f("cat"), lt.cat, 100.0)?;
+            non_negative(&f("internal_damping"), lt.internal_damping, 1e14)?;
+            let w = lt.weight_in_water(env);
+            if w <= 0.0 {
+                return Err(err(
+                    f("mass_per_length"),
+                    format!(
+                        "the line must sink: weight in water is {w:.3} N/m (mass {} kg/m, \
+                         displaced {:.3} kg/m)",
+                        lt.mass_per_length,
+                        env.water_density * lt.displaced_area()
+                    ),
+                ));
+            }
+        }
+
+        if self.lines.is_empty() {
+            return Err(err("lines".into(), "at least one line is needed".into()));
+        }
+        let depth = env.water_depth;
+        for (i, l) in self.lines.iter().enumerate() {
+            let f = |s: &str| format!("lines[{i}].{s}");
+            if l.name.trim().is_empty() {
+                return Err(err(f("name"), "must not be empty".into()));
+            }
+            if !self.line_types.contains_key(&l.line_type) {
+                let known: Vec<&str> = self.line_types.keys().map(String::as_str).collect();
+                return Err(err(
+                    f("line_type"),
+                    format!(
+                        "unknown line type `{}` (known: {})",
+                        l.line_type,
+                        known.join(", ")
+                    ),
+                ));
+            }
+            for (k, p) in [("anchor", &l.anchor), ("fairlead", &l.fairlead)] {
+                if p.iter().any(|c| !c.is_finite() || c.abs() > 1e6) {
+                    return Err(err(
+                        f(k),
+                        format!(
+                            "coordinates must be finite and within 1e6 m, got {}",
+                            Vec3(*p)
+                        ),
+                    ));
+                }
+            }
+            positive(&f("length"), l.length, 1e5)?;
+            if l.segments == 0 || l.segments > MAX_SEGMENTS {
+                return Err(err(
+                    f("segments"),
+                    format!("must be between 1 and {MAX_SEGMENTS}, got {}", l.segments),
+                ));
+            }
+            let tol = 1e-6 * depth.max(1.0);
+            if (l.anchor[2] + depth).abs() > tol {
+                let where_ = if l.anchor[2] > -depth {
+                    "above"
+                } else {
+                    "below"
+                };
+                return Err(err(
+                    f("anchor"),
+                    format!(
+                        "the anchor must lie on the seabed (z = {:.3} m); it is {where_} it, at z = {}",
+                        -depth, l.anchor[2]
+                    ),
+                ));
+            }
+            if l.fairlead[2] > 0.0 || l.fairlead[2] <= -depth {
+                return Err(err(
+                    f("fairlead"),
+                    format!(
+                        "the fairlead must be in the water column (-{depth} < z <= 0), got z = {}",
+                        l.fairlead[2]
+                    ),
+                ));
+            }
+            let d = [
+                l.fairlead[0] - l.anchor[0],
+                l.fairlead[1] - l.anchor[1],
+                l.fairlead[2] - l.anchor[2],
+            ];
+            let chord = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+            if chord > l.length * (1.0 + MAX_CHORD_STRAIN) {
+                return Err(err(
+                    f("length"),
+                    format!(
+                        "the line is too short to reach its anchor: unstretched length {} m, \
+                         anchor-fairlead distance {chord:.3} m (more than {:.0}% strain)",
+                        l.length,
+                        100.0 * MAX_CHORD_STRAIN
+                    ),
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn example(name: &str) -> String {
+        std::fs::read_to_string(format!(
+            "{}/examples/{name}.json",
+            env!("CARGO_MANIFEST_DIR")
+        ))
+        .unwrap()
+    }
+
+    #[test]
+    fn examples_load() {
+        for n in ["slack", "moderate", "taut"] {
+            let c = SystemConfig::from_json_str(&example(n), None).unwrap();
+            assert_eq!(c.lines.len(), 2);
+            let ea = c.line_type(0).ea();
+            assert!((ea - 4.0e10 * std::f64::consts::PI * 0.103f64.powi(2) / 4.0).abs() < 1.0);
+        }
+    }
+
+    fn mutate(f: impl FnOnce(&mut serde_json::Value)) -> ConfigError {
+        let mut v: serde_json::Value = serde_json::from_str(&example("slack")).unwrap();
+        f(&mut v);
+        SystemConfig::from_json_str(&v.to_string(), Some(Path::new("bad.json"))).unwrap_err()
+    }
+
+    #[test]
+    fn wrong_type_names_field_and_file() {
+        let e = mutate(|v| v["lines"][1]["length"] = "long".into());
+        assert_eq!(e.field, "lines[1].length");
+        let s = e.to_string();
+        assert!(
+            s.contains("bad.json") && s.contains("lines[1].length"),
+            "{s}"
+        );
+    }
+
+    #[test]
+    fn missing_field_is_named() {
+        let e = mutate(|v| {
+            v["environment"].as_object_mut().unwrap().remove("gravity");
+        });
+        assert!(e.message.contains("gravity"), "{e}");
+    }
+
+    #[test]
+    fn negative_length_refused() {
+        let e = mutate(|v| v["lines"][0]["length"] = (-5.0).into());
+        assert_eq!(e.field, "lines[0].length");
+    }
+
+    #[test]
+    fn too_short_refused() {
+        let e = mutate(|v| v["lines"][0]["length"] = 900.0.into());
+        assert_eq!(e.field, "lines[0].length");
+        assert!(e.message.contains("too short"), "{e}");
+    }
+
+    #[test]
+    fn anchor_above_seabed_refused() {
+        let e = mutate(|v| v["lines"][1]["anchor"][2] = (-350.0).into());
+        assert_eq!(e.field, "lines[1].anchor");
+        assert!(e.message.contains("above"), "{e}");
+    }
+
+    #[test]
+    fn unknown_line_type_and_field_refused() {
+        let e = mutate(|v| v["lines"][0]["line_type"] = "rope".into());
+        assert_eq!(e.field, "lines[0].line_type");
+        let e = mutate(|v| v["seabed"]["friction"] = 0.5.into());
+        assert!(e.message.contains("friction"), "{e}");
+    }
+
+    #[test]
+    fn absurd_segments_refused() {
+        let e = mutate(|v| v["lines"][0]["segments"] = 1_000_000_000u64.into());
+        assert_eq!(e.field, "lines[0].segments");
+    }
+
+    #[test]
+    fn huge_values_refused() {
+        let e = mutate(|v| v["environment"]["water_density"] = 1e300.into());
+        assert_eq!(e.field, "environment.water_density");
+    }
+}

@@ -1,0 +1,526 @@
+//! The lumped-mass (MoorDyn-like) dynamic model of a whole mooring system.
+//!
+//! Every line is discretised as in [`crate::physics::line`] (module docs there: masses, added mass,
+//! drag, axial elasticity without compression, internal damping); the seabed is
+//! [`crate::physics::seabed`]. Units SI; global frame of [`crate::io::config`]. The fairlead of every line
+//! is driven by the vessel surge `x(t)` [m]: position = mean fairlead + `(x, 0, 0)`, velocity
+//! `(v, 0, 0)`.
+//!
+//! # Fairlead force and reaction
+//! The force of a line on the fairlead is the tension (elastic plus internal damping) of its
+//! last segment acting on the fairlead node; the fairlead node's own mass, weight and drag are
+//! not included (the vessel simulator owns the fairlead's inertia). The reaction is
+//! `R = -(sum over lines of the x-force on the fairlead)` [N] (method.md's sign: positive
+//! restoring).
+//!
+//! # Time integration
+//! Symplectic (semi-implicit) Euler, one force evaluation per step:
+//! `v[n+1] = v[n] + dt a(x[n], v[n])`, `x[n+1] = x[n] + dt v[n+1]`. Among one-evaluation
+//! explicit schemes it is the natural one for a stiff spring-mass chain: it is symplectic
+//! (no secular energy drift of the undamped system, verified by the tests), its stability
+//! limit for an oscillator is `dt < 2/w` (the same as leapfrog, twice forward Euler's zero;
+//! forward Euler is unconditionally unstable for undamped oscillators), and read as leapfrog
+//! with staggered velocities it is second order in positions. RK2 needs two evaluations per
+//! step for the same stability limit.
+//!
+//! # Stable time step
+//! [`LumpedMass::stable_time_step`] is `dt = 0.8 * min over lines of dt_crit`, with
+//! `dt_crit = 4 / (g + sqrt(g^2 + 4 w^2))` the exact stability limit of symplectic Euler
+//! for a damped oscillator (`w^2 dt^2 + 2 g dt < 4`), and, for the lightest free node
+//! (`m* = mu l0 + rho min(Can, Cat) A_b l0`),
+//! `w^2 = 4 EA/(l0 m*) + k_b d l0 / m*` (highest axial chain mode plus seabed contact spring)
+//! and `g = 4 BA/(l0 m*) + c_b d l0 / m*` (internal damping of that mode plus seabed
+//! damper; without stiffness this is `dt < 2 m / c`). See
+//! [`crate::physics::line::LineParams::critical_time_step`]. The factor 0.8 covers what the bound
+//! leaves out (transverse geometric stiffness `T/l`, drag, the mean-tangent mass matrix).
+//! `cfg.simulation.dt` overrides it.
+//!
+//! # Initial state
+//! [`ForceModel::initialize`] puts each line on its catenary at the start offset and then
+//! solves the discrete static equilibrium (see [`crate::physics::line::LumpedLine::place_at_rest`]), so a
+//! fairlead held still sees a constant force from `t = 0` on. An offset at which the lines
+//! cannot reach (the static shape would strain a segment beyond [`MAX_STRAIN`]) is refused
+//! with [`ModelError::OutOfRange`].
+//!
+//! # Divergence
+//! A non-finite state, a node faster than 1e3 m/s or a segment strain above 50% ends the
+//! run with [`ModelError::Diverged`]; the lines are put back as they were at the start of the
+//! failed [`ForceModel::advance`] (so a saved state is always finite), and the model refuses
+//! [`ForceModel::reaction`] and [`ForceModel::advance`] until it is initialised or restored
+//! again. A communication step needing more than [`MAX_SUBSTEPS`] sub-steps is refused.
+
+use crate::io::config::SystemConfig;
+use crate::io::number::Num;
+use crate::model::{ForceModel, ModelError, Reaction, Surge};
+use crate::physics::line::{norm, sub, LineParams, LumpedLine, V3};
+
+/// Safety factor on the critical time step.
+pub const TIME_STEP_SAFETY: f64 = 0.8;
+/// A node faster than this [m/s] means the integration blew up.
+pub const MAX_NODE_SPEED: f64 = 1e3;
+/// A segment strain above this [-] means the integration blew up.
+pub const MAX_STRAIN: f64 = 0.5;
+/// The most sub-steps one [`LumpedMass::advance_with`] call takes: a longer step is refused
+/// before any work (about 1 to 10 s of CPU time, depending on the segment count), so that a
+/// host's single communication step cannot hang it for hours.
+pub const MAX_SUBSTEPS: f64 = 2e6;
+/// First number of a saved state (format tag).
+const STATE_TAG: f64 = 7_150_001.0;
+
+/// Energies of the whole system [J] (see [`LumpedLine::energy`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Energy {
+    /// Kinetic energy of the free nodes, including added mass [J].
+    pub kinetic: f64,
+    /// Potential energy of the net weight relative to `z = 0` [J].
+    pub gravitational: f64,
+    /// Elastic energy of the segments [J].
+    pub elastic: f64,
+    /// Elastic energy of the seabed contact springs [J].
+    pub seabed: f64,
+}
+
+impl Energy {
+    /// The sum of the four [J].
+    pub fn total(&self) -> f64 {
+        self.kinetic + self.gravitational + self.elastic + self.seabed
+    }
+}
+
+/// The lumped-mass model of all lines of a system.
+#[derive(Clone, Debug)]
+pub struct LumpedMass {
+    lines: Vec<LumpedLine>,
+    dt_max: f64,
+    t: f64,
+    diverged: Option<(f64, String)>,
+    /// The node positions and velocities at the start of the current
+    /// [`LumpedMass::advance_with`] call, line after line (reused buffer).
+    checkpoint: Vec<V3>,
+}
+
+impl LumpedMass {
+    /// The model at rest in static equilibrium with the fairlead at `x = 0`.
+    pub fn new(cfg: &SystemConfig) -> Result<LumpedMass, ModelError> {
+        cfg.validate()
+            .map_err(|e| ModelError::InvalidInput(e.to_string()))?;
+        let lines = (0..cfg.lines.len())
+            .map(|i| LumpedLine::new(cfg, i))
+            .collect();
+        let mut m = LumpedMass {
+            lines,
+            dt_max: cfg
+                .simulation
+                .dt
+                .unwrap_or_else(|| Self::stable_time_step(cfg)),
+            t: 0.0,
+            diverged: None,
+            checkpoint: Vec::new(),
+        };
+        m.initialize(Surge::default())?;
+        Ok(m)
+    }
+
+    /// The derived stable time step [s] of a configuration, including the safety factor
+    /// [`TIME_STEP_SAFETY`] (formula in the module docs); ignores `cfg.simulation.dt`.
+    pub fn stable_time_step(cfg: &SystemConfig) -> f64 {
+        (0..cfg.lines.len())
+            .map(|i| LineParams::new(cfg, i).critical_time_step())
+            .fold(f64::INFINITY, f64::min)
+            * TIME_STEP_SAFETY
+    }
+
+    /// The largest step in use [s]: `cfg.simulation.dt` when given, else the derived one.
+    pub fn time_step(&self) -> f64 {
+        self.dt_max
+    }
+
+    /// Model time since the last [`ForceModel::initialize`] [s].
+    pub fn time(&self) -> f64 {
+        self.t
+    }
+
+    /// The lines (state included), in configuration order.
+    pub fn lines(&self) -> &[LumpedLine] {
+        &self.lines
+    }
+
+    /// Force of each line on the fairlead [N], global frame, in the current state.
+    pub fn fairlead_forces(&self) -> Vec<[f64; 3]> {
+        self.lines.iter().map(LumpedLine::fairlead_force).collect()
+    }
+
+    /// Force of each line on the fairlead [N], global frame, with the fairlead at `now`
+    /// (other nodes as in the state), as used by [`ForceModel::reaction`].
+    pub fn fairlead_forces_at(&self, now: Surge) -> Vec<[f64; 3]> {
+        self.lines
+            .iter()
+            .map(|l| l.fairlead_force_at(now.x, now.v))
+            .collect()
+    }
+
+    /// Fairlead tension magnitude of each line [N], in the current state.
+    pub fn tensions(&self) -> Vec<f64> {
+        self.fairlead_forces().iter().map(|f| norm(*f)).collect()
+    }
+
+    /// Fairlead tension magnitude of each line [N] with the fairlead at `now`.
+    pub fn tensions_at(&self, now: Surge) -> Vec<f64> {
+        self.fairlead_forces_at(now)
+            .iter()
+            .map(|f| norm(*f))
+            .collect()
+    }
+
+    /// The lines' names, in configuration order.
+    pub fn line_names(&self) -> Vec<String> {
+        self.lines.iter().map(|l| l.name.clone()).collect()
+    }
+
+    /// Energies of the system [J] in the current state (see [`LumpedLine::energy`]).
+    pub fn energy(&self) -> Energy {
+        let mut e = Energy::default();
+        for l in &self.lines {
+            let (k, g, el, b) = l.energy(self.dt_max);
+            e.kinetic += k;
+            e.gravitational += g;
+            e.elastic += el;
+            e.seabed += b;
+        }
+        e
+    }
+
+    fn check_usable(&self) -> Result<(), ModelError> {
+        match &self.diverged {
+            Some((t, reason)) => Err(ModelError::Diverged {
+                t: *t,
+                reason: format!("{reason} (the model must be initialised again)"),
+            }),
+            None => Ok(()),
+        }
+    }
+
+    /// Each line at rest at `start`; refuses an offset the lines cannot reach.
+    fn place_lines(&mut self, start: Surge) -> Result<(), ModelError> {
+        for l in &mut self.lines {
+            // Quick refusal of an offset no stretch the model accepts can reach.
+            let d = norm(sub(l.fairlead_at(start.x), l.anchor));
+            let reach = l.params.l0 * l.params.segments as f64 * (1.0 + MAX_STRAIN);
+            if d.is_nan() || d > reach {
+                return Err(ModelError::OutOfRange(format!(
+                    "line `{}`: at offset {:.4e} m the fairlead is {d:.4e} m from the anchor, \
+                     beyond the {reach:.4e} m the line reaches at the strain limit {MAX_STRAIN}",
+                    l.name, start.x
+                )));
+            }
+            l.place_at_rest(start.x, start.v)?;
+            let strain = l.max_strain();
+            if strain.is_nan() || strain > MAX_STRAIN {
+                return Err(ModelError::OutOfRange(format!(
+                    "line `{}`: at offset {:.4e} m the static shape has a segment strain of \
+                     {strain:.4} (limit {MAX_STRAIN})",
+                    l.name, start.x
+                )));
+            }
+        }
+        Ok(())
+    }
+
+    fn save_checkpoint(&mut self) {
+        self.checkpoint.clear();
+        for l in &self.lines {
+            self.checkpoint.extend_from_slice(&l.pos);
+            self.checkpoint.extend_from_slice(&l.vel);
+        }
+    }
+
+    fn restore_checkpoint(&mut self) {
+        let mut k = 0;
+        for l in &mut self.lines {
+            let n = l.pos.len();
+            l.pos.copy_from_slice(&self.checkpoint[k..k + n]);
+            l.vel.copy_from_slice(&self.checkpoint[k + n..k + 2 * n]);
+            k += 2 * n;
+        }
+    }
+
+    /// Advance by `h` [s] with the fairlead following `path(s)` for `s` in `[0, h]` (`s` the
+    /// time since the start of this call): `n = ceil(h / dt_max)` sub-steps of
+    /// `dt = h / n`, the fairlead at `path(k dt)` during sub-step `k`.
+    ///
+    /// A step needing more than [`MAX_SUBSTEPS`] sub-steps is refused before any work. On an
+    /// error the lines are put back as they were at the start of the call (time included),
+    /// so the state stays finite and can be saved; after a divergence the model still
+    /// refuses to go on until it is initialised or restored.
+    pub fn advance_with(&mut self, h: f64, path: &dyn Fn(f64) -> Surge) -> Result<(), ModelError> {
+        self.check_usable()?;
+        if !(h.is_finite() && h > 0.0) {
+            return Err(ModelError::InvalidInput(format!(
+                "the step must be positive and finite, got {} s",
+                Num(h)
+            )));
+        }
+        let ratio = (h / self.dt_max).ceil();
+        if ratio > MAX_SUBSTEPS {
+            return Err(ModelError::InvalidInput(format!(
+                "the step {h:.4e} s needs {ratio:.4e} sub-steps of {:.4e} s, more than the \
+                 {MAX_SUBSTEPS:e} one step may take; use shorter communication steps",
+                self.dt_max
+            )));
+        }
+        let n = (ratio as usize).max(1);
+        let dt = h / n as f64;
+        let start = path(0.0);
+        if !start.is_finite() {
+            return Err(ModelError::InvalidInput(format!(
+                "non-finite fairlead kinematics {start:?} at t = {} s",
+                self.t
+            )));
+        }
+        self.save_checkpoint();
+        for l in &mut self.lines {
+            l.set_fairlead(start.x, start.v);
+        }
+        for k in 0..n {
+            let s = if k + 1 == n { h } else { (k + 1) as f64 * dt };
+            let next = path(s);
+            if !next.is_finite() {
+                self.restore_checkpoint();
+                return Err(ModelError::InvalidInput(format!(
+                    "non-finite fairlead kinematics {next:?} at t = {} s",
+                    self.t + s
+                )));
+            }
+            for l in &mut self.lines {
+                let Some(health) = l.step_within(
+                    dt,
+                    next.x,
+                    next.v,
+                    MAX_STRAIN,
+                    MAX_NODE_SPEED * MAX_NODE_SPEED,
+                ) else {
+                    continue;
+                };
+                let bad = if health.max_strain.is_nan() || health.max_strain > MAX_STRAIN {
+                    Some(format!(
+                        "line `{}`: segment strain {:.4} (limit {MAX_STRAIN}); \
+                         time step {dt:.3e} s (derived stable step {:.3e} s)",
+                        l.name,
+                        health.max_strain,
+                        l.params.critical_time_step() * TIME_STEP_SAFETY
+                    ))
+                } else if health.max_speed.is_nan() || health.max_speed > MAX_NODE_SPEED {
+                    Some(format!(
+                        "line `{}`: node speed {:.4e} m/s (limit {MAX_NODE_SPEED} m/s); \
+                         time step {dt:.3e} s (derived stable step {:.3e} s)",
+                        l.name,
+                        health.max_speed,
+                        l.params.critical_time_step() * TIME_STEP_SAFETY
+                    ))
+                } else {
+                    None
+                };
+                if let Some(reason) = bad {
+                    let t = self.t + s;
+                    self.restore_checkpoint();
+                    self.diverged = Some((t, reason.clone()));
+                    return Err(ModelError::Diverged { t, reason });
+                }
+            }
+        }
+        self.t += h;
+        Ok(())
+    }
+}
+
+impl ForceModel for LumpedMass {
+    /// At rest in discrete static equilibrium on the catenary at `start.x`; time 0.
+    fn initialize(&mut self, start: Surge) -> Result<(), ModelError> {
+        if !start.is_finite() {
+            return Err(ModelError::InvalidInput(format!(
+                "non-finite initial kinematics {start:?}"
+            )));
+        }
+        let placed = self.place_lines(start);
+        match &placed {
+            Ok(()) => self.diverged = None,
+            Err(e) => self.diverged = Some((0.0, format!("initialisation failed: {e}"))),
+        }
+        self.t = 0.0;
+        placed
+    }
+
+    /// `R` with the fairlead node at `now`, the other nodes as in the state.
+    fn reaction(&self, now: Surge) -> Result<Reaction, ModelError> {
+        self.check_usable()?;
+        if !now.is_finite() {
+            return Err(ModelError::InvalidInput(format!(
+                "non-finite fairlead kinematics {now:?}"
+            )));
+        }
+        let r = -self
+            .lines
+            .iter()
+            .map(|l| l.fairlead_force_at(now.x, now.v)[0])
+            .sum::<f64>();
+        if !r.is_finite() {
+            return Err(ModelError::Diverged {
+                t: self.t,
+                reason: format!("non-finite reaction {r}"),
+            });
+        }
+        Ok(Reaction(r))
+    }
+
+    fn advance(&mut self, start: Surge, h: f64) -> Result<(), ModelError> {
+        self.advance_with(h, &|s| start.extrapolate(s))
+    }
+
+    /// `[tag, t, number of lines, segments of each line..., then per line the positions
+    /// (x, y, z of nodes 0..=N) and the velocities (same layout)]`.
+    fn save_state(&self) -> Vec<f64> {
+        let mut s = vec![STATE_TAG, self.t, self.lines.len() as f64];
+        s.extend(self.lines.iter().map(|l| l.params.segments as f64));
+        for l in &self.lines {
+            s.extend(l.pos.iter().flatten());
+            s.extend(l.vel.iter().flatten());
+        }
+        s
+    }
+
+    fn restore_state(&mut self, state: &[f64]) -> Result<(), ModelError> {
+        let nl = self.lines.len();
+        let header = 3 + nl;
+        let expected = header
+            + self
+                .lines
+                .iter()
+                .map(|l| 6 * (l.params.segments + 1))
+                .sum::<usize>();
+        if state.len() != expected {
+            return Err(ModelError::InvalidInput(format!(
+                "a lumped-mass state of this system has {expected} numbers, got {}",
+                state.len()
+            )));
+        }
+        if state[0] != STATE_TAG
+            || state[2] != nl as f64
+            || self
+                .lines
+                .iter()
+                .enumerate()
+                .any(|(i, l)| state[3 + i] != l.params.segments as f64)
+        {
+            return Err(ModelError::InvalidInput(
+                "the state was not saved by a lumped-mass model of this system \
+                 (format tag, line count or segment counts differ)"
+                    .into(),
+            ));
+        }
+        if let Some(k) = state.iter().position(|v| !v.is_finite()) {
+            return Err(ModelError::InvalidInput(format!(
+                "the state has a non-finite value at index {k}"
+            )));
+        }
+        let mut k = header;
+        for l in &mut self.lines {
+            for p in l.pos.iter_mut() {
+                p.copy_from_slice(&state[k..k + 3]);
+                k += 3;
+            }
+            for v in l.vel.iter_mut() {
+                v.copy_from_slice(&state[k..k + 3]);
+                k += 3;
+            }
+        }
+        self.t = state[1];
+        self.diverged = None;
+        Ok(())
+    }
+}
+
+/// A recorded run of the lumped-mass model: samples at `t` of the imposed motion, the
+/// reaction `R` [N] and each line's fairlead tension [N] (`tensions[line][sample]`).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Record {
+    /// Sample times [s].
+    pub t: Vec<f64>,
+    /// Fairlead surge offset [m].
+    pub x: Vec<f64>,
+    /// Fairlead surge velocity [m/s].
+    pub v: Vec<f64>,
+    /// Fairlead surge acceleration [m/s2].
+    pub a: Vec<f64>,
+    /// Reaction `R` [N] (positive restoring).
+    pub r: Vec<f64>,
+    /// Fairlead tension magnitude [N], one vector per line (`tensions[line][sample]`).
+    pub tensions: Vec<Vec<f64>>,
+    /// The lines' names, in the order of `tensions`.
+    pub line_names: Vec<String>,
+}
+
+/// Run from rest under an analytic motion, recording every `output_dt` [s] from `t = 0` to
+/// `duration` [s] (the last sample at the largest multiple of `output_dt` not after
+/// `duration`); `progress(fraction)` is called now and then. Between samples the fairlead
+/// follows `motion` exactly (evaluated at every sub-step).
+///
+/// At sample `i` the model's state has been advanced to `t_i` and `R_i` is
+/// [`ForceModel::reaction`] with the fairlead at `motion(t_i)`.
+pub fn simulate(
+    cfg: &SystemConfig,
+    motion: &dyn Fn(f64) -> Surge,
+    duration: f64,
+    output_dt: f64,
+    progress: &dyn Fn(f64),
+) -> Result<Record, ModelError> {
+    if !(duration.is_finite() && duration >= 0.0) {
+        return Err(ModelError::InvalidInput(format!(
+            "the duration must be non-negative and finite, got {} s",
+            Num(duration)
+        )));
+    }
+    if !(output_dt.is_finite() && output_dt > 0.0) {
+        return Err(ModelError::InvalidInput(format!(
+            "the output interval must be positive and finite, got {} s",
+            Num(output_dt)
+        )));
+    }
+    let samples = (duration / output_dt * (1.0 + 1e-12)).floor() as usize + 1;
+    if samples > 100_000_000 {
+        return Err(ModelError::InvalidInput(format!(
+            "{samples} output samples are too many (duration {duration} s, interval {output_dt} s)"
+        )));
+    }
+    let mut model = LumpedMass::new(cfg)?;
+    model.initialize(motion(0.0))?;
+    let names = model.line_names();
+    let mut rec = Record {
+        tensions: vec![Vec::with_capacity(samples); names.len()],
+        line_names: names,
+        ..Record::default()
+    };
+    let every = (samples / 200).max(1);
+    progress(0.0);
+    for i in 0..samples {
+        let ti = i as f64 * output_dt;
+        let now = motion(ti);
+        let r = model.reaction(now)?;
+        rec.t.push(ti);
+        rec.x.push(now.x);
+        rec.v.push(now.v);
+        rec.a.push(now.a);
+        rec.r.push(r.newtons());
+        for (k, tension) in model.tensions_at(now).into_iter().enumerate() {
+            rec.tensions[k].push(tension);
+        }
+        if i + 1 < samples {
+            let t_next = (i + 1) as f64 * output_dt;
+            model.advance_with(t_next - ti, &|s| motion(ti + s))?;
+        }
+        if i % every == 0 {
+            progress((i + 1) as f64 / samples as f64);
+        }
+    }
+    progress(1.0);
+    Ok(rec)
+}

@@ -1,0 +1,93 @@
+//! Seabed contact of the lumped-mass model: a vertical, frictionless spring-damper.
+//!
+//! The seabed is the plane `z = -depth` (global frame of [`crate::io::config`], `z` up). A node
+//! below it is pushed up with the pressure `k p - c vz` (`p = -depth - z > 0` the penetration
+//! [m], `vz` the node's vertical velocity [m/s]) acting on the node's contact area
+//! `d l`: line diameter `d` [m] times the node's tributary (unstretched) length `l` [m].
+//! `k` [N/m3] and `c` [N s/m3] are the per-area stiffness and damping of
+//! [`crate::io::config::Seabed`] (MoorDyn's `kBot`, `cBot`). There is no friction: the contact
+//! force is vertical.
+//!
+//! The seabed can push but not pull: the total contact force is clipped at zero, so a node
+//! leaving the seabed quickly is not held down by the damper (no suction).
+
+/// The seabed plane with its contact law.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SeabedContact {
+    /// Water depth [m]: the seabed is at `z = -depth`.
+    pub depth: f64,
+    /// Contact stiffness per unit area [N/m3].
+    pub stiffness: f64,
+    /// Contact damping per unit area [N s/m3].
+    pub damping: f64,
+}
+
+impl SeabedContact {
+    /// From the system's seabed parameters and water depth [m].
+    pub fn new(seabed: &crate::io::config::Seabed, depth: f64) -> SeabedContact {
+        SeabedContact {
+            depth,
+            stiffness: seabed.stiffness,
+            damping: seabed.damping,
+        }
+    }
+
+    /// Penetration [m] of a point at height `z` [m] (positive below the seabed, else 0).
+    #[inline]
+    pub fn penetration(&self, z: f64) -> f64 {
+        (-self.depth - z).max(0.0)
+    }
+
+    /// Vertical contact force [N] (>= 0, upwards) on a node at height `z` [m] moving at
+    /// `vz` [m/s], with contact area `area = d l` [m2].
+    #[inline]
+    pub fn force(&self, z: f64, vz: f64, area: f64) -> f64 {
+        let p = -self.depth - z;
+        if p > 0.0 {
+            (area * (self.stiffness * p - self.damping * vz)).max(0.0)
+        } else {
+            0.0
+        }
+    }
+
+    /// Elastic energy [J] stored in the contact of a node at height `z` [m] with contact
+    /// area `area` [m2]: `k area p^2 / 2`.
+    #[inline]
+    pub fn energy(&self, z: f64, area: f64) -> f64 {
+        let p = self.penetration(z);
+        0.5 * self.stiffness * area * p * p
+    }
+
+    /// Contact stiffness [N/m] and damping [N s/m] of a node with contact area `area` [m2]
+    /// (used by the stable time-step estimate).
+    pub fn node_coefficients(&self, area: f64) -> (f64, f64) {
+        (self.stiffness * area, self.damping * area)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn bed() -> SeabedContact {
+        SeabedContact {
+            depth: 400.0,
+            stiffness: 3e6,
+            damping: 3e4,
+        }
+    }
+
+    #[test]
+    fn force_only_below_the_seabed_and_never_pulls() {
+        let b = bed();
+        assert_eq!(b.force(-399.0, 0.0, 1.0), 0.0);
+        assert_eq!(b.force(-400.0, -1.0, 1.0), 0.0);
+        let f = b.force(-400.001, 0.0, 2.0);
+        assert!((f - 2.0 * 3e6 * 0.001).abs() < 1e-6, "{f}");
+        // Penetrating (moving down) adds damping; leaving fast cannot pull.
+        assert!(b.force(-400.001, -0.1, 2.0) > f);
+        assert_eq!(b.force(-400.001, 10.0, 2.0), 0.0);
+        assert!((b.energy(-400.002, 1.0) - 0.5 * 3e6 * 4e-6).abs() < 1e-8);
+        assert_eq!(b.energy(-10.0, 1.0), 0.0);
+    }
+}
