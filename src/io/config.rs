@@ -340,6 +340,16 @@ impl SystemConfig {
             if l.name.trim().is_empty() {
                 return Err(err(f("name"), "must not be empty".into()));
             }
+            // Line names label the output columns (`T_<name>`) and FMU variables: one each.
+            if let Some(j) = self.lines[..i].iter().position(|o| o.name == l.name) {
+                return Err(err(
+                    f("name"),
+                    format!(
+                        "`{}` is already the name of lines[{j}]; names must be unique",
+                        l.name
+                    ),
+                ));
+            }
             if !self.line_types.contains_key(&l.line_type) {
                 let known: Vec<&str> = self.line_types.keys().map(String::as_str).collect();
                 return Err(err(
@@ -488,6 +498,13 @@ mod tests {
         assert_eq!(e.field, "lines[0].line_type");
         let e = mutate(|v| v["seabed"]["friction"] = 0.5.into());
         assert!(e.message.contains("friction"), "{e}");
+    }
+
+    #[test]
+    fn duplicate_line_names_refused() {
+        let e = mutate(|v| v["lines"][1]["name"] = v["lines"][0]["name"].clone());
+        assert_eq!(e.field, "lines[1].name");
+        assert!(e.message.contains("lines[0]"), "{e}");
     }
 
     #[test]
