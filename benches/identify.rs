@@ -5,7 +5,7 @@
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use mooring_fmu::identification::basis::odd_terms;
 use mooring_fmu::identification::equivalent::EquivalentModel;
-use mooring_fmu::identification::identify::{identify_system, Setup, DEFAULT_OUTPUT_DT};
+use mooring_fmu::identification::experiment::{identify_system, Setup, DEFAULT_OUTPUT_DT};
 use mooring_fmu::identification::signal::{Multisine, Signal};
 use mooring_fmu::io::config::SystemConfig;
 use mooring_fmu::model::Surge;

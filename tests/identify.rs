@@ -5,7 +5,8 @@ mod common;
 use mooring_fmu::identification::basis::{odd_terms, Term};
 use mooring_fmu::identification::coefficients::{CoefficientFile, SignalRecord};
 use mooring_fmu::identification::equivalent::EquivalentModel;
-use mooring_fmu::identification::identify::{fit, fit_curve, fit_pruned, metrics};
+use mooring_fmu::identification::fit::{fit, fit_curve, fit_pruned};
+use mooring_fmu::identification::metrics::metrics;
 use mooring_fmu::identification::signal::{Multisine, Signal};
 use mooring_fmu::identification::spectrum::periodogram;
 use mooring_fmu::io::config::SystemConfig;
@@ -490,8 +491,8 @@ fn cli_identify_data_round_trip_and_bad_input() {
 }
 
 /// The slack system's S10020 identification (lumped-mass run + fit), at order 3 and 5.
-fn slack_s10020(order: u8) -> mooring_fmu::identification::identify::Fit {
-    use mooring_fmu::identification::identify::{identify_system, Setup, DEFAULT_OUTPUT_DT};
+fn slack_s10020(order: u8) -> mooring_fmu::identification::fit::Fit {
+    use mooring_fmu::identification::experiment::{identify_system, Setup, DEFAULT_OUTPUT_DT};
     let signal = Signal::identification(100.0, 20.0, Some(Multisine::with_peak(3.0)), 40.0);
     let setup = Setup::new(signal, DEFAULT_OUTPUT_DT, 800.0);
     assert_eq!((setup.fit_start, setup.fit_end), (40.0, 840.0));
@@ -559,7 +560,7 @@ fn slack_identified_restoring_approaches_the_catenary() {
 /// measured -2.7%), a 100 s drift (S10040) one far above it (measured +42%).
 #[test]
 fn slack_a1_approaches_the_static_fit_as_the_drift_slows() {
-    use mooring_fmu::identification::identify::{identify_system, Setup, DEFAULT_OUTPUT_DT};
+    use mooring_fmu::identification::experiment::{identify_system, Setup, DEFAULT_OUTPUT_DT};
     use mooring_fmu::physics::statics::StaticSystem;
     let cfg = slack();
     let curve = StaticSystem::new(&cfg).curve(43.0, 401).unwrap();

@@ -23,10 +23,11 @@ use clap::Parser;
 use mooring_fmu::fmu::resources::guid;
 use mooring_fmu::fmu::variables::VR_COEFFICIENT0;
 use mooring_fmu::fmu::MODEL_IDENTIFIER;
-use mooring_fmu::identification::basis::{coefficient_unit, degree, monomial, odd_terms, Term};
-use mooring_fmu::identification::coefficients::{CoefficientFile, SignalRecord};
-use mooring_fmu::identification::identify::{identify_system, Setup, DEFAULT_OUTPUT_DT};
-use mooring_fmu::identification::signal::{Multisine, Signal};
+use mooring_fmu::identification::basis::{coefficient_unit, degree, monomial, Term};
+use mooring_fmu::identification::coefficients::CoefficientFile;
+use mooring_fmu::identification::pipeline::{
+    self, DEFAULT_DRIFT_AMPLITUDE, DEFAULT_DRIFT_PERIOD, DEFAULT_ORDER,
+};
 use mooring_fmu::io::config::SystemConfig;
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -48,13 +49,13 @@ struct Args {
     #[arg(short, long, default_value = "target/fmu/Mooring.fmu")]
     output: PathBuf,
     /// Slow-drift period of the identification signal [s] (without --coefficients).
-    #[arg(long, default_value_t = 100.0)]
+    #[arg(long, default_value_t = DEFAULT_DRIFT_PERIOD)]
     drift_period: f64,
     /// Slow-drift amplitude of the identification signal [m] (without --coefficients).
-    #[arg(long, default_value_t = 20.0)]
+    #[arg(long, default_value_t = DEFAULT_DRIFT_AMPLITUDE)]
     drift_amplitude: f64,
     /// Polynomial order of the identification (without --coefficients): 3 or 5.
-    #[arg(long, default_value_t = 3)]
+    #[arg(long, default_value_t = DEFAULT_ORDER)]
     order: u8,
     /// DefaultExperiment stopTime [s].
     #[arg(long, default_value_t = 1000.0)]
@@ -77,23 +78,13 @@ fn main() -> std::process::ExitCode {
     }
 }
 
-/// Identification defaults, as `mooring identify`'s: multisine peak 3 m, 40 s ramp, one
-/// multisine period (800 s) fitted, sampled every `DEFAULT_OUTPUT_DT`.
-const MULTISINE_PEAK: f64 = 3.0;
-const RAMP: f64 = 40.0;
-
+/// The coefficients identified by the one pipeline of `mooring identify`
+/// ([`pipeline::identify`]): the slow drift of the options plus the default multisine and
+/// ramp, one multisine period fitted ([`pipeline::drift_setup`]), no pruning.
 fn identify(system: &SystemConfig, a: &Args) -> Result<CoefficientFile> {
-    let Some(terms) = odd_terms(a.order).filter(|_| a.order == 3 || a.order == 5) else {
-        bail!("--order must be 3 or 5, got {}", a.order);
-    };
-    let signal = Signal::identification(
-        a.drift_period,
-        a.drift_amplitude,
-        Some(Multisine::with_peak(MULTISINE_PEAK)),
-        RAMP,
-    );
-    signal.validate().map_err(anyhow::Error::msg)?;
-    let setup = Setup::new(signal, DEFAULT_OUTPUT_DT, 800.0);
+    pipeline::terms(a.order).map_err(anyhow::Error::msg)?;
+    let setup = pipeline::drift_setup(a.drift_period, a.drift_amplitude);
+    setup.signal.validate().map_err(anyhow::Error::msg)?;
     eprintln!(
         "fmu-build: identifying order-{} coefficients of `{}` under {} (fit on [{}, {}) s)",
         a.order,
@@ -102,22 +93,9 @@ fn identify(system: &SystemConfig, a: &Args) -> Result<CoefficientFile> {
         setup.fit_start,
         setup.fit_end
     );
-    let (f, _) = identify_system(system, &setup, &terms, None, &|_| {})
+    let identified = pipeline::identify(system, &setup, a.order, None, &|_| {})
         .map_err(|e| anyhow::anyhow!("identification: {e}"))?;
-    let record = SignalRecord::Generated {
-        description: setup.signal.describe(),
-        signal: setup.signal.clone(),
-        duration: setup.fit_end,
-        output_dt: setup.output_dt,
-        fit_start: setup.fit_start,
-        fit_end: setup.fit_end,
-    };
-    Ok(CoefficientFile::from_fit(
-        &f,
-        a.order,
-        Some(system.clone()),
-        record,
-    ))
+    Ok(identified.file)
 }
 
 fn run(a: Args) -> Result<()> {

@@ -22,7 +22,7 @@
 
 use crate::identification::basis::{check_terms, degree, Term};
 use crate::identification::equivalent::EquivalentModel;
-use crate::identification::identify::{Fit, FitReport};
+use crate::identification::fit::{Fit, FitReport};
 use crate::identification::signal::Signal;
 use crate::io::config::SystemConfig;
 use serde::{Deserialize, Serialize};

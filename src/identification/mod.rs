@@ -1,9 +1,28 @@
 //! The equivalent-force method: excitation signals ([`signal`]), the monomial basis
-//! ([`basis`]), the least-squares identification ([`identify`]), spectra ([`spectrum`]), the
+//! ([`basis`]), the fit metrics ([`metrics`]), the least-squares fit ([`fit`]), the
+//! identification experiment ([`experiment`]: set-up and lumped-mass run), the pipeline from a
+//! system to a coefficient file with its defaults ([`pipeline`]), spectra ([`spectrum`]), the
 //! coefficient file ([`coefficients`]) and the identified model ([`equivalent`]).
 pub mod basis;
 pub mod coefficients;
 pub mod equivalent;
-pub mod identify;
+pub mod experiment;
+pub mod fit;
+pub mod metrics;
+pub mod pipeline;
 pub mod signal;
 pub mod spectrum;
+
+use std::fmt;
+
+/// Why an identification could not be done.
+#[derive(Clone, Debug, PartialEq)]
+pub struct IdentifyError(pub String);
+
+impl fmt::Display for IdentifyError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for IdentifyError {}

@@ -2,7 +2,8 @@
 //!
 //! The file has a header naming its columns, `t,x,v` and optionally `a`, in any order:
 //! time [s] (strictly increasing), surge offset [m], velocity [m/s], acceleration [m/s2].
-//! Blank lines are skipped. Unknown or repeated columns, a missing required column, a row
+//! Blank lines and `#` comment lines are skipped ([`crate::io::csv`], the project's one CSV
+//! policy). Unknown or repeated columns, a missing required column, a row
 //! with the wrong number of fields, a malformed or non-finite number, time not strictly
 //! increasing and fewer than two rows are refused with an error naming the file and the
 //! line (1-based, the header is line 1).
@@ -14,9 +15,9 @@
 //! `(v_{i+1} - v_{i-1}) / (2h)` for equal spacing), and one-sided first differences at the
 //! two ends.
 
+use crate::io::csv::{self, Column, CsvError};
 use crate::model::Surge;
-use std::fmt;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 /// A sampled motion: equally long columns, `t` strictly increasing.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -31,35 +32,28 @@ pub struct MotionSeries {
     pub a: Vec<f64>,
 }
 
-/// Why a motion file cannot be used.
-#[derive(Clone, Debug, PartialEq)]
-pub struct MotionError {
-    /// The file (or a name for the text's origin).
-    pub file: PathBuf,
-    /// The 1-based line at fault, when there is one.
-    pub line: Option<usize>,
-    /// What is wrong.
-    pub message: String,
-}
+/// Why a motion file cannot be used (the project's one CSV error, [`crate::io::csv`]).
+pub type MotionError = CsvError;
 
-impl fmt::Display for MotionError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self.line {
-            Some(l) => write!(f, "{}: line {l}: {}", self.file.display(), self.message),
-            None => write!(f, "{}: {}", self.file.display(), self.message),
-        }
-    }
-}
-
-impl std::error::Error for MotionError {}
-
-#[derive(Clone, Copy, PartialEq)]
-enum Col {
-    T,
-    X,
-    V,
-    A,
-}
+/// The columns of a motion file, in the order of [`crate::io::csv::Table::columns`].
+const COLUMNS: [Column; 4] = [
+    Column {
+        name: "t",
+        required: true,
+    },
+    Column {
+        name: "x",
+        required: true,
+    },
+    Column {
+        name: "v",
+        required: true,
+    },
+    Column {
+        name: "a",
+        required: false,
+    },
+];
 
 impl MotionSeries {
     /// Number of samples.
@@ -94,94 +88,27 @@ impl MotionSeries {
 
     /// Parse CSV text; `file` names its origin in errors.
     pub fn from_csv_str(text: &str, file: &Path) -> Result<MotionSeries, MotionError> {
-        let err = |line: Option<usize>, message: String| MotionError {
-            file: file.to_path_buf(),
-            line,
-            message,
-        };
-        let mut lines = text
-            .lines()
-            .enumerate()
-            .map(|(i, l)| (i + 1, l.trim()))
-            .filter(|(_, l)| !l.is_empty());
-        let (hline, header) = lines.next().ok_or_else(|| {
-            err(
-                None,
-                "the file is empty (expected a header `t,x,v[,a]`)".into(),
-            )
-        })?;
-        let mut cols = Vec::new();
-        for name in header.split(',').map(str::trim) {
-            let c = match name {
-                "t" => Col::T,
-                "x" => Col::X,
-                "v" => Col::V,
-                "a" => Col::A,
-                other => {
-                    return Err(err(
-                        Some(hline),
-                        format!("unknown column `{other}` (expected t, x, v and optionally a)"),
-                    ))
-                }
-            };
-            if cols.contains(&c) {
-                return Err(err(Some(hline), format!("column `{name}` appears twice")));
-            }
-            cols.push(c);
+        let table = csv::parse(text, file, &COLUMNS)?;
+        let [t, x, v, a] = <[Option<Vec<f64>>; 4]>::try_from(table.columns)
+            .expect("one entry per declared column");
+        let (t, x, v) = (
+            t.expect("required"),
+            x.expect("required"),
+            v.expect("required"),
+        );
+        if let Some(i) = csv::first_non_increasing(&t) {
+            return Err(CsvError {
+                file: file.to_path_buf(),
+                line: Some(table.lines[i]),
+                message: format!(
+                    "time must increase strictly: t = {} after t = {}",
+                    t[i],
+                    t[i - 1]
+                ),
+            });
         }
-        for (c, name) in [(Col::T, "t"), (Col::X, "x"), (Col::V, "v")] {
-            if !cols.contains(&c) {
-                return Err(err(
-                    Some(hline),
-                    format!("missing column `{name}` (the header must name t, x, v, optionally a)"),
-                ));
-            }
-        }
-        let has_a = cols.contains(&Col::A);
-        let mut m = MotionSeries::default();
-        for (ln, row) in lines {
-            let fields: Vec<&str> = row.split(',').map(str::trim).collect();
-            if fields.len() != cols.len() {
-                return Err(err(
-                    Some(ln),
-                    format!("{} fields, the header has {}", fields.len(), cols.len()),
-                ));
-            }
-            for (c, f) in cols.iter().zip(&fields) {
-                let val: f64 = f
-                    .parse()
-                    .ok()
-                    .filter(|v: &f64| v.is_finite())
-                    .ok_or_else(|| err(Some(ln), format!("`{f}` is not a finite number")))?;
-                match c {
-                    Col::T => m.t.push(val),
-                    Col::X => m.x.push(val),
-                    Col::V => m.v.push(val),
-                    Col::A => m.a.push(val),
-                }
-            }
-            let n = m.t.len();
-            if n >= 2 && m.t[n - 1] <= m.t[n - 2] {
-                return Err(err(
-                    Some(ln),
-                    format!(
-                        "time must increase strictly: t = {} after t = {}",
-                        m.t[n - 1],
-                        m.t[n - 2]
-                    ),
-                ));
-            }
-        }
-        if m.t.len() < 2 {
-            return Err(err(
-                None,
-                format!("at least 2 samples are needed, found {}", m.t.len()),
-            ));
-        }
-        if !has_a {
-            m.a = estimate_acceleration(&m.t, &m.v);
-        }
-        Ok(m)
+        let a = a.unwrap_or_else(|| estimate_acceleration(&t, &v));
+        Ok(MotionSeries { t, x, v, a })
     }
 
     /// The motion as CSV text `t,x,v,a` (shortest round-trip number format).
@@ -301,6 +228,26 @@ mod tests {
         let e = parse("").unwrap_err();
         assert!(e.message.contains("empty"), "{e}");
 
+        let e = MotionSeries::from_csv_file("/nonexistent/motion.csv").unwrap_err();
+        assert!(e.to_string().contains("/nonexistent/motion.csv"), "{e}");
+    }
+
+    #[test]
+    fn comments_accepted_unknown_columns_refused() {
+        let m = parse("# exported by hand
+t,x,v
+# first sample
+0,0,0
+1,1,1
+").unwrap();
+        assert_eq!(m.t, vec![0.0, 1.0]);
+        let e = parse("# header next
+t,x,v,R
+0,0,0,0
+1,1,1,1
+").unwrap_err();
+        assert_eq!(e.line, Some(2));
+        assert!(e.message.contains("unknown column `R`"), "{e}");
         let e = MotionSeries::from_csv_file("/nonexistent/motion.csv").unwrap_err();
         assert!(e.to_string().contains("/nonexistent/motion.csv"), "{e}");
     }

@@ -492,35 +492,35 @@ pub fn simulate(
         )));
     }
     let mut model = LumpedMass::new(cfg)?;
-    model.initialize(motion(0.0))?;
     let names = model.line_names();
     let mut rec = Record {
         tensions: vec![Vec::with_capacity(samples); names.len()],
         line_names: names,
         ..Record::default()
     };
-    let every = (samples / 200).max(1);
-    progress(0.0);
-    for i in 0..samples {
-        let ti = i as f64 * output_dt;
-        let now = motion(ti);
-        let r = model.reaction(now)?;
-        rec.t.push(ti);
-        rec.x.push(now.x);
-        rec.v.push(now.v);
-        rec.a.push(now.a);
-        rec.r.push(r.newtons());
-        for (k, tension) in model.tensions_at(now).into_iter().enumerate() {
-            rec.tensions[k].push(tension);
-        }
-        if i + 1 < samples {
-            let t_next = (i + 1) as f64 * output_dt;
-            model.advance_with(t_next - ti, &|s| motion(ti + s))?;
-        }
-        if i % every == 0 {
-            progress((i + 1) as f64 / samples as f64);
-        }
-    }
-    progress(1.0);
+    let t: Vec<f64> = (0..samples).map(|i| i as f64 * output_dt).collect();
+    // The host loop, with the advance following the exact imposed path through each interval
+    // and the tensions recorded at each sample.
+    crate::model::host::drive(
+        &mut model,
+        &t,
+        &|i| motion(t[i]),
+        &mut |m: &mut LumpedMass, i, h| {
+            let ti = t[i];
+            m.advance_with(h, &|s| motion(ti + s))
+        },
+        &mut |m: &LumpedMass, i, now, r| {
+            rec.t.push(t[i]);
+            rec.x.push(now.x);
+            rec.v.push(now.v);
+            rec.a.push(now.a);
+            rec.r.push(r.newtons());
+            for (k, tension) in m.tensions_at(now).into_iter().enumerate() {
+                rec.tensions[k].push(tension);
+            }
+        },
+        progress,
+    )
+    .map_err(crate::model::host::HostError::into_model_error)?;
     Ok(rec)
 }

@@ -7,10 +7,13 @@
 use super::signal::SignalArgs;
 use anyhow::{bail, Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
-use mooring_fmu::identification::basis::{coefficient_unit, monomial, odd_terms};
+use mooring_fmu::identification::basis::{coefficient_unit, monomial};
 use mooring_fmu::identification::coefficients::{CoefficientFile, SignalRecord};
-use mooring_fmu::identification::identify::{fit, fit_pruned, Dataset, Fit, Metrics};
-use mooring_fmu::identification::identify::{identify_system, Setup, DEFAULT_OUTPUT_DT};
+use mooring_fmu::identification::experiment::Setup;
+use mooring_fmu::identification::fit::{fit, fit_pruned, Fit};
+use mooring_fmu::identification::metrics::Metrics;
+use mooring_fmu::identification::pipeline::{self, DEFAULT_ORDER, DEFAULT_OUTPUT_DT, DEFAULT_RECORD};
+use mooring_fmu::io::dataset::Dataset;
 use mooring_fmu::io::config::SystemConfig;
 use std::fmt::Write;
 use std::io::IsTerminal;
@@ -26,7 +29,7 @@ pub struct Args {
     #[arg(long)]
     data: Option<PathBuf>,
     /// Order of the odd polynomial basis: 3 (13 terms) or 5 (34 terms).
-    #[arg(long, default_value_t = 3)]
+    #[arg(long, default_value_t = DEFAULT_ORDER)]
     order: u8,
     /// Prune terms by backward elimination while the NRMSE stays within (1 + TOL) times the
     /// full model's.
@@ -41,7 +44,7 @@ pub struct Args {
     #[arg(long, default_value_t = DEFAULT_OUTPUT_DT)]
     output_dt: f64,
     /// Record length without a multisine [s] (with one, the record is one multisine period).
-    #[arg(long, default_value_t = 800.0)]
+    #[arg(long, default_value_t = DEFAULT_RECORD)]
     record: f64,
     /// Segments per line (overrides the configuration).
     #[arg(long)]
@@ -176,9 +179,7 @@ pub fn fit_table(f: &Fit) -> String {
 
 /// Fit `data` with the options of `a`.
 pub fn fit_dataset(data: &Dataset, order: u8, prune: Option<f64>) -> Result<Fit> {
-    let Some(terms) = odd_terms(order).filter(|_| order == 3 || order == 5) else {
-        bail!("--order must be 3 or 5, got {order}");
-    };
+    let terms = pipeline::terms(order).map_err(anyhow::Error::msg)?;
     let f = match prune {
         None => fit(&data.surge, &data.r, &terms),
         Some(tol) => fit_pruned(&data.surge, &data.r, &terms, tol),
@@ -231,9 +232,7 @@ pub fn run(a: Args) -> Result<()> {
 }
 
 fn run_simulated(a: &Args, system: &std::path::Path, cfg: SystemConfig) -> Result<()> {
-    let Some(terms) = odd_terms(a.order).filter(|_| a.order == 3 || a.order == 5) else {
-        bail!("--order must be 3 or 5, got {}", a.order);
-    };
+    pipeline::terms(a.order).map_err(anyhow::Error::msg)?;
     if !(a.output_dt.is_finite() && a.output_dt > 0.0) {
         bail!(
             "--output-dt must be a positive number of seconds, got {}",
@@ -270,7 +269,11 @@ fn run_simulated(a: &Args, system: &std::path::Path, cfg: SystemConfig) -> Resul
         }
     };
     let started = std::time::Instant::now();
-    let (f, all) = identify_system(&cfg, &setup, &terms, a.prune, &progress)
+    let pipeline::Identified {
+        fit: f,
+        record: all,
+        file,
+    } = pipeline::identify(&cfg, &setup, a.order, a.prune, &progress)
         .map_err(|e| anyhow::anyhow!("{}: {e}", system.display()))?;
     if let Some(b) = &bar {
         b.finish_and_clear();
@@ -288,15 +291,6 @@ fn run_simulated(a: &Args, system: &std::path::Path, cfg: SystemConfig) -> Resul
         &f,
         &all.window(setup.fit_start, setup.fit_end),
     )?;
-    let record = SignalRecord::Generated {
-        description: setup.signal.describe(),
-        signal: setup.signal.clone(),
-        duration: setup.fit_end,
-        output_dt: setup.output_dt,
-        fit_start: setup.fit_start,
-        fit_end: setup.fit_end,
-    };
-    let file = CoefficientFile::from_fit(&f, a.order, Some(cfg), record);
     super::output::write_text(Some(&a.output), &file.to_json_string())?;
     print!("{}", fit_table(&f));
     println!("wrote {}", a.output.display());

@@ -3,12 +3,13 @@
 //! Both models are driven through the samples of the motion file exactly as `mooring
 //! simulate` (and an FMU host) drives a model: initialise at sample 0, then per sample the
 //! reaction, then an advance over the sample interval with constant-acceleration
-//! extrapolation ([`mooring_fmu::identification::identify::run_samples`]).
+//! extrapolation ([`mooring_fmu::model::host::run_samples`]).
 use anyhow::{bail, Context, Result};
 use mooring_fmu::identification::coefficients::CoefficientFile;
-use mooring_fmu::identification::identify::{metrics, run_samples};
+use mooring_fmu::identification::metrics::metrics;
 use mooring_fmu::io::config::SystemConfig;
 use mooring_fmu::io::motion::MotionSeries;
+use mooring_fmu::model::host::run_samples;
 use mooring_fmu::model::Surge;
 use mooring_fmu::physics::lumped::LumpedMass;
 use std::fmt::Write;

@@ -1,5 +1,6 @@
 //! `mooring signal`: write an excitation motion as CSV `t,x,v,a` (m, m/s, m/s2).
 use anyhow::{bail, Context, Result};
+use mooring_fmu::identification::pipeline::{DEFAULT_OUTPUT_DT, DEFAULT_RAMP};
 use mooring_fmu::identification::signal::{Component, Multisine, Signal, DEFAULT_MULTISINE_PEAK};
 use mooring_fmu::io::number::Num;
 use std::fmt::Write;
@@ -27,7 +28,7 @@ pub struct SignalArgs {
     #[arg(long = "tone", value_name = "PERIOD:AMPLITUDE")]
     pub tones: Vec<String>,
     /// Ramp-in duration [s].
-    #[arg(long, default_value_t = 40.0)]
+    #[arg(long, default_value_t = DEFAULT_RAMP)]
     pub ramp: f64,
 }
 
@@ -109,7 +110,7 @@ pub struct Args {
     #[arg(long)]
     duration: Option<f64>,
     /// Sample interval [s].
-    #[arg(long, default_value_t = 0.05)]
+    #[arg(long, default_value_t = DEFAULT_OUTPUT_DT)]
     dt: f64,
     /// Output CSV `t,x,v,a`; standard output when absent.
     #[arg(short, long)]

@@ -10,6 +10,7 @@ use anyhow::{bail, Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
 use mooring_fmu::io::config::SystemConfig;
 use mooring_fmu::io::motion::MotionSeries;
+use mooring_fmu::model::host::{drive, HostError};
 use mooring_fmu::model::{ForceModel, Surge};
 use mooring_fmu::physics::lumped::LumpedMass;
 use std::fmt::Write;
@@ -91,12 +92,6 @@ pub fn run(a: Args) -> Result<()> {
         )
     })?;
     let n = motion.len();
-    model.initialize(motion.sample(0)).with_context(|| {
-        format!(
-            "cannot initialise at the first sample of {}",
-            a.motion.display()
-        )
-    })?;
 
     let bar = if std::io::stderr().is_terminal() {
         let b = ProgressBar::new(n as u64);
@@ -111,34 +106,44 @@ pub fn run(a: Args) -> Result<()> {
         ProgressBar::hidden()
     };
 
-    // The loop records; the CSV is formatted afterwards (so that `--timing` can tell the
-    // model's cost from the formatting's).
-    let t_loop = Stamp::now();
+    // The host loop records; the CSV is formatted afterwards (so that `--timing` can tell the
+    // model's cost from the formatting's). The stepping is timed from the first sample on
+    // (the initialisation, the static solve, counts as set-up).
+    let mut t_loop = None;
     let mut rows: Vec<(f64, Surge, f64, Vec<f64>)> = Vec::with_capacity(n);
-    let tick = (n / 500).max(1);
-    for i in 0..n {
-        let now: Surge = motion.sample(i);
-        let t = motion.t[i];
-        let r = model
-            .reaction(now)
-            .with_context(|| format!("{}: at sample {} (t = {t} s)", a.motion.display(), i + 1))?;
-        rows.push((t, now, r.newtons(), model.tensions_at(now)));
-        if i + 1 < n {
-            model.advance(now, motion.t[i + 1] - t).with_context(|| {
-                format!(
-                    "{}: advancing from sample {} (t = {t} s) to t = {} s",
-                    a.motion.display(),
-                    i + 1,
-                    motion.t[i + 1]
-                )
-            })?;
-        }
-        if i % tick == 0 {
-            bar.set_position(i as u64 + 1);
-        }
-    }
+    let driven = drive(
+        &mut model,
+        &motion.t,
+        &|i| motion.sample(i),
+        &mut |m: &mut LumpedMass, i, h| m.advance(motion.sample(i), h),
+        &mut |m: &LumpedMass, i, now, r| {
+            if i == 0 {
+                t_loop = Some(Stamp::now());
+            }
+            rows.push((motion.t[i], now, r.newtons(), m.tensions_at(now)));
+        },
+        &|f| bar.set_position((f * n as f64).round() as u64),
+    );
+    let file = a.motion.display();
+    driven.map_err(|e| match e {
+        HostError::Initialize(error) => anyhow::Error::new(error)
+            .context(format!("cannot initialise at the first sample of {file}")),
+        HostError::Reaction { i, error } => anyhow::Error::new(error).context(format!(
+            "{file}: at sample {} (t = {} s)",
+            i + 1,
+            motion.t[i]
+        )),
+        HostError::Advance { i, error } => anyhow::Error::new(error).context(format!(
+            "{file}: advancing from sample {} (t = {} s) to t = {} s",
+            i + 1,
+            motion.t[i],
+            motion.t[i + 1]
+        )),
+        HostError::NoSamples => anyhow::anyhow!("{file}: there are no samples"),
+    })?;
     bar.finish_and_clear();
     let t_out = Stamp::now();
+    let t_loop = t_loop.unwrap_or_else(Stamp::now);
 
     let mut out = String::from("t,x,v,a,R");
     for name in &names {

@@ -4,7 +4,7 @@
 use super::figures::Figures;
 use super::{CaseResult, ModelKind, Report, Run, RunKind};
 use mooring_fmu::identification::basis::{coefficient_unit, monomial, ORDER3};
-use mooring_fmu::identification::identify::Fit;
+use mooring_fmu::identification::fit::Fit;
 use std::fmt::Write;
 use std::path::Path;
 

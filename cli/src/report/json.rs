@@ -3,7 +3,7 @@
 
 use super::{CaseResult, ModelKind, Report, RunKind};
 use mooring_fmu::identification::basis::{coefficient_unit, monomial};
-use mooring_fmu::identification::identify::Fit;
+use mooring_fmu::identification::fit::Fit;
 use serde_json::{json, Map, Value};
 
 fn coefficients(f: &Fit) -> Value {

@@ -4,14 +4,14 @@
 //! 1. simulates, once each, every distinct (system, excitation) of the study with the
 //!    lumped-mass model ([`mooring_fmu::physics::lumped::simulate`]), in parallel (rayon);
 //! 2. identifies, on each of the nine identification records ([`cases::cases`]), the order-3,
-//!    order-5 and pruned order-3 models ([`mooring_fmu::identification::identify`]) and the linear baseline
+//!    order-5 and pruned order-3 models ([`mooring_fmu::identification::fit`]) and the linear baseline
 //!    (`a1 x + a3 v + a4 a`, fitted on the same record);
 //! 3. fits the static coefficients: odd polynomials (x, x^3 and x, x^3, x^5) of the
 //!    catenary's `R(x)` over the case's offset range (drift amplitude + multisine peak);
 //! 4. compares, on the identification record and on every validation and cross-case
 //!    record ([`cases::predictions`]), each model (order 3, order 5, pruned, quasi-static
 //!    catenary `R(x(t))`, linear) with the lumped-mass reaction, by
-//!    [`mooring_fmu::identification::identify::metrics`] (the numbers of `mooring predict`);
+//!    [`mooring_fmu::identification::metrics::metrics`] (the numbers of `mooring predict`);
 //! 5. writes `index.md`, `index.html`, `results.json` and the PNG figures ([`write`](fn@write)).
 //!
 //! Every record starts from rest with the C2 ramp-in of [`mooring_fmu::identification::signal`]; the ramp is
@@ -28,9 +28,10 @@ mod json;
 use cases::{Case, Excitation, Prediction, PredictionKind, System};
 use mooring_fmu::identification::basis::{odd_terms, Term};
 use mooring_fmu::identification::equivalent::EquivalentModel;
-use mooring_fmu::identification::identify::{
-    fit, fit_curve, fit_pruned, metrics, simulate_setup, Dataset, Fit, Metrics, Setup,
-};
+use mooring_fmu::identification::experiment::{simulate_setup, Setup};
+use mooring_fmu::identification::fit::{fit, fit_curve, fit_pruned, Fit};
+use mooring_fmu::identification::metrics::{metrics, Metrics};
+use mooring_fmu::io::dataset::Dataset;
 use mooring_fmu::identification::signal::Signal;
 use mooring_fmu::io::config::SystemConfig;
 use mooring_fmu::physics::lumped;
@@ -401,7 +402,7 @@ fn simulate(
             progress.advance(now - before);
         }
     };
-    // Exactly as `mooring identify` does it (identify::identify_system): the same run and
+    // Exactly as `mooring identify` does it (experiment::identify_system, through identification::pipeline): the same run and
     // the same fitted window `[ramp, ramp + length)`.
     let setup = Setup {
         signal,

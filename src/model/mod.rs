@@ -7,6 +7,11 @@
 //! * [`Reaction`] is `R` [N], the horizontal force that must be applied at the fairlead to
 //!   impose the motion (positive restoring). The force of the lines on the vessel is
 //!   `Fx = -R`, given by [`Reaction::on_vessel`].
+//!
+//! The host's calling pattern (initialize, then per sample the reaction and the advance) is
+//! written once, in [`host`].
+
+pub mod host;
 
 use std::fmt;
 
