@@ -31,89 +31,6 @@ from pathlib import Path
 
 import numpy as np
 
-# ----------------------------------------------------------------------------------------------
-# Excitation (method.md "Excitation"), used when the Rust CLI has no `signal` subcommand.
-# ----------------------------------------------------------------------------------------------
-MS_HARMONICS = 161
-MS_F0 = 0.05
-MS_DF = 0.00125
-
-
-def _multisine_unit(t: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Unit-amplitude Schroeder multisine and its two derivatives at times t."""
-    k = np.arange(1, MS_HARMONICS + 1)
-    f = MS_F0 + (k - 1) * MS_DF
-    w = 2.0 * math.pi * f
-    phi = -math.pi * k * (k - 1) / MS_HARMONICS
-    x = np.zeros_like(t)
-    v = np.zeros_like(t)
-    a = np.zeros_like(t)
-    # chunk over harmonics to bound memory
-    for i in range(MS_HARMONICS):
-        arg = w[i] * t + phi[i]
-        c = np.cos(arg)
-        s = np.sin(arg)
-        x += c
-        v -= w[i] * s
-        a -= w[i] * w[i] * c
-    return x, v, a
-
-
-def multisine_unit_peak() -> float:
-    """max |x| over one 800 s period of the unit-amplitude multisine (dense sampling, refined)."""
-    t = np.arange(0.0, 1.0 / MS_DF, 0.02)
-    x, _, _ = _multisine_unit(t)
-    idx = np.argsort(-np.abs(x))[:8]
-    best = float(np.max(np.abs(x)))
-    for t0 in t[idx]:
-        tt = float(t0)
-        for _ in range(20):  # Newton on x' = 0
-            _, d1, d2 = _multisine_unit(np.array([tt]))
-            if d2[0] == 0.0:
-                break
-            step = -d1[0] / d2[0]
-            if not math.isfinite(step) or abs(step) > 0.02:
-                break
-            tt += step
-            if abs(step) < 1e-13:
-                break
-        best = max(best, float(abs(_multisine_unit(np.array([tt]))[0][0])))
-    return best
-
-
-def ramp_window(t: np.ndarray, ramp: float):
-    """C2 smootherstep w = 10 s^3 - 15 s^4 + 6 s^5, s = t/ramp clamped to [0, 1]; w, w', w''."""
-    if ramp <= 0:
-        one = np.ones_like(t)
-        return one, 0 * one, 0 * one
-    s = np.clip(t / ramp, 0.0, 1.0)
-    inside = (t > 0) & (t < ramp)
-    w = 10 * s**3 - 15 * s**4 + 6 * s**5
-    dw = np.where(inside, 30 * s**2 * (1 - s) ** 2 / ramp, 0.0)
-    ddw = np.where(inside, 60 * s * (1 - s) * (1 - 2 * s) / ramp**2, 0.0)
-    return w, dw, ddw
-
-
-def make_motion(drift_period: float, drift_amplitude: float, peak: float, duration: float,
-                ramp: float, dt: float) -> np.ndarray:
-    """Slow drift + Schroeder multisine (peak `peak` m), ramped in: rows t, x, v, a."""
-    n = int(round(duration / dt))
-    t = np.arange(n + 1) * dt
-    wd = 2 * math.pi / drift_period
-    y = drift_amplitude * np.sin(wd * t)
-    dy = drift_amplitude * wd * np.cos(wd * t)
-    ddy = -drift_amplitude * wd * wd * np.sin(wd * t)
-    if peak > 0:
-        amp = peak / multisine_unit_peak()
-        mx, mv, ma = _multisine_unit(t)
-        y, dy, ddy = y + amp * mx, dy + amp * mv, ddy + amp * ma
-    w, dw, ddw = ramp_window(t, ramp)
-    x = w * y
-    v = dw * y + w * dy
-    a = ddw * y + 2 * dw * dy + w * ddy
-    return np.column_stack([t, x, v, a])
-
-
 def read_csv(path: Path) -> tuple[list[str], np.ndarray]:
     with open(path) as fh:
         header = fh.readline().strip().split(",")
@@ -441,31 +358,6 @@ def used_dt(stable: float, fraction: float, comm: float) -> float:
 # ----------------------------------------------------------------------------------------------
 # Our model through the CLI
 # ----------------------------------------------------------------------------------------------
-def cli_has(mooring: Path | None, sub: str) -> bool:
-    if mooring is None or not Path(mooring).exists():
-        return False
-    try:
-        r = subprocess.run([str(mooring), sub, "--help"], capture_output=True, text=True, timeout=60)
-    except OSError:
-        return False
-    return r.returncode == 0
-
-
-_TIMING_CACHE: dict = {}
-
-
-def cli_has_timing(mooring: Path) -> bool:
-    """Whether `mooring simulate` has `--timing` (CPU time of its stepping loop on stderr)."""
-    key = str(mooring)
-    if key not in _TIMING_CACHE:
-        try:
-            r = subprocess.run([key, "simulate", "--help"], capture_output=True, text=True, timeout=60)
-            _TIMING_CACHE[key] = r.returncode == 0 and "--timing" in r.stdout
-        except OSError:
-            _TIMING_CACHE[key] = False
-    return _TIMING_CACHE[key]
-
-
 def parse_timing(stderr: str) -> dict:
     """`timing: dt = ... s, ...; cpu [s]: setup a, stepping b, output c; wall [s]: ...` -> dict."""
     import re  # noqa: PLC0415
@@ -484,8 +376,7 @@ def run_ours(mooring: Path, system: Path, motion_csv: Path, out_csv: Path, segme
            "-o", str(out_csv), "--segments", str(segments)]
     if dt is not None:
         cmd += ["--dt", f"{dt:.10g}"]
-    if cli_has_timing(mooring):
-        cmd += ["--timing"]
+    cmd += ["--timing"]
     cmd += extra
     import resource  # noqa: PLC0415
     ru0 = resource.getrusage(resource.RUSAGE_CHILDREN)
@@ -599,11 +490,11 @@ def interp_cost_at_error(points, err):
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--mooring", type=Path, default=Path("target/release/mooring"),
-                    help="the Rust CLI (`simulate` runs our model; `signal`, if present, makes the motion)")
+                    help="the Rust CLI (`simulate` runs our model; `signal` makes the motion)")
     ap.add_argument("--system", type=Path, default=Path("examples/slack.json"))
     ap.add_argument("--out", type=Path, default=Path("target/moordyn"))
     ap.add_argument("--motion", type=Path, default=None,
-                    help="motion CSV t,x,v,a; default: `mooring signal` if the CLI has it, else made in Python")
+                    help="motion CSV t,x,v,a; default: made by `mooring signal`")
     ap.add_argument("--drift-period", type=float, default=100.0)
     ap.add_argument("--drift-amplitude", type=float, default=20.0)
     ap.add_argument("--multisine-peak", type=float, default=3.0)
@@ -674,23 +565,18 @@ def main(argv=None) -> int:
             raise
 
     # ---------------- motion ----------------
-    py_motion = make_motion(args.drift_period, args.drift_amplitude, args.multisine_peak,
-                            args.duration, args.ramp, args.comm_dt)
     motion_csv = out / "motion.csv"
-    py_src = "compare.py (Python, per method.md)"
     if args.motion is not None:
         if Path(args.motion).resolve() != motion_csv.resolve():
             shutil.copyfile(args.motion, motion_csv)
         src = f"file {args.motion}"
-    elif cli_has(args.mooring, "signal"):
+    else:
         subprocess.run([str(args.mooring), "signal", "--drift-period", f"{args.drift_period:g}",
-                        "--drift-amplitude", f"{args.drift_amplitude:g}", "--duration", f"{args.duration:g}",
+                        "--drift-amplitude", f"{args.drift_amplitude:g}",
+                        "--multisine-peak", f"{args.multisine_peak:g}", "--duration", f"{args.duration:g}",
                         "--ramp", f"{args.ramp:g}", "--dt", f"{args.comm_dt:g}", "-o", str(motion_csv)],
                        check=True)
         src = "mooring signal"
-    else:
-        write_csv(motion_csv, ["t", "x", "v", "a"], py_motion)
-        src = py_src
     header, motion = read_csv(motion_csv)
     col = {h: i for i, h in enumerate(header)}
     motion = motion[:, [col["t"], col["x"], col["v"], col["a"]]]
@@ -698,8 +584,6 @@ def main(argv=None) -> int:
                          "x_max": float(np.max(np.abs(motion[:, 1]))),
                          "v_max": float(np.max(np.abs(motion[:, 2]))),
                          "a_max": float(np.max(np.abs(motion[:, 3])))}
-    if src != py_src and motion.shape == py_motion.shape:
-        summary["motion"]["max_abs_diff_vs_python_signal"] = np.max(np.abs(motion - py_motion), axis=0).tolist()
     comm = round(float(np.median(np.diff(motion[:, 0]))), 9)
     t_start = float(motion[0, 0] + args.ramp)
     print(f"motion: {src}, {len(motion)} rows, |x|max {summary['motion']['x_max']:.2f} m, "
@@ -779,9 +663,7 @@ def main(argv=None) -> int:
     # ---------------- ours ----------------
     ours: dict[int, dict] = {}
     ours_ref = None
-    have_ours = not args.skip_ours and cli_has(args.mooring, "simulate")
-    if not args.skip_ours and not have_ours:
-        print(f"ours: {args.mooring} missing or without a `simulate` subcommand: skipped", flush=True)
+    have_ours = not args.skip_ours
     summary["ours_ran"] = have_ours
     if have_ours:
         extra = args.ours_args.split() if args.ours_args else []
