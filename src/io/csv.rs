@@ -65,8 +65,16 @@ impl Table {
 
 /// `t, x, v and optionally a`: the known columns in words.
 fn expected(known: &[Column]) -> String {
-    let required: Vec<&str> = known.iter().filter(|c| c.required).map(|c| c.name).collect();
-    let optional: Vec<&str> = known.iter().filter(|c| !c.required).map(|c| c.name).collect();
+    let required: Vec<&str> = known
+        .iter()
+        .filter(|c| c.required)
+        .map(|c| c.name)
+        .collect();
+    let optional: Vec<&str> = known
+        .iter()
+        .filter(|c| !c.required)
+        .map(|c| c.name)
+        .collect();
     let list = |v: &[&str]| match v {
         [] => String::new(),
         [one] => (*one).to_string(),

@@ -146,7 +146,8 @@ mod tests {
             .unwrap_err();
         assert_eq!(e.line, Some(1));
         assert!(
-            e.to_string().starts_with("u.csv: line 1: unknown column `T_line1`"),
+            e.to_string()
+                .starts_with("u.csv: line 1: unknown column `T_line1`"),
             "{e}"
         );
         let e = Dataset::from_csv_str("t,x,v,a,R\n0,0,0,0,0\n0,0,0,0,0\n", "u.csv").unwrap_err();

@@ -234,18 +234,24 @@ mod tests {
 
     #[test]
     fn comments_accepted_unknown_columns_refused() {
-        let m = parse("# exported by hand
+        let m = parse(
+            "# exported by hand
 t,x,v
 # first sample
 0,0,0
 1,1,1
-").unwrap();
+",
+        )
+        .unwrap();
         assert_eq!(m.t, vec![0.0, 1.0]);
-        let e = parse("# header next
+        let e = parse(
+            "# header next
 t,x,v,R
 0,0,0,0
 1,1,1,1
-").unwrap_err();
+",
+        )
+        .unwrap_err();
         assert_eq!(e.line, Some(2));
         assert!(e.message.contains("unknown column `R`"), "{e}");
         let e = MotionSeries::from_csv_file("/nonexistent/motion.csv").unwrap_err();

@@ -12,9 +12,11 @@ use mooring_fmu::identification::coefficients::{CoefficientFile, SignalRecord};
 use mooring_fmu::identification::experiment::Setup;
 use mooring_fmu::identification::fit::{fit, fit_pruned, Fit};
 use mooring_fmu::identification::metrics::Metrics;
-use mooring_fmu::identification::pipeline::{self, DEFAULT_ORDER, DEFAULT_OUTPUT_DT, DEFAULT_RECORD};
-use mooring_fmu::io::dataset::Dataset;
+use mooring_fmu::identification::pipeline::{
+    self, DEFAULT_ORDER, DEFAULT_OUTPUT_DT, DEFAULT_RECORD,
+};
 use mooring_fmu::io::config::SystemConfig;
+use mooring_fmu::io::dataset::Dataset;
 use std::fmt::Write;
 use std::io::IsTerminal;
 use std::path::PathBuf;
