@@ -9,10 +9,13 @@
 //!    file, and a coefficient file identified for another system) before building anything;
 //!    without `--coefficients` it identifies them (slow drift `--drift-period` /
 //!    `--drift-amplitude` plus the default multisine, order `--order`).
-//! 2. Builds the cdylib (`cargo build --release -p mooring_fmu -p fmu-build`).
-//! 3. Writes the FMU (a zip): `modelDescription.xml` from
-//!    `modelDescription/modelDescription.xml.in`, `binaries/linux64/Mooring.so`,
-//!    `resources/system.json`, `resources/coefficients.json`.
+//! 2. The libraries: those given by `--library PLATFORM=PATH` (repeatable: `linux64`,
+//!    `win64`, ...; see [`library`]), else the host's cdylib, built with
+//!    `cargo build --release -p mooring_fmu -p fmu-build` and packaged as `linux64`.
+//! 3. Writes the FMU (a zip, byte-reproducible: see [`archive`]): `modelDescription.xml` from
+//!    `modelDescription/modelDescription.xml.in`, `binaries/<platform>/Mooring.<so|dll|dylib>`
+//!    (sorted by platform), `resources/system.json`, `resources/coefficients.json`.
+//!    `generationDateAndTime` is `SOURCE_DATE_EPOCH` when set, else omitted.
 //!
 //! The GUID is derived from the two resource files' bytes and the library version
 //! ([`mooring_fmu::fmu::resources::guid`]); `fmi2Instantiate` recomputes it from the
@@ -28,9 +31,11 @@ use mooring_fmu::identification::coefficients::{CoefficientFile, SignalRecord};
 use mooring_fmu::identification::identify::{identify_system, Setup, DEFAULT_OUTPUT_DT};
 use mooring_fmu::identification::signal::{Multisine, Signal};
 use mooring_fmu::io::config::SystemConfig;
-use std::io::Write;
 use std::path::{Path, PathBuf};
-use std::process::Command;
+
+mod archive;
+mod library;
+use library::LibrarySpec;
 
 #[derive(Parser)]
 #[command(
@@ -62,9 +67,11 @@ struct Args {
     /// DefaultExperiment stepSize [s].
     #[arg(long, default_value_t = 0.1)]
     step_size: f64,
-    /// Use this shared library instead of building one (tests).
-    #[arg(long)]
-    library: Option<PathBuf>,
+    /// Package this library for PLATFORM (linux64, win64, darwin64, ...; repeatable, once per
+    /// platform) instead of building the host's, e.g. `--library linux64=libmooring_fmu.so
+    /// --library win64=mooring_fmu.dll`. Without any: `cargo build --release`, as linux64.
+    #[arg(long, value_name = "PLATFORM=PATH")]
+    library: Vec<LibrarySpec>,
 }
 
 fn main() -> std::process::ExitCode {
@@ -172,19 +179,29 @@ fn run(a: Args) -> Result<()> {
     mooring_fmu::fmu::models::MooringFactory::from_json(&system_bytes, &coefficient_bytes)
         .map_err(anyhow::Error::msg)?;
 
-    // 2. The library.
+    // 2. The libraries.
     let root = Path::new(env!("CARGO_MANIFEST_DIR"))
         .parent()
         .expect("fmu-build is inside the workspace")
         .to_path_buf();
-    let library = match &a.library {
-        Some(p) => p.clone(),
-        None => build_library(&root)?,
+    let specs = if a.library.is_empty() {
+        vec![LibrarySpec {
+            platform: "linux64",
+            path: library::build_host_library(&root)?,
+        }]
+    } else {
+        library::sorted(&a.library)?
     };
-    let library_bytes = std::fs::read(&library)
-        .with_context(|| format!("cannot read the library {}", library.display()))?;
+    let mut libraries = Vec::with_capacity(specs.len());
+    for s in &specs {
+        let bytes = std::fs::read(&s.path)
+            .with_context(|| format!("cannot read the library {}", s.path.display()))?;
+        libraries.push((library::archive_name(s.platform), bytes));
+    }
 
     // 3. The description and the archive.
+    let epoch = archive::source_date_epoch()?;
+    let zip_time = archive::zip_time(epoch.unwrap_or(archive::DEFAULT_EPOCH))?;
     let template_path = root.join("modelDescription/modelDescription.xml.in");
     let template = std::fs::read_to_string(&template_path)
         .with_context(|| format!("cannot read {}", template_path.display()))?;
@@ -194,64 +211,23 @@ fn run(a: Args) -> Result<()> {
         &system,
         &coefficients,
         &a,
+        epoch.map(archive::rfc3339).as_deref(),
     )?;
-    if let Some(dir) = a.output.parent().filter(|d| !d.as_os_str().is_empty()) {
-        std::fs::create_dir_all(dir)?;
-    }
-    let tmp = a.output.with_extension("fmu.partial");
-    {
-        let file = std::fs::File::create(&tmp)
-            .with_context(|| format!("cannot create {}", tmp.display()))?;
-        let mut zip = zip::ZipWriter::new(file);
-        let opts = zip::write::SimpleFileOptions::default()
-            .compression_method(zip::CompressionMethod::Deflated);
-        let entries: [(&str, &[u8]); 4] = [
-            ("modelDescription.xml", xml.as_bytes()),
-            ("binaries/linux64/Mooring.so", &library_bytes),
-            ("resources/system.json", &system_bytes),
-            ("resources/coefficients.json", &coefficient_bytes),
-        ];
-        for (name, bytes) in entries {
-            zip.start_file(name, opts)?;
-            zip.write_all(bytes)?;
-        }
-        zip.finish()?;
-    }
-    std::fs::rename(&tmp, &a.output)?;
+    let mut entries: Vec<(String, &[u8])> = vec![("modelDescription.xml".into(), xml.as_bytes())];
+    entries.extend(libraries.iter().map(|(n, b)| (n.clone(), b.as_slice())));
+    entries.push(("resources/system.json".into(), &system_bytes));
+    entries.push(("resources/coefficients.json".into(), &coefficient_bytes));
+    archive::write(&a.output, &entries, zip_time)?;
+    let platforms: Vec<&str> = specs.iter().map(|s| s.platform).collect();
     eprintln!(
-        "fmu-build: wrote {} ({} coefficients, system `{}`, modelIdentifier {MODEL_IDENTIFIER})",
+        "fmu-build: wrote {} ({} coefficients, system `{}`, modelIdentifier {MODEL_IDENTIFIER}, \
+         binaries {})",
         a.output.display(),
         coefficients.names.len(),
-        system.name
+        system.name,
+        platforms.join(", ")
     );
     Ok(())
-}
-
-fn build_library(root: &Path) -> Result<PathBuf> {
-    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
-    let status = Command::new(&cargo)
-        // With fmu-build in the package set, the features of shared dependencies unify as
-        // when fmu-build itself was built, so this is a no-op after `cargo run -p fmu-build`.
-        .args(["build", "--release", "-p", "mooring_fmu", "-p", "fmu-build"])
-        .current_dir(root)
-        .status()
-        .with_context(|| format!("cannot run {cargo}"))?;
-    if !status.success() {
-        bail!("building the FMU library failed ({status})");
-    }
-    let target = std::env::var_os("CARGO_TARGET_DIR")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| root.join("target"));
-    let target = if target.is_absolute() {
-        target
-    } else {
-        root.join(target)
-    };
-    let lib = target.join("release/libmooring_fmu.so");
-    if !lib.is_file() {
-        bail!("the build did not produce {}", lib.display());
-    }
-    Ok(lib)
 }
 
 const RESERVED: [&str; 7] = [
@@ -301,6 +277,7 @@ fn render(
     system: &SystemConfig,
     c: &CoefficientFile,
     a: &Args,
+    date: Option<&str>,
 ) -> Result<String> {
     let mut units = String::new();
     let mut declared = vec!["m".to_string(), "m/s".into(), "m/s2".into(), "N".into()];
@@ -341,7 +318,6 @@ fn render(
             value
         ));
     }
-    let date = generation_date();
     let description = format!(
         "Mooring force of the `{}` system ({} lines, depth {} m) for a vessel's surge: the \
          identified equivalent-force model (order {}) or the lumped-mass cable dynamics. \
@@ -351,6 +327,11 @@ fn render(
         system.environment.water_depth,
         c.order
     );
+    // Without a date (no SOURCE_DATE_EPOCH) the optional attribute is left out.
+    let template = match date {
+        Some(_) => template.to_string(),
+        None => drop_attribute(template, "generationDateAndTime"),
+    };
     let out = template
         .replace("@GUID@", guid)
         .replace("@DESCRIPTION@", &xml_escape(&description))
@@ -359,7 +340,7 @@ fn render(
             "@GENERATION_TOOL@",
             concat!("mooring-fmu fmu-build ", env!("CARGO_PKG_VERSION")),
         )
-        .replace("@GENERATION_DATE@", &date)
+        .replace("@GENERATION_DATE@", date.unwrap_or_default())
         .replace("@COEFFICIENT_UNITS@", units.trim_end_matches('\n'))
         .replace("@COEFFICIENT_VARIABLES@", vars.trim_end_matches('\n'))
         .replace("@START_TIME@", "0.0")
@@ -389,33 +370,17 @@ fn unfilled_placeholder(s: &str) -> Option<&str> {
     None
 }
 
-/// `generationDateAndTime`: `SOURCE_DATE_EPOCH` when set (reproducible builds), else now.
-fn generation_date() -> String {
-    let secs = std::env::var("SOURCE_DATE_EPOCH")
-        .ok()
-        .and_then(|s| s.parse::<i64>().ok())
-        .unwrap_or_else(|| {
-            std::time::SystemTime::now()
-                .duration_since(std::time::UNIX_EPOCH)
-                .map_or(0, |d| d.as_secs() as i64)
-        });
-    let (days, rem) = (secs.div_euclid(86_400), secs.rem_euclid(86_400));
-    // Civil date from days since 1970-01-01 (Howard Hinnant's algorithm).
-    let z = days + 719_468;
-    let era = z.div_euclid(146_097);
-    let doe = z.rem_euclid(146_097);
-    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
-    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
-    let mp = (5 * doy + 2) / 153;
-    let d = doy - (153 * mp + 2) / 5 + 1;
-    let m = if mp < 10 { mp + 3 } else { mp - 9 };
-    let y = yoe + era * 400 + i64::from(m <= 2);
-    format!(
-        "{y:04}-{m:02}-{d:02}T{:02}:{:02}:{:02}Z",
-        rem / 3600,
-        rem % 3600 / 60,
-        rem % 60
-    )
+/// `s` without the attribute `name="..."` and the white space before it.
+fn drop_attribute(s: &str, name: &str) -> String {
+    let key = format!("{name}=\"");
+    let Some(at) = s.find(&key) else {
+        return s.to_string();
+    };
+    let Some(len) = s[at + key.len()..].find('"') else {
+        return s.to_string();
+    };
+    let start = s[..at].trim_end().len();
+    format!("{}{}", &s[..start], &s[at + key.len() + len + 1..])
 }
 
 #[cfg(test)]
@@ -423,12 +388,13 @@ mod tests {
     use super::*;
 
     #[test]
-    fn dates() {
-        std::env::set_var("SOURCE_DATE_EPOCH", "951782400"); // 2000-02-29
-        assert_eq!(generation_date(), "2000-02-29T00:00:00Z");
-        std::env::set_var("SOURCE_DATE_EPOCH", "1798761600");
-        assert_eq!(generation_date(), "2027-01-01T00:00:00Z");
-        std::env::remove_var("SOURCE_DATE_EPOCH");
+    fn attribute_dropped() {
+        let t = "<fmi\n  a=\"1\"\n  generationDateAndTime=\"@GENERATION_DATE@\"\n  b=\"2\">";
+        assert_eq!(
+            drop_attribute(t, "generationDateAndTime"),
+            "<fmi\n  a=\"1\"\n  b=\"2\">"
+        );
+        assert_eq!(drop_attribute(t, "other"), t);
     }
 
     #[test]

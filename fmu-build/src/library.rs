@@ -1,0 +1,145 @@
+//! The FMU's shared libraries: `binaries/<platform>/Mooring.<ext>`.
+//!
+//! `--library PLATFORM=PATH` (repeatable, one per platform) packages the given files, e.g.
+//! `--library linux64=target/x86_64-unknown-linux-gnu/dist/libmooring_fmu.so --library
+//! win64=target/x86_64-pc-windows-gnu/dist/mooring_fmu.dll` (what `make fmu-package` passes).
+//! Without any, [`build_host_library`] builds the host's library with `cargo build --release`
+//! and packages it as `linux64`.
+
+use anyhow::{bail, Context, Result};
+use mooring_fmu::fmu::MODEL_IDENTIFIER;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::str::FromStr;
+
+/// The platform folders of FMI 2.0 (section 2.1.1 of the standard) and their library suffix.
+pub const PLATFORMS: [(&str, &str); 6] = [
+    ("darwin32", "dylib"),
+    ("darwin64", "dylib"),
+    ("linux32", "so"),
+    ("linux64", "so"),
+    ("win32", "dll"),
+    ("win64", "dll"),
+];
+
+/// One `--library PLATFORM=PATH`.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct LibrarySpec {
+    pub platform: &'static str,
+    pub path: PathBuf,
+}
+
+impl FromStr for LibrarySpec {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, String> {
+        let names = || {
+            PLATFORMS
+                .iter()
+                .map(|(p, _)| *p)
+                .collect::<Vec<_>>()
+                .join(", ")
+        };
+        let Some((platform, path)) = s.split_once('=') else {
+            return Err(format!(
+                "`{s}`: expected PLATFORM=PATH, PLATFORM one of {}",
+                names()
+            ));
+        };
+        let Some(&(platform, _)) = PLATFORMS.iter().find(|(p, _)| *p == platform) else {
+            return Err(format!(
+                "unknown platform `{platform}` (FMI 2.0 platforms: {})",
+                names()
+            ));
+        };
+        if path.is_empty() {
+            return Err(format!("`{s}`: empty path"));
+        }
+        Ok(LibrarySpec {
+            platform,
+            path: PathBuf::from(path),
+        })
+    }
+}
+
+/// The archive path of the library of `platform`: `binaries/linux64/Mooring.so`.
+pub fn archive_name(platform: &str) -> String {
+    let ext = PLATFORMS
+        .iter()
+        .find(|(p, _)| *p == platform)
+        .map_or("so", |(_, e)| *e);
+    format!("binaries/{platform}/{MODEL_IDENTIFIER}.{ext}")
+}
+
+/// The given libraries sorted by platform (the archive's fixed order); refuses a platform
+/// given twice.
+pub fn sorted(specs: &[LibrarySpec]) -> Result<Vec<LibrarySpec>> {
+    let mut v = specs.to_vec();
+    v.sort_by(|a, b| a.platform.cmp(b.platform));
+    if let Some(w) = v.windows(2).find(|w| w[0].platform == w[1].platform) {
+        bail!(
+            "--library {} given twice ({} and {})",
+            w[0].platform,
+            w[0].path.display(),
+            w[1].path.display()
+        );
+    }
+    Ok(v)
+}
+
+/// Builds the host's cdylib (`cargo build --release -p mooring_fmu -p fmu-build`) and returns
+/// its path (`target/release/libmooring_fmu.so`).
+pub fn build_host_library(root: &Path) -> Result<PathBuf> {
+    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+    let status = Command::new(&cargo)
+        // With fmu-build in the package set, the features of shared dependencies unify as
+        // when fmu-build itself was built, so this is a no-op after `cargo run -p fmu-build`.
+        .args(["build", "--release", "-p", "mooring_fmu", "-p", "fmu-build"])
+        .current_dir(root)
+        .status()
+        .with_context(|| format!("cannot run {cargo}"))?;
+    if !status.success() {
+        bail!("building the FMU library failed ({status})");
+    }
+    let target = std::env::var_os("CARGO_TARGET_DIR")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| root.join("target"));
+    let target = if target.is_absolute() {
+        target
+    } else {
+        root.join(target)
+    };
+    let lib = target.join("release/libmooring_fmu.so");
+    if !lib.is_file() {
+        bail!("the build did not produce {}", lib.display());
+    }
+    Ok(lib)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn specs_parse() {
+        let s: LibrarySpec = "win64=a/b=c.dll".parse().unwrap();
+        assert_eq!(s.platform, "win64");
+        assert_eq!(s.path, PathBuf::from("a/b=c.dll"));
+        assert!("linux64".parse::<LibrarySpec>().is_err());
+        assert!("/tmp/x.so".parse::<LibrarySpec>().is_err());
+        assert!("win65=x.dll".parse::<LibrarySpec>().is_err());
+        assert!("linux64=".parse::<LibrarySpec>().is_err());
+    }
+
+    #[test]
+    fn names_and_order() {
+        assert_eq!(archive_name("linux64"), "binaries/linux64/Mooring.so");
+        assert_eq!(archive_name("win64"), "binaries/win64/Mooring.dll");
+        assert_eq!(archive_name("darwin64"), "binaries/darwin64/Mooring.dylib");
+        let w: LibrarySpec = "win64=m.dll".parse().unwrap();
+        let l: LibrarySpec = "linux64=m.so".parse().unwrap();
+        let v = sorted(&[w.clone(), l.clone()]).unwrap();
+        assert_eq!(v, vec![l.clone(), w]);
+        assert!(sorted(&[l.clone(), l]).is_err());
+    }
+}
