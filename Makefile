@@ -12,9 +12,13 @@ export MOORING_BIN := $(CURDIR)/target/release/mooring
 setup:
 	@tools/setup.sh
 
-## Package the FMU of the slack system (identifies the coefficients: S10020, order 3).
+## Package the FMU of the slack system (identifies the coefficients: S10020, order 3), with
+## binaries/linux64 (glibc 2.28, stripped) and binaries/win64 (MinGW-w64) built by
+## fmu-build/build-libs.sh, which says so when it falls back to the plain host build.
+## SOURCE_DATE_EPOCH, when set, dates the archive's entries and generationDateAndTime.
 fmu-package: setup
-	$(CARGO) run --release -p fmu-build -- --system examples/slack.json -o $(FMU)
+	libs="$$(CARGO=$(CARGO) fmu-build/build-libs.sh)" && \
+		$(CARGO) run --release -p fmu-build -- --system examples/slack.json -o $(FMU) $$libs
 
 ## The main job: the FMU, simulated once in each mode through fmpy, and a plot of Fx.
 fmu: fmu-package
@@ -27,14 +31,19 @@ fmu: fmu-package
 lint: setup
 	$(CARGO) fmt --all -- --check
 	$(CARGO) clippy --workspace --all-targets --release -- -D warnings
+	$(CARGO) fmt --manifest-path tests/wine/Cargo.toml -- --check
+	CARGO_TARGET_DIR=$(CURDIR)/target/wine-harness \
+		$(CARGO) clippy --manifest-path tests/wine/Cargo.toml --release -- -D warnings
 
 ## Every test: Rust (unit, integration, the FMU through the fmi crate), Python (fmpy,
-## libcosim) and the leak check under valgrind (reduced counts; the full check is
-## `tests/leak/run.sh 10000 1000`).
+## libcosim), the leak check under valgrind (reduced counts; the full check is
+## `tests/leak/run.sh 10000 1000`) and the FMU's Windows library under wine against its
+## Linux library (tests/wine/run.sh).
 test: setup lint fmu-package
 	$(CARGO) test --workspace --release
 	$(PY) -m pytest -q tests/python
 	tests/leak/run.sh 200 100
+	tests/wine/run.sh
 
 ## Cost of one fmi2SetReal + fmi2DoStep + fmi2GetReal cycle in each mode.
 bench:

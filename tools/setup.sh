@@ -4,7 +4,12 @@
 #  - binutils (nm: the FMU test checks the library's exported symbols);
 #  - valgrind, a C compiler and unzip (tests/leak: the leak check of the FMU's library);
 #  - python3-venv when the Python has no venv/ensurepip;
-#  - a Python venv in .venv with the pinned packages of tests/requirements.txt.
+#  - a Python venv in .venv with the pinned packages of tests/requirements.txt (ziglang among
+#    them: zig, the linker of the linux64 library against glibc 2.28);
+#  - cargo-zigbuild (pinned, `cargo install` into ~/.cargo/bin; a few minutes of compiling the
+#    first time), rustup's target x86_64-pc-windows-gnu and Debian's MinGW-w64 C toolchain
+#    (the FMU's libraries: fmu-build/build-libs.sh), wine64 (tests/wine: the Windows library
+#    under wine).
 # Fast when everything is already present.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -38,6 +43,25 @@ if ! command -v unzip >/dev/null 2>&1; then
     echo "setup: installing unzip (tests/leak unpacks the FMU)"
     apt_install unzip
 fi
+if ! command -v x86_64-w64-mingw32-gcc >/dev/null 2>&1; then
+    echo "setup: installing gcc-mingw-w64-x86-64 (the linker of binaries/win64/Mooring.dll)"
+    apt_install gcc-mingw-w64-x86-64
+fi
+if [ ! -x /usr/lib/wine/wine64 ] && ! command -v wine64 >/dev/null 2>&1; then
+    echo "setup: installing wine64 (tests/wine: the FMU's Windows library under wine)"
+    apt_install wine64
+fi
+if command -v rustup >/dev/null 2>&1 \
+    && ! rustup target list --installed 2>/dev/null | grep -qx x86_64-pc-windows-gnu; then
+    echo "setup: rustup target add x86_64-pc-windows-gnu"
+    rustup target add x86_64-pc-windows-gnu
+fi
+zigbuild_version=0.25.0
+if [ "$(cargo-zigbuild --version 2>/dev/null)" != "cargo-zigbuild $zigbuild_version" ]; then
+    echo "setup: cargo install cargo-zigbuild $zigbuild_version (the linux64 library for glibc 2.28)"
+    cargo install --locked --quiet "cargo-zigbuild@$zigbuild_version"
+fi
+
 if [ ! -x .venv/bin/python ] && ! python3 -c 'import venv, ensurepip' >/dev/null 2>&1; then
     echo "setup: installing python3-venv"
     apt_install python3-venv
