@@ -71,8 +71,8 @@ pub fn guid(system_json: &[u8], coefficients_json: &[u8]) -> String {
 }
 
 /// The directory named by `fmuResourceLocation`: a `file:` URI (`file:///p`,
-/// `file://localhost/p`, `file:/p`, percent-encoded) or, as some hosts pass, a plain
-/// absolute path.
+/// `file://localhost/p`, `file:/p`, percent-encoded; on Windows `file:///C:/p`, the form
+/// Windows hosts pass, names `C:/p`) or, as some hosts pass, a plain absolute path.
 pub fn resource_dir(location: &str) -> Result<PathBuf, String> {
     let loc = location.trim();
     if loc.is_empty() {
@@ -99,10 +99,14 @@ pub fn resource_dir(location: &str) -> Result<PathBuf, String> {
                 "fmuResourceLocation `{location}` is not an absolute file URI"
             ));
         }
-        percent_decode(rest).ok_or_else(|| {
+        let path = percent_decode(rest).ok_or_else(|| {
             format!("fmuResourceLocation `{location}` has an invalid percent-encoding")
-        })?
-    } else if loc.starts_with('/') {
+        })?;
+        match drive_path(&path) {
+            Some(p) if cfg!(windows) => p.to_string(),
+            _ => path,
+        }
+    } else if Path::new(loc).is_absolute() {
         loc.to_string()
     } else {
         return Err(format!(
@@ -110,6 +114,18 @@ pub fn resource_dir(location: &str) -> Result<PathBuf, String> {
         ));
     };
     Ok(PathBuf::from(path))
+}
+
+/// `C:/p` of the URI path `/C:/p` (or `/C:`): a drive letter after the first slash (RFC 8089,
+/// appendix E.2); `None` for any other path.
+fn drive_path(p: &str) -> Option<&str> {
+    let b = p.as_bytes();
+    let drive = b.len() >= 3
+        && b[0] == b'/'
+        && b[1].is_ascii_alphabetic()
+        && b[2] == b':'
+        && (b.len() == 3 || b[3] == b'/');
+    drive.then(|| &p[1..])
 }
 
 fn strip_prefix_ignore_case<'a>(s: &'a str, prefix: &str) -> Option<&'a str> {
@@ -190,6 +206,21 @@ mod tests {
         ] {
             assert!(resource_dir(bad).is_err(), "{bad}");
         }
+    }
+
+    #[test]
+    fn windows_drive_paths() {
+        assert_eq!(drive_path("/C:/fmu/resources"), Some("C:/fmu/resources"));
+        assert_eq!(drive_path("/z:"), Some("z:"));
+        for other in ["/tmp/x", "/C:x", "/CC:/x", "C:/x", "/1:/x", ""] {
+            assert_eq!(drive_path(other), None, "{other}");
+        }
+        // Windows: the drive; elsewhere the URI path as it is (a directory named `C:`).
+        let want = if cfg!(windows) { "C:/a b" } else { "/C:/a b" };
+        assert_eq!(
+            resource_dir("file:///C:/a%20b").unwrap(),
+            PathBuf::from(want)
+        );
     }
 
     #[test]

@@ -7,8 +7,11 @@
 # it), builds the harness of tests/wine (src/main.rs) for x86_64-pc-windows-gnu and for the
 # host, and runs the same co-simulation (model = 1 equivalent and 2 lumped mass, the surge
 # motion of src/main.rs) through binaries/win64/Mooring.dll under wine and through
-# binaries/linux64/Mooring.so natively. Fails unless both runs succeed and every Fx agrees
-# within 1e-12 relative; prints the largest relative difference of each mode.
+# binaries/linux64/Mooring.so natively. Fails unless both runs succeed and Fx agrees: the
+# equivalent model within 1e-12 relative at every step (it computes bit-identically: measured
+# 0), the lumped-mass model within 1e-10 of the run's peak |Fx| (measured 1.6e-12, 5.9e-10
+# pointwise at a zero crossing of Fx: the C runtimes' hypot, log1p, tanh, sin and cos differ
+# in the last bit between glibc and MinGW-w64, see src/main.rs). Prints both measures.
 #
 # Headless: WINEDEBUG=-all, no DISPLAY, a WINEPREFIX of its own under target/wine (created on
 # the first run, about 15 s). Wine 8.0 lacks bcryptprimitives.dll, which Rust's std imports
@@ -17,7 +20,8 @@
 set -euo pipefail
 
 STEPS=${1:-300}
-TOL=1e-12
+TOL_EQUIVALENT=1e-12   # pointwise relative
+TOL_LUMPED=1e-10       # relative to the peak |Fx|
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../.." && pwd)
 target=${CARGO_TARGET_DIR:-$root/target}
@@ -76,8 +80,9 @@ fi
     echo "run.sh: FAILED: the native harness" >&2
     exit 1
 }
-if "$hdir/release/fmu-harness" compare "$out/win64.txt" "$out/linux64.txt" "$TOL"; then
-    echo "run.sh: ok: win64 (wine) and linux64 Fx agree within $TOL relative (traces in $out)"
+if "$hdir/release/fmu-harness" compare "$out/win64.txt" "$out/linux64.txt" \
+    "$TOL_EQUIVALENT" "$TOL_LUMPED"; then
+    echo "run.sh: ok: win64 (wine) and linux64 Fx agree (traces in $out)"
 else
     echo "run.sh: FAILED: win64 and linux64 traces differ (traces in $out)" >&2
     exit 1

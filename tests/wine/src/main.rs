@@ -2,8 +2,8 @@
 //! wine on `binaries/win64/Mooring.dll`) and natively (on `binaries/linux64/Mooring.so`).
 //!
 //! ```text
-//! fmu-harness run <unpacked-fmu-dir> <platform> <steps>   # prints the Fx trace
-//! fmu-harness compare <trace-a> <trace-b> <rel-tol>        # largest relative difference
+//! fmu-harness run <unpacked-fmu-dir> <platform> <steps>     # prints the Fx trace
+//! fmu-harness compare <trace-a> <trace-b> <tol-1> <tol-2>    # largest differences
 //! ```
 //!
 //! `run` loads `binaries/<platform>/Mooring.{dll,so}` of the unpacked FMU (LoadLibrary /
@@ -23,8 +23,14 @@
 //! `model k t Fx` with Fx [N] after the step, in Rust's shortest round-trip form.
 //!
 //! `compare` reads two such traces, checks they have the same lines (model, step, time) and
-//! prints, per model, the largest `|Fx_a - Fx_b| / max(|Fx_a|, |Fx_b|, 1 N)`; exit status 1 when
-//! one exceeds `rel-tol` or the traces do not match.
+//! prints, per model, the largest difference of Fx: pointwise relative
+//! `|Fx_a - Fx_b| / max(|Fx_a|, |Fx_b|, 1 N)`, absolute, and relative to the trace's peak
+//! `|Fx|`. It bounds the equivalent model (1) pointwise by `tol-1`, and the lumped-mass
+//! model (2) relative to the peak by `tol-2`: the lumped-mass step calls the C runtime's
+//! hypot, log1p, tanh, sin and cos (asinh is log1p and hypot), whose last bits differ
+//! between glibc and MinGW-w64's msvcrt; the cable dynamics carry those 1-ulp differences
+//! on, and near a zero crossing of Fx the pointwise ratio of them is no measure. Exit
+//! status 1 when a bound is exceeded, 2 when the traces do not match.
 
 use std::ffi::{c_char, c_int, c_uint, c_void, CStr, CString};
 use std::path::{Path, PathBuf};
@@ -299,12 +305,26 @@ fn read_trace(p: &Path) -> Result<Trace, String> {
         .collect()
 }
 
-fn compare(a: &Path, b: &Path, tol: f64) -> Result<bool, String> {
+/// Largest differences of one model's Fx between two traces.
+#[derive(Default)]
+struct Diff {
+    steps: usize,
+    /// max |Fx_a - Fx_b| / max(|Fx_a|, |Fx_b|, 1 N)
+    pointwise: f64,
+    /// max |Fx_a - Fx_b| [N]
+    absolute: f64,
+    /// max |Fx_a|, |Fx_b| [N]
+    peak: f64,
+}
+
+/// Compares the traces; `tols[m - 1]` bounds model `m`'s difference: model 1 pointwise
+/// relative, model 2 relative to the trace's peak |Fx| (see the module doc).
+fn compare(a: &Path, b: &Path, tols: [f64; 2]) -> Result<bool, String> {
     let (ta, tb) = (read_trace(a)?, read_trace(b)?);
     if ta.len() != tb.len() || ta.is_empty() {
         return Err(format!("traces of {} and {} lines", ta.len(), tb.len()));
     }
-    let mut worst: Vec<(String, f64, usize)> = Vec::new();
+    let mut diffs: [Diff; 2] = Default::default();
     for ((ka, fa), (kb, fb)) in ta.iter().zip(&tb) {
         if ka != kb {
             return Err(format!("lines `{ka}` and `{kb}` differ"));
@@ -312,22 +332,39 @@ fn compare(a: &Path, b: &Path, tol: f64) -> Result<bool, String> {
         if !fa.is_finite() || !fb.is_finite() {
             return Err(format!("{ka}: Fx {fa} and {fb}"));
         }
-        let rel = (fa - fb).abs() / fa.abs().max(fb.abs()).max(1.0);
-        let model = ka.split(' ').next().unwrap_or("?").to_string();
-        match worst.iter_mut().find(|w| w.0 == model) {
-            Some(w) => {
-                w.1 = w.1.max(rel);
-                w.2 += 1;
-            }
-            None => worst.push((model, rel, 1)),
-        }
+        let d = match ka.split(' ').next() {
+            Some("1") => &mut diffs[0],
+            Some("2") => &mut diffs[1],
+            _ => return Err(format!("line `{ka}`: model neither 1 nor 2")),
+        };
+        let abs = (fa - fb).abs();
+        d.steps += 1;
+        d.pointwise = d.pointwise.max(abs / fa.abs().max(fb.abs()).max(1.0));
+        d.absolute = d.absolute.max(abs);
+        d.peak = d.peak.max(fa.abs()).max(fb.abs());
     }
     let mut ok = true;
-    for (model, rel, n) in &worst {
-        println!("model {model}: {n} steps, largest relative difference of Fx {rel:e}");
-        ok &= *rel <= tol;
+    for (m, d) in diffs.iter().enumerate() {
+        let of_peak = d.absolute / d.peak.max(1.0);
+        let (measured, what) = if m == 0 {
+            (d.pointwise, "pointwise relative")
+        } else {
+            (of_peak, "relative to the peak")
+        };
+        println!(
+            "model {}: {} steps, largest difference of Fx: {:e} relative (pointwise), \
+             {:e} N, {:e} of the peak |Fx| {:.0} N; bound {:e} {what}",
+            m + 1,
+            d.steps,
+            d.pointwise,
+            d.absolute,
+            of_peak,
+            d.peak,
+            tols[m]
+        );
+        ok &= d.steps > 0 && measured <= tols[m];
     }
-    Ok(ok && worst.len() == 2)
+    Ok(ok)
 }
 
 fn main() -> ExitCode {
@@ -337,9 +374,9 @@ fn main() -> ExitCode {
             Ok(steps) => run(&PathBuf::from(&args[2]), &args[3], steps).map(|()| true),
             Err(e) => Err(format!("steps: {e}")),
         },
-        Some("compare") if args.len() == 5 => match args[4].parse() {
-            Ok(tol) => compare(Path::new(&args[2]), Path::new(&args[3]), tol),
-            Err(e) => Err(format!("tolerance: {e}")),
+        Some("compare") if args.len() == 6 => match (args[4].parse(), args[5].parse()) {
+            (Ok(t1), Ok(t2)) => compare(Path::new(&args[2]), Path::new(&args[3]), [t1, t2]),
+            _ => Err(format!("tolerances `{}` `{}`", args[4], args[5])),
         },
         _ => Err(
             "usage: fmu-harness run <unpacked-fmu> <platform> <steps> | \
