@@ -44,8 +44,11 @@ fn entry(fmu: &[u8], name: &str) -> Vec<u8> {
     v
 }
 
+/// (year, month, day, hour, minute, second) of a zip entry.
+type Time = (u16, u8, u8, u8, u8, u8);
+
 /// (name, DOS time, unix mode) of every entry, in archive order.
-fn listing(fmu: &[u8]) -> Vec<(String, (u16, u8, u8, u8, u8, u8), Option<u32>)> {
+fn listing(fmu: &[u8]) -> Vec<(String, Time, Option<u32>)> {
     let mut z = zip::ZipArchive::new(std::io::Cursor::new(fmu)).unwrap();
     (0..z.len())
         .map(|i| {
