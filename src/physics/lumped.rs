@@ -52,7 +52,8 @@
 use crate::io::config::SystemConfig;
 use crate::io::number::Num;
 use crate::model::{ForceModel, ModelError, Reaction, Surge};
-use crate::physics::line::{norm, sub, LineParams, LumpedLine, V3};
+use crate::physics::line::{LineParams, LumpedLine};
+use crate::physics::vector::Vec3;
 
 /// Safety factor on the critical time step.
 pub const TIME_STEP_SAFETY: f64 = 0.8;
@@ -96,7 +97,7 @@ pub struct LumpedMass {
     diverged: Option<(f64, String)>,
     /// The node positions and velocities at the start of the current
     /// [`LumpedMass::advance_with`] call, line after line (reused buffer).
-    checkpoint: Vec<V3>,
+    checkpoint: Vec<Vec3>,
 }
 
 impl LumpedMass {
@@ -146,13 +147,13 @@ impl LumpedMass {
     }
 
     /// Force of each line on the fairlead [N], global frame, in the current state.
-    pub fn fairlead_forces(&self) -> Vec<[f64; 3]> {
+    pub fn fairlead_forces(&self) -> Vec<Vec3> {
         self.lines.iter().map(LumpedLine::fairlead_force).collect()
     }
 
     /// Force of each line on the fairlead [N], global frame, with the fairlead at `now`
     /// (other nodes as in the state), as used by [`ForceModel::reaction`].
-    pub fn fairlead_forces_at(&self, now: Surge) -> Vec<[f64; 3]> {
+    pub fn fairlead_forces_at(&self, now: Surge) -> Vec<Vec3> {
         self.lines
             .iter()
             .map(|l| l.fairlead_force_at(now.x, now.v))
@@ -161,14 +162,14 @@ impl LumpedMass {
 
     /// Fairlead tension magnitude of each line [N], in the current state.
     pub fn tensions(&self) -> Vec<f64> {
-        self.fairlead_forces().iter().map(|f| norm(*f)).collect()
+        self.fairlead_forces().iter().map(|f| f.norm()).collect()
     }
 
     /// Fairlead tension magnitude of each line [N] with the fairlead at `now`.
     pub fn tensions_at(&self, now: Surge) -> Vec<f64> {
         self.fairlead_forces_at(now)
             .iter()
-            .map(|f| norm(*f))
+            .map(|f| f.norm())
             .collect()
     }
 
@@ -204,7 +205,7 @@ impl LumpedMass {
     fn place_lines(&mut self, start: Surge) -> Result<(), ModelError> {
         for l in &mut self.lines {
             // Quick refusal of an offset no stretch the model accepts can reach.
-            let d = norm(sub(l.fairlead_at(start.x), l.anchor));
+            let d = (l.fairlead_at(start.x) - l.anchor).norm();
             let reach = l.params.l0 * l.params.segments as f64 * (1.0 + MAX_STRAIN);
             if d.is_nan() || d > reach {
                 return Err(ModelError::OutOfRange(format!(
@@ -382,8 +383,8 @@ impl ForceModel for LumpedMass {
         let mut s = vec![STATE_TAG, self.t, self.lines.len() as f64];
         s.extend(self.lines.iter().map(|l| l.params.segments as f64));
         for l in &self.lines {
-            s.extend(l.pos.iter().flatten());
-            s.extend(l.vel.iter().flatten());
+            s.extend(l.pos.iter().flat_map(|r| r.iter().copied()));
+            s.extend(l.vel.iter().flat_map(|v| v.iter().copied()));
         }
         s
     }

@@ -39,14 +39,21 @@ impl SeabedContact {
     }
 
     /// Vertical contact force [N] (>= 0, upwards) on a node at height `z` [m] moving at
-    /// `vz` [m/s], with contact area `area = d l` [m2].
+    /// `vz` [m/s], with contact area `area = d l` [m2] (the law of [`NodeContact::force`]).
     #[inline]
     pub fn force(&self, z: f64, vz: f64, area: f64) -> f64 {
-        let p = -self.depth - z;
-        if p > 0.0 {
-            (area * (self.stiffness * p - self.damping * vz)).max(0.0)
-        } else {
-            0.0
+        self.node(area).force(z, vz)
+    }
+
+    /// The contact of a node with contact area `area = d l` [m2] (its stiffness and damping
+    /// per area multiplied by the area once).
+    #[inline]
+    pub fn node(&self, area: f64) -> NodeContact {
+        let (stiffness, damping) = self.node_coefficients(area);
+        NodeContact {
+            bed_z: -self.depth,
+            stiffness,
+            damping,
         }
     }
 
@@ -62,6 +69,32 @@ impl SeabedContact {
     /// (used by the stable time-step estimate).
     pub fn node_coefficients(&self, area: f64) -> (f64, f64) {
         (self.stiffness * area, self.damping * area)
+    }
+}
+
+/// The seabed contact of one node: [`SeabedContact`] with the node's contact area folded
+/// into the stiffness and damping.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct NodeContact {
+    /// Seabed height `-depth` [m].
+    bed_z: f64,
+    /// Node contact stiffness `k d l` [N/m].
+    stiffness: f64,
+    /// Node contact damping `c d l` [N s/m].
+    damping: f64,
+}
+
+impl NodeContact {
+    /// Vertical contact force [N] (>= 0, upwards) on the node at height `z` [m] moving at
+    /// `vz` [m/s]: `max(0, k d l p - c d l vz)` for a penetration `p = -depth - z > 0`, else 0.
+    #[inline(always)]
+    pub fn force(&self, z: f64, vz: f64) -> f64 {
+        let p = self.bed_z - z;
+        if p > 0.0 {
+            (self.stiffness * p - self.damping * vz).max(0.0)
+        } else {
+            0.0
+        }
     }
 }
 

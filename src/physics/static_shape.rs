@@ -1,0 +1,269 @@
+//! The static (discrete) equilibrium of one lumped-mass line: the shape a line is started
+//! from, so that, held still, it stays still.
+//!
+//! Units SI (m, N, J); global frame of [`crate::io::config`]. The nodes are first placed on
+//! the elastic catenary ([`Catenary::point_at`]) at their unstretched arc lengths `k l0`, in
+//! the vertical plane through the anchor and the fairlead. That shape is not the discrete
+//! equilibrium (a chord is shorter than its arc, so the segments are less stretched than the
+//! continuous line: for the slack example at 20 segments one segment's tension is 24% off),
+//! and started from it the line would ring. So the discrete static equilibrium is then
+//! solved for, by Newton's method on the free node positions:
+//! * residual: the static net force on each free node `F_i = f_i - f_{i-1} - w l0 z_hat +
+//!   seabed(z_i)` [N], the segment forces `f` by the static law of
+//!   [`crate::physics::segment`] (`T = max(0, EA e)`, the dynamic law at zero elongation
+//!   rate) and the seabed of [`crate::physics::seabed`] at zero velocity;
+//! * merit: the potential energy `sum EA/(2 l0) max(0, l - l0)^2 + sum w l0 z_i + seabed`
+//!   [J];
+//! * tangent stiffness `K = -dF/dr`, block tridiagonal (3x3 blocks), per segment
+//!   `EA/l0 u u^T + T/l (I - u u^T)` (`u` the unit vector along it; a slack segment keeps its
+//!   axial term in the search direction, see [`LumpedLine::relax`]) plus the seabed's
+//!   `k d l0` on `z`, solved by [`crate::physics::tridiagonal`];
+//! * Levenberg damping `mu = lambda EA/l0`, steps accepted when they lower the largest force
+//!   imbalance or the potential energy; converged when the imbalance is below `1e-9 w l0`.
+
+use crate::model::ModelError;
+use crate::physics::catenary::{Catenary, LineProps};
+use crate::physics::line::LumpedLine;
+use crate::physics::tridiagonal::solve_block_tridiagonal;
+use crate::physics::vector::Vec3;
+use nalgebra::Matrix3;
+
+impl LumpedLine {
+    /// Put the line at rest in static equilibrium with the fairlead at offset `x` [m]
+    /// moving at `v` [m/s] (only the fairlead node moves; the others are at rest): the
+    /// catenary's points, then Newton's method on the discrete equilibrium with the seabed
+    /// contact (see [`crate::physics::static_shape`]).
+    pub fn place_at_rest(&mut self, x: f64, v: f64) -> Result<(), ModelError> {
+        let n = self.params.segments;
+        let fair = self.fairlead_at(x);
+        let a = self.anchor;
+        let dx = fair.x - a.x;
+        let dy = fair.y - a.y;
+        let span = dx.hypot(dy);
+        let height = fair.z - a.z;
+        let props = LineProps {
+            length: self.params.l0 * n as f64,
+            weight: self.params.weight / self.params.l0,
+            ea: self.params.ea,
+        };
+        let cat = Catenary::solve(props, span, height).map_err(|e| {
+            ModelError::OutOfRange(format!(
+                "line `{}`: no static shape at offset {x} m: {e}",
+                self.name
+            ))
+        })?;
+        let eh = if span > 0.0 {
+            [dx / span, dy / span]
+        } else {
+            [1.0, 0.0]
+        };
+        for k in 0..=n {
+            let (xc, zc, _) = cat.point_at(k as f64 * self.params.l0);
+            self.pos[k] = Vec3::new(a.x + xc * eh[0], a.y + xc * eh[1], a.z + zc);
+            self.vel[k] = Vec3::zeros();
+        }
+        self.pos[0] = a;
+        self.pos[n] = fair;
+        self.relax()?;
+        self.vel[n] = Vec3::new(v, 0.0, 0.0);
+        Ok(())
+    }
+
+    /// Static net force on each free node (index `i - 1` for node `i`) [N]; returns the
+    /// largest component.
+    fn static_residual(&self, pos: &[Vec3], out: &mut [Vec3]) -> f64 {
+        let p = &self.params;
+        let n = p.segments;
+        let law = p.segment_law();
+        let bed = p.seabed.node(p.contact_area);
+        let seg: Vec<Vec3> = (0..n)
+            .map(|j| law.evaluate_static(pos[j], pos[j + 1]).force)
+            .collect();
+        let mut worst: f64 = 0.0;
+        for i in 1..n {
+            let mut f = seg[i] - seg[i - 1];
+            f.z += -p.weight + bed.force(pos[i].z, 0.0);
+            worst = worst.max(f.amax());
+            out[i - 1] = f;
+        }
+        worst
+    }
+
+    /// Static potential energy [J] of the free nodes and all segments: elastic, net weight
+    /// and seabed (the merit function of the static solve).
+    fn static_energy(&self, pos: &[Vec3]) -> f64 {
+        let p = &self.params;
+        let n = p.segments;
+        let law = p.segment_law();
+        let mut e = 0.0;
+        for j in 0..n {
+            e += law.elastic_energy((pos[j + 1] - pos[j]).norm());
+        }
+        for r in &pos[1..n] {
+            e += p.weight * r.z + p.seabed.energy(r.z, p.contact_area);
+        }
+        e
+    }
+
+    /// Solve the discrete static equilibrium from the current node positions (fairlead and
+    /// anchor fixed). See [`crate::physics::static_shape`].
+    fn relax(&mut self) -> Result<(), ModelError> {
+        let p = self.params;
+        let n = p.segments;
+        let m = n - 1; // free nodes
+        if m == 0 {
+            return Ok(());
+        }
+        let law = p.segment_law();
+        let (bed_k, _) = p.seabed.node_coefficients(p.contact_area);
+        // Converged when the largest nodal force imbalance is below 1e-9 of a node's weight.
+        let tol = 1e-9 * p.weight;
+        let mut f = vec![Vec3::zeros(); m];
+        let mut f_trial = vec![Vec3::zeros(); m];
+        let mut r = self.static_residual(&self.pos, &mut f);
+        let mut pi = self.static_energy(&self.pos);
+        let mut lambda = 1e-9; // Levenberg damping, relative to EA / l0
+        let k_axial = law.axial_stiffness();
+        let mut trial = self.pos.clone();
+        let mut diag = vec![Matrix3::zeros(); m];
+        let mut off = vec![Matrix3::zeros(); m]; // off[i]: coupling of free node i and i+1
+        for _ in 0..500 {
+            if r <= tol {
+                return Ok(());
+            }
+            // Tangent stiffness K = -df/dr, block tridiagonal.
+            for d in diag.iter_mut() {
+                *d = Matrix3::zeros();
+            }
+            for j in 0..n {
+                let s = law.evaluate_static(self.pos[j], self.pos[j + 1]);
+                let l = s.d.norm();
+                // A slack segment has no stiffness, but the search direction keeps its axial
+                // stiffness: with zero stiffness Newton could not find where it tightens
+                // (the residual, and so the solution, uses the true no-compression law).
+                let u = s.d / l;
+                let uu = u * u.transpose();
+                let kseg = uu * k_axial + (Matrix3::identity() - uu) * (s.tension / l);
+                // Segment j joins nodes j and j+1, i.e. free nodes j-1 and j.
+                if j >= 1 {
+                    diag[j - 1] += kseg;
+                }
+                if j < m {
+                    diag[j] += kseg;
+                }
+                if j >= 1 && j < m {
+                    off[j - 1] = -kseg;
+                }
+            }
+            for (d, r) in diag.iter_mut().zip(&self.pos[1..n]) {
+                if p.seabed.penetration(r.z) > 0.0 {
+                    d[(2, 2)] += bed_k;
+                }
+            }
+            // Levenberg-damped Newton step with backtracking on the damping.
+            let mut accepted = false;
+            for _ in 0..30 {
+                let mu = lambda * k_axial;
+                let step = solve_block_tridiagonal(&diag, &off, &f, mu);
+                if let Some(step) = step {
+                    trial.copy_from_slice(&self.pos);
+                    for (t, s) in trial[1..].iter_mut().zip(&step) {
+                        *t += s;
+                    }
+                    let rt = self.static_residual(&trial, &mut f_trial);
+                    let pit = self.static_energy(&trial);
+                    // Accept when the force imbalance or the potential energy decreases:
+                    // the imbalance is flat while segments are slack (only weight acts), the
+                    // energy decreases along the (descent) direction there; near the solution
+                    // the imbalance converges quadratically.
+                    if rt < r || pit < pi {
+                        self.pos.copy_from_slice(&trial);
+                        std::mem::swap(&mut f, &mut f_trial);
+                        r = rt;
+                        pi = pit;
+                        lambda = (lambda * 0.1).max(1e-12);
+                        accepted = true;
+                        break;
+                    }
+                }
+                lambda *= 10.0;
+            }
+            if !accepted {
+                break;
+            }
+        }
+        if r <= 1e-6 * p.weight {
+            return Ok(());
+        }
+        Err(ModelError::OutOfRange(format!(
+            "line `{}`: the static equilibrium of the discretised line was not found \
+             (largest nodal force imbalance {r:.3e} N)",
+            self.name
+        )))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::io::config::SystemConfig;
+    use crate::physics::catenary::{Catenary, LineProps};
+    use crate::physics::line::LumpedLine;
+    use crate::physics::vector::Vec3;
+
+    fn slack() -> SystemConfig {
+        SystemConfig::from_file(format!(
+            "{}/examples/slack.json",
+            env!("CARGO_MANIFEST_DIR")
+        ))
+        .unwrap()
+    }
+
+    #[test]
+    fn relaxed_line_is_in_static_equilibrium() {
+        let cfg = slack();
+        let mut line = LumpedLine::new(&cfg, 0);
+        line.place_at_rest(0.0, 0.0).unwrap();
+        let mut f = vec![Vec3::zeros(); line.params.segments - 1];
+        let r = line.static_residual(&line.pos, &mut f);
+        assert!(r < 1e-6 * line.params.weight, "imbalance {r} N");
+        // Accelerations at rest vanish (no damping or drag at rest).
+        let n = line.params.segments;
+        let (acc, _) = line.node_accelerations();
+        for a in &acc[1..n] {
+            assert!(a.norm() < 1e-6, "{a:?}");
+        }
+    }
+
+    /// Why the relaxation is needed: on the continuous catenary's points the chords are
+    /// shorter than the arcs, so the segment tensions are off and the line would ring.
+    #[test]
+    fn catenary_points_are_not_the_discrete_equilibrium() {
+        let cfg = slack();
+        let line = LumpedLine::new(&cfg, 0);
+        let p = line.params;
+        let props = LineProps {
+            length: p.l0 * p.segments as f64,
+            weight: p.weight / p.l0,
+            ea: p.ea,
+        };
+        let a = line.anchor;
+        let span = (line.fairlead_mean.x - a.x).abs();
+        let cat = Catenary::solve(props, span, line.fairlead_mean.z - a.z).unwrap();
+        let law = p.segment_law();
+        let mut worst: f64 = 0.0;
+        for j in 0..p.segments {
+            let (x0, z0, _) = cat.point_at(j as f64 * p.l0);
+            let (x1, z1, _) = cat.point_at((j + 1) as f64 * p.l0);
+            let (_, _, t_mid) = cat.point_at((j as f64 + 0.5) * p.l0);
+            let t = law
+                .evaluate_static(Vec3::new(x0, 0.0, z0), Vec3::new(x1, 0.0, z1))
+                .tension;
+            worst = worst.max((t / t_mid - 1.0).abs());
+        }
+        println!(
+            "largest segment tension error on the catenary's points: {:.1}%",
+            100.0 * worst
+        );
+        assert!(worst > 0.01, "{worst}");
+    }
+}
