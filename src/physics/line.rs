@@ -368,11 +368,8 @@ impl LumpedLine {
     /// opposite of its force on its first node.
     fn last_segment_force(&self, fair: Vec3, vf: Vec3) -> Vec3 {
         let n = self.params.segments;
-        let s = self
-            .params
-            .segment_law()
-            .evaluate(self.pos[n - 1], fair, vf - self.vel[n - 1]);
-        -s.force
+        let law = self.params.segment_law();
+        -law.force(fair - self.pos[n - 1], vf - self.vel[n - 1])
     }
 
     /// The accelerations of all nodes [m/s2] (anchor and fairlead entries 0) and the segment

@@ -39,10 +39,17 @@ impl SeabedContact {
     }
 
     /// Vertical contact force [N] (>= 0, upwards) on a node at height `z` [m] moving at
-    /// `vz` [m/s], with contact area `area = d l` [m2] (the law of [`NodeContact::force`]).
+    /// `vz` [m/s], with contact area `area = d l` [m2]: `max(0, area (k p - c vz))` (used by
+    /// the static solve; the time step uses the same law with the area folded in,
+    /// [`NodeContact::force`], which rounds differently).
     #[inline]
     pub fn force(&self, z: f64, vz: f64, area: f64) -> f64 {
-        self.node(area).force(z, vz)
+        let p = -self.depth - z;
+        if p > 0.0 {
+            (area * (self.stiffness * p - self.damping * vz)).max(0.0)
+        } else {
+            0.0
+        }
     }
 
     /// The contact of a node with contact area `area = d l` [m2] (its stiffness and damping

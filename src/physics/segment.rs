@@ -16,9 +16,14 @@
 //! force. The static (elastic-only) law is the same law at zero elongation rate: `BA` drops
 //! out, `T = max(0, EA e)`; its potential is `EA / (2 l0) max(0, l - l0)^2` [J].
 //!
-//! In floating point the law is evaluated as `e = l (1/l0) - 1` and, for `e > 0`,
+//! In floating point the dynamic law ([`SegmentLaw::evaluate`]: time step, fairlead force) is
+//! evaluated as `e = l (1/l0) - 1` and, for `e > 0`,
 //! `T = max(0, EA e + (BA/l0) (d . dv) (1/l))`, the force `(T (1/l)) d`: one square root and
 //! one division per segment (the reciprocals `1/l0` and `BA/l0` are constants of the line).
+//! The force on the fairlead and the static solve use [`SegmentLaw::tension`] and
+//! [`SegmentLaw::force`], the same law evaluated with divisions, `e = l / l0 - 1`,
+//! `T = max(0, EA e + BA (d . dv) / l / l0)`, the force `(T / l) d`, as they always did (why
+//! two roundings: see there); the static law is that with `dv = 0`.
 
 use crate::physics::vector::Vec3;
 
@@ -31,6 +36,8 @@ pub struct SegmentLaw {
     inv_l0: f64,
     /// Axial stiffness `EA` [N].
     ea: f64,
+    /// Internal damping `BA` [N s].
+    ba: f64,
     /// `BA / l0` [N s/m]: damping force per unit elongation rate.
     ba_l0: f64,
 }
@@ -60,6 +67,7 @@ impl SegmentLaw {
             l0,
             inv_l0: 1.0 / l0,
             ea,
+            ba,
             ba_l0: ba / l0,
         }
     }
@@ -112,11 +120,36 @@ impl SegmentLaw {
         }
     }
 
-    /// The static (elastic-only) law: [`SegmentLaw::evaluate`] at zero elongation rate
-    /// (`T = max(0, EA e)`).
+    /// Tension [N] at stretched length `l` [m] with `d . dv = l dl/dt` [m2/s]: the law
+    /// `T = max(0, EA e + BA de/dt)` for `e > 0`, else 0, evaluated with divisions,
+    /// `e = l / l0 - 1`, `de/dt = (d . dv) / l / l0`. With `d . dv = 0` this is the static
+    /// (elastic-only) law `max(0, EA e)` to the last bit (`BA` times zero adds zero).
+    ///
+    /// The same law as [`SegmentLaw::evaluate`] in another rounding: the force on the fairlead
+    /// and the static solve ([`crate::physics::static_shape`]) have always divided, the time
+    /// step multiplies by reciprocals. One rounding for all would move the outputs: the strain
+    /// `l (1/l0) - 1` and `l / l0 - 1` differ by an ulp of 1, i.e. about 1e-13 of a tension
+    /// at strains near 1e-3; measured on 360 s simulate runs of the examples, the reaction
+    /// moved by up to 7.6e-11 of itself near its zero crossings with the fairlead force in the
+    /// step's rounding, and the forces by up to 4e-11 of their peak with the static solve in
+    /// it (its converged start state, within `1e-9` of a node weight, moves with the rounding
+    /// of its iterates).
     #[inline]
-    pub fn evaluate_static(&self, ra: Vec3, rb: Vec3) -> SegmentForce {
-        self.evaluate(ra, rb, Vec3::zeros())
+    pub fn tension(&self, l: f64, d_dot_dv: f64) -> f64 {
+        let strain = l / self.l0 - 1.0;
+        if strain > 0.0 {
+            (self.ea * strain + self.ba * (d_dot_dv / l / self.l0)).max(0.0)
+        } else {
+            0.0
+        }
+    }
+
+    /// Force [N] of a segment `d = rb - ra` [m] with relative velocity `dv = vb - va` [m/s]
+    /// on its first node `a`: `T d / l`, `T` by [`SegmentLaw::tension`].
+    #[inline]
+    pub fn force(&self, d: Vec3, dv: Vec3) -> Vec3 {
+        let l = d.norm();
+        d * (self.tension(l, d.dot(&dv)) / l)
     }
 
     /// Elastic energy [J] of a segment of stretched length `l` [m]:
@@ -140,16 +173,22 @@ mod tests {
         let s = law.evaluate(a, Vec3::new(9.0, 0.0, 0.0), Vec3::new(100.0, 0.0, 0.0));
         assert_eq!(s.tension, 0.0);
         assert_eq!(s.force, Vec3::zeros());
-        // Stretched by 1%, at rest: EA e, towards b.
-        let s = law.evaluate_static(a, Vec3::new(0.0, 0.0, 10.1));
+        // Stretched by 1%, at rest: EA e, towards b, by the dynamic and the static law.
+        let b = Vec3::new(0.0, 0.0, 10.1);
+        let s = law.evaluate(a, b, Vec3::zeros());
         assert!((s.tension - 1e4).abs() < 1e-6, "{}", s.tension);
         assert!((s.force.z - 1e4).abs() < 1e-6 && s.force.x == 0.0);
+        assert!((law.tension(10.1, 0.0) - s.tension).abs() < 1e-9);
+        assert!((law.force(b, Vec3::zeros()) - s.force).norm() < 1e-9);
+        assert_eq!(law.tension(9.0, 0.0), 0.0);
         // Shortening fast enough: the damper cannot push.
         let s = law.evaluate(a, Vec3::new(10.1, 0.0, 0.0), Vec3::new(-20.0, 0.0, 0.0));
         assert_eq!(s.tension, 0.0);
-        // Lengthening: EA e + BA de/dt = 1e4 + 1e4 * (1 / 10).
+        assert_eq!(law.tension(10.1, -20.0 * 10.1), 0.0);
+        // Lengthening: EA e + BA de/dt = 1e4 + 1e4 * (1 / 10), in both roundings.
         let s = law.evaluate(a, Vec3::new(10.1, 0.0, 0.0), Vec3::new(1.0, 0.0, 0.0));
         assert!((s.tension - 11e3).abs() < 1e-6, "{}", s.tension);
+        assert!((law.tension(10.1, 10.1) - 11e3).abs() < 1e-6);
         // The static law's potential: its derivative is the tension.
         let h = 1e-6;
         let de = (law.elastic_energy(10.1 + h) - law.elastic_energy(10.1 - h)) / (2.0 * h);

@@ -11,7 +11,7 @@
 //! * residual: the static net force on each free node `F_i = f_i - f_{i-1} - w l0 z_hat +
 //!   seabed(z_i)` [N], the segment forces `f` by the static law of
 //!   [`crate::physics::segment`] (`T = max(0, EA e)`, the dynamic law at zero elongation
-//!   rate) and the seabed of [`crate::physics::seabed`] at zero velocity;
+//!   rate, [`crate::physics::segment::SegmentLaw::force`] with `dv = 0`) and the seabed of [`crate::physics::seabed`] at zero velocity;
 //! * merit: the potential energy `sum EA/(2 l0) max(0, l - l0)^2 + sum w l0 z_i + seabed`
 //!   [J];
 //! * tangent stiffness `K = -dF/dr`, block tridiagonal (3x3 blocks), per segment
@@ -75,14 +75,13 @@ impl LumpedLine {
         let p = &self.params;
         let n = p.segments;
         let law = p.segment_law();
-        let bed = p.seabed.node(p.contact_area);
         let seg: Vec<Vec3> = (0..n)
-            .map(|j| law.evaluate_static(pos[j], pos[j + 1]).force)
+            .map(|j| law.force(pos[j + 1] - pos[j], Vec3::zeros()))
             .collect();
         let mut worst: f64 = 0.0;
         for i in 1..n {
             let mut f = seg[i] - seg[i - 1];
-            f.z += -p.weight + bed.force(pos[i].z, 0.0);
+            f.z += -p.weight + p.seabed.force(pos[i].z, 0.0, p.contact_area);
             worst = worst.max(f.amax());
             out[i - 1] = f;
         }
@@ -136,14 +135,14 @@ impl LumpedLine {
                 *d = Matrix3::zeros();
             }
             for j in 0..n {
-                let s = law.evaluate_static(self.pos[j], self.pos[j + 1]);
-                let l = s.d.norm();
+                let d = self.pos[j + 1] - self.pos[j];
+                let l = d.norm();
                 // A slack segment has no stiffness, but the search direction keeps its axial
                 // stiffness: with zero stiffness Newton could not find where it tightens
                 // (the residual, and so the solution, uses the true no-compression law).
-                let u = s.d / l;
+                let u = d / l;
                 let uu = u * u.transpose();
-                let kseg = uu * k_axial + (Matrix3::identity() - uu) * (s.tension / l);
+                let kseg = uu * k_axial + (Matrix3::identity() - uu) * (law.tension(l, 0.0) / l);
                 // Segment j joins nodes j and j+1, i.e. free nodes j-1 and j.
                 if j >= 1 {
                     diag[j - 1] += kseg;
@@ -255,9 +254,7 @@ mod tests {
             let (x0, z0, _) = cat.point_at(j as f64 * p.l0);
             let (x1, z1, _) = cat.point_at((j + 1) as f64 * p.l0);
             let (_, _, t_mid) = cat.point_at((j as f64 + 0.5) * p.l0);
-            let t = law
-                .evaluate_static(Vec3::new(x0, 0.0, z0), Vec3::new(x1, 0.0, z1))
-                .tension;
+            let t = law.tension((x1 - x0).hypot(z1 - z0), 0.0);
             worst = worst.max((t / t_mid - 1.0).abs());
         }
         println!(
