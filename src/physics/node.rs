@@ -60,7 +60,15 @@ impl NodeLaw {
     /// its first node) and `da` (after, force `fa` on this node), moving at `u` [m/s], at
     /// height `z` [m] (the law of the module docs).
     #[inline(always)]
-    pub(crate) fn acceleration(&self, fa: Vec3, fb: Vec3, da: Vec3, db: Vec3, u: Vec3, z: f64) -> Vec3 {
+    pub(crate) fn acceleration(
+        &self,
+        fa: Vec3,
+        fb: Vec3,
+        da: Vec3,
+        db: Vec3,
+        u: Vec3,
+        z: f64,
+    ) -> Vec3 {
         let mut f = fa - fb;
         f.z -= self.weight;
         // Mean tangent at the node.
