@@ -7,10 +7,10 @@
 pub mod catenary;
 pub mod line;
 pub mod lumped;
-pub(crate) mod node;
+pub mod node;
 pub mod seabed;
 pub mod segment;
 pub mod static_shape;
 pub mod statics;
-pub(crate) mod tridiagonal;
+pub mod tridiagonal;
 pub mod vector;
