@@ -53,7 +53,7 @@ bench:
 ## 8 minutes; options through ARGS, e.g. make moordyn-compare ARGS="--sweep 10,20 --repeat 1".
 moordyn-compare: setup
 	$(PY) -m pip install -q --disable-pip-version-check -r benches/moordyn/requirements.txt
-	$(CARGO) build --release --bin mooring
+	$(CARGO) build --release -p mooring-cli --bin mooring
 	MPLBACKEND=Agg $(PY) benches/moordyn/compare.py --mooring target/release/mooring \
 		--out target/moordyn $(ARGS)
 
