@@ -4,7 +4,7 @@
 //! Every call passes the fixed format `"%s"` and the message as the one argument, so a message
 //! that contains `%` (e.g. a file name from the host) cannot be read as a format specifier.
 
-use super::ffi::{
+use crate::ffi::{
     fmi2CallbackLogger, fmi2ComponentEnvironment, fmi2Status, fmi2Status_fmi2Error,
     fmi2Status_fmi2Fatal, fmi2Status_fmi2OK, fmi2Status_fmi2Warning,
 };

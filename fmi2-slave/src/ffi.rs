@@ -5,7 +5,8 @@
 //! primitive types, a `repr(C)` struct of the same layout). The library does not link
 //! `fmi-sys` itself: rustc exports every `#[no_mangle]` function of every linked crate from a
 //! cdylib, and `fmi-sys` has one (`callback_log`, for its importer side), which would leak into
-//! the FMU's symbol table. the test build (`abi_check!` in `exports.rs`) checks every exported function against the
+//! the FMU's symbol table. This crate's test build (`__fmi2_abi_check!` in `export.rs`, for the
+//! test model's expansion of `export_fmi2!`) checks every exported function against the
 //! `fmi-sys` typedef at compile time (`const _: fmi2DoStepTYPE = Some(fmi2DoStep);`) and this
 //! struct's layout against `fmi-sys`'s.
 #![allow(non_camel_case_types, non_upper_case_globals, non_snake_case)]
