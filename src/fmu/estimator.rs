@@ -10,8 +10,10 @@
 //! frequency `w` a phase lag of `w h / 2` and an amplitude factor `sin(w h/2)/(w h/2)`). Before
 //! the first step (no previous sample) it gives 0.
 
+use serde::{Deserialize, Serialize};
+
 /// Memory of the velocity estimator: the velocity at the last communication point.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct AccelerationEstimator {
     /// `(t, v)` at the previous communication point, `None` before the first step.
     last: Option<(f64, f64)>,
@@ -42,16 +44,6 @@ impl AccelerationEstimator {
     /// Record the sample `(t, v)` of a communication point (called at the start of each step).
     pub fn record(&mut self, t: f64, v: f64) {
         self.last = Some((t, v));
-    }
-
-    /// The recorded sample, for saving the estimator's state.
-    pub fn last(&self) -> Option<(f64, f64)> {
-        self.last
-    }
-
-    /// An estimator with the given memory (restoring a saved state).
-    pub fn with_last(last: Option<(f64, f64)>) -> Self {
-        Self { last }
     }
 }
 

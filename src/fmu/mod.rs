@@ -1,14 +1,17 @@
-//! The FMI 2.0 Co-Simulation layer: a thin adapter from the FMI C ABI to [`ForceModel`].
+//! The Mooring FMU: an adapter from the generic FMI 2.0 Co-Simulation slave (`fmi2_slave`) to
+//! [`ForceModel`].
 //!
-//! * [`exports`]: the `extern "C"` functions of the FMU (the only symbols the cdylib exports);
-//! * [`instance`]: the per-instance state machine (safe Rust);
+//! * [`exports`]: the `extern "C"` functions of the FMU (the only symbols the cdylib exports),
+//!   expanded by `fmi2_slave::export_fmi2!`;
+//! * [`instance`]: the model the slave serves: variables, the run state (one struct), model
+//!   building;
 //! * [`variables`]: the value references (stable, documented there);
-//! * [`state`]: FMU-state snapshots and their versioned byte format;
-//! * [`resources`]: resource location, GUID, and the model factory trait;
+//! * [`resources`]: resource files, GUID and fingerprint, and the model factory trait;
 //! * [`models`]: the factory of the shipped models (equivalent and lumped mass);
-//! * [`logger`]: the host's logger callback and the log categories.
+//! * [`estimator`]: the acceleration estimated from velocity samples;
+//! * [`ffi`]: the C types (the slave's).
 //!
-//! `unsafe` code exists only in this module, each block with a `SAFETY` comment.
+//! There is no `unsafe` code here: the C ABI is the slave crate's.
 //!
 //! [`ForceModel`]: crate::model::ForceModel
 
@@ -16,10 +19,8 @@ pub mod estimator;
 pub mod exports;
 pub mod ffi;
 pub mod instance;
-pub mod logger;
 pub mod models;
 pub mod resources;
-pub mod state;
 pub mod variables;
 
 /// The FMU's `modelIdentifier`: the shared library inside the FMU is

@@ -33,8 +33,10 @@ pub const VR_USE_ACCELERATION: u32 = 11;
 /// Value reference of coefficient 0 (`a1`); coefficient `i` is `VR_COEFFICIENT0 + i`.
 pub const VR_COEFFICIENT0: u32 = 100;
 
+use serde::{Deserialize, Serialize};
+
 /// Which model the FMU runs (the `model` enumeration parameter).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 pub enum ModelKind {
     /// The identified equivalent-force model (memoryless polynomial), item 1.
     Equivalent,
