@@ -1,13 +1,11 @@
-"""Build the vessel FMU (and, on request, a development stand-in of Mooring.fmu).
+"""Build the vessel FMU.
 
-    python examples/vessel/build_fmus.py [--out target/fmu] [--standin]
+    python examples/vessel/build_fmus.py [--out target/fmu]
 
-* `Vessel.fmu`: the library in examples/vessel/fmu (Rust, no dependencies, `cargo build
-  --release`), a modelDescription.xml written here, and resources/vessel.csv: the vessel's
-  parameters and the excitation components of `vessel_case.Case()` (fixed seed).
-* `--standin`: also `MooringStandIn.fmu`, same library, with Mooring.fmu's variables and value
-  references, built from the quasi-static curve of examples/slack.json (`mooring static`).
-  It is NOT the project's FMU: it only lets the example run before Mooring.fmu exists.
+`Vessel.fmu`: the library in examples/vessel/fmu (Rust, on the project's generic FMI slave
+crate fmi2-slave; `cargo build --release -p vessel-fmu` in the workspace), a modelDescription.xml
+written here, and resources/vessel.csv: the vessel's parameters and the excitation components of
+`vessel_case.Case()` (fixed seed). The mooring is the project's Mooring.fmu (`make fmu`).
 """
 
 from __future__ import annotations
@@ -22,8 +20,6 @@ import zipfile
 from pathlib import Path
 from xml.sax.saxutils import quoteattr
 
-import numpy as np
-
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent.parent
 sys.path.insert(0, str(HERE))
@@ -33,9 +29,9 @@ UNITS = ["m", "m/s", "m/s2", "N", "kg", "N.s/m", "N/m", "N/m3", "N.s3/m3", "s", 
 
 
 def cargo_build() -> Path:
-    target = ROOT / "target" / "vessel-fmu"
-    env = dict(os.environ, CARGO_TARGET_DIR=str(target))
-    subprocess.run(["cargo", "build", "--release", "--quiet"], cwd=HERE / "fmu", env=env, check=True)
+    target = Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target"))
+    target = target if target.is_absolute() else ROOT / target
+    subprocess.run(["cargo", "build", "--release", "--quiet", "-p", "vessel-fmu"], cwd=ROOT, check=True)
     lib = target / "release" / "libvesselfmu.so"
     if not lib.is_file():
         raise SystemExit(f"build_fmus: {lib} missing after cargo build")
@@ -74,8 +70,14 @@ def model_description(name, ident, guid, variables, description):
   generationTool="mooring-fmu examples/vessel/build_fmus.py" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="{ident}" canHandleVariableCommunicationStepSize="true"
     canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true"
-    canGetAndSetFMUstate="false" canSerializeFMUstate="false" providesDirectionalDerivative="false"/>
+    canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>{units}</UnitDefinitions>
+  <LogCategories>
+    <Category name="logStatusError"/>
+    <Category name="logStatusWarning"/>
+    <Category name="logEvents"/>
+    <Category name="logAll"/>
+  </LogCategories>
   <DefaultExperiment startTime="0" stepSize="0.1"/>
   <ModelVariables>
 {chr(10).join(mv)}
@@ -123,58 +125,15 @@ def build_vessel(lib: Path, out: Path, case: vc.Case) -> Path:
     return path
 
 
-STANDIN_COEF = {"a3": 5.0e4, "a4": 1.0e5, "a12": 2.0e4}  # N s/m, kg, N s^3/m^3
-STANDIN_TAU = 3.0  # s
-
-
-def build_standin(lib: Path, out: Path, static_csv: str | None = None) -> Path:
-    csv_path = Path(static_csv) if static_csv else ROOT / "target" / "vessel" / "slack-static.csv"
-    csv_path.parent.mkdir(parents=True, exist_ok=True)
-    static_csv or subprocess.run(
-        ["cargo", "run", "--release", "--quiet", "--bin", "mooring", "--", "static", "--system", "examples/slack.json",
-         "--range", "60", "--points", "241", "-o", str(csv_path)],
-        cwd=ROOT, check=True)
-    x, R = np.loadtxt(csv_path, delimiter=",", skiprows=1).T
-    sel = np.abs(x) <= 40
-    a1, a2 = np.linalg.lstsq(np.c_[x[sel], x[sel] ** 3], R[sel], rcond=None)[0]
-    coef = {"a1": a1, "a2": a2, **STANDIN_COEF}
-    rows = ["# stand-in of Mooring.fmu (examples/vessel/build_fmus.py --standin): NOT a cable model"]
-    rows += [f"static,{float(xi)!r},{float(ri)!r}" for xi, ri in zip(x, R)]
-    rows += [f"coef,{k},{float(v)!r}" for k, v in coef.items()]
-    rows.append(f"tau,{STANDIN_TAU!r}")
-    csv = "\n".join(rows) + "\n"
-    guid = "standin-" + hashlib.sha256(csv.encode() + lib.read_bytes()).hexdigest()[:32]
-    units = {"a1": "N/m", "a2": "N/m3", "a3": "N.s/m", "a4": "kg", "a12": "N.s3/m3"}
-    var = [
-        dict(name="x", vr=0, type="Real", causality="input", unit="m", start=0.0),
-        dict(name="v", vr=1, type="Real", causality="input", unit="m/s", start=0.0),
-        dict(name="a", vr=2, type="Real", causality="input", unit="m/s2", start=0.0),
-        dict(name="Fx", vr=3, type="Real", causality="output", unit="N", initial="calculated"),
-        dict(name="a_used", vr=4, type="Real", causality="output", unit="m/s2", initial="calculated"),
-        dict(name="model", vr=10, type="Integer", causality="parameter", variability="fixed", initial="exact", start=1,
-             description="1 equivalent (polynomial), 2 lumped_mass (STAND-IN: static curve + lagged damping)"),
-        dict(name="use_acceleration_input", vr=11, type="Boolean", causality="parameter", variability="fixed", initial="exact", start=True),
-    ] + [dict(name=k, vr=100 + i, type="Real", causality="parameter", variability="tunable", initial="exact", unit=units[k], start=float(v))
-         for i, (k, v) in enumerate(coef.items())]
-    xml = model_description("MooringStandIn", "mooringstandin", guid, var, "Development stand-in of Mooring.fmu (not a cable model)")
-    path = out / "MooringStandIn.fmu"
-    pack(path, "mooringstandin", lib, xml, {"standin.csv": csv})
-    return path
-
-
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--out", default=str(ROOT / "target" / "fmu"))
-    ap.add_argument("--standin", action="store_true", help="also build MooringStandIn.fmu")
-    ap.add_argument("--static-csv", help="stand-in: an existing `mooring static` CSV (x,R) instead of running it")
     a = ap.parse_args(argv)
     if shutil.which("cargo") is None:
         raise SystemExit("build_fmus: cargo not found")
     lib = cargo_build()
     out = Path(a.out)
     print(build_vessel(lib, out, vc.Case()))
-    if a.standin:
-        print(build_standin(lib, out, a.static_csv))
 
 
 if __name__ == "__main__":

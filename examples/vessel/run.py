@@ -1,6 +1,6 @@
 """A moored vessel in co-simulation with Mooring.fmu: both masters, both models.
 
-    examples/vessel/run.sh [--duration S] [--dt H] [--fmu PATH] [--standin] [--out DIR] [--repeat N]
+    examples/vessel/run.sh [--duration S] [--dt H] [--fmu PATH] [--out DIR] [--repeat N]
 
 Builds Vessel.fmu (build_fmus.py), then runs the same case with model = equivalent and
 model = lumped_mass through
@@ -9,8 +9,7 @@ model = lumped_mass through
 and reports the surge statistics, the RMS and peak differences between the models, the wall
 times and the speed-up, plus a stability check of the coupling (two communication steps, the
 three loop-handling variants), and writes DIR/vessel.png, DIR/results.json, DIR/*.csv.
-Mooring.fmu: --fmu, else env MOORING_FMU, else target/fmu/Mooring.fmu. `--standin` builds and
-uses MooringStandIn.fmu instead (a placeholder with the same interface, NOT the project's models).
+Mooring.fmu: --fmu, else env MOORING_FMU, else target/fmu/Mooring.fmu (build it with `make fmu`).
 """
 
 from __future__ import annotations
@@ -129,7 +128,6 @@ def main(argv=None):
     ap.add_argument("--duration", type=float, default=1800.0, help="simulated time [s] (default 1800)")
     ap.add_argument("--dt", type=float, default=0.1, help="communication step [s] (default 0.1)")
     ap.add_argument("--fmu", help="Mooring.fmu (default: env MOORING_FMU, else target/fmu/Mooring.fmu)")
-    ap.add_argument("--standin", action="store_true", help="build and use MooringStandIn.fmu (placeholder)")
     ap.add_argument("--out", default=str(ROOT / "target" / "vessel"), help="output directory")
     ap.add_argument("--no-stability", action="store_true", help="skip the coupling-stability check")
     ap.add_argument("--repeat", type=int, default=3, help="repetitions of the main runs; wall times are the minimum (default 3)")
@@ -142,13 +140,9 @@ def main(argv=None):
     lib = build_fmus.cargo_build()
     case = vc.Case()
     vessel_fmu = build_fmus.build_vessel(lib, out, case)
-    if a.standin:
-        fmu = build_fmus.build_standin(lib, out)
-        print("NOTE: using MooringStandIn.fmu, a placeholder with Mooring.fmu's interface, not the project's models")
-    else:
-        fmu = Path(a.fmu) if a.fmu else default_fmu()
-        if not fmu.is_file():
-            raise SystemExit(f"run: {fmu} not found: build it (make fmu) or set MOORING_FMU / --fmu")
+    fmu = Path(a.fmu) if a.fmu else default_fmu()
+    if not fmu.is_file():
+        raise SystemExit(f"run: {fmu} not found: build it (make fmu) or set MOORING_FMU / --fmu")
     info = masters.mooring_info(str(fmu))
     a4 = float(info.start.get("a4", float("nan")))
     mass = case.M + case.A11
@@ -181,7 +175,7 @@ def main(argv=None):
     for (master, model), r in runs.items():
         write_csv(out / f"{master}-{model}.csv", r)
 
-    res = dict(fmu=str(fmu), standin=a.standin, case=case.as_dict(), dt=a.dt, duration=a.duration, a4=a4,
+    res = dict(fmu=str(fmu), case=case.as_dict(), dt=a.dt, duration=a.duration, a4=a4,
                loop_gain=abs(a4) / mass, excitation=vc.stats(case, vc.components(case), a.duration),
                runs={f"{k[0]}/{k[1]}": dict(summary(r), work_J=work(r)) for k, r in runs.items()},
                models={}, masters={}, stability={})
@@ -233,7 +227,7 @@ def main(argv=None):
                 print(f"  light vessel, mass |a4| / gain, {k}: {v}")
 
     title = (f"Moored vessel (M = {case.M:.3g} kg, Hs = {case.Hs} m, Tp = {case.Tp} s), {fmu.name}, "
-             f"dt = {a.dt} s" + ("  [STAND-IN mooring FMU]" if a.standin else ""))
+             f"dt = {a.dt} s")
     plot(out / "vessel.png", runs, title)
     (out / "results.json").write_text(json.dumps(res, indent=2))
     print(f"\nwrote {out / 'vessel.png'}, {out / 'results.json'} and the time series {out}/*.csv")

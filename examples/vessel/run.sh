@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The moored-vessel co-simulation example (examples/vessel/README.md).
-#   examples/vessel/run.sh [--duration S] [--dt H] [--fmu PATH] [--standin] [--out DIR] [--repeat N]
-# Needs target/fmu/Mooring.fmu (make fmu), or MOORING_FMU=..., or --standin.
+#   examples/vessel/run.sh [--duration S] [--dt H] [--fmu PATH] [--out DIR] [--repeat N]
+# Needs target/fmu/Mooring.fmu (make fmu), or MOORING_FMU=..., or --fmu PATH.
 # Uses the project's .venv (tools/setup.sh); installs this example's pinned packages if missing.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)

@@ -30,7 +30,12 @@ macro_rules! export_fmi2 {
 
         #[no_mangle]
         #[allow(non_snake_case, clippy::missing_safety_doc)]
-        pub unsafe extern "C" fn fmi2SetDebugLogging(c: $crate::ffi::fmi2Component, logging_on: $crate::ffi::fmi2Boolean, n: usize, categories: *const $crate::ffi::fmi2String) -> $crate::ffi::fmi2Status {
+        pub unsafe extern "C" fn fmi2SetDebugLogging(
+            c: $crate::ffi::fmi2Component,
+            logging_on: $crate::ffi::fmi2Boolean,
+            n: usize,
+            categories: *const $crate::ffi::fmi2String,
+        ) -> $crate::ffi::fmi2Status {
             // SAFETY: the host keeps the FMI 2.0 pointer contracts (see `fmi2_slave::abi`).
             unsafe { $crate::abi::set_debug_logging::<$model>(c, logging_on, n, categories) }
         }
@@ -38,9 +43,21 @@ macro_rules! export_fmi2 {
 
         #[no_mangle]
         #[allow(non_snake_case, clippy::missing_safety_doc)]
-        pub unsafe extern "C" fn fmi2Instantiate(name: $crate::ffi::fmi2String, fmu_type: $crate::ffi::fmi2Type, guid: $crate::ffi::fmi2String, location: $crate::ffi::fmi2String, functions: *const $crate::ffi::fmi2CallbackFunctions, _visible: $crate::ffi::fmi2Boolean, logging_on: $crate::ffi::fmi2Boolean) -> $crate::ffi::fmi2Component {
+        pub unsafe extern "C" fn fmi2Instantiate(
+            name: $crate::ffi::fmi2String,
+            fmu_type: $crate::ffi::fmi2Type,
+            guid: $crate::ffi::fmi2String,
+            location: $crate::ffi::fmi2String,
+            functions: *const $crate::ffi::fmi2CallbackFunctions,
+            _visible: $crate::ffi::fmi2Boolean,
+            logging_on: $crate::ffi::fmi2Boolean,
+        ) -> $crate::ffi::fmi2Component {
             // SAFETY: the host keeps the FMI 2.0 pointer contracts (see `fmi2_slave::abi`).
-            unsafe { $crate::abi::instantiate::<$model>(name, fmu_type, guid, location, functions, logging_on) }
+            unsafe {
+                $crate::abi::instantiate::<$model>(
+                    name, fmu_type, guid, location, functions, logging_on,
+                )
+            }
         }
         $crate::__fmi2_abi_check!(fmi2Instantiate, fmi2InstantiateTYPE);
 
@@ -54,7 +71,14 @@ macro_rules! export_fmi2 {
 
         #[no_mangle]
         #[allow(non_snake_case, clippy::missing_safety_doc)]
-        pub unsafe extern "C" fn fmi2SetupExperiment(c: $crate::ffi::fmi2Component, _tolerance_defined: $crate::ffi::fmi2Boolean, _tolerance: $crate::ffi::fmi2Real, start: $crate::ffi::fmi2Real, stop_defined: $crate::ffi::fmi2Boolean, stop: $crate::ffi::fmi2Real) -> $crate::ffi::fmi2Status {
+        pub unsafe extern "C" fn fmi2SetupExperiment(
+            c: $crate::ffi::fmi2Component,
+            _tolerance_defined: $crate::ffi::fmi2Boolean,
+            _tolerance: $crate::ffi::fmi2Real,
+            start: $crate::ffi::fmi2Real,
+            stop_defined: $crate::ffi::fmi2Boolean,
+            stop: $crate::ffi::fmi2Real,
+        ) -> $crate::ffi::fmi2Status {
             // SAFETY: the host keeps the FMI 2.0 pointer contracts (see `fmi2_slave::abi`).
             unsafe { $crate::abi::setup_experiment::<$model>(c, start, stop_defined, stop) }
         }
@@ -62,7 +86,9 @@ macro_rules! export_fmi2 {
 
         #[no_mangle]
         #[allow(non_snake_case, clippy::missing_safety_doc)]
-        pub unsafe extern "C" fn fmi2EnterInitializationMode(c: $crate::ffi::fmi2Component) -> $crate::ffi::fmi2Status {
+        pub unsafe extern "C" fn fmi2EnterInitializationMode(
+            c: $crate::ffi::fmi2Component,
+        ) -> $crate::ffi::fmi2Status {
             // SAFETY: the host keeps the FMI 2.0 pointer contracts (see `fmi2_slave::abi`).
             unsafe { $crate::abi::enter_initialization_mode::<$model>(c) }
         }
@@ -70,7 +96,9 @@ macro_rules! export_fmi2 {
 
         #[no_mangle]
         #[allow(non_snake_case, clippy::missing_safety_doc)]
-        pub unsafe extern "C" fn fmi2ExitInitializationMode(c: $crate::ffi::fmi2Component) -> $crate::ffi::fmi2Status {
+        pub unsafe extern "C" fn fmi2ExitInitializationMode(
+            c: $crate::ffi::fmi2Component,
+        ) -> $crate::ffi::fmi2Status {
             // SAFETY: the host keeps the FMI 2.0 pointer contracts (see `fmi2_slave::abi`).
             unsafe { $crate::abi::exit_initialization_mode::<$model>(c) }
         }
@@ -78,7 +106,9 @@ macro_rules! export_fmi2 {
 
         #[no_mangle]
         #[allow(non_snake_case, clippy::missing_safety_doc)]
-        pub unsafe extern "C" fn fmi2Terminate(c: $crate::ffi::fmi2Component) -> $crate::ffi::fmi2Status {
+        pub unsafe extern "C" fn fmi2Terminate(
+            c: $crate::ffi::fmi2Component,
+        ) -> $crate::ffi::fmi2Status {
             // SAFETY: the host keeps the FMI 2.0 pointer contracts (see `fmi2_slave::abi`).
             unsafe { $crate::abi::terminate::<$model>(c) }
         }
@@ -86,7 +116,9 @@ macro_rules! export_fmi2 {
 
         #[no_mangle]
         #[allow(non_snake_case, clippy::missing_safety_doc)]
-        pub unsafe extern "C" fn fmi2Reset(c: $crate::ffi::fmi2Component) -> $crate::ffi::fmi2Status {
+        pub unsafe extern "C" fn fmi2Reset(
+            c: $crate::ffi::fmi2Component,
+        ) -> $crate::ffi::fmi2Status {
             // SAFETY: the host keeps the FMI 2.0 pointer contracts (see `fmi2_slave::abi`).
             unsafe { $crate::abi::reset::<$model>(c) }
         }
@@ -94,7 +126,12 @@ macro_rules! export_fmi2 {
 
         #[no_mangle]
         #[allow(non_snake_case, clippy::missing_safety_doc)]
-        pub unsafe extern "C" fn fmi2GetReal(c: $crate::ffi::fmi2Component, vr: *const $crate::ffi::fmi2ValueReference, nvr: usize, value: *mut $crate::ffi::fmi2Real) -> $crate::ffi::fmi2Status {
+        pub unsafe extern "C" fn fmi2GetReal(
+            c: $crate::ffi::fmi2Component,
+            vr: *const $crate::ffi::fmi2ValueReference,
+            nvr: usize,
+            value: *mut $crate::ffi::fmi2Real,
+        ) -> $crate::ffi::fmi2Status {
             // SAFETY: the host keeps the FMI 2.0 pointer contracts (see `fmi2_slave::abi`).
             unsafe { $crate::abi::get_real::<$model>(c, vr, nvr, value) }
         }
@@ -102,7 +139,12 @@ macro_rules! export_fmi2 {
 
         #[no_mangle]
         #[allow(non_snake_case, clippy::missing_safety_doc)]
-        pub unsafe extern "C" fn fmi2GetInteger(c: $crate::ffi::fmi2Component, vr: *const $crate::ffi::fmi2ValueReference, nvr: usize, value: *mut $crate::ffi::fmi2Integer) -> $crate::ffi::fmi2Status {
+        pub unsafe extern "C" fn fmi2GetInteger(
+            c: $crate::ffi::fmi2Component,
+            vr: *const $crate::ffi::fmi2ValueReference,
+            nvr: usize,
+            value: *mut $crate::ffi::fmi2Integer,
+        ) -> $crate::ffi::fmi2Status {
             // SAFETY: the host keeps the FMI 2.0 pointer contracts (see `fmi2_slave::abi`).
             unsafe { $crate::abi::get_integer::<$model>(c, vr, nvr, value) }
         }
@@ -110,7 +152,12 @@ macro_rules! export_fmi2 {
 
         #[no_mangle]
         #[allow(non_snake_case, clippy::missing_safety_doc)]
-        pub unsafe extern "C" fn fmi2GetBoolean(c: $crate::ffi::fmi2Component, vr: *const $crate::ffi::fmi2ValueReference, nvr: usize, value: *mut $crate::ffi::fmi2Boolean) -> $crate::ffi::fmi2Status {
+        pub unsafe extern "C" fn fmi2GetBoolean(
+            c: $crate::ffi::fmi2Component,
+            vr: *const $crate::ffi::fmi2ValueReference,
+            nvr: usize,
+            value: *mut $crate::ffi::fmi2Boolean,
+        ) -> $crate::ffi::fmi2Status {
             // SAFETY: the host keeps the FMI 2.0 pointer contracts (see `fmi2_slave::abi`).
             unsafe { $crate::abi::get_boolean::<$model>(c, vr, nvr, value) }
         }
@@ -118,7 +165,12 @@ macro_rules! export_fmi2 {
 
         #[no_mangle]
         #[allow(non_snake_case, clippy::missing_safety_doc)]
-        pub unsafe extern "C" fn fmi2GetString(c: $crate::ffi::fmi2Component, vr: *const $crate::ffi::fmi2ValueReference, nvr: usize, value: *mut $crate::ffi::fmi2String) -> $crate::ffi::fmi2Status {
+        pub unsafe extern "C" fn fmi2GetString(
+            c: $crate::ffi::fmi2Component,
+            vr: *const $crate::ffi::fmi2ValueReference,
+            nvr: usize,
+            value: *mut $crate::ffi::fmi2String,
+        ) -> $crate::ffi::fmi2Status {
             // SAFETY: the host keeps the FMI 2.0 pointer contracts (see `fmi2_slave::abi`).
             unsafe { $crate::abi::get_string::<$model>(c, vr, nvr, value) }
         }
@@ -126,7 +178,12 @@ macro_rules! export_fmi2 {
 
         #[no_mangle]
         #[allow(non_snake_case, clippy::missing_safety_doc)]
-        pub unsafe extern "C" fn fmi2SetReal(c: $crate::ffi::fmi2Component, vr: *const $crate::ffi::fmi2ValueReference, nvr: usize, value: *const $crate::ffi::fmi2Real) -> $crate::ffi::fmi2Status {
+        pub unsafe extern "C" fn fmi2SetReal(
+            c: $crate::ffi::fmi2Component,
+            vr: *const $crate::ffi::fmi2ValueReference,
+            nvr: usize,
+            value: *const $crate::ffi::fmi2Real,
+        ) -> $crate::ffi::fmi2Status {
             // SAFETY: the host keeps the FMI 2.0 pointer contracts (see `fmi2_slave::abi`).
             unsafe { $crate::abi::set_real::<$model>(c, vr, nvr, value) }
         }
@@ -134,7 +191,12 @@ macro_rules! export_fmi2 {
 
         #[no_mangle]
         #[allow(non_snake_case, clippy::missing_safety_doc)]
-        pub unsafe extern "C" fn fmi2SetInteger(c: $crate::ffi::fmi2Component, vr: *const $crate::ffi::fmi2ValueReference, nvr: usize, value: *const $crate::ffi::fmi2Integer) -> $crate::ffi::fmi2Status {
+        pub unsafe extern "C" fn fmi2SetInteger(
+            c: $crate::ffi::fmi2Component,
+            vr: *const $crate::ffi::fmi2ValueReference,
+            nvr: usize,
+            value: *const $crate::ffi::fmi2Integer,
+        ) -> $crate::ffi::fmi2Status {
             // SAFETY: the host keeps the FMI 2.0 pointer contracts (see `fmi2_slave::abi`).
             unsafe { $crate::abi::set_integer::<$model>(c, vr, nvr, value) }
         }
@@ -142,7 +204,12 @@ macro_rules! export_fmi2 {
 
         #[no_mangle]
         #[allow(non_snake_case, clippy::missing_safety_doc)]
-        pub unsafe extern "C" fn fmi2SetBoolean(c: $crate::ffi::fmi2Component, vr: *const $crate::ffi::fmi2ValueReference, nvr: usize, value: *const $crate::ffi::fmi2Boolean) -> $crate::ffi::fmi2Status {
+        pub unsafe extern "C" fn fmi2SetBoolean(
+            c: $crate::ffi::fmi2Component,
+            vr: *const $crate::ffi::fmi2ValueReference,
+            nvr: usize,
+            value: *const $crate::ffi::fmi2Boolean,
+        ) -> $crate::ffi::fmi2Status {
             // SAFETY: the host keeps the FMI 2.0 pointer contracts (see `fmi2_slave::abi`).
             unsafe { $crate::abi::set_boolean::<$model>(c, vr, nvr, value) }
         }
@@ -150,7 +217,12 @@ macro_rules! export_fmi2 {
 
         #[no_mangle]
         #[allow(non_snake_case, clippy::missing_safety_doc)]
-        pub unsafe extern "C" fn fmi2SetString(c: $crate::ffi::fmi2Component, vr: *const $crate::ffi::fmi2ValueReference, nvr: usize, value: *const $crate::ffi::fmi2String) -> $crate::ffi::fmi2Status {
+        pub unsafe extern "C" fn fmi2SetString(
+            c: $crate::ffi::fmi2Component,
+            vr: *const $crate::ffi::fmi2ValueReference,
+            nvr: usize,
+            value: *const $crate::ffi::fmi2String,
+        ) -> $crate::ffi::fmi2Status {
             // SAFETY: the host keeps the FMI 2.0 pointer contracts (see `fmi2_slave::abi`).
             unsafe { $crate::abi::set_string::<$model>(c, vr, nvr, value) }
         }
@@ -158,7 +230,10 @@ macro_rules! export_fmi2 {
 
         #[no_mangle]
         #[allow(non_snake_case, clippy::missing_safety_doc)]
-        pub unsafe extern "C" fn fmi2GetFMUstate(c: $crate::ffi::fmi2Component, state: *mut $crate::ffi::fmi2FMUstate) -> $crate::ffi::fmi2Status {
+        pub unsafe extern "C" fn fmi2GetFMUstate(
+            c: $crate::ffi::fmi2Component,
+            state: *mut $crate::ffi::fmi2FMUstate,
+        ) -> $crate::ffi::fmi2Status {
             // SAFETY: the host keeps the FMI 2.0 pointer contracts (see `fmi2_slave::abi`).
             unsafe { $crate::abi::get_fmu_state::<$model>(c, state) }
         }
@@ -166,7 +241,10 @@ macro_rules! export_fmi2 {
 
         #[no_mangle]
         #[allow(non_snake_case, clippy::missing_safety_doc)]
-        pub unsafe extern "C" fn fmi2SetFMUstate(c: $crate::ffi::fmi2Component, state: $crate::ffi::fmi2FMUstate) -> $crate::ffi::fmi2Status {
+        pub unsafe extern "C" fn fmi2SetFMUstate(
+            c: $crate::ffi::fmi2Component,
+            state: $crate::ffi::fmi2FMUstate,
+        ) -> $crate::ffi::fmi2Status {
             // SAFETY: the host keeps the FMI 2.0 pointer contracts (see `fmi2_slave::abi`).
             unsafe { $crate::abi::set_fmu_state::<$model>(c, state) }
         }
@@ -174,7 +252,10 @@ macro_rules! export_fmi2 {
 
         #[no_mangle]
         #[allow(non_snake_case, clippy::missing_safety_doc)]
-        pub unsafe extern "C" fn fmi2FreeFMUstate(c: $crate::ffi::fmi2Component, state: *mut $crate::ffi::fmi2FMUstate) -> $crate::ffi::fmi2Status {
+        pub unsafe extern "C" fn fmi2FreeFMUstate(
+            c: $crate::ffi::fmi2Component,
+            state: *mut $crate::ffi::fmi2FMUstate,
+        ) -> $crate::ffi::fmi2Status {
             // SAFETY: the host keeps the FMI 2.0 pointer contracts (see `fmi2_slave::abi`).
             unsafe { $crate::abi::free_fmu_state::<$model>(c, state) }
         }
@@ -182,7 +263,11 @@ macro_rules! export_fmi2 {
 
         #[no_mangle]
         #[allow(non_snake_case, clippy::missing_safety_doc)]
-        pub unsafe extern "C" fn fmi2SerializedFMUstateSize(c: $crate::ffi::fmi2Component, state: $crate::ffi::fmi2FMUstate, size: *mut usize) -> $crate::ffi::fmi2Status {
+        pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
+            c: $crate::ffi::fmi2Component,
+            state: $crate::ffi::fmi2FMUstate,
+            size: *mut usize,
+        ) -> $crate::ffi::fmi2Status {
             // SAFETY: the host keeps the FMI 2.0 pointer contracts (see `fmi2_slave::abi`).
             unsafe { $crate::abi::serialized_fmu_state_size::<$model>(c, state, size) }
         }
@@ -190,7 +275,12 @@ macro_rules! export_fmi2 {
 
         #[no_mangle]
         #[allow(non_snake_case, clippy::missing_safety_doc)]
-        pub unsafe extern "C" fn fmi2SerializeFMUstate(c: $crate::ffi::fmi2Component, state: $crate::ffi::fmi2FMUstate, serialized: *mut $crate::ffi::fmi2Byte, size: usize) -> $crate::ffi::fmi2Status {
+        pub unsafe extern "C" fn fmi2SerializeFMUstate(
+            c: $crate::ffi::fmi2Component,
+            state: $crate::ffi::fmi2FMUstate,
+            serialized: *mut $crate::ffi::fmi2Byte,
+            size: usize,
+        ) -> $crate::ffi::fmi2Status {
             // SAFETY: the host keeps the FMI 2.0 pointer contracts (see `fmi2_slave::abi`).
             unsafe { $crate::abi::serialize_fmu_state::<$model>(c, state, serialized, size) }
         }
@@ -198,7 +288,12 @@ macro_rules! export_fmi2 {
 
         #[no_mangle]
         #[allow(non_snake_case, clippy::missing_safety_doc)]
-        pub unsafe extern "C" fn fmi2DeSerializeFMUstate(c: $crate::ffi::fmi2Component, serialized: *const $crate::ffi::fmi2Byte, size: usize, state: *mut $crate::ffi::fmi2FMUstate) -> $crate::ffi::fmi2Status {
+        pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
+            c: $crate::ffi::fmi2Component,
+            serialized: *const $crate::ffi::fmi2Byte,
+            size: usize,
+            state: *mut $crate::ffi::fmi2FMUstate,
+        ) -> $crate::ffi::fmi2Status {
             // SAFETY: the host keeps the FMI 2.0 pointer contracts (see `fmi2_slave::abi`).
             unsafe { $crate::abi::deserialize_fmu_state::<$model>(c, serialized, size, state) }
         }
@@ -206,15 +301,32 @@ macro_rules! export_fmi2 {
 
         #[no_mangle]
         #[allow(non_snake_case, clippy::missing_safety_doc)]
-        pub unsafe extern "C" fn fmi2GetDirectionalDerivative(c: $crate::ffi::fmi2Component, _unknown: *const $crate::ffi::fmi2ValueReference, _n_unknown: usize, _known: *const $crate::ffi::fmi2ValueReference, _n_known: usize, _dv_known: *const $crate::ffi::fmi2Real, _dv_unknown: *mut $crate::ffi::fmi2Real) -> $crate::ffi::fmi2Status {
+        pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
+            c: $crate::ffi::fmi2Component,
+            _unknown: *const $crate::ffi::fmi2ValueReference,
+            _n_unknown: usize,
+            _known: *const $crate::ffi::fmi2ValueReference,
+            _n_known: usize,
+            _dv_known: *const $crate::ffi::fmi2Real,
+            _dv_unknown: *mut $crate::ffi::fmi2Real,
+        ) -> $crate::ffi::fmi2Status {
             // SAFETY: the host keeps the FMI 2.0 pointer contracts (see `fmi2_slave::abi`).
             unsafe { $crate::abi::get_directional_derivative::<$model>(c) }
         }
-        $crate::__fmi2_abi_check!(fmi2GetDirectionalDerivative, fmi2GetDirectionalDerivativeTYPE);
+        $crate::__fmi2_abi_check!(
+            fmi2GetDirectionalDerivative,
+            fmi2GetDirectionalDerivativeTYPE
+        );
 
         #[no_mangle]
         #[allow(non_snake_case, clippy::missing_safety_doc)]
-        pub unsafe extern "C" fn fmi2SetRealInputDerivatives(c: $crate::ffi::fmi2Component, _vr: *const $crate::ffi::fmi2ValueReference, _nvr: usize, _order: *const $crate::ffi::fmi2Integer, _value: *const $crate::ffi::fmi2Real) -> $crate::ffi::fmi2Status {
+        pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
+            c: $crate::ffi::fmi2Component,
+            _vr: *const $crate::ffi::fmi2ValueReference,
+            _nvr: usize,
+            _order: *const $crate::ffi::fmi2Integer,
+            _value: *const $crate::ffi::fmi2Real,
+        ) -> $crate::ffi::fmi2Status {
             // SAFETY: the host keeps the FMI 2.0 pointer contracts (see `fmi2_slave::abi`).
             unsafe { $crate::abi::set_real_input_derivatives::<$model>(c) }
         }
@@ -222,15 +334,29 @@ macro_rules! export_fmi2 {
 
         #[no_mangle]
         #[allow(non_snake_case, clippy::missing_safety_doc)]
-        pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(c: $crate::ffi::fmi2Component, _vr: *const $crate::ffi::fmi2ValueReference, _nvr: usize, _order: *const $crate::ffi::fmi2Integer, _value: *mut $crate::ffi::fmi2Real) -> $crate::ffi::fmi2Status {
+        pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
+            c: $crate::ffi::fmi2Component,
+            _vr: *const $crate::ffi::fmi2ValueReference,
+            _nvr: usize,
+            _order: *const $crate::ffi::fmi2Integer,
+            _value: *mut $crate::ffi::fmi2Real,
+        ) -> $crate::ffi::fmi2Status {
             // SAFETY: the host keeps the FMI 2.0 pointer contracts (see `fmi2_slave::abi`).
             unsafe { $crate::abi::get_real_output_derivatives::<$model>(c) }
         }
-        $crate::__fmi2_abi_check!(fmi2GetRealOutputDerivatives, fmi2GetRealOutputDerivativesTYPE);
+        $crate::__fmi2_abi_check!(
+            fmi2GetRealOutputDerivatives,
+            fmi2GetRealOutputDerivativesTYPE
+        );
 
         #[no_mangle]
         #[allow(non_snake_case, clippy::missing_safety_doc)]
-        pub unsafe extern "C" fn fmi2DoStep(c: $crate::ffi::fmi2Component, t: $crate::ffi::fmi2Real, h: $crate::ffi::fmi2Real, _no_set_fmu_state_prior: $crate::ffi::fmi2Boolean) -> $crate::ffi::fmi2Status {
+        pub unsafe extern "C" fn fmi2DoStep(
+            c: $crate::ffi::fmi2Component,
+            t: $crate::ffi::fmi2Real,
+            h: $crate::ffi::fmi2Real,
+            _no_set_fmu_state_prior: $crate::ffi::fmi2Boolean,
+        ) -> $crate::ffi::fmi2Status {
             // SAFETY: the host keeps the FMI 2.0 pointer contracts (see `fmi2_slave::abi`).
             unsafe { $crate::abi::do_step::<$model>(c, t, h) }
         }
@@ -238,7 +364,9 @@ macro_rules! export_fmi2 {
 
         #[no_mangle]
         #[allow(non_snake_case, clippy::missing_safety_doc)]
-        pub unsafe extern "C" fn fmi2CancelStep(c: $crate::ffi::fmi2Component) -> $crate::ffi::fmi2Status {
+        pub unsafe extern "C" fn fmi2CancelStep(
+            c: $crate::ffi::fmi2Component,
+        ) -> $crate::ffi::fmi2Status {
             // SAFETY: the host keeps the FMI 2.0 pointer contracts (see `fmi2_slave::abi`).
             unsafe { $crate::abi::cancel_step::<$model>(c) }
         }
@@ -246,7 +374,11 @@ macro_rules! export_fmi2 {
 
         #[no_mangle]
         #[allow(non_snake_case, clippy::missing_safety_doc)]
-        pub unsafe extern "C" fn fmi2GetStatus(c: $crate::ffi::fmi2Component, s: $crate::ffi::fmi2StatusKind, value: *mut $crate::ffi::fmi2Status) -> $crate::ffi::fmi2Status {
+        pub unsafe extern "C" fn fmi2GetStatus(
+            c: $crate::ffi::fmi2Component,
+            s: $crate::ffi::fmi2StatusKind,
+            value: *mut $crate::ffi::fmi2Status,
+        ) -> $crate::ffi::fmi2Status {
             // SAFETY: the host keeps the FMI 2.0 pointer contracts (see `fmi2_slave::abi`).
             unsafe { $crate::abi::get_status::<$model>(c, s, value) }
         }
@@ -254,7 +386,11 @@ macro_rules! export_fmi2 {
 
         #[no_mangle]
         #[allow(non_snake_case, clippy::missing_safety_doc)]
-        pub unsafe extern "C" fn fmi2GetRealStatus(c: $crate::ffi::fmi2Component, s: $crate::ffi::fmi2StatusKind, value: *mut $crate::ffi::fmi2Real) -> $crate::ffi::fmi2Status {
+        pub unsafe extern "C" fn fmi2GetRealStatus(
+            c: $crate::ffi::fmi2Component,
+            s: $crate::ffi::fmi2StatusKind,
+            value: *mut $crate::ffi::fmi2Real,
+        ) -> $crate::ffi::fmi2Status {
             // SAFETY: the host keeps the FMI 2.0 pointer contracts (see `fmi2_slave::abi`).
             unsafe { $crate::abi::get_real_status::<$model>(c, s, value) }
         }
@@ -262,7 +398,11 @@ macro_rules! export_fmi2 {
 
         #[no_mangle]
         #[allow(non_snake_case, clippy::missing_safety_doc)]
-        pub unsafe extern "C" fn fmi2GetIntegerStatus(c: $crate::ffi::fmi2Component, s: $crate::ffi::fmi2StatusKind, value: *mut $crate::ffi::fmi2Integer) -> $crate::ffi::fmi2Status {
+        pub unsafe extern "C" fn fmi2GetIntegerStatus(
+            c: $crate::ffi::fmi2Component,
+            s: $crate::ffi::fmi2StatusKind,
+            value: *mut $crate::ffi::fmi2Integer,
+        ) -> $crate::ffi::fmi2Status {
             // SAFETY: the host keeps the FMI 2.0 pointer contracts (see `fmi2_slave::abi`).
             unsafe { $crate::abi::get_integer_status::<$model>(c, s, value) }
         }
@@ -270,7 +410,11 @@ macro_rules! export_fmi2 {
 
         #[no_mangle]
         #[allow(non_snake_case, clippy::missing_safety_doc)]
-        pub unsafe extern "C" fn fmi2GetBooleanStatus(c: $crate::ffi::fmi2Component, s: $crate::ffi::fmi2StatusKind, value: *mut $crate::ffi::fmi2Boolean) -> $crate::ffi::fmi2Status {
+        pub unsafe extern "C" fn fmi2GetBooleanStatus(
+            c: $crate::ffi::fmi2Component,
+            s: $crate::ffi::fmi2StatusKind,
+            value: *mut $crate::ffi::fmi2Boolean,
+        ) -> $crate::ffi::fmi2Status {
             // SAFETY: the host keeps the FMI 2.0 pointer contracts (see `fmi2_slave::abi`).
             unsafe { $crate::abi::get_boolean_status::<$model>(c, s, value) }
         }
@@ -278,7 +422,11 @@ macro_rules! export_fmi2 {
 
         #[no_mangle]
         #[allow(non_snake_case, clippy::missing_safety_doc)]
-        pub unsafe extern "C" fn fmi2GetStringStatus(c: $crate::ffi::fmi2Component, s: $crate::ffi::fmi2StatusKind, value: *mut $crate::ffi::fmi2String) -> $crate::ffi::fmi2Status {
+        pub unsafe extern "C" fn fmi2GetStringStatus(
+            c: $crate::ffi::fmi2Component,
+            s: $crate::ffi::fmi2StatusKind,
+            value: *mut $crate::ffi::fmi2String,
+        ) -> $crate::ffi::fmi2Status {
             // SAFETY: the host keeps the FMI 2.0 pointer contracts (see `fmi2_slave::abi`).
             unsafe { $crate::abi::get_string_status::<$model>(c, s, value) }
         }

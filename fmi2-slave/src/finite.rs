@@ -201,13 +201,29 @@ mod tests {
 
     #[test]
     fn finds_a_nan_anywhere() {
-        let ok = S { a: 1.0, v: vec![(1, Some(2.0)), (2, None)], e: E::Unit };
+        let ok = S {
+            a: 1.0,
+            v: vec![(1, Some(2.0)), (2, None)],
+            e: E::Unit,
+        };
         assert!(all_finite(&ok));
         assert!(!all_finite(&S { a: f64::NAN, ..ok }));
-        let deep = S { a: 0.0, v: vec![(1, Some(f64::INFINITY))], e: E::Unit };
+        let deep = S {
+            a: 0.0,
+            v: vec![(1, Some(f64::INFINITY))],
+            e: E::Unit,
+        };
         assert!(!all_finite(&deep));
-        let var = S { a: 0.0, v: vec![], e: E::Tuple(1.0, f64::NEG_INFINITY) };
+        let var = S {
+            a: 0.0,
+            v: vec![],
+            e: E::Tuple(1.0, f64::NEG_INFINITY),
+        };
         assert!(!all_finite(&var));
-        assert!(all_finite(&S { a: 0.0, v: vec![], e: E::Tuple(1.0, 2.0) }));
+        assert!(all_finite(&S {
+            a: 0.0,
+            v: vec![],
+            e: E::Tuple(1.0, 2.0)
+        }));
     }
 }

@@ -265,7 +265,11 @@ impl<M: Model> Instance<M> {
         let (m, cx) = self.parts();
         m.set_real(&cx, vrs, v).map(|()| Status::Ok)
     }
-    pub(crate) fn get_integer_body(&mut self, vrs: &[u32], out: &mut [i32]) -> Result<Status, String> {
+    pub(crate) fn get_integer_body(
+        &mut self,
+        vrs: &[u32],
+        out: &mut [i32],
+    ) -> Result<Status, String> {
         let (m, cx) = self.parts();
         m.get_integer(&cx, vrs, out).map(|()| Status::Ok)
     }
@@ -273,7 +277,11 @@ impl<M: Model> Instance<M> {
         let (m, cx) = self.parts();
         m.set_integer(&cx, vrs, v).map(|()| Status::Ok)
     }
-    pub(crate) fn get_boolean_body(&mut self, vrs: &[u32], out: &mut [bool]) -> Result<Status, String> {
+    pub(crate) fn get_boolean_body(
+        &mut self,
+        vrs: &[u32],
+        out: &mut [bool],
+    ) -> Result<Status, String> {
         let (m, cx) = self.parts();
         m.get_boolean(&cx, vrs, out).map(|()| Status::Ok)
     }

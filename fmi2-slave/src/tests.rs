@@ -162,12 +162,20 @@ fn calls_through_the_abi() {
     unsafe {
         let inst = started();
         let vr = [0u32];
-        assert_eq!(fmi2SetReal(inst, vr.as_ptr(), 1, null()), ERROR, "null values");
+        assert_eq!(
+            fmi2SetReal(inst, vr.as_ptr(), 1, null()),
+            ERROR,
+            "null values"
+        );
         assert_eq!(fmi2Reset(inst), OK);
         assert_eq!(fmi2EnterInitializationMode(inst), OK);
         assert_eq!(fmi2ExitInitializationMode(inst), OK);
         assert_eq!(fmi2SetReal(inst, vr.as_ptr(), 1, &3.0), OK);
-        assert_eq!(fmi2SetReal(inst, &2, 1, &5.0), ERROR, "k is fixed after init");
+        assert_eq!(
+            fmi2SetReal(inst, &2, 1, &5.0),
+            ERROR,
+            "k is fixed after init"
+        );
         assert_eq!(fmi2Reset(inst), OK);
         assert_eq!(fmi2EnterInitializationMode(inst), OK);
         assert_eq!(fmi2ExitInitializationMode(inst), OK);
@@ -187,7 +195,10 @@ fn calls_through_the_abi() {
         );
         assert_eq!(fmi2Reset(inst), OK);
         let mut st2: fmi2FMUstate = null_mut();
-        assert_eq!(fmi2DeSerializeFMUstate(inst, buf.as_ptr(), size, &mut st2), OK);
+        assert_eq!(
+            fmi2DeSerializeFMUstate(inst, buf.as_ptr(), size, &mut st2),
+            OK
+        );
         assert_eq!(fmi2SetFMUstate(inst, st2), OK);
         let mut y = 0.0;
         assert_eq!(fmi2GetReal(inst, &1, 1, &mut y), OK);
@@ -218,9 +229,17 @@ fn wrong_states_unknown_references_and_panics() {
         assert_eq!(fmi2EnterInitializationMode(inst), ERROR, "twice");
         assert_eq!(fmi2Reset(inst), OK);
         let mut y = 0.0;
-        assert_eq!(fmi2GetReal(inst, &1, 1, &mut y), ERROR, "no get in instantiated");
+        assert_eq!(
+            fmi2GetReal(inst, &1, 1, &mut y),
+            ERROR,
+            "no get in instantiated"
+        );
         assert_eq!(fmi2Reset(inst), OK);
-        assert_eq!(fmi2GetReal(inst, &77, 1, &mut y), ERROR, "unknown, and wrong state");
+        assert_eq!(
+            fmi2GetReal(inst, &77, 1, &mut y),
+            ERROR,
+            "unknown, and wrong state"
+        );
         fmi2FreeInstance(inst);
         let inst = started();
         assert_eq!(fmi2GetReal(inst, &77, 1, &mut y), ERROR, "unknown vr");

@@ -214,7 +214,10 @@ mod tests {
     fn sets() {
         assert!(STATUS.contains(StepFailed) && !STATUS.contains(Terminated));
         assert!(!NOT_FATAL.contains(Fatal) && ANY.contains(Fatal));
-        assert_eq!(SET.names(), ["instantiated", "initializationMode", "stepComplete"]);
+        assert_eq!(
+            SET.names(),
+            ["instantiated", "initializationMode", "stepComplete"]
+        );
         assert!(NONE.names().is_empty());
     }
 }

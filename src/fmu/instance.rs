@@ -9,9 +9,9 @@
 //! rebuilt when a tuned coefficient or a restored state asks for another one.
 
 use super::estimator::AccelerationEstimator;
+use super::models;
 use super::resources::{self, ModelFactory};
 use super::variables::{ModelKind, RealVar, VR_MODEL, VR_USE_ACCELERATION};
-use super::models;
 use crate::model::{ForceModel, Surge};
 use fmi2_slave::{Context, Instantiation};
 use serde::{Deserialize, Serialize};
@@ -351,9 +351,7 @@ impl fmi2_slave::Model for Mooring {
     fn restore(&mut self, _: &Context, s: &Saved) -> Result<(), String> {
         let (n, m) = (s.run.coefficients.len(), self.run.coefficients.len());
         if n != m {
-            return Err(format!(
-                "the state has {n} coefficients, this FMU has {m}"
-            ));
+            return Err(format!("the state has {n} coefficients, this FMU has {m}"));
         }
         let built = match &s.model {
             None => None,

@@ -242,5 +242,9 @@ fn run_state_round_trips_through_bytes() {
     assert!(Snapshot::<Saved>::from_bytes(&snap.to_bytes(), 41).is_err());
     let mut fewer = snap.clone();
     fewer.model.run.coefficients.pop();
-    assert_eq!(i.restore(&fewer), Status::Error, "another number of coefficients");
+    assert_eq!(
+        i.restore(&fewer),
+        Status::Error,
+        "another number of coefficients"
+    );
 }

@@ -163,3 +163,141 @@ def test_loop_criterion_light_vessel(mooring_fmu):
         masters.run_python(mooring_fmu, "equivalent", "delayed", DT, 100.0, run.light_case(a4, 2.0), coefficients=lin)
     r = masters.run_python(mooring_fmu, "equivalent", "delayed", DT, 100.0, run.light_case(a4, 0.5), coefficients=lin)
     assert np.all(np.isfinite(r["x"])) and np.abs(r["x"]).max() < 10.0
+
+
+# ------------------------------------------------------------------------------------------
+# Vessel.fmu's FMI layer (the project's fmi2-slave crate, as Mooring.fmu's): the bad calls of
+# tests/fmu_reliability.rs, through fmpy's low-level API (raw status codes from the library).
+
+OK, WARNING, ERROR = 0, 1, 3
+VR_VESSEL_X, VR_VESSEL_FX, VR_VESSEL_M = 0, 3, 10
+
+
+def _vessel_slave(vessel_fmu, tmp_path, messages):
+    from ctypes import byref
+    from fmpy import extract, read_model_description
+    from fmpy import fmi2
+    from fmpy.fmi2 import FMU2Slave
+    from fmpy.logging import addLoggerProxy
+
+    md = read_model_description(vessel_fmu)
+    d = extract(vessel_fmu, str(tmp_path / "vessel"))
+    f = FMU2Slave(guid=md.guid, unzipDirectory=d, modelIdentifier="vessel", instanceName="bad")
+
+    def logger(env, name, status, category, message):
+        messages.append(message.decode())
+
+    cb = fmi2.fmi2CallbackFunctions()
+    cb.logger = fmi2.fmi2CallbackLoggerTYPE(logger)
+    cb.allocateMemory = fmi2.fmi2CallbackAllocateMemoryTYPE(fmi2.calloc)
+    cb.freeMemory = fmi2.fmi2CallbackFreeMemoryTYPE(fmi2.free)
+    addLoggerProxy(byref(cb))
+    f.instantiate(callbacks=cb)
+    f._test_callbacks = cb  # keep the callbacks alive with the instance
+    return f
+
+
+def _start(f):
+    dll, c = f.dll, f.component
+    assert dll.fmi2Reset(c) == OK
+    assert dll.fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0) == OK
+    assert dll.fmi2EnterInitializationMode(c) == OK
+    assert dll.fmi2ExitInitializationMode(c) == OK
+
+
+def test_vessel_fmu_refuses_bad_calls(vessel_fmu, tmp_path):
+    """Null instance, a call in the wrong state, an unknown value reference, a NaN input, a
+    fixed parameter after initialization: fmi2Error with a logged reason, never a crash; the
+    refused values are not applied."""
+    from fmpy import fmi2
+
+    messages = []
+    f = _vessel_slave(vessel_fmu, tmp_path, messages)
+    dll, c = f.dll, f.component
+    Vr, Real = fmi2.fmi2ValueReference, fmi2.fmi2Real
+    fx, out = (Vr * 1)(VR_VESSEL_FX), (Real * 1)(0.0)
+
+    # null instance
+    assert dll.fmi2DoStep(None, 0.0, 0.1, 1) == ERROR
+    assert dll.fmi2GetReal(None, fx, 1, out) == ERROR
+    assert dll.fmi2SetReal(None, fx, 1, out) == ERROR
+    assert dll.fmi2EnterInitializationMode(None) == ERROR
+    assert dll.fmi2Reset(None) == ERROR
+    dll.fmi2FreeInstance(None)
+
+    # wrong state: a step, a read before initialization
+    assert dll.fmi2DoStep(c, 0.0, 0.1, 1) == ERROR
+    assert "fmi2DoStep is not allowed in state instantiated" in messages[-1], messages
+    assert dll.fmi2Reset(c) == OK
+    assert dll.fmi2GetReal(c, fx, 1, out) == ERROR
+    assert "not allowed" in messages[-1]
+    _start(f)
+    assert dll.fmi2ExitInitializationMode(c) == ERROR, "twice"
+
+    # unknown value references
+    _start(f)
+    unknown = (Vr * 1)(99)
+    assert dll.fmi2GetReal(c, unknown, 1, out) == ERROR
+    assert "unknown Real value reference 99" in messages[-1], messages
+    _start(f)
+    assert dll.fmi2SetReal(c, unknown, 1, (Real * 1)(1.0)) == ERROR
+    assert "unknown Real value reference 99" in messages[-1], messages
+    _start(f)
+    assert dll.fmi2GetInteger(c, unknown, 1, (fmi2.fmi2Integer * 1)(0)) == ERROR
+
+    # a NaN input: refused, not applied (readable in the error state)
+    _start(f)
+    assert dll.fmi2SetReal(c, fx, 1, (Real * 1)(-2.0e5)) == OK
+    assert dll.fmi2SetReal(c, fx, 1, (Real * 1)(float("nan"))) == ERROR
+    assert "non-finite" in messages[-1], messages
+    assert dll.fmi2GetReal(c, fx, 1, out) == OK and out[0] == -2.0e5
+    assert dll.fmi2DoStep(c, 0.0, 0.1, 1) == ERROR, "only getters, reset and states in error"
+
+    # a fixed parameter after initialization; a step of NaN size; an output
+    _start(f)
+    assert dll.fmi2SetReal(c, (Vr * 1)(VR_VESSEL_M), 1, (Real * 1)(1.0e9)) == ERROR
+    assert "fixed parameter" in messages[-1], messages
+    _start(f)
+    assert dll.fmi2DoStep(c, 0.0, float("nan"), 1) == ERROR
+    _start(f)
+    assert dll.fmi2SetReal(c, (Vr * 1)(VR_VESSEL_X), 1, (Real * 1)(1.0)) == ERROR
+    assert all("%s" not in m for m in messages)
+    f.freeInstance()
+
+
+def test_vessel_fmu_state_round_trip(vessel_fmu, tmp_path):
+    """FMU states (get, set, serialize) come with the slave: a restored state continues
+    bit-identically."""
+    messages = []
+    f = _vessel_slave(vessel_fmu, tmp_path, messages)
+    f.setupExperiment(startTime=0.0)
+    f.enterInitializationMode()
+    f.exitInitializationMode()
+
+    def steps(t0, n):
+        t = t0
+        for _ in range(n):
+            f.setReal([VR_VESSEL_FX], [-1.0e5])
+            f.doStep(t, 0.1)
+            t += 0.1
+        return f.getReal([VR_VESSEL_X, 1, 2])
+
+    steps(0.0, 5)
+    state = f.getFMUstate()
+    data = f.serializeFMUstate(state)
+    after = steps(0.5, 5)
+    f.reset()
+    restored = f.deSerializeFMUstate(data)
+    f.setFMUstate(restored)
+    again = steps(0.5, 5)
+    assert np.array_equal(np.array(after), np.array(again)), (after, again)
+    assert after[0] != 0.0
+    f.freeFMUstate(state)
+    f.freeFMUstate(restored)
+    f.freeInstance()
+
+
+def test_vessel_fmu_validates(vessel_fmu):
+    from fmpy.validation import validate_fmu
+
+    assert validate_fmu(vessel_fmu) == []

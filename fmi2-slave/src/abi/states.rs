@@ -8,7 +8,6 @@ use crate::instance::{Instance, Status};
 use crate::state::Snapshot;
 use crate::Model;
 
-
 /// The allocation behind an `fmi2FMUstate`, tagged so that a foreign pointer is recognised
 /// in the common cases (null, another FMU's state, a state already freed and reused).
 #[repr(C)]
@@ -174,8 +173,8 @@ pub unsafe fn deserialize_fmu_state<M: Model>(
             return Err(null("FMUstate"));
         }
         // SAFETY: the host provides `size` readable bytes.
-        let bytes = unsafe { host_slice(serialized as *const u8, size) }
-            .ok_or(null("serializedState"))?;
+        let bytes =
+            unsafe { host_slice(serialized as *const u8, size) }.ok_or(null("serializedState"))?;
         let snap = Snapshot::<M::State>::from_bytes(bytes, i.model().fingerprint())?;
         // SAFETY: `state` non-null; `*state` null or a live state of this library.
         unsafe { store_state(state, snap) }
@@ -183,4 +182,3 @@ pub unsafe fn deserialize_fmu_state<M: Model>(
     // SAFETY: `c` as the caller promises.
     unsafe { with_instance::<M>(c, F::fmi2DeSerializeFMUstate, body) }
 }
-
