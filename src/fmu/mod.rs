@@ -11,7 +11,7 @@
 //! * [`estimator`]: the acceleration estimated from velocity samples;
 //! * [`ffi`]: the C types (the slave's).
 //!
-//! There is no `unsafe` code here: the C ABI is the slave crate's.
+//! Everything here is safe Rust: the C ABI (pointers, `catch_unwind`) is the slave crate's.
 //!
 //! [`ForceModel`]: crate::model::ForceModel
 
