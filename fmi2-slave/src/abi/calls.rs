@@ -43,17 +43,7 @@ pub unsafe fn get_real<M: Model>(
     v: *mut fmi2Real,
 ) -> fmi2Status {
     // SAFETY: the caller's pointers, as the FMI standard states them.
-    unsafe {
-        get::<M, f64, _>(
-            c,
-            F::fmi2GetReal,
-            vr,
-            n,
-            v,
-            |i, r, o| i.get_real_body(r, o),
-            |x| x,
-        )
-    }
+    unsafe { get::<M, _>(c, F::fmi2GetReal, vr, n, v, |i, r, o| i.get_real_body(r, o)) }
 }
 
 pub unsafe fn get_integer<M: Model>(
@@ -64,15 +54,9 @@ pub unsafe fn get_integer<M: Model>(
 ) -> fmi2Status {
     // SAFETY: the caller's pointers, as the FMI standard states them.
     unsafe {
-        get::<M, i32, _>(
-            c,
-            F::fmi2GetInteger,
-            vr,
-            n,
-            v,
-            |i, r, o| i.get_integer_body(r, o),
-            |x| x,
-        )
+        get::<M, _>(c, F::fmi2GetInteger, vr, n, v, |i, r, o| {
+            i.get_integer_body(r, o)
+        })
     }
 }
 
@@ -84,15 +68,14 @@ pub unsafe fn get_boolean<M: Model>(
 ) -> fmi2Status {
     // SAFETY: the caller's pointers, as the FMI standard states them.
     unsafe {
-        get::<M, bool, _>(
-            c,
-            F::fmi2GetBoolean,
-            vr,
-            n,
-            v,
-            |i, r, o| i.get_boolean_body(r, o),
-            fmi2Boolean::from,
-        )
+        get::<M, _>(c, F::fmi2GetBoolean, vr, n, v, |i, r, o| {
+            let mut b = vec![false; r.len()];
+            let s = i.get_boolean_body(r, &mut b)?;
+            for (o, x) in o.iter_mut().zip(b) {
+                *o = fmi2Boolean::from(x);
+            }
+            Ok(s)
+        })
     }
 }
 
@@ -113,17 +96,7 @@ pub unsafe fn set_real<M: Model>(
     v: *const fmi2Real,
 ) -> fmi2Status {
     // SAFETY: the caller's pointers, as the FMI standard states them.
-    unsafe {
-        set::<M, f64, _>(
-            c,
-            F::fmi2SetReal,
-            vr,
-            n,
-            v,
-            |i, r, x| i.set_real_body(r, x),
-            |x| x,
-        )
-    }
+    unsafe { set::<M, _>(c, F::fmi2SetReal, vr, n, v, |i, r, x| i.set_real_body(r, x)) }
 }
 
 pub unsafe fn set_integer<M: Model>(
@@ -134,15 +107,9 @@ pub unsafe fn set_integer<M: Model>(
 ) -> fmi2Status {
     // SAFETY: the caller's pointers, as the FMI standard states them.
     unsafe {
-        set::<M, i32, _>(
-            c,
-            F::fmi2SetInteger,
-            vr,
-            n,
-            v,
-            |i, r, x| i.set_integer_body(r, x),
-            |x| x,
-        )
+        set::<M, _>(c, F::fmi2SetInteger, vr, n, v, |i, r, x| {
+            i.set_integer_body(r, x)
+        })
     }
 }
 
@@ -154,15 +121,10 @@ pub unsafe fn set_boolean<M: Model>(
 ) -> fmi2Status {
     // SAFETY: the caller's pointers, as the FMI standard states them.
     unsafe {
-        set::<M, bool, _>(
-            c,
-            F::fmi2SetBoolean,
-            vr,
-            n,
-            v,
-            |i, r, x| i.set_boolean_body(r, x),
-            |x| x != 0,
-        )
+        set::<M, _>(c, F::fmi2SetBoolean, vr, n, v, |i, r, x| {
+            let b: Vec<bool> = x.iter().map(|x| *x != 0).collect();
+            i.set_boolean_body(r, &b)
+        })
     }
 }
 

@@ -241,16 +241,14 @@ pub unsafe fn setup_experiment<M: Model>(
     }
 }
 
-/// A getter: `nvr` value references in, `nvr` values out, converted from the model's type
-/// `T` to the C type `C`.
-unsafe fn get<M: Model, T: Copy + Default, C>(
+/// A getter: `nvr` value references in, room for `nvr` values out.
+unsafe fn get<M: Model, C>(
     c: fmi2Component,
     f: Function,
     vr: *const fmi2ValueReference,
     nvr: usize,
     value: *mut C,
-    get: impl FnOnce(&mut Instance<M>, &[u32], &mut [T]) -> Result<Status, String>,
-    convert: impl Fn(T) -> C,
+    get: impl FnOnce(&mut Instance<M>, &[u32], &mut [C]) -> Result<Status, String>,
 ) -> fmi2Status {
     let body = move |i: &mut Instance<M>| {
         // SAFETY: the host passes `nvr` value references and room for `nvr` values.
@@ -259,26 +257,20 @@ unsafe fn get<M: Model, T: Copy + Default, C>(
         }) else {
             return Err(null("vr or value"));
         };
-        let mut values = vec![T::default(); nvr];
-        let s = get(i, vrs, &mut values)?;
-        for (o, v) in out.iter_mut().zip(values) {
-            *o = convert(v);
-        }
-        Ok(s)
+        get(i, vrs, out)
     };
     // SAFETY: `c` as the caller promises.
     unsafe { with_instance::<M>(c, f, body) }
 }
 
-/// A setter, the C values converted to the model's type.
-unsafe fn set<M: Model, T, C: Copy>(
+/// A setter: `nvr` value references and `nvr` values in.
+unsafe fn set<M: Model, C>(
     c: fmi2Component,
     f: Function,
     vr: *const fmi2ValueReference,
     nvr: usize,
     value: *const C,
-    set: impl FnOnce(&mut Instance<M>, &[u32], &[T]) -> Result<Status, String>,
-    convert: impl Fn(C) -> T,
+    set: impl FnOnce(&mut Instance<M>, &[u32], &[C]) -> Result<Status, String>,
 ) -> fmi2Status {
     let body = move |i: &mut Instance<M>| {
         // SAFETY: the host passes `nvr` value references and `nvr` values.
@@ -287,8 +279,7 @@ unsafe fn set<M: Model, T, C: Copy>(
         }) else {
             return Err(null("vr or value"));
         };
-        let vals: Vec<T> = vals.iter().map(|v| convert(*v)).collect();
-        set(i, vrs, &vals)
+        set(i, vrs, vals)
     };
     // SAFETY: `c` as the caller promises.
     unsafe { with_instance::<M>(c, f, body) }
