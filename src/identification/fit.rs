@@ -106,14 +106,29 @@ fn build(surge: &[Surge], r: &[f64], terms: &[Term]) -> Result<Problem, Identify
             a[(k, c)] = *v;
         }
     }
+    let labels: Vec<String> = term_names(terms)
+        .into_iter()
+        .zip(terms)
+        .map(|(name, &t)| format!("{name} ({})", monomial(t)))
+        .collect();
+    build_matrix(a, r, &labels)
+}
+
+/// The scaled problem of a regression matrix `a` (one column per term, labelled by `labels`
+/// in errors) against `r`: the n-variable core shared by [`fit`] and [`fit_columns`].
+fn build_matrix(
+    mut a: DMatrix<f64>,
+    r: &[f64],
+    labels: &[String],
+) -> Result<Problem, IdentifyError> {
+    let (n, m) = (a.nrows(), a.ncols());
     let mut scale = Vec::with_capacity(m);
     for c in 0..m {
         let rms = (a.column(c).iter().map(|v| v * v).sum::<f64>() / n as f64).sqrt();
         if !(rms.is_finite() && rms > 0.0) {
             return Err(IdentifyError(format!(
-                "the column of {} ({}) is {} over the record: the motion does not excite it",
-                term_names(terms)[c],
-                monomial(terms[c]),
+                "the column of {} is {} over the record: the motion does not excite it",
+                labels[c],
                 if rms == 0.0 {
                     "identically zero"
                 } else {
@@ -190,6 +205,113 @@ fn solve_subset(p: &Problem, cols: &[usize], n: usize) -> Result<SubFit, Identif
         cond: smax / smin,
         se,
     })
+}
+
+/// A least-squares fit of a given regression matrix (columns of any variables, e.g. the
+/// memory model's monomials over `x, v, a, z_1..z_m`): the same scaling, QR/SVD, standard
+/// errors and backward pruning as [`fit`] and [`fit_pruned`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct ColumnFit {
+    /// Indices of the columns kept (all of them without pruning), ascending.
+    pub kept: Vec<usize>,
+    /// Coefficients of the kept columns, in the columns' units.
+    pub coefficients: Vec<f64>,
+    /// Standard error of each kept coefficient.
+    pub standard_errors: Vec<f64>,
+    /// 2-norm condition number of the column-scaled kept matrix [-].
+    pub condition_number: f64,
+    /// Residual sum of squares [N^2].
+    pub rss: f64,
+    /// Labels of the columns removed by pruning, in removal order.
+    pub pruned: Vec<String>,
+}
+
+/// Fit the columns of `a` (`n x m`, one row per sample) to `r` (length `n`), pruned with
+/// tolerance `prune` when given (same rule as [`fit_pruned`]). `labels` (length `m`) name the
+/// columns in errors and in [`ColumnFit::pruned`].
+pub fn fit_columns(
+    a: DMatrix<f64>,
+    r: &[f64],
+    labels: &[String],
+    prune: Option<f64>,
+) -> Result<ColumnFit, IdentifyError> {
+    let (n, m) = (a.nrows(), a.ncols());
+    if labels.len() != m || r.len() != n || m == 0 {
+        return Err(IdentifyError(format!(
+            "{n} x {m} regression matrix, {} labels, {} force samples",
+            labels.len(),
+            r.len()
+        )));
+    }
+    if n <= m {
+        return Err(IdentifyError(format!(
+            "{n} samples cannot determine {m} coefficients (more samples than terms are needed)"
+        )));
+    }
+    if let Some(k) = (0..n).find(|&k| !r[k].is_finite() || a.row(k).iter().any(|v| !v.is_finite()))
+    {
+        return Err(IdentifyError(format!("sample {} is not finite", k + 1)));
+    }
+    let p = build_matrix(a, r, labels)?;
+    let mut cols: Vec<usize> = (0..m).collect();
+    let mut pruned = Vec::new();
+    if let Some(tol) = prune {
+        if !(tol.is_finite() && tol >= 0.0) {
+            return Err(IdentifyError(format!(
+                "the pruning tolerance must be a non-negative number, got {}",
+                Num(tol)
+            )));
+        }
+        let names: Vec<String> = labels.to_vec();
+        prune_columns(&p, &mut cols, n, tol, &names, &mut pruned)?;
+    }
+    let sub = solve_subset(&p, &cols, n)?;
+    Ok(ColumnFit {
+        coefficients: cols.iter().zip(&sub.c).map(|(&c, v)| v / p.scale[c]).collect(),
+        standard_errors: cols.iter().zip(&sub.se).map(|(&c, v)| v / p.scale[c]).collect(),
+        condition_number: sub.cond,
+        rss: sub.rss,
+        kept: cols,
+        pruned,
+    })
+}
+
+/// Backward elimination on `p` (module docs): removes columns from `cols` while the RSS stays
+/// within `(1 + tol)^2` of the full model's, recording the removed names in `pruned`.
+fn prune_columns(
+    p: &Problem,
+    cols: &mut Vec<usize>,
+    n: usize,
+    tol: f64,
+    names: &[String],
+    pruned: &mut Vec<String>,
+) -> Result<(), IdentifyError> {
+    let full = solve_subset(p, cols, n)?;
+    let limit = full.rss * (1.0 + tol) * (1.0 + tol); // NRMSE bound as an RSS bound
+    while cols.len() > 1 {
+        let mut best: Option<(usize, f64)> = None;
+        for drop in 0..cols.len() {
+            let trial: Vec<usize> = cols
+                .iter()
+                .enumerate()
+                .filter(|&(i, _)| i != drop)
+                .map(|(_, &c)| c)
+                .collect();
+            if let Ok(s) = solve_subset(p, &trial, n) {
+                if best.is_none_or(|(_, rss)| s.rss < rss) {
+                    best = Some((drop, s.rss));
+                }
+            }
+        }
+        match best {
+            Some((drop, rss)) if rss <= limit => {
+                pruned.push(names[cols[drop]].clone());
+                cols.remove(drop);
+            }
+            _ => break,
+        }
+    }
+    Ok(())
 }
 
 /// Fit all `terms` to the force `r` [N] at the kinematics `surge`.
@@ -269,32 +391,8 @@ pub fn fit_pruned(
     let p = build(surge, r, terms)?;
     let n = surge.len();
     let mut cols: Vec<usize> = (0..terms.len()).collect();
-    let full = solve_subset(&p, &cols, n)?;
-    let limit = full.rss * (1.0 + tol) * (1.0 + tol); // NRMSE bound as an RSS bound
     let names = term_names(terms);
     let mut pruned = Vec::new();
-    while cols.len() > 1 {
-        let mut best: Option<(usize, f64)> = None;
-        for drop in 0..cols.len() {
-            let trial: Vec<usize> = cols
-                .iter()
-                .enumerate()
-                .filter(|&(i, _)| i != drop)
-                .map(|(_, &c)| c)
-                .collect();
-            if let Ok(s) = solve_subset(&p, &trial, n) {
-                if best.is_none_or(|(_, rss)| s.rss < rss) {
-                    best = Some((drop, s.rss));
-                }
-            }
-        }
-        match best {
-            Some((drop, rss)) if rss <= limit => {
-                pruned.push(names[cols[drop]].clone());
-                cols.remove(drop);
-            }
-            _ => break,
-        }
-    }
+    prune_columns(&p, &mut cols, n, tol, &names, &mut pruned)?;
     finish(surge, r, terms, &p, &cols, Some(tol), pruned)
 }

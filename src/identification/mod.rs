@@ -8,6 +8,7 @@ pub mod coefficients;
 pub mod equivalent;
 pub mod experiment;
 pub mod fit;
+pub mod memory;
 pub mod metrics;
 pub mod pipeline;
 pub mod signal;

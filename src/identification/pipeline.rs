@@ -86,3 +86,45 @@ pub fn identify(
     let file = CoefficientFile::from_fit(&fit, order, Some(system.clone()), signal);
     Ok(Identified { fit, record, file })
 }
+
+/// The result of [`identify_memory`].
+#[derive(Clone, Debug)]
+pub struct IdentifiedMemory {
+    /// The memory fit on the window.
+    pub fit: crate::identification::memory::identify::MemoryFit,
+    /// The whole simulated record (ramp-in included).
+    pub record: Dataset,
+    /// The version-2 coefficient file.
+    pub file: crate::identification::memory::file::MemoryFile,
+}
+
+/// Identify the memory model of `system` under `setup`
+/// ([`crate::identification::memory::identify`]): the lumped-mass record, the time constants
+/// chosen on the held-out end of the window, the fit on the whole window and the version-2
+/// file recording the system and the signal.
+pub fn identify_memory(
+    system: &SystemConfig,
+    setup: &Setup,
+    options: &crate::identification::memory::identify::MemoryOptions,
+    progress: &dyn Fn(f64),
+) -> Result<IdentifiedMemory, IdentifyError> {
+    use crate::identification::memory::{file::MemoryFile, identify::identify_memory_record};
+    let record = crate::identification::experiment::simulate_setup(system, setup, progress)?;
+    let fit = identify_memory_record(
+        Some(system),
+        &record,
+        setup.fit_start,
+        setup.fit_end,
+        options,
+    )?;
+    let signal = SignalRecord::Generated {
+        description: setup.signal.describe(),
+        signal: setup.signal.clone(),
+        duration: setup.fit_end,
+        output_dt: setup.output_dt,
+        fit_start: setup.fit_start,
+        fit_end: setup.fit_end,
+    };
+    let file = MemoryFile::from_fit(&fit, Some(system.clone()), signal);
+    Ok(IdentifiedMemory { fit, record, file })
+}
