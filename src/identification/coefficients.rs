@@ -270,17 +270,6 @@ impl CoefficientFile {
 /// The raw text of the numbers of the array under the top-level key `key` of a JSON document
 /// (already known to be valid JSON), or `None` when there is no such array of numbers.
 pub fn raw_array_numbers<'t>(text: &'t str, key: &str) -> Option<Vec<&'t str>> {
-    raw_numbers(text, key, true)
-}
-
-/// As [`raw_array_numbers`], for the first array under `key` at any depth (for keys that occur
-/// once in a document, such as the version-2 file's nested tables).
-pub fn raw_array_numbers_nested<'t>(text: &'t str, key: &str) -> Option<Vec<&'t str>> {
-    raw_numbers(text, key, false)
-}
-
-fn raw_numbers<'t>(text: &'t str, key: &str, top_level: bool) -> Option<Vec<&'t str>> {
-    let at = |depth: usize| !top_level || depth == 1;
     let b = text.as_bytes();
     let mut i = 0;
     let mut depth = 0usize;
@@ -300,12 +289,12 @@ fn raw_numbers<'t>(text: &'t str, key: &str, top_level: bool) -> Option<Vec<&'t 
                 if collecting {
                     return None;
                 }
-                last_string = if at(depth) { Some(s) } else { None };
+                last_string = if depth == 1 { Some(s) } else { None };
                 armed = false;
                 i += 1;
             }
             b':' => {
-                armed = at(depth) && last_string == Some(key);
+                armed = depth == 1 && last_string == Some(key);
                 last_string = None;
                 i += 1;
             }

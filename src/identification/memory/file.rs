@@ -14,15 +14,14 @@
 //!
 //! Reading is as strict as version 1 ([`crate::identification::coefficients`]): unknown fields
 //! refused, every length checked, terms checked against the declared variables, a static part
-//! only with its system. The arrays of numbers (coefficients, time constants, the static
-//! table, the identified range, the standard errors) are re-parsed from their exact text, so a
-//! written file reads back to bit-identical numbers and predictions. [`ModelFile`] reads either
+//! only with its system. Every number is parsed from its exact text ([`exactjson`]), so a
+//! written file reads back to bit-identical numbers (every f64 field) and predictions. [`ModelFile`] reads either
 //! version and builds the right model.
 
 use crate::identification::coefficients::{
-    raw_array_numbers, raw_array_numbers_nested, CoefficientError, CoefficientFile, SignalRecord,
-    FORMAT, SIGN_CONVENTION,
+    CoefficientError, CoefficientFile, SignalRecord, FORMAT, SIGN_CONVENTION,
 };
+use crate::identification::memory::exactjson;
 use crate::identification::equivalent::EquivalentModel;
 use crate::identification::fit::FitReport;
 use crate::identification::memory::filters::FilterBank;
@@ -177,8 +176,7 @@ impl MemoryFile {
             file: origin.map(Path::to_path_buf),
             message,
         };
-        let value: serde_json::Value =
-            serde_json::from_str(text).map_err(|e| err(format!("not valid JSON: {e}")))?;
+        let value = exactjson::parse(text).map_err(|e| err(format!("not valid JSON: {e}")))?;
         if value.get("format").and_then(|f| f.as_str()) != Some(FORMAT)
             || value.get("version").and_then(|v| v.as_u64()) != Some(VERSION2 as u64)
         {
@@ -186,41 +184,10 @@ impl MemoryFile {
                 "not a version-{VERSION2} coefficient file (format `{FORMAT}`)"
             )));
         }
-        let mut f: MemoryFile = serde_path_to_error::deserialize(value).map_err(|e| {
+        let f: MemoryFile = serde_path_to_error::deserialize(value).map_err(|e| {
             let path = e.path().to_string();
             err(format!("field `{path}`: {}", e.into_inner()))
         })?;
-        let exact = |dst: &mut Vec<f64>, raw: Option<Vec<&str>>| {
-            if let Some(raw) = raw.filter(|r| r.len() == dst.len()) {
-                for (d, r) in dst.iter_mut().zip(raw) {
-                    if let Ok(v) = r.parse::<f64>() {
-                        *d = v;
-                    }
-                }
-            }
-        };
-        exact(&mut f.coefficients, raw_array_numbers(text, "coefficients"));
-        exact(
-            &mut f.filters.time_constants,
-            raw_array_numbers_nested(text, "time_constants"),
-        );
-        exact(
-            &mut f.fit.standard_errors,
-            raw_array_numbers_nested(text, "standard_errors"),
-        );
-        exact(
-            &mut f.identified_range.minimum,
-            raw_array_numbers_nested(text, "minimum"),
-        );
-        exact(
-            &mut f.identified_range.maximum,
-            raw_array_numbers_nested(text, "maximum"),
-        );
-        if let Some(s) = &mut f.static_part {
-            exact(&mut s.table_x, raw_array_numbers_nested(text, "table_x"));
-            exact(&mut s.table_r, raw_array_numbers_nested(text, "table_r"));
-            exact(&mut s.table_slope, raw_array_numbers_nested(text, "table_slope"));
-        }
         f.model().map_err(err)?;
         Ok(f)
     }
