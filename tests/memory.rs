@@ -102,7 +102,13 @@ fn synthetic_recovery_with_two_filters_and_even_terms() {
     assert!(nrmse < 1.2e-3, "NRMSE {nrmse} not at the noise level 1e-3");
     assert!(nrmse > 0.8e-3, "NRMSE {nrmse} below the noise: overfitted?");
     // The coefficients of the clean model are recovered.
-    for (i, (got, want)) in f.model.coefficients().iter().zip(truth.coefficients()).enumerate() {
+    for (i, (got, want)) in f
+        .model
+        .coefficients()
+        .iter()
+        .zip(truth.coefficients())
+        .enumerate()
+    {
         let se = f.report.standard_errors[i];
         assert!(
             (got - want).abs() < 6.0 * se + 1e-9 * want.abs(),
@@ -218,14 +224,24 @@ fn version2_round_trip_is_bit_identical_and_version1_unchanged() {
     let mut m_new = read1.model();
     let r_old = run_samples(&mut m_old, &v1.record.t, &v1.record.surge, &|_| {}).unwrap();
     let r_new = run_samples(m_new.as_mut(), &v1.record.t, &v1.record.surge, &|_| {}).unwrap();
-    assert!(r_old.iter().zip(&r_new).all(|(x, y)| x.to_bits() == y.to_bits()));
-    assert_eq!(read1.equivalent().unwrap().coefficients(), v1.fit.coefficients);
+    assert!(r_old
+        .iter()
+        .zip(&r_new)
+        .all(|(x, y)| x.to_bits() == y.to_bits()));
+    assert_eq!(
+        read1.equivalent().unwrap().coefficients(),
+        v1.fit.coefficients
+    );
 }
 
 #[test]
 fn filter_step_and_state() {
     let bank = FilterBank::new(vec![0.3, 2.5, 10.0]).unwrap();
-    let terms = vec![vec![0, 0, 0, 1, 0, 0], vec![0, 0, 0, 0, 1, 0], vec![0, 0, 0, 0, 0, 1]];
+    let terms = vec![
+        vec![0, 0, 0, 1, 0, 0],
+        vec![0, 0, 0, 0, 1, 0],
+        vec![0, 0, 0, 0, 0, 1],
+    ];
     let mut one = MemoryModel::new(None, bank, terms, vec![1.0, 1.0, 1.0]).unwrap();
     let start = Surge {
         x: 1.0,
@@ -242,7 +258,10 @@ fn filter_step_and_state() {
         two.advance(start, h / 2.0).unwrap();
         two.advance(start.extrapolate(h / 2.0), h / 2.0).unwrap();
         for (p, q) in one.save_state().iter().zip(two.save_state()) {
-            assert!((p - q).abs() <= 1e-12 * (1.0 + p.abs()), "h {h}: {p} vs {q}");
+            assert!(
+                (p - q).abs() <= 1e-12 * (1.0 + p.abs()),
+                "h {h}: {p} vs {q}"
+            );
         }
         one.restore_state(&s0).unwrap();
     }
@@ -256,7 +275,10 @@ fn static_table_error_below_its_bound() {
     for cfg in [system("slack"), west_only(), system("taut")] {
         let q = QuasiStatic::build(&cfg, -26.0, 26.0).unwrap();
         let (lo, hi) = (q.table_x()[0], *q.table_x().last().unwrap());
-        assert!(lo <= -31.0 && hi >= 31.0, "margin 5 m at least: [{lo}, {hi}]");
+        assert!(
+            lo <= -31.0 && hi >= 31.0,
+            "margin 5 m at least: [{lo}, {hi}]"
+        );
         let mut seed = 11u64;
         let mut worst = 0.0f64;
         for _ in 0..1000 {

@@ -123,12 +123,11 @@ fn build_matrix(
 ) -> Result<Problem, IdentifyError> {
     let (n, m) = (a.nrows(), a.ncols());
     let mut scale = Vec::with_capacity(m);
-    for c in 0..m {
+    for (c, label) in labels.iter().enumerate().take(m) {
         let rms = (a.column(c).iter().map(|v| v * v).sum::<f64>() / n as f64).sqrt();
         if !(rms.is_finite() && rms > 0.0) {
             return Err(IdentifyError(format!(
-                "the column of {} is {} over the record: the motion does not excite it",
-                labels[c],
+                "the column of {label} is {} over the record: the motion does not excite it",
                 if rms == 0.0 {
                     "identically zero"
                 } else {
@@ -267,8 +266,16 @@ pub fn fit_columns(
     }
     let sub = solve_subset(&p, &cols, n)?;
     Ok(ColumnFit {
-        coefficients: cols.iter().zip(&sub.c).map(|(&c, v)| v / p.scale[c]).collect(),
-        standard_errors: cols.iter().zip(&sub.se).map(|(&c, v)| v / p.scale[c]).collect(),
+        coefficients: cols
+            .iter()
+            .zip(&sub.c)
+            .map(|(&c, v)| v / p.scale[c])
+            .collect(),
+        standard_errors: cols
+            .iter()
+            .zip(&sub.se)
+            .map(|(&c, v)| v / p.scale[c])
+            .collect(),
         condition_number: sub.cond,
         rss: sub.rss,
         kept: cols,

@@ -94,7 +94,10 @@ impl Parser<'_> {
             _ => {
                 let start = self.i;
                 while self.i < self.b.len()
-                    && matches!(self.b[self.i], b'-' | b'+' | b'.' | b'e' | b'E' | b'0'..=b'9')
+                    && matches!(
+                        self.b[self.i],
+                        b'-' | b'+' | b'.' | b'e' | b'E' | b'0'..=b'9'
+                    )
                 {
                     self.i += 1;
                 }
@@ -118,7 +121,13 @@ mod tests {
 
     #[test]
     fn numbers_exact_and_structure_kept() {
-        let xs: [f64; 5] = [0.1 + 0.2, 1.0 / 3.0, -2.2250738585072014e-308, 9007199254740993.0, 1e300];
+        let xs: [f64; 5] = [
+            0.1 + 0.2,
+            1.0 / 3.0,
+            -2.2250738585072014e-308,
+            9007199254740993.0,
+            1e300,
+        ];
         let text = serde_json::to_string(&serde_json::json!({
             "a": xs, "b": {"c": "q\"\\u00e9", "d": [true, false, null, 3, -4]}
         }))

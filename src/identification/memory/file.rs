@@ -21,9 +21,9 @@
 use crate::identification::coefficients::{
     CoefficientError, CoefficientFile, SignalRecord, FORMAT, SIGN_CONVENTION,
 };
-use crate::identification::memory::exactjson;
 use crate::identification::equivalent::EquivalentModel;
 use crate::identification::fit::FitReport;
+use crate::identification::memory::exactjson;
 use crate::identification::memory::filters::FilterBank;
 use crate::identification::memory::identify::MemoryFit;
 use crate::identification::memory::model::MemoryModel;
@@ -171,7 +171,10 @@ impl MemoryFile {
     }
 
     /// Parse and validate JSON text of version 2; `origin` names the file in errors.
-    pub fn from_json_str(text: &str, origin: Option<&Path>) -> Result<MemoryFile, CoefficientError> {
+    pub fn from_json_str(
+        text: &str,
+        origin: Option<&Path>,
+    ) -> Result<MemoryFile, CoefficientError> {
         let err = |message: String| CoefficientError {
             file: origin.map(Path::to_path_buf),
             message,
@@ -242,8 +245,7 @@ impl MemoryFile {
             }
         }
         let r = &self.identified_range;
-        if r.variables != vars || r.minimum.len() != vars.len() || r.maximum.len() != vars.len()
-        {
+        if r.variables != vars || r.minimum.len() != vars.len() || r.maximum.len() != vars.len() {
             return Err("identified_range: one minimum and maximum per variable needed".into());
         }
         if let Some(system) = &self.system {
@@ -278,9 +280,9 @@ impl MemoryFile {
 #[derive(Clone, Debug, PartialEq)]
 pub enum ModelFile {
     /// Version 1: the memoryless polynomial.
-    Equivalent(CoefficientFile),
+    Equivalent(Box<CoefficientFile>),
     /// Version 2: the memory model.
-    Memory(MemoryFile),
+    Memory(Box<MemoryFile>),
 }
 
 impl ModelFile {
@@ -290,9 +292,9 @@ impl ModelFile {
             .ok()
             .and_then(|v| v.get("version").and_then(|v| v.as_u64()));
         if version == Some(VERSION2 as u64) {
-            MemoryFile::from_json_str(text, origin).map(ModelFile::Memory)
+            MemoryFile::from_json_str(text, origin).map(|f| ModelFile::Memory(Box::new(f)))
         } else {
-            CoefficientFile::from_json_str(text, origin).map(ModelFile::Equivalent)
+            CoefficientFile::from_json_str(text, origin).map(|f| ModelFile::Equivalent(Box::new(f)))
         }
     }
 

@@ -31,7 +31,10 @@ impl FilterBank {
         }
         for (k, &t) in taus.iter().enumerate() {
             if !(t.is_finite() && t > 0.0) {
-                return Err(format!("time constant {} must be finite and > 0, got {t}", k + 1));
+                return Err(format!(
+                    "time constant {} must be finite and > 0, got {t}",
+                    k + 1
+                ));
             }
             if taus[..k].contains(&t) {
                 return Err(format!("time constant {t} s appears twice"));
@@ -105,7 +108,10 @@ mod tests {
             let one = step_one(z0, tau, v0, a0, h);
             let half = step_one(z0, tau, v0, a0, h / 2.0);
             let two = step_one(half, tau, v0 + a0 * h / 2.0, a0, h / 2.0);
-            assert!((one - two).abs() <= 1e-12 * (1.0 + one.abs()), "{one} {two}");
+            assert!(
+                (one - two).abs() <= 1e-12 * (1.0 + one.abs()),
+                "{one} {two}"
+            );
         }
     }
 

@@ -157,9 +157,11 @@ pub fn identify_memory_record(
     {
         return Err(IdentifyError(format!("sample {} is not finite", k + 1)));
     }
-    let (x_min, x_max) = rows.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &k| {
-        (lo.min(record.surge[k].x), hi.max(record.surge[k].x))
-    });
+    let (x_min, x_max) = rows
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &k| {
+            (lo.min(record.surge[k].x), hi.max(record.surge[k].x))
+        });
     let statics = match (opts.statics, system) {
         (false, _) => None,
         (true, Some(cfg)) => Some(QuasiStatic::build(cfg, x_min, x_max).map_err(err)?),
@@ -255,9 +257,10 @@ pub fn identify_memory_record(
     let reference: Vec<f64> = rows.iter().map(|&k| record.r[k]).collect();
     let mut range = Vec::with_capacity(3 + m);
     let span = |f: &dyn Fn(usize) -> f64| {
-        rows.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &k| {
-            (lo.min(f(k)), hi.max(f(k)))
-        })
+        rows.iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &k| {
+                (lo.min(f(k)), hi.max(f(k)))
+            })
     };
     range.push(span(&|k| record.surge[k].x));
     range.push(span(&|k| record.surge[k].v));

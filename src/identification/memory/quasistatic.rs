@@ -32,13 +32,11 @@ pub struct QuasiStatic {
     error_bound: f64,
 }
 
+/// A table's offsets [m], reactions [N] and slopes [N/m].
+type Table = (Vec<f64>, Vec<f64>, Vec<f64>);
+
 /// The table `(x, R, dR/dx)` of `system` over `[lo, hi]` with `n` nodes.
-fn tabulate(
-    system: &StaticSystem,
-    lo: f64,
-    hi: f64,
-    n: usize,
-) -> Result<(Vec<f64>, Vec<f64>, Vec<f64>), String> {
+fn tabulate(system: &StaticSystem, lo: f64, hi: f64, n: usize) -> Result<Table, String> {
     let x: Vec<f64> = (0..n)
         .map(|k| lo + (hi - lo) * k as f64 / (n - 1) as f64)
         .collect();
@@ -115,8 +113,7 @@ impl QuasiStatic {
             return Err("static table: the offsets must increase strictly".into());
         }
         let dx = (x[n - 1] - x[0]) / (n - 1) as f64;
-        if x
-            .iter()
+        if x.iter()
             .enumerate()
             .any(|(k, &xk)| (xk - (x[0] + dx * k as f64)).abs() > 1e-9 * (1.0 + dx))
         {
@@ -145,7 +142,10 @@ impl QuasiStatic {
         let h10 = s3 - 2.0 * s2 + s;
         let h01 = -2.0 * s3 + 3.0 * s2;
         let h11 = s3 - s2;
-        h00 * self.r[i] + h10 * h * self.slope[i] + h01 * self.r[i + 1] + h11 * h * self.slope[i + 1]
+        h00 * self.r[i]
+            + h10 * h * self.slope[i]
+            + h01 * self.r[i + 1]
+            + h11 * h * self.slope[i + 1]
     }
 
     /// `R_qs(x)` [N]: the table inside `[x_0, x_N]`, the catenary beyond it.
