@@ -503,7 +503,7 @@ fn slack_s10020(order: u8) -> mooring_fmu::identification::fit::Fit {
     f
 }
 
-/// method.md: the identified restoring terms approach the static ones. The linear stiffness
+/// docs/method.md: the identified restoring terms approach the static ones. The linear stiffness
 /// a1 is compared with the catenary's stiffness at zero offset, and the identified
 /// quasi-static restoring curve `R(x, 0, 0)` with the catenary's `R(x)` over the drift range.
 ///

@@ -21,7 +21,7 @@ fn still(x: f64) -> Surge {
     Surge { x, v: 0.0, a: 0.0 }
 }
 
-/// method.md's Schroeder multisine (161 harmonics, 0.05-0.25 Hz, each 0.1769 m: peak ~3 m)
+/// docs/method.md's Schroeder multisine (161 harmonics, 0.05-0.25 Hz, each 0.1769 m: peak ~3 m)
 /// plus a slow drift `a_sd sin(2 pi t / t_sd)`, ramped in over `ramp` s by
 /// `r(t) = (1 - cos(pi t / ramp)) / 2`. Exact x, v, a.
 struct Excitation {

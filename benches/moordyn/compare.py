@@ -2,7 +2,7 @@
 """Side-by-side comparison of mooring-fmu's lumped-mass model with MoorDyn (v2, PyPI `moordyn`).
 
 Both codes are driven by the same fairlead surge motion (a `t,x,v,a` CSV) on the same two-line
-slack system, and the horizontal fairlead reaction R(t) of each is recorded (method.md sign: R is
+slack system, and the horizontal fairlead reaction R(t) of each is recorded (docs/method.md sign: R is
 the force that must be applied at the fairlead to impose the motion, i.e. minus the lines' force
 on it, positive restoring). The script reports wall times, the RMS difference between the two R
 histories, and each code's distance from a converged reference (more segments, smaller step), so

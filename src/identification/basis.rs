@@ -4,14 +4,14 @@
 //! its coefficient has units N / (m^i (m/s)^j (m/s2)^k).
 //!
 //! Numbering (shown to users as `a1..aN`):
-//! * order 3 ([`ORDER3`]): method.md's a1..a13 exactly: a1 x, a2 x^3, a3 v, a4 a, a5 x^2 v,
+//! * order 3 ([`ORDER3`]): docs/method.md's a1..a13 exactly: a1 x, a2 x^3, a3 v, a4 a, a5 x^2 v,
 //!   a6 x v^2, a7 x^2 a, a8 x a^2, a9 a^3, a10 v^2 a, a11 v a^2, a12 v^3, a13 x v a;
 //! * order 5 ([`odd_terms`]`(5)`): a1..a13 as order 3, then a14..a34 the 21 fifth-degree
 //!   monomials in lexicographic order of descending x exponent, then descending v exponent:
 //!   a14 x^5, a15 x^4 v, a16 x^4 a, a17 x^3 v^2, a18 x^3 v a, a19 x^3 a^2, a20 x^2 v^3, ...,
 //!   a33 v a^4, a34 a^5.
 //!
-//! Only odd total degrees 1, 3, 5 are accepted: the systems are symmetric (method.md), so an
+//! Only odd total degrees 1, 3, 5 are accepted: the systems are symmetric (docs/method.md), so an
 //! even term would model an asymmetry the identification cannot justify.
 
 use crate::model::Surge;
@@ -23,7 +23,7 @@ pub type Term = [u8; 3];
 /// Largest accepted total degree.
 pub const MAX_DEGREE: u8 = 5;
 
-/// method.md's third-order terms a1..a13, in its numbering.
+/// docs/method.md's third-order terms a1..a13, in its numbering.
 pub const ORDER3: [Term; 13] = [
     [1, 0, 0], // a1  x
     [3, 0, 0], // a2  x^3

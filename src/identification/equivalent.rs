@@ -2,7 +2,7 @@
 //!
 //! Memoryless: [`ForceModel::reaction`] evaluates the polynomial at the given kinematics;
 //! [`ForceModel::advance`] only validates its arguments; the saved state is empty.
-//! Sign: `R` positive restoring (method.md); the force on the vessel is `Fx = -R`.
+//! Sign: `R` positive restoring (docs/method.md); the force on the vessel is `Fx = -R`.
 
 use crate::identification::basis::{Basis, BasisError, Term};
 use crate::io::number::Num;

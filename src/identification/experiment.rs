@@ -31,7 +31,7 @@ pub struct Setup {
 pub const DEFAULT_OUTPUT_DT: f64 = 0.05;
 
 impl Setup {
-    /// The window `[ramp, ramp + P)` with `P` the multisine period (800 s for method.md's
+    /// The window `[ramp, ramp + P)` with `P` the multisine period (800 s for docs/method.md's
     /// multisine): exactly one period after the ramp-in, so the record is periodic and the
     /// periodogram has no leakage. Without a multisine, `P = record` [s].
     pub fn new(signal: Signal, output_dt: f64, record: f64) -> Setup {
@@ -84,7 +84,7 @@ pub fn simulate_setup(
     Ok(Dataset::from_record(&rec))
 }
 
-/// Simulate and fit: the identification of method.md. `prune` as in [`fit_pruned`].
+/// Simulate and fit: the identification of docs/method.md. `prune` as in [`fit_pruned`].
 /// Returns the fit and the whole simulated record.
 pub fn identify_system(
     cfg: &SystemConfig,

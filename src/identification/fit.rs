@@ -1,7 +1,7 @@
 //! Identification of the equivalent-force coefficients by linear least squares (the metrics
 //! of the fit are [`crate::identification::metrics`]).
 //!
-//! Method (method.md "Identification"):
+//! Method (docs/method.md "Identification"):
 //! 1. the regression matrix `A[n][m] = x_n^i_m v_n^j_m a_n^k_m` of the chosen terms at the
 //!    retained samples (the caller drops the ramp-in, see [`Dataset::after`]);
 //! 2. every column divided by its RMS value, so that the solution does not depend on the units
@@ -330,7 +330,7 @@ pub fn fit(surge: &[Surge], r: &[f64], terms: &[Term]) -> Result<Fit, IdentifyEr
 
 /// Fit `terms` (powers of `x` only, e.g. `[[1, 0, 0], [3, 0, 0]]`) to a force-offset curve
 /// `(x [m], R [N])`, such as the catenary's [`crate::physics::statics::StaticSystem::curve`]: the
-/// "static" coefficients of method.md, with `v = a = 0` at every point.
+/// "static" coefficients of docs/method.md, with `v = a = 0` at every point.
 pub fn fit_curve(curve: &[(f64, f64)], terms: &[Term]) -> Result<Fit, IdentifyError> {
     let surge: Vec<Surge> = curve
         .iter()

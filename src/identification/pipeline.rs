@@ -1,6 +1,6 @@
 //! The identification pipeline, written once for `mooring identify` and the packager
 //! (`fmu-build`): system -> identification signal -> lumped-mass record -> least-squares fit
-//! -> coefficient file, with the defaults of method.md declared here.
+//! -> coefficient file, with the defaults of docs/method.md declared here.
 //!
 //! The default experiment: the signal ramped in over [`DEFAULT_RAMP`] s (C2 smootherstep),
 //! the Schroeder multisine of peak [`DEFAULT_MULTISINE_PEAK`] m (plus, for the packager, a
@@ -28,9 +28,9 @@ pub const DEFAULT_RAMP: f64 = 40.0;
 pub const DEFAULT_RECORD: f64 = 800.0;
 /// Default order of the odd polynomial basis.
 pub const DEFAULT_ORDER: u8 = 3;
-/// The packager's default slow-drift period [s] (method.md's S10020).
+/// The packager's default slow-drift period [s] (docs/method.md's S10020).
 pub const DEFAULT_DRIFT_PERIOD: f64 = 100.0;
-/// The packager's default slow-drift amplitude [m] (method.md's S10020).
+/// The packager's default slow-drift amplitude [m] (docs/method.md's S10020).
 pub const DEFAULT_DRIFT_AMPLITUDE: f64 = 20.0;
 
 /// The odd basis of `order` (3: 13 terms, 5: 34 terms; no other order is identified).

@@ -1,6 +1,6 @@
 //! Fairlead surge excitation signals with exact analytic velocity and acceleration.
 //!
-//! A [`Signal`] is a sum of [`Component`]s (sinusoids and Schroeder multisines, method.md's
+//! A [`Signal`] is a sum of [`Component`]s (sinusoids and Schroeder multisines, docs/method.md's
 //! "Excitation") multiplied by a smooth ramp-in window `w(t)`:
 //!
 //! * `x(t) = w(t) y(t)`, `v = w' y + w y'`, `a = w'' y + 2 w' y' + w y''` (product rule, exact),
@@ -16,13 +16,13 @@ use crate::model::Surge;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
-/// Number of harmonics of method.md's identification multisine.
+/// Number of harmonics of docs/method.md's identification multisine.
 pub const MULTISINE_HARMONICS: usize = 161;
 /// Lowest frequency of the identification multisine [Hz].
 pub const MULTISINE_F0: f64 = 0.05;
 /// Harmonic spacing of the identification multisine [Hz] (period 800 s).
 pub const MULTISINE_DF: f64 = 0.00125;
-/// Default peak of the identification multisine [m] (method.md).
+/// Default peak of the identification multisine [m] (docs/method.md).
 pub const DEFAULT_MULTISINE_PEAK: f64 = 3.0;
 
 /// One additive part of a signal.
@@ -44,7 +44,7 @@ pub enum Component {
 }
 
 /// `sum_{k=1..harmonics} amplitude cos(2 pi f_k t + phi_k)`, `f_k = f0 + (k-1) df`,
-/// `phi_k = -pi k (k-1) / harmonics` (Schroeder phases, method.md).
+/// `phi_k = -pi k (k-1) / harmonics` (Schroeder phases, docs/method.md).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Multisine {
@@ -59,7 +59,7 @@ pub struct Multisine {
 }
 
 impl Multisine {
-    /// The identification multisine of method.md (161 harmonics, 0.05-0.25 Hz, 0.00125 Hz
+    /// The identification multisine of docs/method.md (161 harmonics, 0.05-0.25 Hz, 0.00125 Hz
     /// apart, period 800 s) with amplitude `amplitude` [m] per harmonic.
     pub fn schroeder(amplitude: f64) -> Multisine {
         Multisine {
@@ -241,7 +241,7 @@ pub fn ramp_window(t: f64, ramp: f64) -> [f64; 3] {
 }
 
 impl Signal {
-    /// method.md's identification signal: slow drift `A_sd sin(2 pi t / T_sd)` plus the
+    /// docs/method.md's identification signal: slow drift `A_sd sin(2 pi t / T_sd)` plus the
     /// Schroeder multisine `multisine` (when given), ramped in over `ramp` s.
     pub fn identification(
         drift_period: f64,

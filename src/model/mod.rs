@@ -1,7 +1,7 @@
 //! The one small interface that every mooring force model implements.
 //!
 //! The FMI layer (and any other host) drives a model only through [`ForceModel`]; the
-//! models know nothing of the host. Conventions follow `method.md`:
+//! models know nothing of the host. Conventions follow `docs/method.md`:
 //! * [`Surge`] is the fairlead's horizontal offset from its mean position, in the
 //!   global x direction: `x` [m], `v = dx/dt` [m/s], `a = d2x/dt2` [m/s2].
 //! * [`Reaction`] is `R` [N], the horizontal force that must be applied at the fairlead to
@@ -47,7 +47,7 @@ impl Surge {
 }
 
 /// Horizontal mooring reaction `R` [N]: the force applied at the fairlead to impose the
-/// motion, positive restoring (method.md's sign).
+/// motion, positive restoring (docs/method.md's sign).
 #[derive(Clone, Copy, Debug, Default, PartialEq, PartialOrd)]
 pub struct Reaction(pub f64);
 

@@ -10,7 +10,7 @@
 //! The force of a line on the fairlead is the tension (elastic plus internal damping) of its
 //! last segment acting on the fairlead node; the fairlead node's own mass, weight and drag are
 //! not included (the vessel simulator owns the fairlead's inertia). The reaction is
-//! `R = -(sum over lines of the x-force on the fairlead)` [N] (method.md's sign: positive
+//! `R = -(sum over lines of the x-force on the fairlead)` [N] (docs/method.md's sign: positive
 //! restoring).
 //!
 //! # Time integration

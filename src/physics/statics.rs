@@ -142,7 +142,7 @@ mod tests {
         (cfg, s)
     }
 
-    /// method.md's Table 1: T0 / (m g H) within 3%.
+    /// docs/method.md's Table 1: T0 / (m g H) within 3%.
     #[test]
     fn pretension_matches_paper_table() {
         for (name, paper) in [("slack", 2.44), ("moderate", 3.94), ("taut", 15.3)] {

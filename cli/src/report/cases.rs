@@ -1,4 +1,4 @@
-//! The study of method.md as data: the three systems, the nine identification runs (Table 2),
+//! The study of docs/method.md as data: the three systems, the nine identification runs (Table 2),
 //! the validation signals (Tables 4, 6, 8) and the cross-case predictions.
 //!
 //! Lengths in m, periods in s.
@@ -6,7 +6,7 @@
 use mooring_fmu::identification::signal::{Component, Multisine, Signal};
 use mooring_fmu::io::config::{ConfigError, SystemConfig};
 
-/// One of the three example mooring systems (method.md's Table 1).
+/// One of the three example mooring systems (docs/method.md's Table 1).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum System {
     /// Slack, HD = 1080 m.
@@ -135,7 +135,7 @@ impl Excitation {
     }
 }
 
-/// An identification run of the test matrix (method.md's Table 2).
+/// An identification run of the test matrix (docs/method.md's Table 2).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Case {
     /// Code, e.g. `S10020`, `MS10040`, `T20040`.
@@ -215,7 +215,7 @@ pub struct Prediction {
     pub excitation: Excitation,
 }
 
-/// Every validation signal and cross-case prediction of method.md, in its order.
+/// Every validation signal and cross-case prediction of docs/method.md, in its order.
 pub fn predictions() -> Vec<Prediction> {
     let v = |case: &str, n: u32, ex: Excitation| Prediction {
         case: case.into(),

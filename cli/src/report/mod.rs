@@ -107,7 +107,7 @@ pub struct Settings {
 }
 
 impl Settings {
-    /// The full study: method.md's records (one 800 s multisine period; sinusoids over at
+    /// The full study: docs/method.md's records (one 800 s multisine period; sinusoids over at
     /// least 600 s), the examples' 20 segments per line.
     pub fn full() -> Settings {
         Settings {

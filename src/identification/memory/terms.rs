@@ -78,7 +78,7 @@ pub fn eval_monomial(t: &[u8], vars: &[f64]) -> f64 {
     p
 }
 
-/// The identification's default term set for `m` filters: method.md's order-3 odd terms in
+/// The identification's default term set for `m` filters: docs/method.md's order-3 odd terms in
 /// `(x, v, a)` (a1..a13), then for each filter `z_k, z_k x, z_k x^2`, then, when `even`, the
 /// constant and the even monomials of degree 2 in `(x, v, a)` (`x^2, v^2, a^2, x v, x a, v a`).
 pub fn default_terms(m: usize, even: bool) -> Vec<Vec<u8>> {
