@@ -14,8 +14,8 @@
 //!
 //! Reading is as strict as version 1 ([`crate::identification::coefficients`]): unknown fields
 //! refused, every length checked, terms checked against the declared variables, a static part
-//! only with its system. Every number is parsed from its exact text ([`exactjson`]), so a
-//! written file reads back to bit-identical numbers (every f64 field) and predictions. [`ModelFile`] reads either
+//! only with its system. serde_json parses numbers correctly rounded (its `float_roundtrip`
+//! feature, enabled in Cargo.toml), so a written file reads back to bit-identical numbers (every f64 field) and predictions. [`ModelFile`] reads either
 //! version and builds the right model.
 
 use crate::identification::coefficients::{
@@ -23,7 +23,6 @@ use crate::identification::coefficients::{
 };
 use crate::identification::equivalent::EquivalentModel;
 use crate::identification::fit::FitReport;
-use crate::identification::memory::exactjson;
 use crate::identification::memory::filters::FilterBank;
 use crate::identification::memory::identify::MemoryFit;
 use crate::identification::memory::model::MemoryModel;
@@ -179,7 +178,8 @@ impl MemoryFile {
             file: origin.map(Path::to_path_buf),
             message,
         };
-        let value = exactjson::parse(text).map_err(|e| err(format!("not valid JSON: {e}")))?;
+        let value: serde_json::Value =
+            serde_json::from_str(text).map_err(|e| err(format!("not valid JSON: {e}")))?;
         if value.get("format").and_then(|f| f.as_str()) != Some(FORMAT)
             || value.get("version").and_then(|v| v.as_u64()) != Some(VERSION2 as u64)
         {

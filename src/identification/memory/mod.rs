@@ -6,8 +6,7 @@
 //!   `dz_k/dt = (v - z_k) / tau_k`, stepped exactly ([`filters`]);
 //! * `phi_n` monomials over `x, v, a, z_1..z_m` ([`terms`]), fitted by linear least squares
 //!   ([`identify`]); the model ([`model`]) implements [`crate::model::ForceModel`]; the
-//!   coefficient file version 2 ([`file`], read with exact numbers by [`exactjson`]).
-pub mod exactjson;
+//!   coefficient file version 2 ([`file`]).
 pub mod file;
 pub mod filters;
 pub mod identify;
