@@ -3,6 +3,10 @@ SHELL := /bin/bash
 CARGO ?= cargo
 PY := .venv/bin/python
 FMU := target/fmu/Mooring.fmu
+# How fmu-package runs the packager; `make test` runs the binary its test build made instead, so
+# the library crate is compiled once for both (cargo's feature unification differs between
+# `-p fmu-build` and `--workspace` with dev-dependencies, and each set is a compilation).
+FMU_BUILD ?= $(CARGO) run --release -p fmu-build --
 # The FMU tests (tests/fmu_import.rs, tests/python) find the FMU and the CLI here.
 export MOORING_FMU := $(CURDIR)/$(FMU)
 export MOORING_BIN := $(CURDIR)/target/release/mooring
@@ -18,11 +22,11 @@ setup:
 ## SOURCE_DATE_EPOCH, when set, dates the archive's entries and generationDateAndTime.
 fmu-package: setup
 	libs="$$(CARGO=$(CARGO) fmu-build/build-libs.sh)" && \
-		$(CARGO) run --release -p fmu-build -- --system examples/slack.json -o $(FMU) $$libs
+		$(FMU_BUILD) --system examples/slack.json -o $(FMU) $$libs
 
 ## The main job: the FMU, simulated once in each mode through fmpy, and a plot of Fx.
 fmu: fmu-package
-	$(CARGO) build --release -p mooring_fmu -p mooring-cli -p fmu-build
+	$(CARGO) build --release -p mooring-cli -p fmu-build
 	target/release/mooring signal --drift-period 100 --drift-amplitude 20 --ramp 20 \
 		--duration 400 --dt 0.1 -o target/fmu/motion.csv
 	MPLBACKEND=Agg $(PY) tools/fmpy_demo.py --fmu $(FMU) --motion target/fmu/motion.csv \
@@ -39,7 +43,9 @@ lint: setup
 ## libcosim), the leak check under valgrind (reduced counts; the full check is
 ## `tests/leak/run.sh 10000 1000`) and the FMU's Windows library under wine against its
 ## Linux library (tests/wine/run.sh).
-test: setup lint fmu-package
+test: setup lint
+	$(CARGO) test --workspace --release --no-run
+	$(MAKE) --no-print-directory fmu-package FMU_BUILD=target/release/fmu-build
 	$(CARGO) test --workspace --release
 	$(PY) -m pytest -q tests/python
 	tests/leak/run.sh 200 100

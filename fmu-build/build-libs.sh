@@ -26,9 +26,9 @@ say() { echo "build-libs: $*" >&2; }
 libs=()
 if command -v cargo-zigbuild >/dev/null 2>&1 && [[ -x $py ]] && "$py" -m ziglang version >/dev/null 2>&1; then
     say "linux64: cargo zigbuild --profile dist, glibc $GLIBC (zig $("$py" -m ziglang version))"
-    CARGO_ZIGBUILD_PYTHON_PATH=$PWD/$py "$CARGO" zigbuild --profile dist -p mooring_fmu --lib \
+    CARGO_ZIGBUILD_PYTHON_PATH=$PWD/$py "$CARGO" zigbuild --profile dist -p mooring-fmu-binary --lib \
         --target "x86_64-unknown-linux-gnu.$GLIBC" >&2
-    so=$target/x86_64-unknown-linux-gnu/dist/libmooring_fmu.so
+    so=$target/x86_64-unknown-linux-gnu/dist/libmooring_fmu_binary.so
     newest=$(objdump -T "$so" | grep -o 'GLIBC_[0-9][0-9.]*' | sed 's/GLIBC_//' | sort -uV | tail -n1)
     if [[ $(printf '%s\n%s\n' "$newest" "$GLIBC" | sort -V | tail -n1) != "$GLIBC" ]]; then
         say "FAILED: $so needs GLIBC_$newest, above $GLIBC"
@@ -48,16 +48,16 @@ else
     say "FALLBACK: cargo-zigbuild or zig (ziglang in $py) is missing (tools/setup.sh installs"
     say "  both): linux64 is the plain host build, which needs this machine's glibc" \
         "($(ldd --version 2>/dev/null | head -n1 | grep -o '[0-9.]*$' || echo '?')), not $GLIBC"
-    "$CARGO" build --profile dist -p mooring_fmu --lib >&2
-    so=$target/dist/libmooring_fmu.so
+    "$CARGO" build --profile dist -p mooring-fmu-binary --lib >&2
+    so=$target/dist/libmooring_fmu_binary.so
 fi
 libs+=("--library" "linux64=$so")
 
 win_std=$(rustc --print target-libdir --target x86_64-pc-windows-gnu 2>/dev/null || true)
 if compgen -G "$win_std/libstd-*.rlib" >/dev/null && command -v x86_64-w64-mingw32-gcc >/dev/null 2>&1; then
     say "win64: cargo build --profile dist --target x86_64-pc-windows-gnu (MinGW-w64)"
-    "$CARGO" build --profile dist -p mooring_fmu --lib --target x86_64-pc-windows-gnu >&2
-    dll=$target/x86_64-pc-windows-gnu/dist/mooring_fmu.dll
+    "$CARGO" build --profile dist -p mooring-fmu-binary --lib --target x86_64-pc-windows-gnu >&2
+    dll=$target/x86_64-pc-windows-gnu/dist/mooring_fmu_binary.dll
     say "win64: $dll, $(stat -c %s "$dll") bytes"
     libs+=("--library" "win64=$dll")
 else

@@ -1,8 +1,8 @@
 //! The FMU's shared libraries: `binaries/<platform>/Mooring.<ext>`.
 //!
 //! `--library PLATFORM=PATH` (repeatable, one per platform) packages the given files, e.g.
-//! `--library linux64=target/x86_64-unknown-linux-gnu/dist/libmooring_fmu.so --library
-//! win64=target/x86_64-pc-windows-gnu/dist/mooring_fmu.dll` (what `make fmu-package` passes).
+//! `--library linux64=target/x86_64-unknown-linux-gnu/dist/libmooring_fmu_binary.so --library
+//! win64=target/x86_64-pc-windows-gnu/dist/mooring_fmu_binary.dll` (what `make fmu-package` passes).
 //! Without any, [`build_host_library`] builds the host's library with `cargo build --release`
 //! and packages it as `linux64`.
 
@@ -87,14 +87,21 @@ pub fn sorted(specs: &[LibrarySpec]) -> Result<Vec<LibrarySpec>> {
     Ok(v)
 }
 
-/// Builds the host's cdylib (`cargo build --release -p mooring_fmu -p fmu-build`) and returns
-/// its path (`target/release/libmooring_fmu.so`).
+/// Builds the host's cdylib (`cargo build --release -p mooring-fmu-binary -p fmu-build`) and returns
+/// its path (`target/release/libmooring_fmu_binary.so`).
 pub fn build_host_library(root: &Path) -> Result<PathBuf> {
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
     let status = Command::new(&cargo)
         // With fmu-build in the package set, the features of shared dependencies unify as
         // when fmu-build itself was built, so this is a no-op after `cargo run -p fmu-build`.
-        .args(["build", "--release", "-p", "mooring_fmu", "-p", "fmu-build"])
+        .args([
+            "build",
+            "--release",
+            "-p",
+            "mooring-fmu-binary",
+            "-p",
+            "fmu-build",
+        ])
         .current_dir(root)
         .status()
         .with_context(|| format!("cannot run {cargo}"))?;
@@ -109,7 +116,7 @@ pub fn build_host_library(root: &Path) -> Result<PathBuf> {
     } else {
         root.join(target)
     };
-    let lib = target.join("release/libmooring_fmu.so");
+    let lib = target.join("release/libmooring_fmu_binary.so");
     if !lib.is_file() {
         bail!("the build did not produce {}", lib.display());
     }

@@ -11,7 +11,7 @@
 //!    `--drift-amplitude` plus the default multisine, order `--order`).
 //! 2. The libraries: those given by `--library PLATFORM=PATH` (repeatable: `linux64`,
 //!    `win64`, ...; see [`library`]), else the host's cdylib, built with
-//!    `cargo build --release -p mooring_fmu -p fmu-build` and packaged as `linux64`.
+//!    `cargo build --release -p mooring-fmu-binary -p fmu-build` and packaged as `linux64`.
 //! 3. Writes the FMU (a zip, byte-reproducible: see [`archive`]): `modelDescription.xml` from
 //!    `modelDescription/modelDescription.xml.in`, `binaries/<platform>/Mooring.<so|dll|dylib>`
 //!    (sorted by platform), `resources/system.json`, `resources/coefficients.json`.
@@ -69,8 +69,8 @@ struct Args {
     #[arg(long, default_value_t = 0.1)]
     step_size: f64,
     /// Package this library for PLATFORM (linux64, win64, darwin64, ...; repeatable, once per
-    /// platform) instead of building the host's, e.g. `--library linux64=libmooring_fmu.so
-    /// --library win64=mooring_fmu.dll`. Without any: `cargo build --release`, as linux64.
+    /// platform) instead of building the host's, e.g. `--library linux64=libmooring_fmu_binary.so
+    /// --library win64=mooring_fmu_binary.dll`. Without any: `cargo build --release`, as linux64.
     #[arg(long, value_name = "PLATFORM=PATH")]
     library: Vec<LibrarySpec>,
 }

@@ -22,7 +22,7 @@ fn run(args: &[&str], name: &str) -> (bool, String) {
         .arg("-o")
         .arg(&out)
         // a library path that does not exist: reaching the packaging step would fail differently
-        .args(["--library", "linux64=/nonexistent/libmooring_fmu.so"])
+        .args(["--library", "linux64=/nonexistent/libmooring_fmu_binary.so"])
         .output()
         .unwrap();
     assert!(!out.exists(), "{name}: no FMU may be written");

@@ -151,7 +151,7 @@ fn same_inputs_same_bytes() {
 fn bad_library_options_refused() {
     let out = std::env::temp_dir().join(format!("fmu-build-lib-opt-{}.fmu", std::process::id()));
     for (lib, msg) in [
-        ("/tmp/libmooring_fmu.so", "expected PLATFORM=PATH"),
+        ("/tmp/libmooring_fmu_binary.so", "expected PLATFORM=PATH"),
         ("win65=/tmp/m.dll", "unknown platform `win65`"),
     ] {
         let o = Command::new(env!("CARGO_BIN_EXE_fmu-build"))

@@ -1,8 +1,8 @@
 //! The Mooring FMU: an adapter from the generic FMI 2.0 Co-Simulation slave (`fmi2_slave`) to
 //! [`ForceModel`].
 //!
-//! * [`exports`]: the `extern "C"` functions of the FMU (the only symbols the cdylib exports),
-//!   expanded by `fmi2_slave::export_fmi2!`;
+//! * the `extern "C"` functions of the FMU are expanded by `fmi2_slave::export_fmi2!` for
+//!   [`instance::Mooring`] in the crate `mooring-fmu-binary` (`fmu-binary/`), the cdylib;
 //! * [`instance`]: the model the slave serves: variables, the run state (one struct), model
 //!   building;
 //! * [`variables`]: the value references (stable, documented there);
@@ -16,7 +16,6 @@
 //! [`ForceModel`]: crate::model::ForceModel
 
 pub mod estimator;
-pub mod exports;
 pub mod ffi;
 pub mod instance;
 pub mod models;
