@@ -11,15 +11,46 @@
 //! * residual: the static net force on each free node `F_i = f_i - f_{i-1} - w l0 z_hat +
 //!   seabed(z_i)` [N], the segment forces `f` by the static law of
 //!   [`crate::physics::segment`] (`T = max(0, EA e)`, the dynamic law at zero elongation
-//!   rate, [`crate::physics::segment::SegmentLaw::force`] with `dv = 0`) and the seabed of [`crate::physics::seabed`] at zero velocity;
-//! * merit: the potential energy `sum EA/(2 l0) max(0, l - l0)^2 + sum w l0 z_i + seabed`
-//!   [J];
-//! * tangent stiffness `K = -dF/dr`, block tridiagonal (3x3 blocks), per segment
-//!   `EA/l0 u u^T + T/l (I - u u^T)` (`u` the unit vector along it; a slack segment keeps its
-//!   axial term in the search direction, see [`LumpedLine::relax`]) plus the seabed's
-//!   `k d l0` on `z`, solved by [`crate::physics::tridiagonal`];
+//!   rate, [`crate::physics::segment::SegmentLaw::force`] with `dv = 0`) and the seabed of
+//!   [`crate::physics::seabed`] at zero velocity;
+//! * merit: the potential energy `Pi = sum EA/(2 l0) max(0, l - l0)^2 + sum w l0 z_i +
+//!   seabed` [J], whose gradient is `-F`;
+//! * tangent stiffness `K = -dF/dr` (the Hessian of `Pi`), block tridiagonal (3x3 blocks), per
+//!   taut segment `EA/l0 u u^T + T/l (I - u u^T)` (`u` the unit vector along it), none for a
+//!   slack one (`l <= l0`, see "Slack segments"), plus the seabed's `k d l0` on `z` for a node
+//!   below the seabed, solved by [`crate::physics::tridiagonal`];
 //! * Levenberg damping `mu = lambda EA/l0`, steps accepted when they lower the largest force
 //!   imbalance or the potential energy; converged when the imbalance is below `1e-9 w l0`.
+//!
+//! # Slack segments (why lines resting on the seabed did not start)
+//! Each term of `Pi` is convex in the node positions (`max(0, |d| - l0)^2` is the square of a
+//! non-negative convex function of the segment vector `d`; the weight is linear; the seabed
+//! penalty is convex), so `Pi` is a convex, once continuously differentiable function and its
+//! Hessian, `K` above, is positive semi-definite: with `mu > 0` every step is a descent
+//! direction of `Pi`, and Levenberg's `mu` only shortens it. A slack segment contributes no
+//! force and no stiffness; its Hessian is zero.
+//!
+//! The solve used to keep a slack segment's axial term `EA/l0 u u^T` in `K` ("so that Newton
+//! finds where it tightens"). That makes the linear model of a slack segment a stiff bar with
+//! zero force: a step then stretches it by only `|F| / (EA/l0)`, about a millimetre, although
+//! its chord is metres short of `l0`, and the next step finds it still slack. The solve crept
+//! by a millimetre per iteration and gave up after 500. It happens where the catenary's
+//! touchdown bends through a large angle within one segment, which is where the catenary
+//! parameter `H/w` is short compared with `l0`: a line partly resting on the seabed in
+//! shallow water. For examples/slack.json moved to 100 m depth with 1150 m lines (`H/w` about
+//! 20 m) at 20 segments (`l0` = 57.5 m) the catenary's points leave the three segments at the
+//! touchdown slack, the last suspended chord 4.9% shorter than `l0`; with the old tangent the
+//! largest imbalance went 1.97e4 N, 8.1e3 N at iteration 10, 7.87e3 N at 50, 6.10e3 N at 500
+//! (error), one segment slack throughout (the same at 40 and 80 segments; only 10 started,
+//! in about 54 iterations per line). With the true tangent the slack segments are free to swing while the
+//! energy decreases; once every segment is taut the iteration is Newton's on a smooth
+//! problem: 41 iterations, the last ones 2.7e3, 1.2e2, 1.6e1, 2.5e-1, 4.0e-4, 6.7e-7 N
+//! (quadratic). The seabed spring, a softer seabed, line search or dynamic relaxation were not
+//! the cause: the failing iterations had no node changing contact.
+//!
+//! A solve that starts with every segment taut and never makes one slack (the paper's three
+//! systems at 10 to 80 segments from their mean position) computes exactly what it computed
+//! before this change: only a slack segment's tangent changed.
 
 use crate::model::ModelError;
 use crate::physics::catenary::{Catenary, LineProps};
@@ -27,6 +58,19 @@ use crate::physics::line::LumpedLine;
 use crate::physics::tridiagonal::solve_block_tridiagonal;
 use crate::physics::vector::Vec3;
 use nalgebra::Matrix3;
+
+/// What a static solve took.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+struct StaticSolve {
+    /// Newton iterations.
+    iterations: usize,
+    /// Iterations whose tangent had at least one slack segment.
+    slack_iterations: usize,
+}
+
+/// Newton iterations of the static solve before it gives up (measured: at most about 60 on
+/// the examples from 2 to 300 segments, see the tests).
+const MAX_ITERATIONS: usize = 500;
 
 impl LumpedLine {
     /// Put the line at rest in static equilibrium with the fairlead at offset `x` [m]
@@ -106,12 +150,13 @@ impl LumpedLine {
 
     /// Solve the discrete static equilibrium from the current node positions (fairlead and
     /// anchor fixed). See [`crate::physics::static_shape`].
-    fn relax(&mut self) -> Result<(), ModelError> {
+    fn relax(&mut self) -> Result<StaticSolve, ModelError> {
         let p = self.params;
         let n = p.segments;
         let m = n - 1; // free nodes
+        let mut solve = StaticSolve::default();
         if m == 0 {
-            return Ok(());
+            return Ok(solve);
         }
         let law = p.segment_law();
         let (bed_k, _) = p.seabed.node_coefficients(p.contact_area);
@@ -126,10 +171,12 @@ impl LumpedLine {
         let mut trial = self.pos.clone();
         let mut diag = vec![Matrix3::zeros(); m];
         let mut off = vec![Matrix3::zeros(); m]; // off[i]: coupling of free node i and i+1
-        for _ in 0..500 {
+        while solve.iterations < MAX_ITERATIONS {
             if r <= tol {
-                return Ok(());
+                return Ok(solve);
             }
+            solve.iterations += 1;
+            let mut slack = false;
             // Tangent stiffness K = -df/dr, block tridiagonal.
             for d in diag.iter_mut() {
                 *d = Matrix3::zeros();
@@ -137,12 +184,17 @@ impl LumpedLine {
             for j in 0..n {
                 let d = self.pos[j + 1] - self.pos[j];
                 let l = d.norm();
-                // A slack segment has no stiffness, but the search direction keeps its axial
-                // stiffness: with zero stiffness Newton could not find where it tightens
-                // (the residual, and so the solution, uses the true no-compression law).
-                let u = d / l;
-                let uu = u * u.transpose();
-                let kseg = uu * k_axial + (Matrix3::identity() - uu) * (law.tension(l, 0.0) / l);
+                // The true tangent of the no-compression law: a slack segment has none (see
+                // the module docs, "Slack segments", for why it must not keep its axial term).
+                let t = law.tension(l, 0.0);
+                let kseg = if t > 0.0 {
+                    let u = d / l;
+                    let uu = u * u.transpose();
+                    uu * k_axial + (Matrix3::identity() - uu) * (t / l)
+                } else {
+                    slack = true;
+                    Matrix3::zeros()
+                };
                 // Segment j joins nodes j and j+1, i.e. free nodes j-1 and j.
                 if j >= 1 {
                     diag[j - 1] += kseg;
@@ -154,6 +206,7 @@ impl LumpedLine {
                     off[j - 1] = -kseg;
                 }
             }
+            solve.slack_iterations += usize::from(slack);
             for (d, r) in diag.iter_mut().zip(&self.pos[1..n]) {
                 if p.seabed.penetration(r.z) > 0.0 {
                     d[(2, 2)] += bed_k;
@@ -192,12 +245,24 @@ impl LumpedLine {
             }
         }
         if r <= 1e-6 * p.weight {
-            return Ok(());
+            return Ok(solve);
         }
+        // Where: the free node with the largest imbalance.
+        let worst = f
+            .iter()
+            .enumerate()
+            .max_by(|a, b| a.1.amax().total_cmp(&b.1.amax()))
+            .map_or(0, |(i, _)| i + 1);
         Err(ModelError::OutOfRange(format!(
-            "line `{}`: the static equilibrium of the discretised line was not found \
-             (largest nodal force imbalance {r:.3e} N)",
-            self.name
+            "line `{}`: the static equilibrium of the line discretised into {n} segments was \
+             not found by Newton's method after {} iterations (largest nodal force \
+             imbalance {r:.3e} N at node {worst} of {n}, {:.2e} times a node's net weight); \
+             try another segment count (`segments` of the line in the configuration, \
+             `--segments` on the command line: about twice or half {n}), or start nearer the \
+             mean position if the offset is large",
+            self.name,
+            solve.iterations,
+            r / p.weight
         )))
     }
 }
@@ -262,5 +327,108 @@ mod tests {
             100.0 * worst
         );
         assert!(worst > 0.01, "{worst}");
+    }
+
+    /// examples/slack.json moved to 100 m depth with 1150 m lines (anchors at +-1080 m on the
+    /// seabed): a line partly resting on the seabed with a short catenary parameter.
+    fn slack_at_100m(segments: usize) -> SystemConfig {
+        let mut cfg = slack().with_segments(segments);
+        cfg.environment.water_depth = 100.0;
+        for l in &mut cfg.lines {
+            l.anchor[2] = -100.0;
+            l.length = 1150.0;
+        }
+        cfg.validate().unwrap();
+        cfg
+    }
+
+    /// The nodes on the catenary's points (the start of the solve in `place_at_rest`).
+    fn on_catenary(line: &mut LumpedLine) {
+        let p = line.params;
+        let props = LineProps {
+            length: p.l0 * p.segments as f64,
+            weight: p.weight / p.l0,
+            ea: p.ea,
+        };
+        let (a, f) = (line.anchor, line.fairlead_mean);
+        let span = (f.x - a.x).hypot(f.y - a.y);
+        let cat = Catenary::solve(props, span, f.z - a.z).unwrap();
+        let eh = [(f.x - a.x) / span, (f.y - a.y) / span];
+        for k in 0..=p.segments {
+            let (xc, zc, _) = cat.point_at(k as f64 * p.l0);
+            line.pos[k] = Vec3::new(a.x + xc * eh[0], a.y + xc * eh[1], a.z + zc);
+        }
+        line.pos[0] = a;
+        line.pos[p.segments] = f;
+    }
+
+    /// The start bug of issue 13: on the catenary's points the touchdown segments of a line
+    /// resting on the seabed in shallow water are slack; with the true (zero) tangent of a
+    /// slack segment Newton converges in a few dozen iterations (measured 41 at 20 segments;
+    /// keeping the axial term it crept by a millimetre per iteration and failed after 500).
+    #[test]
+    fn slack_touchdown_segments_converge() {
+        for n in [10, 20, 40, 80] {
+            let cfg = slack_at_100m(n);
+            let mut line = LumpedLine::new(&cfg, 0);
+            on_catenary(&mut line);
+            let law = line.params.segment_law();
+            let slack = line
+                .pos
+                .windows(2)
+                .filter(|w| law.tension((w[1] - w[0]).norm(), 0.0) == 0.0)
+                .count();
+            let solve = line.relax().unwrap();
+            let mut f = vec![Vec3::zeros(); n - 1];
+            let r = line.static_residual(&line.pos, &mut f);
+            println!(
+                "slack at 100 m, {n} segments: {slack} slack on the catenary's points, \
+                 {} iterations ({} with a slack segment), imbalance {r:.1e} N",
+                solve.iterations, solve.slack_iterations
+            );
+            assert!(slack > 0, "{n}: the case no longer tests slack segments");
+            assert!(solve.slack_iterations > 0);
+            assert!(r <= 1e-9 * line.params.weight, "{n}: {r}");
+            assert!(solve.iterations <= 60, "{n}: {solve:?}");
+        }
+    }
+
+    /// The paper's systems from 10 to 80 segments, at the mean position: no
+    /// iterate has a slack segment, so the only branch this change touched is not taken and
+    /// the start is the one computed before it (to the last bit).
+    #[test]
+    fn paper_systems_never_meet_a_slack_segment() {
+        for name in ["slack", "moderate", "taut"] {
+            let cfg = SystemConfig::from_file(format!(
+                "{}/examples/{name}.json",
+                env!("CARGO_MANIFEST_DIR")
+            ))
+            .unwrap();
+            for n in [10, 20, 40, 80] {
+                let cfg = cfg.with_segments(n);
+                for i in 0..cfg.lines.len() {
+                    let mut line = LumpedLine::new(&cfg, i);
+                    on_catenary(&mut line);
+                    let solve = line.relax().unwrap();
+                    assert_eq!(solve.slack_iterations, 0, "{name}, {n} segments, line {i}");
+                    assert!(solve.iterations > 0 && solve.iterations <= 60, "{solve:?}");
+                }
+            }
+        }
+    }
+
+    /// A start that is not found says what to try (forced here by a non-finite node weight,
+    /// which no step can improve).
+    #[test]
+    fn failed_start_says_what_to_try() {
+        let cfg = slack();
+        let mut line = LumpedLine::new(&cfg, 0);
+        on_catenary(&mut line);
+        line.params.weight = f64::NAN;
+        let e = line.relax().unwrap_err().to_string();
+        assert!(
+            e.contains("line `west`") && e.contains("20 segments") && e.contains("--segments"),
+            "{e}"
+        );
     }
 }
