@@ -33,14 +33,18 @@ fn slack_at_100m() -> SystemConfig {
     cfg
 }
 
-/// The model starts (its static solve converges, which checks the nodal force imbalance)
-/// and, held still for 2 s, stays still: every fairlead force component moves by less than
-/// 1e-6 of the force (the criterion of tests/lumped.rs `held_still_matches_catenary`).
-/// Returns the model after the 2 s.
-fn starts_at_rest(cfg: &SystemConfig, label: &str) -> LumpedMass {
+/// The model starts at surge offset `x` [m] (its static solve converges, which checks the
+/// nodal force imbalance) and, held still for 2 s, stays still: every fairlead force
+/// component moves by less than 1e-6 of the force (the criterion of tests/lumped.rs
+/// `held_still_matches_catenary`). Returns the model after the 2 s.
+fn starts_at(cfg: &SystemConfig, x: f64, label: &str) -> LumpedMass {
     let mut m = LumpedMass::new(cfg).unwrap_or_else(|e| panic!("{label}: {e}"));
+    if x != 0.0 {
+        m.initialize(still(x))
+            .unwrap_or_else(|e| panic!("{label}: {e}"));
+    }
     let f0 = m.fairlead_forces();
-    m.advance(still(0.0), 2.0)
+    m.advance(still(x), 2.0)
         .unwrap_or_else(|e| panic!("{label}: {e}"));
     let mut worst: f64 = 0.0;
     for (f, g) in m.fairlead_forces().iter().zip(&f0) {
@@ -83,8 +87,9 @@ fn against_catenary(cfg: &SystemConfig, m: &LumpedMass, label: &str) -> (f64, f6
     (dh_max, dv_max)
 }
 
-/// Issue 13: slack-at-100-m and turret3 start at 10, 20, 40 and 80 segments (before the fix
-/// slack-at-100-m started only at 10, and turret3 at 10 needed 250 iterations for a line).
+/// Issue 13: slack-at-100-m and turret3 start at 10, 20, 40 and 80 segments, at the mean
+/// position and at surge offsets of +-20 m (before the fix slack-at-100-m started only at 10
+/// segments, and turret3 at +20 m not at 20 or 40).
 #[test]
 fn seabed_systems_start_from_coarse_to_fine() {
     for (name, cfg) in [
@@ -92,7 +97,10 @@ fn seabed_systems_start_from_coarse_to_fine() {
         ("turret3", load("turret3")),
     ] {
         for n in [10, 20, 40, 80] {
-            starts_at_rest(&cfg.with_segments(n), &format!("{name}, {n} segments"));
+            for x in [0.0, -20.0, 20.0] {
+                let label = format!("{name}, {n} segments, x = {x} m");
+                starts_at(&cfg.with_segments(n), x, &label);
+            }
         }
     }
 }
@@ -102,7 +110,7 @@ fn seabed_systems_start_from_coarse_to_fine() {
 #[test]
 fn turret3_at_rest_matches_catenary() {
     let cfg = load("turret3");
-    let m = starts_at_rest(&cfg, "turret3");
+    let m = starts_at(&cfg, 0.0, "turret3");
     let (dh, dv) = against_catenary(&cfg, &m, "turret3");
     assert!(dh < 0.01 && dv < 0.01, "H off by {dh}, V by {dv}");
 }
@@ -114,7 +122,7 @@ fn turret3_at_rest_matches_catenary() {
 fn spread8_starts_and_matches_catenary() {
     let cfg = load("spread8");
     assert!(cfg.lines.iter().all(|l| l.segments == 20));
-    let m = starts_at_rest(&cfg, "spread8");
+    let m = starts_at(&cfg, 0.0, "spread8");
     let (dh, dv) = against_catenary(&cfg, &m, "spread8");
     assert!(dh < 0.01 && dv < 0.01, "H off by {dh}, V by {dv}");
     let f = m.fairlead_forces();

@@ -27,8 +27,8 @@
 //! non-negative convex function of the segment vector `d`; the weight is linear; the seabed
 //! penalty is convex), so `Pi` is a convex, once continuously differentiable function and its
 //! Hessian, `K` above, is positive semi-definite: with `mu > 0` every step is a descent
-//! direction of `Pi`, and Levenberg's `mu` only shortens it. A slack segment contributes no
-//! force and no stiffness; its Hessian is zero.
+//! direction of `Pi`, and Levenberg's `mu` only shortens it (towards steepest descent). A
+//! slack segment contributes no force and no stiffness; its Hessian is zero.
 //!
 //! The solve used to keep a slack segment's axial term `EA/l0 u u^T` in `K` ("so that Newton
 //! finds where it tightens"). That makes the linear model of a slack segment a stiff bar with
@@ -38,15 +38,21 @@
 //! touchdown bends through a large angle within one segment, which is where the catenary
 //! parameter `H/w` is short compared with `l0`: a line partly resting on the seabed in
 //! shallow water. For examples/slack.json moved to 100 m depth with 1150 m lines (`H/w` about
-//! 20 m) at 20 segments (`l0` = 57.5 m) the catenary's points leave the three segments at the
-//! touchdown slack, the last suspended chord 4.9% shorter than `l0`; with the old tangent the
+//! 19 m) at 20 segments (`l0` = 57.5 m) the catenary's points leave the three segments at the
+//! touchdown slack, one chord 4.9% shorter than `l0`; with the old tangent the
 //! largest imbalance went 1.97e4 N, 8.1e3 N at iteration 10, 7.87e3 N at 50, 6.10e3 N at 500
 //! (error), one segment slack throughout (the same at 40 and 80 segments; only 10 started,
-//! in about 54 iterations per line). With the true tangent the slack segments are free to swing while the
-//! energy decreases; once every segment is taut the iteration is Newton's on a smooth
-//! problem: 41 iterations, the last ones 2.7e3, 1.2e2, 1.6e1, 2.5e-1, 4.0e-4, 6.7e-7 N
-//! (quadratic). The seabed spring, a softer seabed, line search or dynamic relaxation were not
-//! the cause: the failing iterations had no node changing contact.
+//! in about 54 iterations per line). With the true tangent the slack segments are free to
+//! swing while the energy decreases; once every segment is taut the iteration is Newton's on
+//! a smooth problem: 41 iterations, the last ones 2.7e3, 1.2e2, 1.6e1, 2.5e-1, 4.0e-4, 6.7e-7 N
+//! (quadratic). The seabed spring was not the cause (so neither a softer seabed to continue
+//! from nor a dynamic relaxation was needed): during the stall no node changed contact (18 on
+//! the seabed from iteration 7 to 500), and the catenary's points only exposed the flaw by
+//! leaving slack chords at the touchdown. (A lesser cost remains: the catenary puts the
+//! grounded nodes exactly on the seabed plane, where the tangent has no contact stiffness, so
+//! the first step sinks them and is damped, `lambda` from 1e-9 to about 1; starting them at
+//! their resting penetration would save a few iterations but change the paper systems'
+//! starts at round-off level, so it is left.)
 //!
 //! A solve that starts with every segment taut and never makes one slack (the paper's three
 //! systems at 10 to 80 segments from their mean position) computes exactly what it computed
@@ -68,8 +74,8 @@ struct StaticSolve {
     slack_iterations: usize,
 }
 
-/// Newton iterations of the static solve before it gives up (measured: at most about 60 on
-/// the examples from 2 to 300 segments, see the tests).
+/// Newton iterations of the static solve before it gives up (measured: at most 41 for the
+/// paper's systems and slack-at-100-m from 10 to 80 segments, see the tests below).
 const MAX_ITERATIONS: usize = 500;
 
 impl LumpedLine {
