@@ -101,8 +101,8 @@ fn held_still_matches_catenary() {
                 let s = st.line_state(i, x0).unwrap();
                 let dh = fi[0] / s.force[0] - 1.0;
                 let lt = cfg.line_type(i);
-                let half = 0.5 * lt.weight_in_water(&cfg.environment) * cfg.lines[i].length
-                    / cfg.lines[i].segments as f64;
+                let half = 0.5 * lt.weight_in_water(&cfg.environment) * cfg.lines[i].total_length()
+                    / cfg.lines[i].total_segments() as f64;
                 let dv_raw = fi[2] / s.force[2] - 1.0;
                 let dv = (fi[2] - half) / s.force[2] - 1.0;
                 let dt_ = fi[0].hypot(fi[2]) / s.catenary.fairlead_tension() - 1.0;

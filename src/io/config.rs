@@ -1,8 +1,21 @@
 //! The mooring-system configuration file (JSON).
 //!
-//! Frame: global, right-handed, `z` up, `z = 0` at the still-water surface, seabed at
+//! Frame: global (earth), right-handed, `z` up, `z = 0` at the still-water surface, seabed at
 //! `z = -water_depth`. Positions in m, forces in N, masses in kg, times in s.
-//! A vessel surge offset `x` moves every fairlead by `x` along the global x axis.
+//!
+//! The vessel ([`Vessel`], optional) has a reference point, given in the earth frame at the
+//! mean pose (default: the origin). Each fairlead is given in the vessel's body frame,
+//! relative to the reference point; at the mean pose the body axes are the earth axes, so
+//! the fairlead's earth position at the mean pose is `reference_point + fairlead`
+//! ([`SystemConfig::fairlead_earth`]). Without a `vessel` (every file written before it
+//! existed) the reference point is the origin and `fairlead` is the earth position at the mean
+//! pose, as it always was. A vessel pose `x, y, psi` moves the fairleads rigidly
+//! ([`crate::physics::kinematics`]); a surge offset `x` moves every fairlead by `x` along the
+//! global x axis.
+//!
+//! A line is either one uniform piece (`line_type`, `length`, `segments`) or a list of
+//! `sections` (each `line_type`, `length`, `segments`), anchor end first; exactly one of the
+//! two forms ([`Line::sections`] gives both as sections).
 //!
 //! Every value is checked when the file is read; an error names the file and the field
 //! (as a JSON path such as `lines[1].length`) and says what is wrong.
@@ -36,6 +49,19 @@ pub struct SystemConfig {
     /// Numerical settings of the lumped-mass model.
     #[serde(default)]
     pub simulation: Simulation,
+    /// The vessel's reference point (optional; the origin when absent).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub vessel: Option<Vessel>,
+}
+
+/// The vessel the fairleads are fixed to.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Vessel {
+    /// Mean (zero-pose) position of the reference point, earth frame [m]: the origin of the
+    /// body frame, the point the pose `x, y` moves and the yaw `psi` turns about, and the
+    /// point moments `Mz` are taken about.
+    pub reference_point: [f64; 3],
 }
 
 /// Water and gravity.
@@ -92,22 +118,73 @@ pub struct LineType {
     pub internal_damping: f64,
 }
 
-/// One line from its anchor to its fairlead.
+/// One line from its anchor to its fairlead: one uniform piece (`line_type`, `length`,
+/// `segments`) or `sections`, exactly one of the two forms.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Line {
     /// Name used in outputs (e.g. `west`).
     pub name: String,
+    /// Key into [`SystemConfig::line_types`] (uniform line).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub line_type: Option<String>,
+    /// Anchor position [m], earth frame, on the seabed.
+    pub anchor: [f64; 3],
+    /// Fairlead position [m] in the vessel's body frame relative to the reference point
+    /// (without a `vessel`: the earth position at the mean pose).
+    pub fairlead: [f64; 3],
+    /// Unstretched length [m] (uniform line).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub length: Option<f64>,
+    /// Number of segments of the lumped-mass discretisation (uniform line).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub segments: Option<usize>,
+    /// The line's sections, anchor end first (instead of `line_type`, `length`, `segments`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sections: Option<Vec<Section>>,
+}
+
+/// One section of a line: a uniform piece of one line type.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Section {
     /// Key into [`SystemConfig::line_types`].
     pub line_type: String,
-    /// Anchor position [m], on the seabed.
-    pub anchor: [f64; 3],
-    /// Fairlead position at the mean (zero-offset) vessel position [m].
-    pub fairlead: [f64; 3],
     /// Unstretched length [m].
     pub length: f64,
-    /// Number of segments of the lumped-mass discretisation.
+    /// Number of segments of the lumped-mass discretisation of this section.
     pub segments: usize,
+}
+
+impl Line {
+    /// The line as sections, anchor end first (one section for a uniform line; valid after
+    /// validation).
+    pub fn sections(&self) -> Vec<Section> {
+        match &self.sections {
+            Some(s) => s.clone(),
+            None => vec![Section {
+                line_type: self.line_type.clone().unwrap_or_default(),
+                length: self.length.unwrap_or(f64::NAN),
+                segments: self.segments.unwrap_or(0),
+            }],
+        }
+    }
+
+    /// Total unstretched length [m].
+    pub fn total_length(&self) -> f64 {
+        match &self.sections {
+            Some(s) => s.iter().map(|s| s.length).sum(),
+            None => self.length.unwrap_or(f64::NAN),
+        }
+    }
+
+    /// Total number of segments.
+    pub fn total_segments(&self) -> usize {
+        match &self.sections {
+            Some(s) => s.iter().map(|s| s.segments).sum(),
+            None => self.segments.unwrap_or(0),
+        }
+    }
 }
 
 /// Numerical settings of the lumped-mass model.
@@ -228,16 +305,63 @@ impl SystemConfig {
         Ok(cfg)
     }
 
-    /// The line type of line `i` (valid after validation).
+    /// The line type of line `i`, of its first (anchor-end) section for a line of sections
+    /// (valid after validation).
     pub fn line_type(&self, i: usize) -> &LineType {
-        &self.line_types[&self.lines[i].line_type]
+        let l = &self.lines[i];
+        match (&l.sections, &l.line_type) {
+            (Some(s), _) => &self.line_types[&s[0].line_type],
+            (None, Some(t)) => &self.line_types[t],
+            (None, None) => panic!("lines[{i}] has neither line_type nor sections"),
+        }
     }
 
-    /// A copy with every line discretised into `segments` segments.
+    /// Mean (zero-pose) position of the vessel's reference point, earth frame [m].
+    pub fn reference_point(&self) -> [f64; 3] {
+        self.vessel
+            .as_ref()
+            .map_or([0.0; 3], |v| v.reference_point)
+    }
+
+    /// Earth-frame position of line `i`'s fairlead at the mean pose [m]:
+    /// `reference_point + fairlead` (body axes are earth axes at the mean pose).
+    pub fn fairlead_earth(&self, i: usize) -> [f64; 3] {
+        let (o, f) = (self.reference_point(), self.lines[i].fairlead);
+        [o[0] + f[0], o[1] + f[1], o[2] + f[2]]
+    }
+
+    /// A copy with every line discretised into `segments` segments; a line of sections
+    /// shares them among its sections in proportion to their lengths (largest remainders,
+    /// at least one each, so a line of `k` sections gets at least `k`).
     pub fn with_segments(&self, segments: usize) -> SystemConfig {
         let mut c = self.clone();
         for l in &mut c.lines {
-            l.segments = segments;
+            match &mut l.sections {
+                None => l.segments = Some(segments),
+                Some(sections) => {
+                    let total: f64 = sections.iter().map(|s| s.length).sum();
+                    let exact: Vec<f64> = sections
+                        .iter()
+                        .map(|s| segments as f64 * s.length / total)
+                        .collect();
+                    let mut n: Vec<usize> = exact.iter().map(|e| e.floor() as usize).collect();
+                    let mut order: Vec<usize> = (0..n.len()).collect();
+                    order.sort_by(|&a, &b| {
+                        (exact[b] - exact[b].floor()).total_cmp(&(exact[a] - exact[a].floor()))
+                    });
+                    let mut left = segments.saturating_sub(n.iter().sum());
+                    for &k in order.iter().cycle().take(n.len() * 2) {
+                        if left == 0 {
+                            break;
+                        }
+                        n[k] += 1;
+                        left -= 1;
+                    }
+                    for (s, k) in sections.iter_mut().zip(n) {
+                        s.segments = k.max(1);
+                    }
+                }
+            }
         }
         c
     }
@@ -281,6 +405,17 @@ impl SystemConfig {
         non_negative("seabed.damping", self.seabed.damping, 1e12)?;
         if let Some(dt) = self.simulation.dt {
             positive("simulation.dt", dt, 10.0)?;
+        }
+        if let Some(v) = &self.vessel {
+            if v.reference_point.iter().any(|c| !c.is_finite() || c.abs() > 1e6) {
+                return Err(err(
+                    "vessel.reference_point".into(),
+                    format!(
+                        "coordinates must be finite and within 1e6 m, got {}",
+                        Vec3(v.reference_point)
+                    ),
+                ));
+            }
         }
 
         if self.line_types.is_empty() {
@@ -350,17 +485,90 @@ impl SystemConfig {
                     ),
                 ));
             }
-            if !self.line_types.contains_key(&l.line_type) {
+            let known_type = |field: String, t: &str| -> Result<(), ConfigError> {
+                if self.line_types.contains_key(t) {
+                    return Ok(());
+                }
                 let known: Vec<&str> = self.line_types.keys().map(String::as_str).collect();
-                return Err(err(
-                    f("line_type"),
-                    format!(
-                        "unknown line type `{}` (known: {})",
-                        l.line_type,
-                        known.join(", ")
-                    ),
-                ));
+                Err(err(
+                    field,
+                    format!("unknown line type `{t}` (known: {})", known.join(", ")),
+                ))
+            };
+            let segments_ok = |field: String, n: usize| -> Result<(), ConfigError> {
+                if n == 0 || n > MAX_SEGMENTS {
+                    Err(err(
+                        field,
+                        format!("must be between 1 and {MAX_SEGMENTS}, got {n}"),
+                    ))
+                } else {
+                    Ok(())
+                }
+            };
+            match (&l.sections, &l.line_type, l.length, l.segments) {
+                (None, Some(t), Some(length), Some(n)) => {
+                    known_type(f("line_type"), t)?;
+                    positive(&f("length"), length, 1e5)?;
+                    segments_ok(f("segments"), n)?;
+                }
+                (None, ..) => {
+                    let missing: Vec<&str> = [
+                        ("line_type", l.line_type.is_none()),
+                        ("length", l.length.is_none()),
+                        ("segments", l.segments.is_none()),
+                    ]
+                    .iter()
+                    .filter(|m| m.1)
+                    .map(|m| m.0)
+                    .collect();
+                    return Err(err(
+                        f(missing[0]),
+                        format!(
+                            "missing {}: give `line_type`, `length` and `segments`, or                              `sections` (a list of {{line_type, length, segments}}, anchor end                              first)",
+                            missing.join(", ")
+                        ),
+                    ));
+                }
+                (Some(sections), None, None, None) => {
+                    if sections.is_empty() {
+                        return Err(err(f("sections"), "at least one section is needed".into()));
+                    }
+                    for (k, s) in sections.iter().enumerate() {
+                        let g = |n: &str| format!("lines[{i}].sections[{k}].{n}");
+                        known_type(g("line_type"), &s.line_type)?;
+                        positive(&g("length"), s.length, 1e5)?;
+                        segments_ok(g("segments"), s.segments)?;
+                    }
+                    let total = l.total_segments();
+                    if total > MAX_SEGMENTS {
+                        return Err(err(
+                            f("sections"),
+                            format!(
+                                "the sections have {total} segments in all, more than                                  {MAX_SEGMENTS}"
+                            ),
+                        ));
+                    }
+                }
+                (Some(_), ..) => {
+                    let both: Vec<&str> = [
+                        ("line_type", l.line_type.is_some()),
+                        ("length", l.length.is_some()),
+                        ("segments", l.segments.is_some()),
+                    ]
+                    .iter()
+                    .filter(|m| m.1)
+                    .map(|m| m.0)
+                    .collect();
+                    return Err(err(
+                        f(both[0]),
+                        format!(
+                            "a line with `sections` takes its line type, length and segments                              from them: remove {}",
+                            both.join(", ")
+                        ),
+                    ));
+                }
             }
+            let fair = self.fairlead_earth(i);
             for (k, p) in [("anchor", &l.anchor), ("fairlead", &l.fairlead)] {
                 if p.iter().any(|c| !c.is_finite() || c.abs() > 1e6) {
                     return Err(err(
@@ -371,13 +579,6 @@ impl SystemConfig {
                         ),
                     ));
                 }
-            }
-            positive(&f("length"), l.length, 1e5)?;
-            if l.segments == 0 || l.segments > MAX_SEGMENTS {
-                return Err(err(
-                    f("segments"),
-                    format!("must be between 1 and {MAX_SEGMENTS}, got {}", l.segments),
-                ));
             }
             let tol = 1e-6 * depth.max(1.0);
             if (l.anchor[2] + depth).abs() > tol {
@@ -394,28 +595,30 @@ impl SystemConfig {
                     ),
                 ));
             }
-            if l.fairlead[2] > 0.0 || l.fairlead[2] <= -depth {
+            if fair[2] > 0.0 || fair[2] <= -depth {
                 return Err(err(
                     f("fairlead"),
                     format!(
-                        "the fairlead must be in the water column (-{depth} < z <= 0), got z = {}",
-                        l.fairlead[2]
+                        "the fairlead must be in the water column (-{depth} < z <= 0), got z = {} \
+                         (earth frame, at the mean pose)",
+                        fair[2]
                     ),
                 ));
             }
             let d = [
-                l.fairlead[0] - l.anchor[0],
-                l.fairlead[1] - l.anchor[1],
-                l.fairlead[2] - l.anchor[2],
+                fair[0] - l.anchor[0],
+                fair[1] - l.anchor[1],
+                fair[2] - l.anchor[2],
             ];
             let chord = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
-            if chord > l.length * (1.0 + MAX_CHORD_STRAIN) {
+            let length = l.total_length();
+            if chord > length * (1.0 + MAX_CHORD_STRAIN) {
                 return Err(err(
-                    f("length"),
+                    f(if l.sections.is_some() { "sections" } else { "length" }),
                     format!(
                         "the line is too short to reach its anchor: unstretched length {} m, \
                          anchor-fairlead distance {chord:.3} m (more than {:.0}% strain)",
-                        l.length,
+                        length,
                         100.0 * MAX_CHORD_STRAIN
                     ),
                 ));

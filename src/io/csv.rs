@@ -54,6 +54,8 @@ pub struct Table {
     pub columns: Vec<Option<Vec<f64>>>,
     /// The 1-based text line of each data row.
     pub lines: Vec<usize>,
+    /// The 1-based text line of the header.
+    pub header_line: usize,
 }
 
 impl Table {
@@ -140,6 +142,7 @@ pub fn parse(text: &str, file: &Path, known: &[Column]) -> Result<Table, CsvErro
             .map(|c| order.contains(&c).then(Vec::new))
             .collect(),
         lines: Vec::new(),
+        header_line: hline,
     };
     for (ln, row) in lines {
         let fields: Vec<&str> = row.split(',').map(str::trim).collect();

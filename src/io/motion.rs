@@ -1,15 +1,23 @@
-//! A sampled fairlead surge motion, read from and written to CSV.
+//! A sampled vessel motion (surge only, or surge, sway and yaw), read from and written to CSV.
 //!
-//! The file has a header naming its columns, `t,x,v` and optionally `a`, in any order:
-//! time [s] (strictly increasing), surge offset [m], velocity [m/s], acceleration [m/s2].
+//! The file has a header naming its columns, in any order, in one of two forms:
+//! * surge only (every file written before the three-degree-of-freedom form existed):
+//!   `t,x,v` and optionally `a`: time [s] (strictly increasing), surge offset [m], velocity
+//!   [m/s], acceleration [m/s2];
+//! * three degrees of freedom ([`crate::physics::kinematics`]): `t,x,y,psi` [s, m, m, rad],
+//!   optionally the velocities `vx,vy,r` [m/s, m/s, rad/s] (all three or none) and the
+//!   accelerations `ax,ay,r_dot` [m/s2, m/s2, rad/s2] (all three or none). The surge names `v`,
+//!   `a` are refused in this form (they would be ambiguous next to `vx`, `ax`).
+//!
 //! Blank lines and `#` comment lines are skipped ([`crate::io::csv`], the project's one CSV
 //! policy). Unknown or repeated columns, a missing required column, a row
 //! with the wrong number of fields, a malformed or non-finite number, time not strictly
 //! increasing and fewer than two rows are refused with an error naming the file and the
 //! line (1-based, the header is line 1).
 //!
-//! When `a` is absent it is estimated from `v` by finite differences: the second-order
-//! three-point formula for unequal spacing at interior samples,
+//! A missing derivative is estimated by finite differences of the one below it (velocities
+//! from positions, accelerations from velocities): the second-order three-point formula for
+//! unequal spacing at interior samples,
 //! `a_i = [h1^2 v_{i+1} + (h2^2 - h1^2) v_i - h2^2 v_{i-1}] / (h1 h2 (h1 + h2))` with
 //! `h1 = t_i - t_{i-1}`, `h2 = t_{i+1} - t_i` (the central difference
 //! `(v_{i+1} - v_{i-1}) / (2h)` for equal spacing), and one-sided first differences at the
@@ -17,6 +25,7 @@
 
 use crate::io::csv::{self, Column, CsvError};
 use crate::model::Surge;
+use crate::physics::kinematics::{Pose, PoseAccel, PoseRate, VesselMotion};
 use std::path::Path;
 
 /// A sampled motion: equally long columns, `t` strictly increasing.
@@ -26,34 +35,55 @@ pub struct MotionSeries {
     pub t: Vec<f64>,
     /// Surge offset [m].
     pub x: Vec<f64>,
-    /// Surge velocity [m/s].
+    /// Surge velocity [m/s] (`vx`).
     pub v: Vec<f64>,
-    /// Surge acceleration [m/s2].
+    /// Surge acceleration [m/s2] (`ax`).
     pub a: Vec<f64>,
+    /// Sway and yaw, for a three-degree-of-freedom file (`None`: surge only).
+    pub sway_yaw: Option<SwayYaw>,
+}
+
+/// The sway and yaw columns of a three-degree-of-freedom motion.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct SwayYaw {
+    /// Sway offset `y` [m].
+    pub y: Vec<f64>,
+    /// Yaw `psi` [rad].
+    pub psi: Vec<f64>,
+    /// `vy` [m/s].
+    pub vy: Vec<f64>,
+    /// `r` [rad/s].
+    pub r: Vec<f64>,
+    /// `ay` [m/s2].
+    pub ay: Vec<f64>,
+    /// `r_dot` [rad/s2].
+    pub r_dot: Vec<f64>,
 }
 
 /// Why a motion file cannot be used (the project's one CSV error, [`crate::io::csv`]).
 pub type MotionError = CsvError;
 
-/// The columns of a motion file, in the order of [`crate::io::csv::Table::columns`].
-const COLUMNS: [Column; 4] = [
-    Column {
-        name: "t",
-        required: true,
-    },
-    Column {
-        name: "x",
-        required: true,
-    },
-    Column {
-        name: "v",
-        required: true,
-    },
-    Column {
-        name: "a",
-        required: false,
-    },
+const NAMES: [&str; 12] = [
+    "t", "x", "v", "a", "y", "psi", "vx", "vy", "r", "ax", "ay", "r_dot",
 ];
+
+/// The columns of a motion file, in the order of [`crate::io::csv::Table::columns`]
+/// (which of them a file needs depends on its form, checked after parsing).
+const COLUMNS: [Column; 12] = {
+    let mut c = [Column {
+        name: "",
+        required: false,
+    }; 12];
+    let mut k = 0;
+    while k < 12 {
+        c[k] = Column {
+            name: NAMES[k],
+            required: k < 2,
+        };
+        k += 1;
+    }
+    c
+};
 
 impl MotionSeries {
     /// Number of samples.
@@ -66,7 +96,36 @@ impl MotionSeries {
         self.t.is_empty()
     }
 
-    /// Sample `i` as fairlead kinematics.
+    /// True for a surge-only motion (no sway or yaw columns).
+    pub fn is_surge_only(&self) -> bool {
+        self.sway_yaw.is_none()
+    }
+
+    /// Sample `i` as vessel motion (sway and yaw zero for a surge-only file).
+    pub fn motion(&self, i: usize) -> VesselMotion {
+        match &self.sway_yaw {
+            None => VesselMotion::surge(self.x[i], self.v[i], self.a[i]),
+            Some(s) => VesselMotion {
+                pose: Pose {
+                    x: self.x[i],
+                    y: s.y[i],
+                    psi: s.psi[i],
+                },
+                rate: PoseRate {
+                    vx: self.v[i],
+                    vy: s.vy[i],
+                    r: s.r[i],
+                },
+                accel: PoseAccel {
+                    ax: self.a[i],
+                    ay: s.ay[i],
+                    r_dot: s.r_dot[i],
+                },
+            },
+        }
+    }
+
+    /// Sample `i` as fairlead surge kinematics (the surge part of a 3-DOF file).
     pub fn sample(&self, i: usize) -> Surge {
         Surge {
             x: self.x[i],
@@ -89,13 +148,19 @@ impl MotionSeries {
     /// Parse CSV text; `file` names its origin in errors.
     pub fn from_csv_str(text: &str, file: &Path) -> Result<MotionSeries, MotionError> {
         let table = csv::parse(text, file, &COLUMNS)?;
-        let [t, x, v, a] = <[Option<Vec<f64>>; 4]>::try_from(table.columns)
-            .expect("one entry per declared column");
-        let (t, x, v) = (
-            t.expect("required"),
-            x.expect("required"),
-            v.expect("required"),
-        );
+        let header_err = |message: String| CsvError {
+            file: file.to_path_buf(),
+            line: Some(table.header_line),
+            message,
+        };
+        let mut cols = table.columns.clone();
+        let present: Vec<bool> = cols.iter().map(Option::is_some).collect();
+        let has = |k: usize| present[k];
+        let forms = "a surge file names `t,x,v` and optionally `a`; a three-degree-of-freedom \
+                     file `t,x,y,psi`, optionally `vx,vy,r` and optionally `ax,ay,r_dot`";
+        let spread = (4..12).any(has);
+        let t = cols[0].take().expect("required");
+        let x = cols[1].take().expect("required");
         if let Some(i) = csv::first_non_increasing(&t) {
             return Err(CsvError {
                 file: file.to_path_buf(),
@@ -107,16 +172,99 @@ impl MotionSeries {
                 ),
             });
         }
-        let a = a.unwrap_or_else(|| estimate_acceleration(&t, &v));
-        Ok(MotionSeries { t, x, v, a })
+        if !spread {
+            let Some(v) = cols[2].take() else {
+                return Err(header_err(format!("missing column `v` ({forms})")));
+            };
+            let a = cols[3]
+                .take()
+                .unwrap_or_else(|| estimate_acceleration(&t, &v));
+            return Ok(MotionSeries {
+                t,
+                x,
+                v,
+                a,
+                sway_yaw: None,
+            });
+        }
+        for (k, instead) in [(2, "vx"), (3, "ax")] {
+            if has(k) {
+                return Err(header_err(format!(
+                    "column `{}` is a surge-file name: a three-degree-of-freedom file names \
+                     `{instead}` ({forms})",
+                    NAMES[k]
+                )));
+            }
+        }
+        for k in [4, 5] {
+            if !has(k) {
+                return Err(header_err(format!(
+                    "missing column `{}` ({forms})",
+                    NAMES[k]
+                )));
+            }
+        }
+        for group in [[6, 7, 8], [9, 10, 11]] {
+            let n = group.iter().filter(|&&k| has(k)).count();
+            if n != 0 && n != 3 {
+                let missing: Vec<&str> = group
+                    .iter()
+                    .filter(|&&k| !has(k))
+                    .map(|&k| NAMES[k])
+                    .collect();
+                return Err(header_err(format!(
+                    "missing column `{}`: give all of `{}` or none ({forms})",
+                    missing.join("`, `"),
+                    group.map(|k| NAMES[k]).join(",")
+                )));
+            }
+        }
+        let y = cols[4].take().expect("checked");
+        let psi = cols[5].take().expect("checked");
+        let derive = |c: Option<Vec<f64>>, of: &[f64]| {
+            c.unwrap_or_else(|| estimate_acceleration(&t, of))
+        };
+        let vx = derive(cols[6].take(), &x);
+        let vy = derive(cols[7].take(), &y);
+        let r = derive(cols[8].take(), &psi);
+        let ax = derive(cols[9].take(), &vx);
+        let ay = derive(cols[10].take(), &vy);
+        let r_dot = derive(cols[11].take(), &r);
+        Ok(MotionSeries {
+            t,
+            x,
+            v: vx,
+            a: ax,
+            sway_yaw: Some(SwayYaw {
+                y,
+                psi,
+                vy,
+                r,
+                ay,
+                r_dot,
+            }),
+        })
     }
 
-    /// The motion as CSV text `t,x,v,a` (shortest round-trip number format).
+    /// The motion as CSV text (shortest round-trip number format): `t,x,v,a` for a
+    /// surge-only motion, `t,x,y,psi,vx,vy,r,ax,ay,r_dot` otherwise.
     pub fn to_csv_string(&self) -> String {
         use std::fmt::Write;
-        let mut s = String::from("t,x,v,a\n");
+        let Some(q) = &self.sway_yaw else {
+            let mut s = String::from("t,x,v,a\n");
+            for i in 0..self.len() {
+                let _ = writeln!(s, "{},{},{},{}", self.t[i], self.x[i], self.v[i], self.a[i]);
+            }
+            return s;
+        };
+        let mut s = String::from("t,x,y,psi,vx,vy,r,ax,ay,r_dot\n");
         for i in 0..self.len() {
-            let _ = writeln!(s, "{},{},{},{}", self.t[i], self.x[i], self.v[i], self.a[i]);
+            let _ = writeln!(
+                s,
+                "{},{},{},{},{},{},{},{},{},{}",
+                self.t[i], self.x[i], q.y[i], q.psi[i], self.v[i], q.vy[i], q.r[i], self.a[i],
+                q.ay[i], q.r_dot[i]
+            );
         }
         s
     }
@@ -230,6 +378,35 @@ mod tests {
 
         let e = MotionSeries::from_csv_file("/nonexistent/motion.csv").unwrap_err();
         assert!(e.to_string().contains("/nonexistent/motion.csv"), "{e}");
+    }
+
+    #[test]
+    fn three_dof_files() {
+        // Positions only: velocities and accelerations estimated (exact for quadratics).
+        let m = parse("t,x,y,psi\n0,0,0,0\n1,1,2,0.5\n2,4,8,2\n3,9,18,4.5\n").unwrap();
+        let q = m.sway_yaw.as_ref().unwrap();
+        assert_eq!(m.v[1], 2.0);
+        assert_eq!(q.vy[1], 4.0);
+        assert_eq!(q.r[2], 2.0);
+        let k = m.motion(1);
+        assert_eq!((k.pose.x, k.pose.y, k.pose.psi), (1.0, 2.0, 0.5));
+        // Everything given; round trip.
+        let text = "psi,t,x,y,vx,vy,r,ax,ay,r_dot\n0.1,0,1,2,3,4,5,6,7,8\n0.2,1,1,2,3,4,5,6,7,9\n";
+        let m = parse(text).unwrap();
+        assert_eq!(m.motion(1).accel.r_dot, 9.0);
+        assert_eq!(parse(&m.to_csv_string()).unwrap(), m);
+        // A surge file reads as before, with no sway or yaw.
+        assert!(parse("t,x,v\n0,0,0\n1,1,1\n").unwrap().is_surge_only());
+        // Mixed or incomplete forms are refused, naming the header line.
+        for (bad, what) in [
+            ("t,x,y,psi,v\n0,0,0,0,0\n1,0,0,0,0\n", "`v` is a surge-file name"),
+            ("t,x,y\n0,0,0\n1,0,0\n", "missing column `psi`"),
+            ("t,x,y,psi,vx\n0,0,0,0,0\n1,0,0,0,0\n", "missing column `vy`, `r`"),
+        ] {
+            let e = parse(bad).unwrap_err();
+            assert_eq!(e.line, Some(1), "{e}");
+            assert!(e.message.contains(what), "{e}");
+        }
     }
 
     #[test]

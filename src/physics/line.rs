@@ -40,9 +40,11 @@
 //! [`LineType::displaced_area`]: crate::io::config::LineType::displaced_area
 //! [`LineType::weight_in_water`]: crate::io::config::LineType::weight_in_water
 
-use crate::io::config::SystemConfig;
+use crate::io::config::{LineType, SystemConfig};
+use crate::physics::kinematics::{BodyPoint, RigidMap};
 use crate::physics::node::NodeLaw;
 use crate::physics::seabed::SeabedContact;
+use crate::physics::sections::{LineLaws, SectionLaws, UniformLaws};
 use crate::physics::segment::SegmentLaw;
 use crate::physics::vector::Vec3;
 
@@ -77,12 +79,26 @@ pub struct LineParams {
 
 impl LineParams {
     /// The constants of line `i` of a validated configuration.
+    /// For a line of sections, those of its first (anchor-end) section with `segments` the
+    /// line's total ([`crate::physics::sections`] has each section's).
     pub fn new(cfg: &SystemConfig, i: usize) -> LineParams {
         let line = &cfg.lines[i];
-        let lt = cfg.line_type(i);
+        let first = &line.sections()[0];
+        let mut p = Self::of_section(
+            cfg,
+            &cfg.line_types[&first.line_type],
+            first.length,
+            first.segments,
+        );
+        p.segments = line.total_segments();
+        p
+    }
+
+    /// The constants of a uniform piece of line type `lt`, unstretched length `length` [m],
+    /// in `n` segments.
+    pub fn of_section(cfg: &SystemConfig, lt: &LineType, length: f64, n: usize) -> LineParams {
         let env = &cfg.environment;
-        let n = line.segments;
-        let l0 = line.length / n as f64;
+        let l0 = length / n as f64;
         let rho = env.water_density;
         let vol = lt.displaced_area() * l0;
         LineParams {
@@ -163,6 +179,12 @@ pub struct LumpedLine {
     pub anchor: Vec3,
     /// Fairlead position at zero offset [m].
     pub fairlead_mean: Vec3,
+    /// Fairlead position in the vessel's body frame, relative to the reference point [m].
+    pub fairlead_body: BodyPoint,
+    /// Total unstretched length [m].
+    pub length: f64,
+    /// Per-segment and per-node constants of a line of sections (`None`: uniform, `params`).
+    pub sections: Option<Box<SectionLaws>>,
     /// Node positions [m], `N + 1`, node 0 at the anchor, node `N` at the fairlead.
     pub(crate) pos: Vec<Vec3>,
     /// Node velocities [m/s].
@@ -184,9 +206,8 @@ pub struct LumpedLine {
 /// accelerations [`LumpedLine::energy`] reads: written once.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-fn accelerations(
-    law: &SegmentLaw,
-    node: &NodeLaw,
+fn accelerations<L: LineLaws>(
+    laws: &L,
     pos: &[Vec3],
     vel: &[Vec3],
     seg_d: &mut [Vec3],
@@ -200,14 +221,14 @@ fn accelerations(
     // consecutive segments overlap in the pipeline).
     let mut healthy = true;
     for j in 0..n {
-        let s = law.evaluate(pos[j], pos[j + 1], vel[j + 1] - vel[j]);
+        let s = laws.seg(j).evaluate(pos[j], pos[j + 1], vel[j + 1] - vel[j]);
         healthy &= s.strain <= strain_limit; // false for NaN
         seg_d[j] = s.d;
         seg_f[j] = s.force; // force of segment j on node j (towards node j+1)
     }
     // Pass 2: accelerations of the free nodes.
     for i in 1..n {
-        acc[i] = node.acceleration(
+        acc[i] = laws.node(i).acceleration(
             seg_f[i],
             seg_f[i - 1],
             seg_d[i],
@@ -231,7 +252,10 @@ impl LumpedLine {
             name: l.name.clone(),
             params,
             anchor,
-            fairlead_mean: Vec3::from(l.fairlead),
+            fairlead_mean: Vec3::from(cfg.fairlead_earth(i)),
+            fairlead_body: BodyPoint(Vec3::from(l.fairlead)),
+            length: l.total_length(),
+            sections: SectionLaws::new(cfg, i).map(Box::new),
             pos: vec![anchor; n + 1],
             vel: vec![Vec3::zeros(); n + 1],
             seg_d: vec![Vec3::zeros(); n],
@@ -258,8 +282,58 @@ impl LumpedLine {
         let law = self.params.segment_law();
         self.pos
             .windows(2)
-            .map(|w| law.strain((w[1] - w[0]).norm()))
+            .enumerate()
+            .map(|(j, w)| self.law_of(j, &law).strain((w[1] - w[0]).norm()))
             .fold(f64::NEG_INFINITY, nan_max)
+    }
+
+    /// The axial law of segment `j` (`uniform`, the line's, for a uniform line).
+    #[inline]
+    pub(crate) fn law_of<'a>(&'a self, j: usize, uniform: &'a SegmentLaw) -> &'a SegmentLaw {
+        match &self.sections {
+            None => uniform,
+            Some(s) => &s.seg[j],
+        }
+    }
+
+    /// The per-node constants of node `i` (the line's for a uniform line).
+    #[inline]
+    pub(crate) fn node_params(&self, i: usize) -> &LineParams {
+        match &self.sections {
+            None => &self.params,
+            Some(s) => &s.node_params[i],
+        }
+    }
+
+    /// Unstretched arc length of node `i` from the anchor [m].
+    pub fn arc_length(&self, i: usize) -> f64 {
+        match &self.sections {
+            None => i as f64 * self.params.l0,
+            Some(s) => s.arc[i],
+        }
+    }
+
+    /// Critical time step [s] of this line (no safety factor): the smallest of its
+    /// sections' ([`LineParams::critical_time_step`]).
+    pub fn critical_time_step(&self) -> f64 {
+        match &self.sections {
+            None => self.params.critical_time_step(),
+            Some(s) => s.critical_time_step(),
+        }
+    }
+
+    /// Fairlead position [m] and velocity [m/s] under the rigid-body map `map`.
+    #[inline]
+    pub fn fairlead_kinematics(&self, map: &RigidMap) -> (Vec3, Vec3) {
+        map.position_velocity(self.fairlead_body)
+    }
+
+    /// Set the fairlead node's position [m] and velocity [m/s].
+    #[inline]
+    pub fn set_fairlead_state(&mut self, pos: Vec3, vel: Vec3) {
+        let n = self.params.segments;
+        self.pos[n] = pos;
+        self.vel[n] = vel;
     }
 
     /// Node velocities [m/s].
@@ -309,16 +383,62 @@ impl LumpedLine {
         strain_limit: f64,
         speed2_limit: f64,
     ) -> Option<StepHealth> {
+        let health = self.step_free(dt, strain_limit, speed2_limit);
+        self.set_fairlead(x_next, v_next);
+        health
+    }
+
+    /// [`LumpedLine::step_within`] with the fairlead moved to position `pos_next` [m] and
+    /// velocity `vel_next` [m/s] at the end (any direction: the rigid-body fairlead of a
+    /// vessel in three degrees of freedom).
+    pub fn step_to(
+        &mut self,
+        dt: f64,
+        pos_next: Vec3,
+        vel_next: Vec3,
+        strain_limit: f64,
+        speed2_limit: f64,
+    ) -> Option<StepHealth> {
+        let health = self.step_free(dt, strain_limit, speed2_limit);
+        self.set_fairlead_state(pos_next, vel_next);
+        health
+    }
+
+    /// The step of the free nodes (fairlead node as stored), see [`LumpedLine::step_within`].
+    #[inline]
+    fn step_free(&mut self, dt: f64, strain_limit: f64, speed2_limit: f64) -> Option<StepHealth> {
         let law = self.params.segment_law();
-        let node = NodeLaw::new(&self.params);
+        match self.sections.take() {
+            None => {
+                let laws = UniformLaws {
+                    seg: law,
+                    node: NodeLaw::new(&self.params),
+                };
+                self.step_with(&laws, dt, strain_limit, speed2_limit)
+            }
+            Some(s) => {
+                let h = self.step_with(&*s, dt, strain_limit, speed2_limit);
+                self.sections = Some(s);
+                h
+            }
+        }
+    }
+
+    #[inline(always)]
+    fn step_with<L: LineLaws>(
+        &mut self,
+        laws: &L,
+        dt: f64,
+        strain_limit: f64,
+        speed2_limit: f64,
+    ) -> Option<StepHealth> {
         let n = self.params.segments;
         let pos = &mut self.pos[..=n];
         let vel = &mut self.vel[..=n];
         let seg_d = &mut self.seg_d[..n];
         let acc = &mut self.acc[..=n];
         let mut healthy = accelerations(
-            &law,
-            &node,
+            laws,
             pos,
             vel,
             seg_d,
@@ -339,7 +459,8 @@ impl LumpedLine {
             // The exact values, as pass 1 and pass 3 computed them.
             let max_strain = seg_d
                 .iter()
-                .map(|d| law.strain(d.norm()))
+                .enumerate()
+                .map(|(j, d)| laws.seg(j).strain(d.norm()))
                 .fold(f64::NEG_INFINITY, nan_max);
             let max_v2 = vel[1..n].iter().map(|v| v.dot(v)).fold(0.0, nan_max);
             Some(StepHealth {
@@ -347,7 +468,6 @@ impl LumpedLine {
                 max_speed: max_v2.sqrt(),
             })
         };
-        self.set_fairlead(x_next, v_next);
         health
     }
 
@@ -356,6 +476,12 @@ impl LumpedLine {
     /// tension (elastic plus internal damping), see the module docs.
     pub fn fairlead_force_at(&self, x: f64, v: f64) -> Vec3 {
         self.last_segment_force(self.fairlead_at(x), Vec3::new(v, 0.0, 0.0))
+    }
+
+    /// Force of the line on the fairlead [N] (global frame) with the fairlead node at `fair`
+    /// [m] moving at `vf` [m/s] and the other nodes as in the state.
+    pub fn fairlead_force_with(&self, fair: Vec3, vf: Vec3) -> Vec3 {
+        self.last_segment_force(fair, vf)
     }
 
     /// Force of the line on the fairlead [N] in the current state (fairlead node as stored).
@@ -369,7 +495,9 @@ impl LumpedLine {
     fn last_segment_force(&self, fair: Vec3, vf: Vec3) -> Vec3 {
         let n = self.params.segments;
         let law = self.params.segment_law();
-        -law.force(fair - self.pos[n - 1], vf - self.vel[n - 1])
+        -self
+            .law_of(n - 1, &law)
+            .force(fair - self.pos[n - 1], vf - self.vel[n - 1])
     }
 
     /// The accelerations of all nodes [m/s2] (anchor and fairlead entries 0) and the segment
@@ -379,16 +507,29 @@ impl LumpedLine {
         let mut seg_d = vec![Vec3::zeros(); n];
         let mut seg_f = vec![Vec3::zeros(); n];
         let mut acc = vec![Vec3::zeros(); n + 1];
-        accelerations(
-            &self.params.segment_law(),
-            &NodeLaw::new(&self.params),
-            &self.pos,
-            &self.vel,
-            &mut seg_d,
-            &mut seg_f,
-            &mut acc,
-            f64::INFINITY,
-        );
+        match &self.sections {
+            None => accelerations(
+                &UniformLaws {
+                    seg: self.params.segment_law(),
+                    node: NodeLaw::new(&self.params),
+                },
+                &self.pos,
+                &self.vel,
+                &mut seg_d,
+                &mut seg_f,
+                &mut acc,
+                f64::INFINITY,
+            ),
+            Some(s) => accelerations(
+                &**s,
+                &self.pos,
+                &self.vel,
+                &mut seg_d,
+                &mut seg_f,
+                &mut acc,
+                f64::INFINITY,
+            ),
+        };
         (acc, seg_d)
     }
 
@@ -414,6 +555,7 @@ impl LumpedLine {
         let (acc, seg_d) = self.node_accelerations();
         let (mut kin, mut grav, mut ela, mut bed) = (0.0, 0.0, 0.0, 0.0);
         for i in 1..n {
+            let p = self.node_params(i);
             let v = self.vel[i];
             let w = v + acc[i] * dt;
             let q0 = seg_d[i] + seg_d[i - 1];
@@ -429,8 +571,8 @@ impl LumpedLine {
             grav += p.weight * self.pos[i].z;
             bed += p.seabed.energy(self.pos[i].z, p.contact_area);
         }
-        for d in &seg_d {
-            ela += law.elastic_energy(d.norm());
+        for (j, d) in seg_d.iter().enumerate() {
+            ela += self.law_of(j, &law).elastic_energy(d.norm());
         }
         (kin, grav, ela, bed)
     }

@@ -52,7 +52,9 @@
 use crate::io::config::SystemConfig;
 use crate::io::number::Num;
 use crate::model::{ForceModel, ModelError, Reaction, Surge};
+use crate::physics::kinematics::VesselMotion;
 use crate::physics::line::{LineParams, LumpedLine};
+use crate::physics::sections::SectionLaws;
 use crate::physics::vector::Vec3;
 
 /// Safety factor on the critical time step.
@@ -91,13 +93,15 @@ impl Energy {
 /// The lumped-mass model of all lines of a system.
 #[derive(Clone, Debug)]
 pub struct LumpedMass {
-    lines: Vec<LumpedLine>,
-    dt_max: f64,
-    t: f64,
-    diverged: Option<(f64, String)>,
+    pub(crate) lines: Vec<LumpedLine>,
+    pub(crate) dt_max: f64,
+    pub(crate) t: f64,
+    pub(crate) diverged: Option<(f64, String)>,
     /// The node positions and velocities at the start of the current
     /// [`LumpedMass::advance_with`] call, line after line (reused buffer).
-    checkpoint: Vec<Vec3>,
+    pub(crate) checkpoint: Vec<Vec3>,
+    /// Mean position of the vessel's reference point [m] (earth frame).
+    pub(crate) origin: Vec3,
 }
 
 impl LumpedMass {
@@ -117,6 +121,7 @@ impl LumpedMass {
             t: 0.0,
             diverged: None,
             checkpoint: Vec::new(),
+            origin: Vec3::from(cfg.reference_point()),
         };
         m.initialize(Surge::default())?;
         Ok(m)
@@ -126,7 +131,10 @@ impl LumpedMass {
     /// [`TIME_STEP_SAFETY`] (formula in the module docs); ignores `cfg.simulation.dt`.
     pub fn stable_time_step(cfg: &SystemConfig) -> f64 {
         (0..cfg.lines.len())
-            .map(|i| LineParams::new(cfg, i).critical_time_step())
+            .map(|i| match SectionLaws::new(cfg, i) {
+                None => LineParams::new(cfg, i).critical_time_step(),
+                Some(s) => s.critical_time_step(),
+            })
             .fold(f64::INFINITY, f64::min)
             * TIME_STEP_SAFETY
     }
@@ -203,24 +211,38 @@ impl LumpedMass {
 
     /// Each line at rest at `start`; refuses an offset the lines cannot reach.
     fn place_lines(&mut self, start: Surge) -> Result<(), ModelError> {
+        self.place_lines_at(&VesselMotion::surge(start.x, start.v, start.a))
+    }
+
+    /// Each line at rest with its fairlead at the vessel motion `start`; refuses a pose the
+    /// lines cannot reach.
+    pub(crate) fn place_lines_at(&mut self, start: &VesselMotion) -> Result<(), ModelError> {
+        let map = start.rigid_map(self.origin);
+        let q = start.pose;
         for l in &mut self.lines {
             // Quick refusal of an offset no stretch the model accepts can reach.
-            let d = (l.fairlead_at(start.x) - l.anchor).norm();
-            let reach = l.params.l0 * l.params.segments as f64 * (1.0 + MAX_STRAIN);
+            let (fair, vf) = l.fairlead_kinematics(&map);
+            let d = (fair - l.anchor).norm();
+            let length = match &l.sections {
+                None => l.params.l0 * l.params.segments as f64,
+                Some(_) => l.length,
+            };
+            let reach = length * (1.0 + MAX_STRAIN);
             if d.is_nan() || d > reach {
                 return Err(ModelError::OutOfRange(format!(
-                    "line `{}`: at offset {:.4e} m the fairlead is {d:.4e} m from the anchor, \
-                     beyond the {reach:.4e} m the line reaches at the strain limit {MAX_STRAIN}",
-                    l.name, start.x
+                    "line `{}`: at pose x = {:.4e} m, y = {:.4e} m, psi = {:.4e} rad the \
+                     fairlead is {d:.4e} m from the anchor, beyond the {reach:.4e} m the line \
+                     reaches at the strain limit {MAX_STRAIN}",
+                    l.name, q.x, q.y, q.psi
                 )));
             }
-            l.place_at_rest(start.x, start.v)?;
+            l.place_at_rest_at(fair, vf)?;
             let strain = l.max_strain();
             if strain.is_nan() || strain > MAX_STRAIN {
                 return Err(ModelError::OutOfRange(format!(
-                    "line `{}`: at offset {:.4e} m the static shape has a segment strain of \
-                     {strain:.4} (limit {MAX_STRAIN})",
-                    l.name, start.x
+                    "line `{}`: at pose x = {:.4e} m, y = {:.4e} m, psi = {:.4e} rad the static \
+                     shape has a segment strain of {strain:.4} (limit {MAX_STRAIN})",
+                    l.name, q.x, q.y, q.psi
                 )));
             }
         }
@@ -254,6 +276,19 @@ impl LumpedMass {
     /// so the state stays finite and can be saved; after a divergence the model still
     /// refuses to go on until it is initialised or restored.
     pub fn advance_with(&mut self, h: f64, path: &dyn Fn(f64) -> Surge) -> Result<(), ModelError> {
+        self.advance_motion(h, &|s| {
+            let q = path(s);
+            VesselMotion::surge(q.x, q.v, q.a)
+        })
+    }
+
+    /// [`LumpedMass::advance_with`] for a vessel in three degrees of freedom: each fairlead
+    /// follows `path(s)` by rigid-body kinematics ([`crate::physics::kinematics`]).
+    pub fn advance_motion(
+        &mut self,
+        h: f64,
+        path: &dyn Fn(f64) -> VesselMotion,
+    ) -> Result<(), ModelError> {
         self.check_usable()?;
         if !(h.is_finite() && h > 0.0) {
             return Err(ModelError::InvalidInput(format!(
@@ -279,8 +314,10 @@ impl LumpedMass {
             )));
         }
         self.save_checkpoint();
+        let map = start.rigid_map(self.origin);
         for l in &mut self.lines {
-            l.set_fairlead(start.x, start.v);
+            let (p, v) = l.fairlead_kinematics(&map);
+            l.set_fairlead_state(p, v);
         }
         for k in 0..n {
             let s = if k + 1 == n { h } else { (k + 1) as f64 * dt };
@@ -292,14 +329,12 @@ impl LumpedMass {
                     self.t + s
                 )));
             }
+            let map = next.rigid_map(self.origin);
             for l in &mut self.lines {
-                let Some(health) = l.step_within(
-                    dt,
-                    next.x,
-                    next.v,
-                    MAX_STRAIN,
-                    MAX_NODE_SPEED * MAX_NODE_SPEED,
-                ) else {
+                let (p, v) = l.fairlead_kinematics(&map);
+                let Some(health) =
+                    l.step_to(dt, p, v, MAX_STRAIN, MAX_NODE_SPEED * MAX_NODE_SPEED)
+                else {
                     continue;
                 };
                 let bad = if health.max_strain.is_nan() || health.max_strain > MAX_STRAIN {
@@ -308,7 +343,7 @@ impl LumpedMass {
                          time step {dt:.3e} s (derived stable step {:.3e} s)",
                         l.name,
                         health.max_strain,
-                        l.params.critical_time_step() * TIME_STEP_SAFETY
+                        l.critical_time_step() * TIME_STEP_SAFETY
                     ))
                 } else if health.max_speed.is_nan() || health.max_speed > MAX_NODE_SPEED {
                     Some(format!(
@@ -316,7 +351,7 @@ impl LumpedMass {
                          time step {dt:.3e} s (derived stable step {:.3e} s)",
                         l.name,
                         health.max_speed,
-                        l.params.critical_time_step() * TIME_STEP_SAFETY
+                        l.critical_time_step() * TIME_STEP_SAFETY
                     ))
                 } else {
                     None

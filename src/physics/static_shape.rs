@@ -24,6 +24,8 @@
 use crate::model::ModelError;
 use crate::physics::catenary::{Catenary, LineProps};
 use crate::physics::line::LumpedLine;
+use crate::physics::multisection::{SectionedCatenary, SectionedLine};
+use crate::physics::statics::LineShape;
 use crate::physics::tridiagonal::solve_block_tridiagonal;
 use crate::physics::vector::Vec3;
 use nalgebra::Matrix3;
@@ -34,8 +36,15 @@ impl LumpedLine {
     /// catenary's points, then Newton's method on the discrete equilibrium with the seabed
     /// contact (see [`crate::physics::static_shape`]).
     pub fn place_at_rest(&mut self, x: f64, v: f64) -> Result<(), ModelError> {
+        self.place_at_rest_at(self.fairlead_at(x), Vec3::new(v, 0.0, 0.0))
+    }
+
+    /// [`LumpedLine::place_at_rest`] with the fairlead at `fair` [m] moving at `vf` [m/s]
+    /// (any position: the vessel's rigid-body fairlead). A line of sections starts from its
+    /// multi-section catenary ([`crate::physics::multisection`]).
+    pub fn place_at_rest_at(&mut self, fair: Vec3, vf: Vec3) -> Result<(), ModelError> {
+        let x = fair - self.fairlead_mean;
         let n = self.params.segments;
-        let fair = self.fairlead_at(x);
         let a = self.anchor;
         let dx = fair.x - a.x;
         let dy = fair.y - a.y;
@@ -46,10 +55,29 @@ impl LumpedLine {
             weight: self.params.weight / self.params.l0,
             ea: self.params.ea,
         };
-        let cat = Catenary::solve(props, span, height).map_err(|e| {
+        let shape = match &self.sections {
+            None => Catenary::solve(props, span, height).map(LineShape::Uniform),
+            Some(s) => SectionedCatenary::solve(
+                SectionedLine {
+                    sections: s
+                        .sections
+                        .iter()
+                        .map(|p| LineProps {
+                            length: p.l0 * p.segments as f64,
+                            weight: p.weight / p.l0,
+                            ea: p.ea,
+                        })
+                        .collect(),
+                },
+                span,
+                height,
+            )
+            .map(LineShape::Sections),
+        };
+        let cat = shape.map_err(|e| {
             ModelError::OutOfRange(format!(
-                "line `{}`: no static shape at offset {x} m: {e}",
-                self.name
+                "line `{}`: no static shape with the fairlead moved by ({:.6e}, {:.6e}, {:.6e}) m: {e}",
+                self.name, x.x, x.y, x.z
             ))
         })?;
         let eh = if span > 0.0 {
@@ -58,14 +86,14 @@ impl LumpedLine {
             [1.0, 0.0]
         };
         for k in 0..=n {
-            let (xc, zc, _) = cat.point_at(k as f64 * self.params.l0);
+            let (xc, zc, _) = cat.point_at(self.arc_length(k));
             self.pos[k] = Vec3::new(a.x + xc * eh[0], a.y + xc * eh[1], a.z + zc);
             self.vel[k] = Vec3::zeros();
         }
         self.pos[0] = a;
         self.pos[n] = fair;
         self.relax()?;
-        self.vel[n] = Vec3::new(v, 0.0, 0.0);
+        self.vel[n] = vf;
         Ok(())
     }
 
@@ -76,12 +104,13 @@ impl LumpedLine {
         let n = p.segments;
         let law = p.segment_law();
         let seg: Vec<Vec3> = (0..n)
-            .map(|j| law.force(pos[j + 1] - pos[j], Vec3::zeros()))
+            .map(|j| self.law_of(j, &law).force(pos[j + 1] - pos[j], Vec3::zeros()))
             .collect();
         let mut worst: f64 = 0.0;
         for i in 1..n {
+            let q = self.node_params(i);
             let mut f = seg[i] - seg[i - 1];
-            f.z += -p.weight + p.seabed.force(pos[i].z, 0.0, p.contact_area);
+            f.z += -q.weight + q.seabed.force(pos[i].z, 0.0, q.contact_area);
             worst = worst.max(f.amax());
             out[i - 1] = f;
         }
@@ -96,10 +125,11 @@ impl LumpedLine {
         let law = p.segment_law();
         let mut e = 0.0;
         for j in 0..n {
-            e += law.elastic_energy((pos[j + 1] - pos[j]).norm());
+            e += self.law_of(j, &law).elastic_energy((pos[j + 1] - pos[j]).norm());
         }
-        for r in &pos[1..n] {
-            e += p.weight * r.z + p.seabed.energy(r.z, p.contact_area);
+        for (i, r) in pos.iter().enumerate().take(n).skip(1) {
+            let q = self.node_params(i);
+            e += q.weight * r.z + q.seabed.energy(r.z, q.contact_area);
         }
         e
     }
@@ -142,7 +172,9 @@ impl LumpedLine {
                 // (the residual, and so the solution, uses the true no-compression law).
                 let u = d / l;
                 let uu = u * u.transpose();
-                let kseg = uu * k_axial + (Matrix3::identity() - uu) * (law.tension(l, 0.0) / l);
+                let lj = self.law_of(j, &law);
+                let kseg = uu * lj.axial_stiffness()
+                    + (Matrix3::identity() - uu) * (lj.tension(l, 0.0) / l);
                 // Segment j joins nodes j and j+1, i.e. free nodes j-1 and j.
                 if j >= 1 {
                     diag[j - 1] += kseg;
@@ -154,9 +186,15 @@ impl LumpedLine {
                     off[j - 1] = -kseg;
                 }
             }
-            for (d, r) in diag.iter_mut().zip(&self.pos[1..n]) {
+            for (i, (d, r)) in diag.iter_mut().zip(&self.pos[1..n]).enumerate() {
                 if p.seabed.penetration(r.z) > 0.0 {
-                    d[(2, 2)] += bed_k;
+                    d[(2, 2)] += match &self.sections {
+                        None => bed_k,
+                        Some(_) => {
+                            let q = self.node_params(i + 1);
+                            q.seabed.node_coefficients(q.contact_area).0
+                        }
+                    };
                 }
             }
             // Levenberg-damped Newton step with backtracking on the damping.

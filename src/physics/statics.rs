@@ -1,56 +1,186 @@
-//! Quasi-static response of a whole mooring system to a fairlead surge offset.
+//! Quasi-static response of a whole mooring system to a vessel pose.
 //!
-//! Each line is an elastic catenary ([`crate::physics::catenary`]) in the vertical plane through its
-//! anchor and its (offset) fairlead. Forces are in the global frame of [`crate::io::config`].
+//! Each line is an elastic catenary in the vertical plane through its anchor and its fairlead
+//! at the pose: one uniform piece ([`crate::physics::catenary`]) or a line of sections
+//! ([`crate::physics::multisection`]). The fairleads follow the vessel rigidly
+//! ([`crate::physics::kinematics`]). Forces are in the earth frame of [`crate::io::config`].
+//!
+//! # Loads on the vessel
+//! Line `i` with horizontal anchor-to-fairlead vector `d_i` (length `X_i`, unit `u_i`), solved
+//! horizontal and vertical fairlead forces `H_i`, `V_i`, pulls the vessel with
+//! `f_i = (-H_i u_i, -V_i)`. With `rho_i = Rz(psi) p_b,i` the fairlead's offset from the
+//! reference point (earth axes): `Fx, Fy, Fz = sum f_i` [N], `Mz = sum (rho_x f_y - rho_y f_x)`
+//! [N m] about the reference point's vertical, positive counter-clockwise. The fairlead tension
+//! is `|(H_i, V_i)|` [N].
+//!
+//! # Stiffness matrix
+//! `K = -d(Fx, Fy, Mz)/d(x, y, psi)` (positive restoring), analytic: with
+//! `K_i = k_i u u^T + H_i / X_i (I - u u^T)` (`k_i = dH/dX` of the catenary at fixed height,
+//! 2x2) and `J_i = [[1, 0, -rho_y], [0, 1, rho_x]]` (the fairlead's horizontal displacement per
+//! unit `x`, `y`, `psi`), `K = sum_i J_i^T K_i J_i + diag(0, 0, rho_i . f_i)` (the last term:
+//! the rotation of the lever arm). It is symmetric by construction. Units: `K_xx`, `K_xy`,
+//! `K_yy` N/m; `K_x psi`, `K_y psi` N/rad; `K_psi x`, `K_psi y` N m/m; `K_psi psi` N m/rad.
 
 use crate::io::config::SystemConfig;
 use crate::physics::catenary::{Catenary, CatenaryError, LineProps};
+use crate::physics::kinematics::{BodyPoint, Pose, RigidMap, VesselMotion};
+use crate::physics::multisection::{SectionedCatenary, SectionedLine};
+use crate::physics::vector::Vec3;
 
 /// The static model of a mooring system.
 #[derive(Clone, Debug)]
 pub struct StaticSystem {
     lines: Vec<StaticLine>,
+    origin: Vec3,
+}
+
+#[derive(Clone, Debug)]
+enum Shape {
+    Uniform(LineProps),
+    Sections(SectionedLine),
 }
 
 #[derive(Clone, Debug)]
 struct StaticLine {
-    props: LineProps,
+    name: String,
+    shape: Shape,
     anchor: [f64; 3],
+    /// Earth position at the mean pose.
     fairlead: [f64; 3],
+    /// Body-frame position relative to the reference point.
+    body: BodyPoint,
 }
 
-/// The static state of one line for a given offset.
-#[derive(Clone, Copy, Debug)]
+/// The solved catenary of one line: uniform or of sections.
+#[derive(Clone, Debug)]
+pub enum LineShape {
+    /// A uniform line.
+    Uniform(Catenary),
+    /// A line of sections.
+    Sections(SectionedCatenary),
+}
+
+impl LineShape {
+    /// Horizontal fairlead force `H` [N].
+    pub fn h(&self) -> f64 {
+        match self {
+            LineShape::Uniform(c) => c.h,
+            LineShape::Sections(c) => c.h,
+        }
+    }
+    /// Vertical fairlead force `V` [N].
+    pub fn v(&self) -> f64 {
+        match self {
+            LineShape::Uniform(c) => c.v,
+            LineShape::Sections(c) => c.v,
+        }
+    }
+    /// Horizontal anchor-fairlead span [m].
+    pub fn span(&self) -> f64 {
+        match self {
+            LineShape::Uniform(c) => c.span,
+            LineShape::Sections(c) => c.span,
+        }
+    }
+    /// Fairlead tension `|(H, V)|` [N].
+    pub fn fairlead_tension(&self) -> f64 {
+        match self {
+            LineShape::Uniform(c) => c.fairlead_tension(),
+            LineShape::Sections(c) => c.fairlead_tension(),
+        }
+    }
+    /// `dH/dX` at fixed height [N/m].
+    pub fn horizontal_stiffness(&self) -> f64 {
+        match self {
+            LineShape::Uniform(c) => c.horizontal_stiffness(),
+            LineShape::Sections(c) => c.horizontal_stiffness(),
+        }
+    }
+    /// Position `(x, z)` [m] along the span and above the anchor of the point at unstretched
+    /// arc length `s` [m] from the anchor, and the tension [N] there.
+    pub fn point_at(&self, s: f64) -> (f64, f64, f64) {
+        match self {
+            LineShape::Uniform(c) => c.point_at(s),
+            LineShape::Sections(c) => c.point_at(s),
+        }
+    }
+}
+
+/// The static state of one line for a given offset or pose.
+#[derive(Clone, Debug)]
 pub struct LineState {
     /// The solved catenary.
-    pub catenary: Catenary,
+    pub catenary: LineShape,
     /// Force of the line on the fairlead, global frame [N].
     pub force: [f64; 3],
     /// Horizontal unit vector from the anchor towards the fairlead.
     pub direction: [f64; 2],
 }
 
+/// The quasi-static loads of all lines on the vessel at a pose.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Loads {
+    /// Force along earth x [N].
+    pub fx: f64,
+    /// Force along earth y [N].
+    pub fy: f64,
+    /// Vertical force [N] (negative: the lines pull down).
+    pub fz: f64,
+    /// Moment about the reference point's vertical [N m], counter-clockwise positive.
+    pub mz: f64,
+    /// Fairlead tension of each line [N].
+    pub tensions: Vec<f64>,
+}
+
+/// The catenary of a line of properties `shape` at `span`, `height`.
+fn solve_shape(shape: &Shape, span: f64, height: f64) -> Result<LineShape, CatenaryError> {
+    Ok(match shape {
+        Shape::Uniform(p) => LineShape::Uniform(Catenary::solve(*p, span, height)?),
+        Shape::Sections(s) => {
+            LineShape::Sections(SectionedCatenary::solve(s.clone(), span, height)?)
+        }
+    })
+}
+
 impl StaticSystem {
     /// Build from a validated configuration.
     pub fn new(cfg: &SystemConfig) -> StaticSystem {
+        let env = &cfg.environment;
         let lines = cfg
             .lines
             .iter()
             .enumerate()
             .map(|(i, l)| {
-                let lt = cfg.line_type(i);
+                let props: Vec<LineProps> = l
+                    .sections()
+                    .iter()
+                    .map(|s| {
+                        let lt = &cfg.line_types[&s.line_type];
+                        LineProps {
+                            length: s.length,
+                            weight: lt.weight_in_water(env),
+                            ea: lt.ea(),
+                        }
+                    })
+                    .collect();
+                let shape = if props.len() == 1 {
+                    Shape::Uniform(props[0])
+                } else {
+                    Shape::Sections(SectionedLine { sections: props })
+                };
                 StaticLine {
-                    props: LineProps {
-                        length: l.length,
-                        weight: lt.weight_in_water(&cfg.environment),
-                        ea: lt.ea(),
-                    },
+                    name: l.name.clone(),
+                    shape,
                     anchor: l.anchor,
-                    fairlead: l.fairlead,
+                    fairlead: cfg.fairlead_earth(i),
+                    body: BodyPoint(Vec3::from(l.fairlead)),
                 }
             })
             .collect();
-        StaticSystem { lines }
+        StaticSystem {
+            lines,
+            origin: Vec3::from(cfg.reference_point()),
+        }
     }
 
     /// Number of lines.
@@ -58,29 +188,108 @@ impl StaticSystem {
         self.lines.len()
     }
 
-    /// Static state of line `i` with the fairlead moved by `offset` [m] along global x.
-    pub fn line_state(&self, i: usize, offset: f64) -> Result<LineState, CatenaryError> {
+    /// The lines' names, in configuration order.
+    pub fn line_names(&self) -> Vec<String> {
+        self.lines.iter().map(|l| l.name.clone()).collect()
+    }
+
+    /// Static state of line `i` with its fairlead at earth position `fair` [m].
+    fn state_at(&self, i: usize, dx: f64, dy: f64, height: f64) -> Result<LineState, CatenaryError> {
         let l = &self.lines[i];
-        let dx = l.fairlead[0] + offset - l.anchor[0];
-        let dy = l.fairlead[1] - l.anchor[1];
         let span = dx.hypot(dy);
-        let height = l.fairlead[2] - l.anchor[2];
-        let catenary = Catenary::solve(l.props, span, height)?;
+        let catenary = solve_shape(&l.shape, span, height)?;
         let direction = if span > 0.0 {
             [dx / span, dy / span]
         } else {
             [0.0, 0.0]
         };
         let force = [
-            -catenary.h * direction[0],
-            -catenary.h * direction[1],
-            -catenary.v,
+            -catenary.h() * direction[0],
+            -catenary.h() * direction[1],
+            -catenary.v(),
         ];
         Ok(LineState {
             catenary,
             force,
             direction,
         })
+    }
+
+    /// Static state of line `i` with the fairlead moved by `offset` [m] along global x.
+    pub fn line_state(&self, i: usize, offset: f64) -> Result<LineState, CatenaryError> {
+        let l = &self.lines[i];
+        let dx = l.fairlead[0] + offset - l.anchor[0];
+        let dy = l.fairlead[1] - l.anchor[1];
+        let height = l.fairlead[2] - l.anchor[2];
+        self.state_at(i, dx, dy, height)
+    }
+
+    /// Static state of line `i` at the pose of `map`, and the fairlead's offset `rho` [m]
+    /// from the reference point (earth axes).
+    pub fn line_state_at(
+        &self,
+        i: usize,
+        map: &RigidMap,
+    ) -> Result<(LineState, Vec3), CatenaryError> {
+        let l = &self.lines[i];
+        let p = map.position(l.body);
+        let s = self.state_at(i, p.x - l.anchor[0], p.y - l.anchor[1], p.z - l.anchor[2])?;
+        Ok((s, map.rotate(l.body)))
+    }
+
+    /// The loads of all lines on the vessel at `pose` (module docs).
+    pub fn loads(&self, pose: Pose) -> Result<Loads, CatenaryError> {
+        let map = VesselMotion::at_rest(pose).rigid_map(self.origin);
+        let mut out = Loads {
+            fx: 0.0,
+            fy: 0.0,
+            fz: 0.0,
+            mz: 0.0,
+            tensions: Vec::with_capacity(self.lines.len()),
+        };
+        for i in 0..self.lines.len() {
+            let (s, rho) = self.line_state_at(i, &map)?;
+            let f = s.force;
+            out.fx += f[0];
+            out.fy += f[1];
+            out.fz += f[2];
+            out.mz += rho.x * f[1] - rho.y * f[0];
+            out.tensions.push(s.catenary.fairlead_tension());
+        }
+        Ok(out)
+    }
+
+    /// The 3x3 horizontal stiffness matrix `K = -d(Fx, Fy, Mz)/d(x, y, psi)` at `pose`
+    /// (module docs; row/column order x, y, psi).
+    pub fn stiffness_matrix(&self, pose: Pose) -> Result<[[f64; 3]; 3], CatenaryError> {
+        let map = VesselMotion::at_rest(pose).rigid_map(self.origin);
+        let mut k = [[0.0; 3]; 3];
+        for i in 0..self.lines.len() {
+            let (s, rho) = self.line_state_at(i, &map)?;
+            let (h, span) = (s.catenary.h(), s.catenary.span());
+            let [ux, uy] = s.direction;
+            let kh = s.catenary.horizontal_stiffness();
+            let g = if span > 0.0 { h / span } else { 0.0 };
+            // K_i = kh u u^T + g (I - u u^T).
+            let ki = [
+                [kh * ux * ux + g * (1.0 - ux * ux), (kh - g) * ux * uy],
+                [(kh - g) * ux * uy, kh * uy * uy + g * (1.0 - uy * uy)],
+            ];
+            let j = [[1.0, 0.0, -rho.y], [0.0, 1.0, rho.x]];
+            for a in 0..3 {
+                for b in 0..3 {
+                    let mut sum = 0.0;
+                    for (m, jm) in j.iter().enumerate() {
+                        for (n, jn) in j.iter().enumerate() {
+                            sum += jm[a] * ki[m][n] * jn[b];
+                        }
+                    }
+                    k[a][b] += sum;
+                }
+            }
+            k[2][2] += rho.x * s.force[0] + rho.y * s.force[1];
+        }
+        Ok(k)
     }
 
     /// Static horizontal reaction `R(x)` [N] at surge offset `x` [m] (positive restoring):
@@ -94,18 +303,17 @@ impl StaticSystem {
     pub fn stiffness(&self, offset: f64) -> Result<f64, CatenaryError> {
         (0..self.lines.len()).try_fold(0.0, |k, i| {
             let s = self.line_state(i, offset)?;
-            let span = s.catenary.span;
+            let span = s.catenary.span();
             let ux = s.direction[0];
             // R_i = H(X) ux with X = |d|, dX/dx = ux, d(ux)/dx = (1 - ux^2)/X.
             let geometric = if span > 0.0 {
-                s.catenary.h * (1.0 - ux * ux) / span
+                s.catenary.h() * (1.0 - ux * ux) / span
             } else {
                 0.0
             };
             Ok(k + s.catenary.horizontal_stiffness() * ux * ux + geometric)
         })
     }
-
     /// Pretension (fairlead tension magnitude) of each line at zero offset [N].
     pub fn pretensions(&self) -> Result<Vec<f64>, CatenaryError> {
         (0..self.lines.len())

@@ -1,6 +1,16 @@
 //! `mooring simulate`: the lumped-mass model driven by a motion file, exactly as an FMU host
 //! drives it.
 //!
+//! A surge-only motion file (`t,x,v[,a]`) gives the columns it always gave (below). A
+//! three-degree-of-freedom file (`t,x,y,psi,...`, [`MotionSeries`]), or any file with
+//! `--spread`, drives every fairlead by rigid-body kinematics and writes
+//! `t,x,y,psi,Fx,Fy,Fz,Mz,T_<line>...` (loads on the vessel, earth frame,
+//! [`mooring_fmu::physics::spread`]), by the same calling pattern with
+//! `initialize_motion(sample 0)`, `loads_at(sample_i)` and `advance_from(sample_i, h)`
+//! (constant-acceleration extrapolation of all three degrees of freedom). For a surge file the
+//! two forms agree to the last bit: `Fx = -R`, same tensions.
+//!
+//! Surge form:
 //! The model starts with `initialize(sample 0)`; then for each sample `i` the row
 //! `t_i, x_i, v_i, a_i, R_i, T_line...` is written, with `R_i = reaction(sample_i)` and the
 //! tensions for the fairlead at sample `i`, and the model is advanced with
@@ -22,9 +32,14 @@ pub struct Args {
     /// System configuration (JSON).
     #[arg(long)]
     system: PathBuf,
-    /// Fairlead motion (CSV with header `t,x,v` and optionally `a`; s, m, m/s, m/s2).
+    /// Vessel motion: CSV `t,x,v[,a]` (surge only; s, m, m/s, m/s2) or `t,x,y,psi` with
+    /// optional `vx,vy,r` and `ax,ay,r_dot` (s, m, m, rad and their rates).
     #[arg(long)]
     motion: PathBuf,
+    /// Write the three-degree-of-freedom columns `t,x,y,psi,Fx,Fy,Fz,Mz,T_<line>...` for a
+    /// surge-only file too (always for a 3-DOF file).
+    #[arg(long)]
+    spread: bool,
     /// Output CSV (`t,x,v,a,R,T_<line>...`; s, m, m/s, m/s2, N); standard output when absent.
     #[arg(short, long)]
     output: Option<PathBuf>,
@@ -109,6 +124,9 @@ pub fn run(a: Args) -> Result<()> {
     // The host loop records; the CSV is formatted afterwards (so that `--timing` can tell the
     // model's cost from the formatting's). The stepping is timed from the first sample on
     // (the initialisation, the static solve, counts as set-up).
+    if a.spread || !motion.is_surge_only() {
+        return run_spread(&a, &cfg, model, &motion, &names, &bar, &t_start);
+    }
     let mut t_loop = None;
     let mut rows: Vec<(f64, Surge, f64, Vec<f64>)> = Vec::with_capacity(n);
     let driven = drive(
@@ -177,7 +195,91 @@ pub fn run(a: Args) -> Result<()> {
             "timing: dt = {dt:.6e} s, {} segments/line, {simulated} s simulated; \
              cpu [s]: setup {:.4}, stepping {:.4}, output {:.4}; \
              wall [s]: setup {:.4}, stepping {:.4}, output {:.4}",
-            cfg.lines.first().map_or(0, |l| l.segments),
+            cfg.lines.first().map_or(0, |l| l.total_segments()),
+            setup.0,
+            stepping.0,
+            output.0,
+            setup.1,
+            stepping.1,
+            output.1
+        );
+    }
+    Ok(())
+}
+
+/// The three-degree-of-freedom run (module docs), same calling pattern and timing report.
+fn run_spread(
+    a: &Args,
+    cfg: &SystemConfig,
+    mut model: LumpedMass,
+    motion: &MotionSeries,
+    names: &[String],
+    bar: &ProgressBar,
+    t_start: &Stamp,
+) -> Result<()> {
+    let file = a.motion.display();
+    let n = motion.len();
+    model
+        .initialize_motion(&motion.motion(0))
+        .with_context(|| format!("cannot initialise at the first sample of {file}"))?;
+    let t_loop = Stamp::now();
+    let mut rows = Vec::with_capacity(n);
+    let every = (n / 200).max(1);
+    for i in 0..n {
+        let now = motion.motion(i);
+        let loads = model.loads_at(&now).with_context(|| {
+            format!("{file}: at sample {} (t = {} s)", i + 1, motion.t[i])
+        })?;
+        rows.push((motion.t[i], now.pose, loads));
+        if i + 1 < n {
+            model
+                .advance_from(&now, motion.t[i + 1] - motion.t[i])
+                .with_context(|| {
+                    format!(
+                        "{file}: advancing from sample {} (t = {} s) to t = {} s",
+                        i + 1,
+                        motion.t[i],
+                        motion.t[i + 1]
+                    )
+                })?;
+        }
+        if i % every == 0 {
+            bar.set_position(i as u64 + 1);
+        }
+    }
+    bar.finish_and_clear();
+    let t_out = Stamp::now();
+    let mut out = String::from("t,x,y,psi,Fx,Fy,Fz,Mz");
+    for name in names {
+        write!(out, ",T_{name}")?;
+    }
+    out.push('\n');
+    for (t, p, l) in &rows {
+        write!(
+            out,
+            "{t},{},{},{},{},{},{},{}",
+            p.x, p.y, p.psi, l.fx, l.fy, l.fz, l.mz
+        )?;
+        for tension in &l.tensions {
+            write!(out, ",{tension}")?;
+        }
+        out.push('\n');
+    }
+    super::output::write_text(a.output.as_deref(), &out)?;
+    if a.timing {
+        let t_end = Stamp::now();
+        let (setup, stepping, output) = (
+            t_loop.since(t_start),
+            t_out.since(&t_loop),
+            t_end.since(&t_out),
+        );
+        eprintln!(
+            "timing: dt <= {:.6e} s, {} segments (first line), {} s simulated; \
+             cpu [s]: setup {:.4}, stepping {:.4}, output {:.4}; \
+             wall [s]: setup {:.4}, stepping {:.4}, output {:.4}",
+            model.time_step(),
+            cfg.lines.first().map_or(0, |l| l.total_segments()),
+            motion.t[n - 1] - motion.t[0],
             setup.0,
             stepping.0,
             output.0,

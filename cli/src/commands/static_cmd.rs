@@ -1,45 +1,135 @@
-//! `mooring static`: the quasi-static force-offset curve of a system.
+//! `mooring static`: the quasi-static loads of a system, versus surge offset (`x,R`, as it
+//! always was) or, with `--sweep` or `--pose`, in three degrees of freedom
+//! (`x,y,psi,Fx,Fy,Fz,Mz,T_<line>...`); and `mooring stiffness`: the 3x3 horizontal stiffness
+//! matrix at a pose.
 use anyhow::{bail, Result};
 use mooring_cli::plot;
 use mooring_fmu::io::config::SystemConfig;
+use mooring_fmu::physics::kinematics::Pose;
 use mooring_fmu::physics::statics::StaticSystem;
 use std::fmt::Write;
 use std::path::PathBuf;
+
+/// The degree of freedom a sweep moves.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum Sweep {
+    /// `x` over `[-range, range]` m.
+    Surge,
+    /// `y` over `[-range, range]` m.
+    Sway,
+    /// `psi` over `[-range, range]` rad.
+    Yaw,
+}
 
 #[derive(clap::Args)]
 pub struct Args {
     /// System configuration (JSON).
     #[arg(long)]
     system: PathBuf,
-    /// Largest surge offset [m]; the curve spans [-range, range].
-    #[arg(long, default_value_t = 40.0)]
-    range: f64,
+    /// Largest offset of the sweep: m for surge and sway, rad for yaw; the sweep spans
+    /// [-range, range] around the pose (default 40 m; 0.1 rad for yaw).
+    #[arg(long)]
+    range: Option<f64>,
     /// Number of offsets.
     #[arg(long, default_value_t = 81)]
     points: usize,
-    /// Output CSV (`x,R`, m and N); standard output when absent.
+    /// Sweep one degree of freedom and write `x,y,psi,Fx,Fy,Fz,Mz,T_<line>...` (m, m, rad,
+    /// N, N, N, N m, N). Without `--sweep` and `--pose`: the surge curve `x,R` (R = -Fx).
+    #[arg(long, value_enum)]
+    sweep: Option<Sweep>,
+    /// The pose `x,y,psi` (m, m, rad): alone, one row of `x,y,psi,Fx,...`; with `--sweep`,
+    /// the centre of the sweep.
+    #[arg(long, value_parser = parse_pose, allow_hyphen_values = true)]
+    pose: Option<Pose>,
+    /// Output CSV; standard output when absent.
     #[arg(short, long)]
     output: Option<PathBuf>,
-    /// Also draw the curve (R in kN) to this PNG.
+    /// Also draw the surge curve (R in kN) to this PNG (the `x,R` form only).
     #[arg(long)]
     plot: Option<PathBuf>,
 }
 
+/// `x,y,psi` (m, m, rad) as a [`Pose`].
+pub fn parse_pose(s: &str) -> Result<Pose, String> {
+    let v: Vec<f64> = s
+        .split(',')
+        .map(|f| f.trim().parse::<f64>())
+        .collect::<Result<_, _>>()
+        .map_err(|e| format!("`{s}`: {e} (expected x,y,psi in m, m, rad)"))?;
+    match v[..] {
+        [x, y, psi] if v.iter().all(|q| q.is_finite()) => Ok(Pose { x, y, psi }),
+        _ => Err(format!(
+            "`{s}`: expected three finite numbers x,y,psi (m, m, rad)"
+        )),
+    }
+}
+
+fn check_points(points: usize) -> Result<()> {
+    if points == 0 || points > 1_000_000 {
+        bail!("--points must be between 1 and 1000000, got {points}");
+    }
+    Ok(())
+}
+
 pub fn run(a: Args) -> Result<()> {
-    if !(a.range.is_finite() && a.range >= 0.0) {
-        bail!(
-            "--range must be a non-negative number of metres, got {}",
-            a.range
-        );
+    let range = a.range.unwrap_or(if a.sweep == Some(Sweep::Yaw) {
+        0.1
+    } else {
+        40.0
+    });
+    if !(range.is_finite() && range >= 0.0) {
+        bail!("--range must be a non-negative number (m, or rad for yaw), got {range}");
     }
-    if a.points == 0 || a.points > 1_000_000 {
-        bail!("--points must be between 1 and 1000000, got {}", a.points);
-    }
+    check_points(a.points)?;
     let cfg = SystemConfig::from_file(&a.system)?;
     let sys = StaticSystem::new(&cfg);
-    let curve = sys
-        .curve(a.range, a.points)
-        .map_err(|e| anyhow::anyhow!("{}: {e}", a.system.display()))?;
+    let at = |e: mooring_fmu::physics::catenary::CatenaryError| {
+        anyhow::anyhow!("{}: {e}", a.system.display())
+    };
+    if a.sweep.is_some() || a.pose.is_some() {
+        if a.plot.is_some() {
+            bail!("--plot draws the surge curve `x,R` only (without --sweep and --pose)");
+        }
+        let centre = a.pose.unwrap_or_default();
+        let poses: Vec<Pose> = match a.sweep {
+            None => vec![centre],
+            Some(dof) => (0..a.points)
+                .map(|k| {
+                    let d = if a.points > 1 {
+                        -range + 2.0 * range * k as f64 / (a.points - 1) as f64
+                    } else {
+                        0.0
+                    };
+                    let mut p = centre;
+                    match dof {
+                        Sweep::Surge => p.x += d,
+                        Sweep::Sway => p.y += d,
+                        Sweep::Yaw => p.psi += d,
+                    }
+                    p
+                })
+                .collect(),
+        };
+        let mut out = String::from("x,y,psi,Fx,Fy,Fz,Mz");
+        for name in sys.line_names() {
+            write!(out, ",T_{name}")?;
+        }
+        out.push('\n');
+        for p in poses {
+            let l = sys.loads(p).map_err(at)?;
+            write!(
+                out,
+                "{},{},{},{},{},{},{}",
+                p.x, p.y, p.psi, l.fx, l.fy, l.fz, l.mz
+            )?;
+            for t in &l.tensions {
+                write!(out, ",{t}")?;
+            }
+            out.push('\n');
+        }
+        return super::output::write_text(a.output.as_deref(), &out);
+    }
+    let curve = sys.curve(range, a.points).map_err(at)?;
     let mut out = String::from("x,R\n");
     for &(x, r) in &curve {
         writeln!(out, "{x},{r}")?;
@@ -63,6 +153,45 @@ pub fn run(a: Args) -> Result<()> {
             }],
         )
         .map_err(anyhow::Error::msg)?;
+    }
+    super::output::write_text(a.output.as_deref(), &out)
+}
+
+#[derive(clap::Args)]
+pub struct StiffnessArgs {
+    /// System configuration (JSON).
+    #[arg(long)]
+    system: PathBuf,
+    /// The pose `x,y,psi` (m, m, rad); the mean pose when absent.
+    #[arg(long, value_parser = parse_pose, allow_hyphen_values = true)]
+    pose: Option<Pose>,
+    /// Output file; standard output when absent.
+    #[arg(short, long)]
+    output: Option<PathBuf>,
+}
+
+/// `mooring stiffness`: `K = -d(Fx, Fy, Mz)/d(x, y, psi)` at the pose, with units.
+pub fn run_stiffness(a: StiffnessArgs) -> Result<()> {
+    let cfg = SystemConfig::from_file(&a.system)?;
+    let sys = StaticSystem::new(&cfg);
+    let p = a.pose.unwrap_or_default();
+    let k = sys
+        .stiffness_matrix(p)
+        .map_err(|e| anyhow::anyhow!("{}: {e}", a.system.display()))?;
+    let mut out = format!(
+        "# horizontal stiffness K = -d(Fx, Fy, Mz)/d(x, y, psi) of `{}` at x = {} m, y = {} m, \
+         psi = {} rad\n# rows: Fx [N], Fy [N], Mz [N m]; columns: x [m], y [m], psi [rad]\n\
+         # units: N/m N/m N/rad | N/m N/m N/rad | N m/m N m/m N m/rad\n",
+        cfg.name, p.x, p.y, p.psi
+    );
+    let names = ["Fx", "Fy", "Mz"];
+    writeln!(out, "{:>4} {:>16} {:>16} {:>16}", "", "x", "y", "psi")?;
+    for (name, row) in names.iter().zip(&k) {
+        writeln!(
+            out,
+            "{name:>4} {:>16.6e} {:>16.6e} {:>16.6e}",
+            row[0], row[1], row[2]
+        )?;
     }
     super::output::write_text(a.output.as_deref(), &out)
 }

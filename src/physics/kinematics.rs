@@ -1,0 +1,312 @@
+//! Vessel kinematics in the horizontal plane and the rigid-body map of a fairlead.
+//!
+//! Frames (docs/method.md, "Spread moorings in three degrees of freedom"):
+//! * the earth frame of [`crate::io::config`] (`z` up, `z = 0` at the still-water surface);
+//! * the vessel's body frame: origin at the vessel's reference point, axes rotated by the yaw
+//!   `psi` about `+z`; at the mean pose (`x = y = psi = 0`) its axes are the earth axes.
+//!
+//! The pose [`Pose`] is the reference point's horizontal offset `x`, `y` [m] from its mean
+//! position and the yaw `psi` [rad], positive counter-clockwise seen from above. Its rates
+//! ([`PoseRate`]: `vx`, `vy` [m/s], `r` [rad/s]) and accelerations ([`PoseAccel`]: `ax`,
+//! `ay` [m/s2], `r_dot` [rad/s2]) are earth-frame time derivatives of `x`, `y`, `psi`.
+//!
+//! A point fixed to the vessel at body-frame position `p_b` ([`BodyPoint`], relative to the
+//! reference point) with `rho = Rz(psi) p_b` (its offset from the reference point, in earth
+//! axes) is at, moves with and accelerates with ([`RigidMap`])
+//! * `p = o + (x, y, 0) + rho` (`o` the reference point's mean position, earth frame);
+//! * `v_p = (vx, vy, 0) + r e_z x rho = (vx - r rho_y, vy + r rho_x, 0)`;
+//! * `a_p = (ax, ay, 0) + r_dot e_z x rho - r^2 (rho_x, rho_y, 0)` (tangential and centripetal).
+//!
+//! With `Rz(psi) = [[c, -s, 0], [s, c, 0], [0, 0, 1]]`, `c = cos psi`, `s = sin psi`. At
+//! `y = psi = 0` (`c = 1`, `s = 0` exactly) and `o = 0` the position is `p_b + (x, 0, 0)` to
+//! the last bit (`1 p = p`, `0 q = 0`, `p - 0 = p`, `0 + p = p`), so a surge-only motion
+//! reproduces the surge model's fairlead `fairlead + x` exactly.
+
+use crate::physics::vector::Vec3;
+
+/// The vessel pose: reference-point offset `x`, `y` [m] and yaw `psi` [rad] (about `+z`).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Pose {
+    /// Offset along earth x [m].
+    pub x: f64,
+    /// Offset along earth y [m].
+    pub y: f64,
+    /// Yaw [rad], counter-clockwise seen from above.
+    pub psi: f64,
+}
+
+/// Earth-frame time derivatives of a [`Pose`]: `vx`, `vy` [m/s] and `r` [rad/s].
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct PoseRate {
+    /// `dx/dt` [m/s].
+    pub vx: f64,
+    /// `dy/dt` [m/s].
+    pub vy: f64,
+    /// `dpsi/dt` [rad/s].
+    pub r: f64,
+}
+
+/// Second time derivatives of a [`Pose`]: `ax`, `ay` [m/s2] and `r_dot` [rad/s2].
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct PoseAccel {
+    /// `d2x/dt2` [m/s2].
+    pub ax: f64,
+    /// `d2y/dt2` [m/s2].
+    pub ay: f64,
+    /// `d2psi/dt2` [rad/s2].
+    pub r_dot: f64,
+}
+
+/// The vessel's horizontal motion at one instant: pose, rates and accelerations.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct VesselMotion {
+    /// Pose.
+    pub pose: Pose,
+    /// Earth-frame rates.
+    pub rate: PoseRate,
+    /// Earth-frame accelerations.
+    pub accel: PoseAccel,
+}
+
+/// A point fixed to the vessel, in the body frame relative to the reference point [m].
+/// (A distinct type from earth-frame [`Vec3`]s: it becomes one only through [`RigidMap`].)
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct BodyPoint(pub Vec3);
+
+impl Pose {
+    /// True when all three components are finite.
+    pub fn is_finite(&self) -> bool {
+        self.x.is_finite() && self.y.is_finite() && self.psi.is_finite()
+    }
+}
+
+impl VesselMotion {
+    /// A surge-only motion: offset `x` [m], velocity `v` [m/s], acceleration `a` [m/s2].
+    #[inline]
+    pub fn surge(x: f64, v: f64, a: f64) -> VesselMotion {
+        VesselMotion {
+            pose: Pose { x, ..Pose::default() },
+            rate: PoseRate {
+                vx: v,
+                ..PoseRate::default()
+            },
+            accel: PoseAccel {
+                ax: a,
+                ..PoseAccel::default()
+            },
+        }
+    }
+
+    /// At rest at `pose`.
+    pub fn at_rest(pose: Pose) -> VesselMotion {
+        VesselMotion {
+            pose,
+            ..VesselMotion::default()
+        }
+    }
+
+    /// Motion `s` seconds later, extrapolated at constant acceleration, each degree of
+    /// freedom as [`crate::model::Surge::extrapolate`]: `q + s (q' + s q''/2)`, `q' + s q''`.
+    #[inline]
+    pub fn extrapolate(&self, s: f64) -> VesselMotion {
+        let (p, r, a) = (&self.pose, &self.rate, &self.accel);
+        VesselMotion {
+            pose: Pose {
+                x: p.x + s * (r.vx + 0.5 * s * a.ax),
+                y: p.y + s * (r.vy + 0.5 * s * a.ay),
+                psi: p.psi + s * (r.r + 0.5 * s * a.r_dot),
+            },
+            rate: PoseRate {
+                vx: r.vx + s * a.ax,
+                vy: r.vy + s * a.ay,
+                r: r.r + s * a.r_dot,
+            },
+            accel: *a,
+        }
+    }
+
+    /// True when all nine components are finite.
+    pub fn is_finite(&self) -> bool {
+        let (r, a) = (&self.rate, &self.accel);
+        self.pose.is_finite()
+            && [r.vx, r.vy, r.r, a.ax, a.ay, a.r_dot]
+                .iter()
+                .all(|q| q.is_finite())
+    }
+
+    /// The rigid-body map of this motion for a vessel whose reference point's mean position
+    /// is `origin` [m] (earth frame).
+    #[inline]
+    pub fn rigid_map(&self, origin: Vec3) -> RigidMap {
+        // sin_cos(0) is (0, 1) exactly; skipping it keeps a surge-only step free of trig.
+        let (s, c) = if self.pose.psi == 0.0 {
+            (0.0, 1.0)
+        } else {
+            self.pose.psi.sin_cos()
+        };
+        RigidMap {
+            motion: *self,
+            origin,
+            c,
+            s,
+        }
+    }
+}
+
+/// Kinematics of one vessel-fixed point in the earth frame.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PointKinematics {
+    /// Position [m].
+    pub position: Vec3,
+    /// Velocity [m/s].
+    pub velocity: Vec3,
+    /// Acceleration [m/s2].
+    pub acceleration: Vec3,
+}
+
+/// A [`VesselMotion`] with its rotation evaluated once (`cos psi`, `sin psi`), mapping
+/// body-frame points to earth-frame kinematics (formulas in the module docs).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RigidMap {
+    motion: VesselMotion,
+    origin: Vec3,
+    c: f64,
+    s: f64,
+}
+
+impl RigidMap {
+    /// `rho = Rz(psi) p_b` [m]: the point's offset from the reference point, earth axes.
+    #[inline(always)]
+    pub fn rotate(&self, p: BodyPoint) -> Vec3 {
+        let p = p.0;
+        Vec3::new(
+            self.c * p.x - self.s * p.y,
+            self.s * p.x + self.c * p.y,
+            p.z,
+        )
+    }
+
+    /// The reference point's current position [m] (earth frame).
+    #[inline]
+    pub fn reference(&self) -> Vec3 {
+        let q = &self.motion.pose;
+        Vec3::new(self.origin.x + q.x, self.origin.y + q.y, self.origin.z)
+    }
+
+    /// Earth-frame position [m] of the body point `p`: `o + (x, y, 0) + Rz p_b`.
+    #[inline(always)]
+    pub fn position(&self, p: BodyPoint) -> Vec3 {
+        let rho = self.rotate(p);
+        let q = &self.motion.pose;
+        Vec3::new(
+            self.origin.x + q.x + rho.x,
+            self.origin.y + q.y + rho.y,
+            self.origin.z + rho.z,
+        )
+    }
+
+    /// Earth-frame velocity [m/s] of the body point `p`: `(vx, vy, 0) + r e_z x rho`.
+    #[inline(always)]
+    pub fn velocity(&self, p: BodyPoint) -> Vec3 {
+        let rho = self.rotate(p);
+        let v = &self.motion.rate;
+        Vec3::new(v.vx - v.r * rho.y, v.vy + v.r * rho.x, 0.0)
+    }
+
+    /// Position and velocity of `p` (one rotation).
+    #[inline(always)]
+    pub fn position_velocity(&self, p: BodyPoint) -> (Vec3, Vec3) {
+        let rho = self.rotate(p);
+        let (q, v) = (&self.motion.pose, &self.motion.rate);
+        (
+            Vec3::new(
+                self.origin.x + q.x + rho.x,
+                self.origin.y + q.y + rho.y,
+                self.origin.z + rho.z,
+            ),
+            Vec3::new(v.vx - v.r * rho.y, v.vy + v.r * rho.x, 0.0),
+        )
+    }
+
+    /// Position, velocity and acceleration of `p`; the acceleration is
+    /// `(ax, ay, 0) + r_dot e_z x rho - r^2 (rho_x, rho_y, 0)`.
+    pub fn point(&self, p: BodyPoint) -> PointKinematics {
+        let rho = self.rotate(p);
+        let (position, velocity) = self.position_velocity(p);
+        let (r, a) = (self.motion.rate.r, &self.motion.accel);
+        let acceleration = Vec3::new(
+            a.ax - a.r_dot * rho.y - r * r * rho.x,
+            a.ay + a.r_dot * rho.x - r * r * rho.y,
+            0.0,
+        );
+        PointKinematics {
+            position,
+            velocity,
+            acceleration,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn surge_only_is_bit_identical_to_a_translation() {
+        let p = BodyPoint(Vec3::new(-537.25, 12.5e-3, -0.0));
+        for x in [0.0, 1e-300, -3.7, 12345.678_9] {
+            let m = VesselMotion::surge(x, 0.3, -1.1).rigid_map(Vec3::zeros());
+            let pos = m.position(p);
+            assert_eq!(pos.x.to_bits(), (p.0.x + x).to_bits());
+            assert_eq!(pos.y.to_bits(), p.0.y.to_bits());
+            assert_eq!(pos.z, p.0.z);
+            let v = m.velocity(p);
+            assert_eq!((v.x, v.y, v.z), (0.3, 0.0, 0.0));
+        }
+    }
+
+    /// Velocity and acceleration are the time derivatives of the position along an
+    /// extrapolated (constant-acceleration) path: central differences.
+    #[test]
+    fn velocity_and_acceleration_are_derivatives_of_the_position() {
+        let m0 = VesselMotion {
+            pose: Pose {
+                x: 3.0,
+                y: -2.0,
+                psi: 0.4,
+            },
+            rate: PoseRate {
+                vx: 0.5,
+                vy: -0.2,
+                r: 0.03,
+            },
+            accel: PoseAccel {
+                ax: 0.1,
+                ay: 0.05,
+                r_dot: -0.01,
+            },
+        };
+        let p = BodyPoint(Vec3::new(80.0, -25.0, -15.0));
+        let o = Vec3::new(1.0, 2.0, 0.0);
+        let h = 1e-3;
+        let at = |s: f64| m0.extrapolate(s).rigid_map(o).position(p);
+        let k = m0.rigid_map(o).point(p);
+        let v_fd = (at(h) - at(-h)) / (2.0 * h);
+        let a_fd = (at(h) - at(0.0) * 2.0 + at(-h)) / (h * h);
+        assert!((v_fd - k.velocity).norm() < 1e-6, "{v_fd} vs {}", k.velocity);
+        assert!(
+            (a_fd - k.acceleration).norm() < 1e-4,
+            "{a_fd} vs {}",
+            k.acceleration
+        );
+        // Yaw by 90 degrees maps body x to earth y.
+        let q = VesselMotion::at_rest(Pose {
+            x: 0.0,
+            y: 0.0,
+            psi: std::f64::consts::FRAC_PI_2,
+        })
+        .rigid_map(Vec3::zeros())
+        .position(BodyPoint(Vec3::new(1.0, 0.0, 0.0)));
+        assert!(q.x.abs() < 1e-15 && (q.y - 1.0).abs() < 1e-15);
+    }
+}

@@ -1,0 +1,90 @@
+//! The lumped-mass model of a spread mooring in three degrees of freedom: start, time step and
+//! loads with every fairlead driven by the vessel's rigid-body motion
+//! ([`crate::physics::kinematics`]; the surge-only [`crate::model::ForceModel`] interface of
+//! [`crate::physics::lumped`] is the special case `y = psi = 0`).
+//!
+//! Loads on the vessel, earth frame (docs/method.md): the force of line `i` on its fairlead
+//! `f_i` [N] is its last segment's tension ([`crate::physics::line`]); `Fx, Fy, Fz = sum f_i`
+//! [N]; `Mz = sum (rho_x f_y - rho_y f_x)` [N m] about the reference point's vertical
+//! (`rho_i = Rz(psi) p_b,i` the fairlead's offset from the reference point), positive
+//! counter-clockwise; the fairlead tension is `|f_i|` [N]. For a surge-only motion
+//! `Fx = -R` exactly (the same sum, negated).
+
+use crate::io::number::Num;
+use crate::model::ModelError;
+use crate::physics::kinematics::VesselMotion;
+use crate::physics::lumped::LumpedMass;
+use crate::physics::statics::Loads;
+
+impl LumpedMass {
+    /// At rest in discrete static equilibrium with the fairleads at the vessel motion
+    /// `start` (pose, and the fairleads' velocities for the force); time 0.
+    pub fn initialize_motion(&mut self, start: &VesselMotion) -> Result<(), ModelError> {
+        if !start.is_finite() {
+            return Err(ModelError::InvalidInput(format!(
+                "non-finite initial vessel motion {start:?}"
+            )));
+        }
+        let placed = self.place_lines_at(start);
+        match &placed {
+            Ok(()) => self.diverged = None,
+            Err(e) => self.diverged = Some((0.0, format!("initialisation failed: {e}"))),
+        }
+        self.t = 0.0;
+        placed
+    }
+
+    /// The loads on the vessel (module docs) with the fairleads at `now`, the other nodes as
+    /// in the state. Does not change the state.
+    pub fn loads_at(&self, now: &VesselMotion) -> Result<Loads, ModelError> {
+        if let Some((t, reason)) = &self.diverged {
+            return Err(ModelError::Diverged {
+                t: *t,
+                reason: format!("{reason} (the model must be initialised again)"),
+            });
+        }
+        if !now.is_finite() {
+            return Err(ModelError::InvalidInput(format!(
+                "non-finite vessel motion {now:?}"
+            )));
+        }
+        let map = now.rigid_map(self.origin);
+        let mut out = Loads {
+            fx: 0.0,
+            fy: 0.0,
+            fz: 0.0,
+            mz: 0.0,
+            tensions: Vec::with_capacity(self.lines.len()),
+        };
+        for l in &self.lines {
+            let (p, v) = l.fairlead_kinematics(&map);
+            let f = l.fairlead_force_with(p, v);
+            let rho = map.rotate(l.fairlead_body);
+            out.fx += f.x;
+            out.fy += f.y;
+            out.fz += f.z;
+            out.mz += rho.x * f.y - rho.y * f.x;
+            out.tensions.push(f.norm());
+        }
+        if ![out.fx, out.fy, out.fz, out.mz].iter().all(|q| q.is_finite()) {
+            return Err(ModelError::Diverged {
+                t: self.t,
+                reason: format!(
+                    "non-finite loads Fx {}, Fy {}, Fz {}, Mz {}",
+                    Num(out.fx),
+                    Num(out.fy),
+                    Num(out.fz),
+                    Num(out.mz)
+                ),
+            });
+        }
+        Ok(out)
+    }
+
+    /// Advance by `h` [s] from `start`, the vessel following [`VesselMotion::extrapolate`]
+    /// (constant accelerations) through the step.
+    pub fn advance_from(&mut self, start: &VesselMotion, h: f64) -> Result<(), ModelError> {
+        let start = *start;
+        self.advance_motion(h, &|s| start.extrapolate(s))
+    }
+}
