@@ -200,14 +200,17 @@ fn sectioned_catenary_equals_the_lumped_static_shape() {
 }
 
 /// Held still at a pose with x, y and psi all non-zero, the lumped-mass loads equal the
-/// quasi-static ones (and stay so for two seconds).
+/// quasi-static ones within 0.5% (and stay so for two seconds). spread8 at 40 segments per
+/// line: at its file's 20, Fx and Fy are within 0.25% but Mz, a sum of moments that partly
+/// cancel, is 0.51% off (printed); turret3 at its file's 80 (docs/method.md).
 #[test]
 fn lumped_mass_held_still_at_a_pose_equals_quasi_static() {
-    for (name, q) in [
-        ("spread8", pose(15.0, -9.0, 0.04)),
-        ("turret3", pose(12.0, 8.0, -0.05)),
+    for (name, segments, q, tol) in [
+        ("spread8", 20, pose(15.0, -9.0, 0.04), 0.01),
+        ("spread8", 40, pose(15.0, -9.0, 0.04), 0.005),
+        ("turret3", 80, pose(12.0, 8.0, -0.05), 0.005),
     ] {
-        let cfg = data(name);
+        let cfg = data(name).with_segments(segments);
         let qs = StaticSystem::new(&cfg).loads(q).unwrap();
         let mut m = LumpedMass::new(&cfg).unwrap();
         let still = VesselMotion::at_rest(q);
@@ -223,18 +226,26 @@ fn lumped_mass_held_still_at_a_pose_equals_quasi_static() {
                 (l.mz - qs.mz) / (100.0 * hsum),
             ];
             println!(
-                "{name} at {q:?} ({when}): Fx {:.1} / {:.1} N, Fy {:.1} / {:.1} N, Mz {:.4e} / {:.4e} N m (lumped / catenary); differences over the sum of tensions {:.2e}, {:.2e}, {:.2e}",
+                "{name} ({segments} segments) at {q:?} ({when}): Fx {:.1} / {:.1} N, Fy {:.1} / {:.1} N, Mz {:.4e} / {:.4e} N m (lumped / catenary); differences over the sum of tensions {:.2e}, {:.2e}, {:.2e}",
                 l.fx, qs.fx, l.fy, qs.fy, l.mz, qs.mz, d[0], d[1], d[2]
             );
             for (k, (a, b)) in [(l.fx, qs.fx), (l.fy, qs.fy), (l.mz, qs.mz)].iter().enumerate() {
                 assert!(
-                    (a - b).abs() <= 0.005 * b.abs().max(0.05 * if k == 2 { 100.0 * hsum } else { hsum }),
+                    (a - b).abs() <= tol * b.abs().max(0.05 * if k == 2 { 100.0 * hsum } else { hsum }),
                     "{name} {when} component {k}: {a} vs {b}"
                 );
             }
-            for (t, tq) in l.tensions.iter().zip(&qs.tensions) {
-                // The lumped fairlead force leaves out half a segment's weight (line.rs).
-                assert!((t / tq - 1.0).abs() < 0.02, "{name} {when}: tension {t} vs {tq}");
+            // The lumped fairlead force leaves out half a segment's weight in water
+            // (line.rs): the catenary's tension with that taken off its vertical force.
+            let sys = StaticSystem::new(&cfg);
+            let map = still.rigid_map(cfg.reference_point().into());
+            for (i, t) in l.tensions.iter().enumerate() {
+                let (st, _) = sys.line_state_at(i, &map).unwrap();
+                let lt = cfg.line_type(i);
+                let half = 0.5 * lt.weight_in_water(&cfg.environment) * cfg.lines[i].total_length()
+                    / cfg.lines[i].total_segments() as f64;
+                let tq = st.catenary.h().hypot(st.catenary.v() - half);
+                assert!((t / tq - 1.0).abs() < tol, "{name} {when}: tension {t} vs {tq}");
             }
         }
     }
