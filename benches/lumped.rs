@@ -7,11 +7,16 @@
 //! count, the step in use, the thread CPU time and wall time per simulated second, the
 //! real-time factor on CPU time (simulated seconds per CPU second; wall time is inflated on a
 //! loaded machine, CPU time much less so) and the cost per node and step; then the fitted
-//! growth exponent). See `benches/PERFORMANCE.md`.
+//! growth exponent). Then the spread systems of docs/method.md (`tests/data/spread8.json`,
+//! `tests/data/turret3.json`) under a three-degree-of-freedom motion: real-time factor per
+//! segment count and the cost of one quasi-static evaluation of all lines' loads. See
+//! `benches/PERFORMANCE.md`.
 use criterion::{BenchmarkId, Criterion};
 use mooring_fmu::io::config::SystemConfig;
 use mooring_fmu::model::Surge;
+use mooring_fmu::physics::kinematics::{Pose, PoseAccel, PoseRate, VesselMotion};
 use mooring_fmu::physics::lumped::LumpedMass;
+use mooring_fmu::physics::statics::StaticSystem;
 use std::f64::consts::PI;
 use std::time::{Duration, Instant};
 
@@ -121,4 +126,83 @@ fn main() {
          of the coarse lines makes it smaller)",
         SEGMENTS
     );
+    spread_rows();
+}
+
+/// Surge, sway and yaw together: 10 m / 100 s and 1 m / 10 s in surge, 6 m / 120 s in sway,
+/// 0.03 rad / 150 s in yaw (exact rates and accelerations).
+fn motion3(t: f64) -> VesselMotion {
+    let h = |a: f64, period: f64| {
+        let w = 2.0 * PI / period;
+        (
+            a * (w * t).sin(),
+            a * w * (w * t).cos(),
+            -a * w * w * (w * t).sin(),
+        )
+    };
+    let (x1, v1, a1) = h(10.0, 100.0);
+    let (x2, v2, a2) = h(1.0, 10.0);
+    let (y, vy, ay) = h(6.0, 120.0);
+    let (psi, r, r_dot) = h(0.03, 150.0);
+    VesselMotion {
+        pose: Pose { x: x1 + x2, y, psi },
+        rate: PoseRate { vx: v1 + v2, vy, r },
+        accel: PoseAccel {
+            ax: a1 + a2,
+            ay,
+            r_dot,
+        },
+    }
+}
+
+fn spread_rows() {
+    let sim = 50.0;
+    println!(
+        "\nspread systems, {sim} simulated s of a surge + sway + yaw motion, advanced 1 s per call:"
+    );
+    println!(
+        "{:>8} {:>8} {:>11} {:>15} {:>12} {:>20}",
+        "system", "segments", "dt [s]", "CPU [ms/sim s]", "RTF (CPU)", "quasi-static [us]"
+    );
+    for (name, segments) in [
+        ("spread8", [10, 20, 40].as_slice()),
+        ("turret3", [40, 80].as_slice()),
+    ] {
+        let path = format!("{}/tests/data/{name}.json", env!("CARGO_MANIFEST_DIR"));
+        let base = SystemConfig::from_file(&path).expect("tests/data system");
+        // One quasi-static evaluation of all lines' loads.
+        let qs = StaticSystem::new(&base);
+        let reps = 2000;
+        let start = Instant::now();
+        let mut acc = 0.0;
+        for k in 0..reps {
+            acc += qs.loads(motion3(k as f64 * 0.1).pose).expect("loads").fx;
+        }
+        let per_eval = start.elapsed().as_secs_f64() / reps as f64;
+        std::hint::black_box(acc);
+        for &n in segments {
+            let cfg = base.with_segments(n);
+            let mut m = LumpedMass::new(&cfg).expect("model");
+            m.initialize_motion(&motion3(0.0)).expect("start");
+            let cpu0 = mooring_fmu::cputime::thread();
+            let wall0 = Instant::now();
+            for k in 0..sim as usize {
+                let t0 = k as f64;
+                m.advance_motion(1.0, &|s| motion3(t0 + s))
+                    .expect("no divergence");
+            }
+            let wall = wall0.elapsed().as_secs_f64();
+            let cpu = match (cpu0, mooring_fmu::cputime::thread()) {
+                (Some(a), Some(b)) => b - a,
+                _ => wall,
+            };
+            println!(
+                "{name:>8} {n:>8} {:>11.5} {:>15.3} {:>12.0} {:>20.1}",
+                m.time_step(),
+                1e3 * cpu / sim,
+                sim / cpu,
+                1e6 * per_eval
+            );
+        }
+    }
 }

@@ -13,13 +13,19 @@ use mooring_fmu::physics::lumped::LumpedMass;
 use mooring_fmu::physics::statics::StaticSystem;
 
 fn data(name: &str) -> SystemConfig {
-    SystemConfig::from_file(format!("{}/tests/data/{name}.json", env!("CARGO_MANIFEST_DIR")))
-        .unwrap()
+    SystemConfig::from_file(format!(
+        "{}/tests/data/{name}.json",
+        env!("CARGO_MANIFEST_DIR")
+    ))
+    .unwrap()
 }
 
 fn example(name: &str) -> SystemConfig {
-    SystemConfig::from_file(format!("{}/examples/{name}.json", env!("CARGO_MANIFEST_DIR")))
-        .unwrap()
+    SystemConfig::from_file(format!(
+        "{}/examples/{name}.json",
+        env!("CARGO_MANIFEST_DIR")
+    ))
+    .unwrap()
 }
 
 fn pose(x: f64, y: f64, psi: f64) -> Pose {
@@ -33,7 +39,11 @@ fn every_line_is_its_own_catenary() {
     for name in ["spread8", "turret3"] {
         let cfg = data(name);
         let sys = StaticSystem::new(&cfg);
-        for q in [pose(0.0, 0.0, 0.0), pose(12.0, -7.0, 0.05), pose(-20.0, 15.0, -0.08)] {
+        for q in [
+            pose(0.0, 0.0, 0.0),
+            pose(12.0, -7.0, 0.05),
+            pose(-20.0, 15.0, -0.08),
+        ] {
             let loads = sys.loads(q).unwrap();
             let (s, c) = q.psi.sin_cos();
             let (mut fx, mut fy, mut fz, mut mz) = (0.0, 0.0, 0.0, 0.0);
@@ -60,7 +70,10 @@ fn every_line_is_its_own_catenary() {
                 fz += f[2];
                 mz += rho[0] * f[1] - rho[1] * f[0];
                 let t = loads.tensions[i];
-                assert!((t - cat.fairlead_tension()).abs() <= 1e-9 * t, "{name} {q:?} line {i}");
+                assert!(
+                    (t - cat.fairlead_tension()).abs() <= 1e-9 * t,
+                    "{name} {q:?} line {i}"
+                );
             }
             let scale = loads.tensions.iter().sum::<f64>();
             for (a, b, what) in [
@@ -69,7 +82,10 @@ fn every_line_is_its_own_catenary() {
                 (loads.fz, fz, "Fz"),
                 (loads.mz / 100.0, mz / 100.0, "Mz/100 m"),
             ] {
-                assert!((a - b).abs() <= 1e-9 * scale, "{name} {q:?} {what}: {a} vs {b}");
+                assert!(
+                    (a - b).abs() <= 1e-9 * scale,
+                    "{name} {q:?} {what}: {a} vs {b}"
+                );
             }
         }
     }
@@ -77,7 +93,11 @@ fn every_line_is_its_own_catenary() {
     let slack = StaticSystem::new(&example("slack"));
     let t0 = slack.pretensions().unwrap()[0];
     let spread = data("spread8");
-    for t in StaticSystem::new(&spread).loads(Pose::default()).unwrap().tensions {
+    for t in StaticSystem::new(&spread)
+        .loads(Pose::default())
+        .unwrap()
+        .tensions
+    {
         assert!((t / t0 - 1.0).abs() < 1e-9, "{t} vs {t0}");
     }
 }
@@ -101,7 +121,11 @@ fn spread8_symmetry_surge_and_yaw_sweeps() {
         let l = sys.loads(pose(0.0, 0.0, psi)).unwrap();
         worst_yaw = worst_yaw.max(l.fx.abs().max(l.fy.abs()) / scale);
         if psi > 1e-12 {
-            assert!(l.mz < 0.0, "restoring yaw moment at psi = {psi}: Mz {}", l.mz);
+            assert!(
+                l.mz < 0.0,
+                "restoring yaw moment at psi = {psi}: Mz {}",
+                l.mz
+            );
         }
     }
     println!("spread8: |Fy|/sum T on the surge sweep <= {worst_fy:.2e}; |Fx|,|Fy| on the yaw sweep <= {worst_yaw:.2e}");
@@ -188,7 +212,9 @@ fn sectioned_catenary_equals_the_lumped_static_shape() {
             let mut m = LumpedMass::new(&cfg).unwrap();
             m.initialize_motion(&VesselMotion::at_rest(pose(x, 0.0, 0.0)))
                 .unwrap();
-            let f = m.loads_at(&VesselMotion::at_rest(pose(x, 0.0, 0.0))).unwrap();
+            let f = m
+                .loads_at(&VesselMotion::at_rest(pose(x, 0.0, 0.0)))
+                .unwrap();
             let h = f.fx.hypot(f.fy);
             let rel = h / h_qs - 1.0;
             println!("chain-wire-chain at x = {x} m, {segs:?} segments: H {h:.1} N, catenary {h_qs:.1} N ({:+.3}%)", 100.0 * rel);
@@ -229,9 +255,13 @@ fn lumped_mass_held_still_at_a_pose_equals_quasi_static() {
                 "{name} ({segments} segments) at {q:?} ({when}): Fx {:.1} / {:.1} N, Fy {:.1} / {:.1} N, Mz {:.4e} / {:.4e} N m (lumped / catenary); differences over the sum of tensions {:.2e}, {:.2e}, {:.2e}",
                 l.fx, qs.fx, l.fy, qs.fy, l.mz, qs.mz, d[0], d[1], d[2]
             );
-            for (k, (a, b)) in [(l.fx, qs.fx), (l.fy, qs.fy), (l.mz, qs.mz)].iter().enumerate() {
+            for (k, (a, b)) in [(l.fx, qs.fx), (l.fy, qs.fy), (l.mz, qs.mz)]
+                .iter()
+                .enumerate()
+            {
                 assert!(
-                    (a - b).abs() <= tol * b.abs().max(0.05 * if k == 2 { 100.0 * hsum } else { hsum }),
+                    (a - b).abs()
+                        <= tol * b.abs().max(0.05 * if k == 2 { 100.0 * hsum } else { hsum }),
                     "{name} {when} component {k}: {a} vs {b}"
                 );
             }
@@ -245,7 +275,10 @@ fn lumped_mass_held_still_at_a_pose_equals_quasi_static() {
                 let half = 0.5 * lt.weight_in_water(&cfg.environment) * cfg.lines[i].total_length()
                     / cfg.lines[i].total_segments() as f64;
                 let tq = st.catenary.h().hypot(st.catenary.v() - half);
-                assert!((t / tq - 1.0).abs() < tol, "{name} {when}: tension {t} vs {tq}");
+                assert!(
+                    (t / tq - 1.0).abs() < tol,
+                    "{name} {when}: tension {t} vs {tq}"
+                );
             }
         }
     }
@@ -322,7 +355,10 @@ fn simulate_command_with_a_three_dof_file() {
     let csv = std::fs::read_to_string(&out).unwrap();
     let mut rows = csv.lines();
     let header = rows.next().unwrap();
-    assert!(header.starts_with("t,x,y,psi,Fx,Fy,Fz,Mz,T_bow_port_40,"), "{header}");
+    assert!(
+        header.starts_with("t,x,y,psi,Fx,Fy,Fz,Mz,T_bow_port_40,"),
+        "{header}"
+    );
     let series =
         mooring_fmu::io::motion::MotionSeries::from_csv_str(&text, std::path::Path::new("m"))
             .unwrap();
@@ -338,7 +374,19 @@ fn simulate_command_with_a_three_dof_file() {
             .map(|f| f.parse().unwrap())
             .collect();
         assert_eq!(row.len(), 8 + 8);
-        assert_eq!(&row[..8], &[series.t[i], now.pose.x, now.pose.y, now.pose.psi, l.fx, l.fy, l.fz, l.mz]);
+        assert_eq!(
+            &row[..8],
+            &[
+                series.t[i],
+                now.pose.x,
+                now.pose.y,
+                now.pose.psi,
+                l.fx,
+                l.fy,
+                l.fz,
+                l.mz
+            ]
+        );
         assert_eq!(&row[8..], &l.tensions[..]);
         if i + 1 < series.len() {
             m.advance_from(&now, series.t[i + 1] - series.t[i]).unwrap();
@@ -351,7 +399,19 @@ fn simulate_command_with_a_three_dof_file() {
 fn static_sweep_and_stiffness_commands() {
     let system = format!("{}/tests/data/turret3.json", env!("CARGO_MANIFEST_DIR"));
     let o = std::process::Command::new(common::mooring_bin())
-        .args(["static", "--system", &system, "--sweep", "yaw", "--range", "0.1", "--points", "3", "--pose", "1,-2,0.01"])
+        .args([
+            "static",
+            "--system",
+            &system,
+            "--sweep",
+            "yaw",
+            "--range",
+            "0.1",
+            "--points",
+            "3",
+            "--pose",
+            "1,-2,0.01",
+        ])
         .output()
         .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));

@@ -318,9 +318,7 @@ impl SystemConfig {
 
     /// Mean (zero-pose) position of the vessel's reference point, earth frame [m].
     pub fn reference_point(&self) -> [f64; 3] {
-        self.vessel
-            .as_ref()
-            .map_or([0.0; 3], |v| v.reference_point)
+        self.vessel.as_ref().map_or([0.0; 3], |v| v.reference_point)
     }
 
     /// Earth-frame position of line `i`'s fairlead at the mean pose [m]:
@@ -407,7 +405,10 @@ impl SystemConfig {
             positive("simulation.dt", dt, 10.0)?;
         }
         if let Some(v) = &self.vessel {
-            if v.reference_point.iter().any(|c| !c.is_finite() || c.abs() > 1e6) {
+            if v.reference_point
+                .iter()
+                .any(|c| !c.is_finite() || c.abs() > 1e6)
+            {
                 return Err(err(
                     "vessel.reference_point".into(),
                     format!(
@@ -614,7 +615,11 @@ impl SystemConfig {
             let length = l.total_length();
             if chord > length * (1.0 + MAX_CHORD_STRAIN) {
                 return Err(err(
-                    f(if l.sections.is_some() { "sections" } else { "length" }),
+                    f(if l.sections.is_some() {
+                        "sections"
+                    } else {
+                        "length"
+                    }),
                     format!(
                         "the line is too short to reach its anchor: unstretched length {} m, \
                          anchor-fairlead distance {chord:.3} m (more than {:.0}% strain)",
@@ -714,6 +719,70 @@ mod tests {
     fn absurd_segments_refused() {
         let e = mutate(|v| v["lines"][0]["segments"] = 1_000_000_000u64.into());
         assert_eq!(e.field, "lines[0].segments");
+    }
+
+    #[test]
+    fn sections_and_vessel() {
+        let sections = serde_json::json!([
+            {"line_type": "paper_line", "length": 700.0, "segments": 14},
+            {"line_type": "paper_line", "length": 500.0, "segments": 6}
+        ]);
+        let sectioned = |v: &mut serde_json::Value| {
+            let l = v["lines"][0].as_object_mut().unwrap();
+            for k in ["line_type", "length", "segments"] {
+                l.remove(k);
+            }
+            l.insert("sections".into(), sections.clone());
+        };
+        let mut v: serde_json::Value = serde_json::from_str(&example("slack")).unwrap();
+        sectioned(&mut v);
+        v["vessel"] = serde_json::json!({"reference_point": [5.0, -2.0, 0.0]});
+        v["lines"][0]["fairlead"] = serde_json::json!([-5.0, 2.0, -10.0]);
+        let c = SystemConfig::from_json_str(&v.to_string(), None).unwrap();
+        assert_eq!(c.lines[0].total_length(), 1200.0);
+        assert_eq!(c.lines[0].total_segments(), 20);
+        assert_eq!(c.fairlead_earth(0), [0.0, 0.0, -10.0]);
+        assert_eq!(c.fairlead_earth(1), [5.0, -2.0, 0.0]);
+        // --segments shares among the sections by length.
+        let s40 = c.with_segments(40);
+        let n: Vec<usize> = s40.lines[0].sections().iter().map(|s| s.segments).collect();
+        assert_eq!(n, vec![23, 17]);
+        assert_eq!(s40.lines[1].segments, Some(40));
+        // Serialisation round trip keeps the forms.
+        let back = SystemConfig::from_json_str(&serde_json::to_string(&c).unwrap(), None).unwrap();
+        assert_eq!(back, c);
+        // A file without `vessel` serialises as it did (no new fields).
+        let plain = SystemConfig::from_json_str(&example("slack"), None).unwrap();
+        let text = serde_json::to_string(&plain).unwrap();
+        assert!(
+            !text.contains("vessel") && !text.contains("sections"),
+            "{text}"
+        );
+
+        let e = mutate(|v| {
+            sectioned(v);
+            v["lines"][0]["length"] = 3.0.into();
+        });
+        assert_eq!(e.field, "lines[0].length");
+        assert!(e.message.contains("remove length"), "{e}");
+        let e = mutate(|v| {
+            v["lines"][0].as_object_mut().unwrap().remove("segments");
+        });
+        assert_eq!(e.field, "lines[0].segments");
+        assert!(e.message.contains("sections"), "{e}");
+        let e = mutate(|v| {
+            sectioned(v);
+            v["lines"][0]["sections"][1]["line_type"] = "wire".into();
+        });
+        assert_eq!(e.field, "lines[0].sections[1].line_type");
+        let e = mutate(|v| {
+            sectioned(v);
+            v["lines"][0]["sections"][0]["length"] = 100.0.into();
+        });
+        assert_eq!(e.field, "lines[0].sections");
+        assert!(e.message.contains("too short"), "{e}");
+        let e = mutate(|v| v["vessel"] = serde_json::json!({"reference_point": [0.0, 0.0, 1.0]}));
+        assert_eq!(e.field, "lines[0].fairlead");
     }
 
     #[test]

@@ -221,9 +221,8 @@ impl MotionSeries {
         }
         let y = cols[4].take().expect("checked");
         let psi = cols[5].take().expect("checked");
-        let derive = |c: Option<Vec<f64>>, of: &[f64]| {
-            c.unwrap_or_else(|| estimate_acceleration(&t, of))
-        };
+        let derive =
+            |c: Option<Vec<f64>>, of: &[f64]| c.unwrap_or_else(|| estimate_acceleration(&t, of));
         let vx = derive(cols[6].take(), &x);
         let vy = derive(cols[7].take(), &y);
         let r = derive(cols[8].take(), &psi);
@@ -262,8 +261,16 @@ impl MotionSeries {
             let _ = writeln!(
                 s,
                 "{},{},{},{},{},{},{},{},{},{}",
-                self.t[i], self.x[i], q.y[i], q.psi[i], self.v[i], q.vy[i], q.r[i], self.a[i],
-                q.ay[i], q.r_dot[i]
+                self.t[i],
+                self.x[i],
+                q.y[i],
+                q.psi[i],
+                self.v[i],
+                q.vy[i],
+                q.r[i],
+                self.a[i],
+                q.ay[i],
+                q.r_dot[i]
             );
         }
         s
@@ -399,9 +406,15 @@ mod tests {
         assert!(parse("t,x,v\n0,0,0\n1,1,1\n").unwrap().is_surge_only());
         // Mixed or incomplete forms are refused, naming the header line.
         for (bad, what) in [
-            ("t,x,y,psi,v\n0,0,0,0,0\n1,0,0,0,0\n", "`v` is a surge-file name"),
+            (
+                "t,x,y,psi,v\n0,0,0,0,0\n1,0,0,0,0\n",
+                "`v` is a surge-file name",
+            ),
             ("t,x,y\n0,0,0\n1,0,0\n", "missing column `psi`"),
-            ("t,x,y,psi,vx\n0,0,0,0,0\n1,0,0,0,0\n", "missing column `vy`, `r`"),
+            (
+                "t,x,y,psi,vx\n0,0,0,0,0\n1,0,0,0,0\n",
+                "missing column `vy`, `r`",
+            ),
         ] {
             let e = parse(bad).unwrap_err();
             assert_eq!(e.line, Some(1), "{e}");

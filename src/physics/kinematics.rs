@@ -85,7 +85,10 @@ impl VesselMotion {
     #[inline]
     pub fn surge(x: f64, v: f64, a: f64) -> VesselMotion {
         VesselMotion {
-            pose: Pose { x, ..Pose::default() },
+            pose: Pose {
+                x,
+                ..Pose::default()
+            },
             rate: PoseRate {
                 vx: v,
                 ..PoseRate::default()
@@ -293,7 +296,11 @@ mod tests {
         let k = m0.rigid_map(o).point(p);
         let v_fd = (at(h) - at(-h)) / (2.0 * h);
         let a_fd = (at(h) - at(0.0) * 2.0 + at(-h)) / (h * h);
-        assert!((v_fd - k.velocity).norm() < 1e-6, "{v_fd} vs {}", k.velocity);
+        assert!(
+            (v_fd - k.velocity).norm() < 1e-6,
+            "{v_fd} vs {}",
+            k.velocity
+        );
         assert!(
             (a_fd - k.acceleration).norm() < 1e-4,
             "{a_fd} vs {}",

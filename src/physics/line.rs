@@ -221,7 +221,9 @@ fn accelerations<L: LineLaws>(
     // consecutive segments overlap in the pipeline).
     let mut healthy = true;
     for j in 0..n {
-        let s = laws.seg(j).evaluate(pos[j], pos[j + 1], vel[j + 1] - vel[j]);
+        let s = laws
+            .seg(j)
+            .evaluate(pos[j], pos[j + 1], vel[j + 1] - vel[j]);
         healthy &= s.strain <= strain_limit; // false for NaN
         seg_d[j] = s.d;
         seg_f[j] = s.force; // force of segment j on node j (towards node j+1)
@@ -437,15 +439,7 @@ impl LumpedLine {
         let vel = &mut self.vel[..=n];
         let seg_d = &mut self.seg_d[..n];
         let acc = &mut self.acc[..=n];
-        let mut healthy = accelerations(
-            laws,
-            pos,
-            vel,
-            seg_d,
-            &mut self.seg_f,
-            acc,
-            strain_limit,
-        );
+        let mut healthy = accelerations(laws, pos, vel, seg_d, &mut self.seg_f, acc, strain_limit);
         // Pass 3: symplectic Euler update.
         for i in 1..n {
             let v = &mut vel[i];

@@ -3,8 +3,11 @@
 //! Every line is discretised as in [`crate::physics::line`] (module docs there: masses, added mass,
 //! drag, axial elasticity without compression, internal damping); the seabed is
 //! [`crate::physics::seabed`]. Units SI; global frame of [`crate::io::config`]. The fairlead of every line
-//! is driven by the vessel surge `x(t)` [m]: position = mean fairlead + `(x, 0, 0)`, velocity
-//! `(v, 0, 0)`.
+//! is driven by the vessel: through the surge interface ([`ForceModel`], [`LumpedMass::advance_with`])
+//! by the surge `x(t)` [m] (position = mean fairlead + `(x, 0, 0)`, velocity `(v, 0, 0)`), and in
+//! three degrees of freedom ([`crate::physics::spread`], [`LumpedMass::advance_motion`]) by the
+//! rigid-body map of [`crate::physics::kinematics`], of which surge is the case `y = psi = 0`, to
+//! the last bit. A line of sections has per-segment constants ([`crate::physics::sections`]).
 //!
 //! # Fairlead force and reaction
 //! The force of a line on the fairlead is the tension (elastic plus internal damping) of its
@@ -332,8 +335,7 @@ impl LumpedMass {
             let map = next.rigid_map(self.origin);
             for l in &mut self.lines {
                 let (p, v) = l.fairlead_kinematics(&map);
-                let Some(health) =
-                    l.step_to(dt, p, v, MAX_STRAIN, MAX_NODE_SPEED * MAX_NODE_SPEED)
+                let Some(health) = l.step_to(dt, p, v, MAX_STRAIN, MAX_NODE_SPEED * MAX_NODE_SPEED)
                 else {
                     continue;
                 };

@@ -1,9 +1,12 @@
-//! The physics of one mooring system: the vessel kinematics ([`kinematics`]), the elastic catenary with seabed contact
-//! ([`catenary`], [`statics`]), the seabed contact law ([`seabed`]) and the lumped-mass
-//! cable dynamics: the vector type ([`vector`]), the segment tension law ([`segment`]), the
-//! nodal force assembly ([`node`]), one line's state and time step ([`line`]), its static
-//! equilibrium ([`static_shape`], with the block-tridiagonal solver [`tridiagonal`]) and the
-//! system of lines ([`lumped`]).
+//! The physics of one mooring system: the vessel's rigid-body kinematics ([`kinematics`]),
+//! the elastic catenary with seabed contact of a uniform line ([`catenary`]) and of a line of
+//! sections ([`multisection`]) and the quasi-static loads and stiffness of the system
+//! ([`statics`]), the seabed contact law ([`seabed`]) and the lumped-mass cable dynamics: the
+//! vector type ([`vector`]), the segment tension law ([`segment`]), the nodal force assembly
+//! ([`node`]), the per-segment constants of a line of sections ([`sections`]), one line's state
+//! and time step ([`line`]), its static equilibrium ([`static_shape`], with the
+//! block-tridiagonal solver [`tridiagonal`]), the system of lines ([`lumped`]) and its
+//! three-degree-of-freedom drive and loads ([`spread`]).
 pub mod catenary;
 pub mod kinematics;
 pub mod line;

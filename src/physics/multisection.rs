@@ -149,10 +149,11 @@ impl SectionedCatenary {
         height: f64,
     ) -> Result<SectionedCatenary, CatenaryError> {
         if line.sections.is_empty()
-            || !line
-                .sections
-                .iter()
-                .all(|s| [s.length, s.weight, s.ea].iter().all(|q| q.is_finite() && *q > 0.0))
+            || !line.sections.iter().all(|s| {
+                [s.length, s.weight, s.ea]
+                    .iter()
+                    .all(|q| q.is_finite() && *q > 0.0)
+            })
         {
             return Err(CatenaryError::Geometry(format!(
                 "section properties must be positive and finite, got {:?}",
@@ -316,14 +317,21 @@ mod tests {
             sections: vec![chain(), wire(), chain()],
         };
         // Grounded in the bottom chain, grounded into the wire, and suspended.
-        for span in [900.0, 1000.0, 1100.0] {
+        for span in [950.0, 1050.0, 1150.0] {
             let c = SectionedCatenary::solve(line.clone(), span, 300.0).unwrap();
             let (x, z, t) = c.point_at(line.length());
-            assert!((x - span).abs() < 1e-6 && (z - 300.0).abs() < 1e-6, "{x} {z}");
+            assert!(
+                (x - span).abs() < 1e-6 && (z - 300.0).abs() < 1e-6,
+                "{x} {z}"
+            );
             assert!((t - c.fairlead_tension()).abs() < 1e-6 * t);
             let e = 1e-3;
-            let hp = SectionedCatenary::solve(line.clone(), span + e, 300.0).unwrap().h;
-            let hm = SectionedCatenary::solve(line.clone(), span - e, 300.0).unwrap().h;
+            let hp = SectionedCatenary::solve(line.clone(), span + e, 300.0)
+                .unwrap()
+                .h;
+            let hm = SectionedCatenary::solve(line.clone(), span - e, 300.0)
+                .unwrap()
+                .h;
             let fd = (hp - hm) / (2.0 * e);
             let k = c.horizontal_stiffness();
             assert!((k - fd).abs() < 1e-4 * fd, "span {span}: {k} vs {fd}");

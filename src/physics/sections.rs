@@ -80,7 +80,9 @@ impl SectionLaws {
         }
         let params: Vec<LineParams> = sections
             .iter()
-            .map(|s| LineParams::of_section(cfg, &cfg.line_types[&s.line_type], s.length, s.segments))
+            .map(|s| {
+                LineParams::of_section(cfg, &cfg.line_types[&s.line_type], s.length, s.segments)
+            })
             .collect();
         let mut seg = Vec::new();
         let mut seg_section = Vec::new();

@@ -66,7 +66,10 @@ impl LumpedMass {
             out.mz += rho.x * f.y - rho.y * f.x;
             out.tensions.push(f.norm());
         }
-        if ![out.fx, out.fy, out.fz, out.mz].iter().all(|q| q.is_finite()) {
+        if ![out.fx, out.fy, out.fz, out.mz]
+            .iter()
+            .all(|q| q.is_finite())
+        {
             return Err(ModelError::Diverged {
                 t: self.t,
                 reason: format!(

@@ -104,7 +104,10 @@ impl LumpedLine {
         let n = p.segments;
         let law = p.segment_law();
         let seg: Vec<Vec3> = (0..n)
-            .map(|j| self.law_of(j, &law).force(pos[j + 1] - pos[j], Vec3::zeros()))
+            .map(|j| {
+                self.law_of(j, &law)
+                    .force(pos[j + 1] - pos[j], Vec3::zeros())
+            })
             .collect();
         let mut worst: f64 = 0.0;
         for i in 1..n {
@@ -125,7 +128,9 @@ impl LumpedLine {
         let law = p.segment_law();
         let mut e = 0.0;
         for j in 0..n {
-            e += self.law_of(j, &law).elastic_energy((pos[j + 1] - pos[j]).norm());
+            e += self
+                .law_of(j, &law)
+                .elastic_energy((pos[j + 1] - pos[j]).norm());
         }
         for (i, r) in pos.iter().enumerate().take(n).skip(1) {
             let q = self.node_params(i);

@@ -193,8 +193,15 @@ impl StaticSystem {
         self.lines.iter().map(|l| l.name.clone()).collect()
     }
 
-    /// Static state of line `i` with its fairlead at earth position `fair` [m].
-    fn state_at(&self, i: usize, dx: f64, dy: f64, height: f64) -> Result<LineState, CatenaryError> {
+    /// Static state of line `i` with the fairlead at `(dx, dy)` [m] from the anchor
+    /// horizontally and `height` [m] above it.
+    fn state_at(
+        &self,
+        i: usize,
+        dx: f64,
+        dy: f64,
+        height: f64,
+    ) -> Result<LineState, CatenaryError> {
         let l = &self.lines[i];
         let span = dx.hypot(dy);
         let catenary = solve_shape(&l.shape, span, height)?;

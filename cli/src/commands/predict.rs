@@ -51,6 +51,13 @@ pub fn run(a: Args) -> Result<()> {
         })?,
     };
     let motion = MotionSeries::from_csv_file(&a.motion)?;
+    if !motion.is_surge_only() {
+        bail!(
+            "{}: the equivalent-force model is surge-only; give a surge motion file `t,x,v[,a]` \
+             (a `t,x,y,psi` file runs with `mooring simulate`)",
+            a.motion.display()
+        );
+    }
     if motion.len() < 2 {
         bail!("{}: at least 2 samples are needed", a.motion.display());
     }

@@ -227,9 +227,9 @@ fn run_spread(
     let every = (n / 200).max(1);
     for i in 0..n {
         let now = motion.motion(i);
-        let loads = model.loads_at(&now).with_context(|| {
-            format!("{file}: at sample {} (t = {} s)", i + 1, motion.t[i])
-        })?;
+        let loads = model
+            .loads_at(&now)
+            .with_context(|| format!("{file}: at sample {} (t = {} s)", i + 1, motion.t[i]))?;
         rows.push((motion.t[i], now.pose, loads));
         if i + 1 < n {
             model
