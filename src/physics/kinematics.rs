@@ -257,7 +257,7 @@ mod tests {
     #[test]
     fn surge_only_is_bit_identical_to_a_translation() {
         let p = BodyPoint(Vec3::new(-537.25, 12.5e-3, -0.0));
-        for x in [0.0, 1e-300, -3.7, 12345.678_9] {
+        for x in [0.0, 1e-300, -3.7, 12_345.678_9] {
             let m = VesselMotion::surge(x, 0.3, -1.1).rigid_map(Vec3::zeros());
             let pos = m.position(p);
             assert_eq!(pos.x.to_bits(), (p.0.x + x).to_bits());
