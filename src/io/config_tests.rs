@@ -1,0 +1,156 @@
+//! Unit tests of the system configuration (module `tests` of `src/io/config.rs`).
+use super::*;
+
+fn example(name: &str) -> String {
+    std::fs::read_to_string(format!(
+        "{}/examples/{name}.json",
+        env!("CARGO_MANIFEST_DIR")
+    ))
+    .unwrap()
+}
+
+#[test]
+fn examples_load() {
+    for n in ["slack", "moderate", "taut"] {
+        let c = SystemConfig::from_json_str(&example(n), None).unwrap();
+        assert_eq!(c.lines.len(), 2);
+        let ea = c.line_type(0).ea();
+        assert!((ea - 4.0e10 * std::f64::consts::PI * 0.103f64.powi(2) / 4.0).abs() < 1.0);
+    }
+}
+
+fn mutate(f: impl FnOnce(&mut serde_json::Value)) -> ConfigError {
+    let mut v: serde_json::Value = serde_json::from_str(&example("slack")).unwrap();
+    f(&mut v);
+    SystemConfig::from_json_str(&v.to_string(), Some(Path::new("bad.json"))).unwrap_err()
+}
+
+#[test]
+fn wrong_type_names_field_and_file() {
+    let e = mutate(|v| v["lines"][1]["length"] = "long".into());
+    assert_eq!(e.field, "lines[1].length");
+    let s = e.to_string();
+    assert!(
+        s.contains("bad.json") && s.contains("lines[1].length"),
+        "{s}"
+    );
+}
+
+#[test]
+fn missing_field_is_named() {
+    let e = mutate(|v| {
+        v["environment"].as_object_mut().unwrap().remove("gravity");
+    });
+    assert!(e.message.contains("gravity"), "{e}");
+}
+
+#[test]
+fn negative_length_refused() {
+    let e = mutate(|v| v["lines"][0]["length"] = (-5.0).into());
+    assert_eq!(e.field, "lines[0].length");
+}
+
+#[test]
+fn too_short_refused() {
+    let e = mutate(|v| v["lines"][0]["length"] = 900.0.into());
+    assert_eq!(e.field, "lines[0].length");
+    assert!(e.message.contains("too short"), "{e}");
+}
+
+#[test]
+fn anchor_above_seabed_refused() {
+    let e = mutate(|v| v["lines"][1]["anchor"][2] = (-350.0).into());
+    assert_eq!(e.field, "lines[1].anchor");
+    assert!(e.message.contains("above"), "{e}");
+}
+
+#[test]
+fn unknown_line_type_and_field_refused() {
+    let e = mutate(|v| v["lines"][0]["line_type"] = "rope".into());
+    assert_eq!(e.field, "lines[0].line_type");
+    let e = mutate(|v| v["seabed"]["friction"] = 0.5.into());
+    assert!(e.message.contains("friction"), "{e}");
+}
+
+#[test]
+fn duplicate_line_names_refused() {
+    let e = mutate(|v| v["lines"][1]["name"] = v["lines"][0]["name"].clone());
+    assert_eq!(e.field, "lines[1].name");
+    assert!(e.message.contains("lines[0]"), "{e}");
+}
+
+#[test]
+fn absurd_segments_refused() {
+    let e = mutate(|v| v["lines"][0]["segments"] = 1_000_000_000u64.into());
+    assert_eq!(e.field, "lines[0].segments");
+}
+
+#[test]
+fn sections_and_vessel() {
+    let sections = serde_json::json!([
+        {"line_type": "paper_line", "length": 700.0, "segments": 14},
+        {"line_type": "paper_line", "length": 500.0, "segments": 6}
+    ]);
+    let sectioned = |v: &mut serde_json::Value| {
+        let l = v["lines"][0].as_object_mut().unwrap();
+        for k in ["line_type", "length", "segments"] {
+            l.remove(k);
+        }
+        l.insert("sections".into(), sections.clone());
+    };
+    let mut v: serde_json::Value = serde_json::from_str(&example("slack")).unwrap();
+    sectioned(&mut v);
+    v["vessel"] = serde_json::json!({"reference_point": [5.0, -2.0, 0.0]});
+    v["lines"][0]["fairlead"] = serde_json::json!([-5.0, 2.0, -10.0]);
+    let c = SystemConfig::from_json_str(&v.to_string(), None).unwrap();
+    assert_eq!(c.lines[0].total_length(), 1200.0);
+    assert_eq!(c.lines[0].total_segments(), 20);
+    assert_eq!(c.fairlead_earth(0), [0.0, 0.0, -10.0]);
+    assert_eq!(c.fairlead_earth(1), [5.0, -2.0, 0.0]);
+    // --segments shares among the sections by length.
+    let s40 = c.with_segments(40);
+    let n: Vec<usize> = s40.lines[0].sections().iter().map(|s| s.segments).collect();
+    assert_eq!(n, vec![23, 17]);
+    assert_eq!(s40.lines[1].segments, Some(40));
+    // Serialisation round trip keeps the forms.
+    let back = SystemConfig::from_json_str(&serde_json::to_string(&c).unwrap(), None).unwrap();
+    assert_eq!(back, c);
+    // A file without `vessel` serialises as it did (no new fields).
+    let plain = SystemConfig::from_json_str(&example("slack"), None).unwrap();
+    let text = serde_json::to_string(&plain).unwrap();
+    assert!(
+        !text.contains("vessel") && !text.contains("sections"),
+        "{text}"
+    );
+
+    let e = mutate(|v| {
+        sectioned(v);
+        v["lines"][0]["length"] = 3.0.into();
+    });
+    assert_eq!(e.field, "lines[0].length");
+    assert!(e.message.contains("remove length"), "{e}");
+    let e = mutate(|v| {
+        v["lines"][0].as_object_mut().unwrap().remove("segments");
+    });
+    assert_eq!(e.field, "lines[0].segments");
+    assert!(e.message.contains("sections"), "{e}");
+    let e = mutate(|v| {
+        sectioned(v);
+        v["lines"][0]["sections"][1]["line_type"] = "wire".into();
+    });
+    assert_eq!(e.field, "lines[0].sections[1].line_type");
+    let e = mutate(|v| {
+        sectioned(v);
+        v["lines"][0]["sections"][0]["length"] = 100.0.into();
+    });
+    assert_eq!(e.field, "lines[0].sections");
+    assert!(e.message.contains("too short"), "{e}");
+    let e = mutate(|v| v["vessel"] = serde_json::json!({"reference_point": [0.0, 0.0, 1.0]}));
+    assert_eq!(e.field, "lines[0].fairlead");
+}
+
+#[test]
+fn huge_values_refused() {
+    let e = mutate(|v| v["environment"]["water_density"] = 1e300.into());
+    assert_eq!(e.field, "environment.water_density");
+}

@@ -1,0 +1,87 @@
+//! Unit tests of one lumped-mass line (module `tests` of `src/physics/line.rs`).
+use super::*;
+
+pub(crate) fn slack() -> SystemConfig {
+    SystemConfig::from_file(format!(
+        "{}/examples/slack.json",
+        env!("CARGO_MANIFEST_DIR")
+    ))
+    .unwrap()
+}
+
+/// The reference step: all forces by [`LumpedLine::node_accelerations`] (fresh buffers,
+/// whole state), then symplectic Euler component by component.
+fn reference_step(line: &mut LumpedLine, dt: f64, x_next: f64, v_next: f64) {
+    let n = line.params.segments;
+    let (acc, _) = line.node_accelerations();
+    let free = line.pos[1..n].iter_mut().zip(&mut line.vel[1..n]);
+    for ((r, v), a) in free.zip(&acc[1..n]) {
+        for c in 0..3 {
+            v[c] += dt * a[c];
+            r[c] += dt * v[c];
+        }
+    }
+    line.set_fairlead(x_next, v_next);
+}
+
+/// The fused, optimised [`LumpedLine::step`] (scratch reused, health check folded in)
+/// follows the reference step: 20 s of a 10 m / 8 s surge with the line on and off the
+/// seabed. (Both evaluate the forces by `accelerations`; they agree to the last bit.)
+#[test]
+fn fused_step_matches_the_reference_forces() {
+    let cfg = slack();
+    let mut a = LumpedLine::new(&cfg, 0);
+    a.place_at_rest(0.0, 0.0).unwrap();
+    let mut b = a.clone();
+    let dt = 0.8 * a.params.critical_time_step();
+    let w = 2.0 * std::f64::consts::PI / 8.0;
+    let steps = (20.0 / dt) as usize;
+    let (mut worst, mut peak): (f64, f64) = (0.0, 0.0);
+    for k in 1..=steps {
+        let t = k as f64 * dt;
+        let (x, v) = (10.0 * (w * t).sin(), 10.0 * w * (w * t).cos());
+        a.step(dt, x, v);
+        reference_step(&mut b, dt, x, v);
+        peak = peak.max(b.fairlead_force().norm());
+        worst = worst.max((a.fairlead_force() - b.fairlead_force()).norm());
+    }
+    let worst = worst / peak;
+    println!("largest fairlead-force difference over the peak force: {worst:.2e}");
+    assert!(worst < 1e-8, "{worst}");
+}
+
+#[test]
+fn mass_matrix_inverse_is_exact() {
+    // M^-1 (M u) = u for a node whose mean tangent is oblique.
+    let cfg = slack();
+    let mut line = LumpedLine::new(&cfg, 0);
+    line.params.added_tangential = 123.0;
+    line.params.weight = 0.0;
+    line.params.drag_normal = 0.0;
+    line.params.drag_tangential = 0.0;
+    line.params.ea = 0.0;
+    line.params.ba = 0.0;
+    let p = line.params;
+    let n = p.segments;
+    // Straight oblique line, well above the seabed.
+    let dir = [0.6, 0.0, 0.8];
+    for k in 0..=n {
+        let s = k as f64 * p.l0 * 0.9;
+        line.pos[k] = Vec3::new(s * dir[0], 0.0, -300.0 + s * dir[2] * 0.01);
+    }
+    // With EA = 0 there is no force: set a force via a pseudo weight and check a.
+    line.params.weight = 1000.0;
+    let (acc, _) = line.node_accelerations();
+    let q = (line.pos[3] - line.pos[1]).normalize();
+    let a = acc[2];
+    // M a should equal (0, 0, -1000).
+    let at = a.dot(&q);
+    let an = a - q * at;
+    let ma: Vec<f64> = (0..3)
+        .map(|c| (p.mass + p.added_normal) * an[c] + (p.mass + 123.0) * at * q[c])
+        .collect();
+    assert!(
+        ma[0].abs() < 1e-9 && ma[1].abs() < 1e-9 && (ma[2] + 1000.0).abs() < 1e-9,
+        "{ma:?}"
+    );
+}
