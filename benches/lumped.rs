@@ -7,8 +7,8 @@
 //! count, the step in use, the thread CPU time and wall time per simulated second, the
 //! real-time factor on CPU time (simulated seconds per CPU second; wall time is inflated on a
 //! loaded machine, CPU time much less so) and the cost per node and step; then the fitted
-//! growth exponent). Then the spread systems of docs/method.md (`tests/data/spread8.json`,
-//! `tests/data/turret3.json`) under a three-degree-of-freedom motion: real-time factor per
+//! growth exponent). Then the spread systems of docs/method.md (`examples/spread8.json`,
+//! `examples/turret3.json`) under a three-degree-of-freedom motion: real-time factor per
 //! segment count and the cost of one quasi-static evaluation of all lines' loads. See
 //! `benches/PERFORMANCE.md`.
 use criterion::{BenchmarkId, Criterion};
@@ -168,8 +168,8 @@ fn spread_rows() {
         ("spread8", [10, 20, 40].as_slice()),
         ("turret3", [40, 80].as_slice()),
     ] {
-        let path = format!("{}/tests/data/{name}.json", env!("CARGO_MANIFEST_DIR"));
-        let base = SystemConfig::from_file(&path).expect("tests/data system");
+        let path = format!("{}/examples/{name}.json", env!("CARGO_MANIFEST_DIR"));
+        let base = SystemConfig::from_file(&path).expect("examples/ system");
         // One quasi-static evaluation of all lines' loads.
         let qs = StaticSystem::new(&base);
         let reps = 2000;

@@ -1,5 +1,5 @@
 //! Spread moorings in three degrees of freedom (issue 13): the quasi-static loads and stiffness
-//! of spread8 and turret3 (docs/method.md; test copies in `tests/data/`), a line of sections
+//! of spread8 and turret3 (docs/method.md; `examples/spread8.json`, `examples/turret3.json`), a line of sections
 //! against the lumped-mass static shape, the lumped-mass model held still at a pose, and the
 //! three-degree-of-freedom path under a pure surge motion against the surge interface. Run with
 //! `cargo test --release --test spread -- --nocapture` to see the measured numbers.
@@ -14,7 +14,7 @@ use mooring_fmu::physics::statics::StaticSystem;
 
 fn data(name: &str) -> SystemConfig {
     SystemConfig::from_file(format!(
-        "{}/tests/data/{name}.json",
+        "{}/examples/{name}.json",
         env!("CARGO_MANIFEST_DIR")
     ))
     .unwrap()
@@ -176,7 +176,7 @@ fn stiffness_matrix_is_symmetric_and_matches_differences() {
 fn chain_wire_chain(segments: [usize; 3]) -> SystemConfig {
     let mut v: serde_json::Value = serde_json::from_str(
         &std::fs::read_to_string(format!(
-            "{}/tests/data/turret3.json",
+            "{}/examples/turret3.json",
             env!("CARGO_MANIFEST_DIR")
         ))
         .unwrap(),
@@ -193,9 +193,9 @@ fn chain_wire_chain(segments: [usize; 3]) -> SystemConfig {
         "anchor": [-1100.0, 0.0, -300.0],
         "fairlead": [0.0, 0.0, 0.0],
         "sections": [
-            {"line_type": "chain_095", "length": 300.0, "segments": segments[0]},
+            {"line_type": "chain_95", "length": 300.0, "segments": segments[0]},
             {"line_type": "wire", "length": 800.0, "segments": segments[1]},
-            {"line_type": "chain_095", "length": 100.0, "segments": segments[2]}
+            {"line_type": "chain_95", "length": 100.0, "segments": segments[2]}
         ]
     }]);
     SystemConfig::from_json_value(v, None).unwrap()
@@ -343,7 +343,7 @@ fn simulate_command_with_a_three_dof_file() {
         ));
     }
     std::fs::write(&motion, &text).unwrap();
-    let system = format!("{}/tests/data/spread8.json", env!("CARGO_MANIFEST_DIR"));
+    let system = format!("{}/examples/spread8.json", env!("CARGO_MANIFEST_DIR"));
     let st = std::process::Command::new(common::mooring_bin())
         .args(["simulate", "--system", &system, "--motion"])
         .arg(&motion)
@@ -397,7 +397,7 @@ fn simulate_command_with_a_three_dof_file() {
 /// `mooring static --sweep` and `mooring stiffness` write what the library computes.
 #[test]
 fn static_sweep_and_stiffness_commands() {
-    let system = format!("{}/tests/data/turret3.json", env!("CARGO_MANIFEST_DIR"));
+    let system = format!("{}/examples/turret3.json", env!("CARGO_MANIFEST_DIR"));
     let o = std::process::Command::new(common::mooring_bin())
         .args([
             "static",
