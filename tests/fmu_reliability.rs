@@ -2107,12 +2107,15 @@ fn huge_step_child(h: f64) {
 
 /// A huge communication step of the lumped-mass model (fairlead at rest) is computed or
 /// refused in bounded time: an FMU must not hang its host for hours on one fmi2DoStep.
+/// The work is bounded by `MAX_SUBSTEPS` (2e6 sub-steps, about 10 s of CPU on a quiet
+/// machine; 1e4 s is 1.2e6 of them and takes about 7 s); the child's time limit only
+/// detects a hang, so it is generous for a loaded CI machine: this is not a speed test.
 #[test]
 fn huge_step_lumped_mass_bounded_time() {
     let _ = fmu();
     let mut failures = vec![];
     for h in [100.0, 1e4, 1e6, 1e300] {
-        let (ok, out, elapsed) = run_child(&format!("hugestep:{h}"), Duration::from_secs(10));
+        let (ok, out, elapsed) = run_child(&format!("hugestep:{h}"), Duration::from_secs(120));
         let result = out
             .lines()
             .find(|l| l.starts_with("RESULT"))
