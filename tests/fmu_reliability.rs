@@ -2107,9 +2107,9 @@ fn huge_step_child(h: f64) {
 
 /// A huge communication step of the lumped-mass model (fairlead at rest) is computed or
 /// refused in bounded time: an FMU must not hang its host for hours on one fmi2DoStep.
-/// The work is bounded by `MAX_SUBSTEPS` (2e6 sub-steps, about 10 s of CPU on a quiet
-/// machine; 1e4 s is 1.2e6 of them and takes about 7 s); the child's time limit only
-/// detects a hang, so it is generous for a loaded CI machine: this is not a speed test.
+/// The work is bounded by `MAX_SUBSTEPS` (2e6 sub-steps; 1e4 s is 1.2e6 of them and took 7 s
+/// on a loaded machine, over 10 s at a load average of 11); the child's time limit only
+/// detects a hang, so it is generous: this is not a speed test.
 #[test]
 fn huge_step_lumped_mass_bounded_time() {
     let _ = fmu();
