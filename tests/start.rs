@@ -27,7 +27,7 @@ fn slack_at_100m() -> SystemConfig {
     cfg.environment.water_depth = 100.0;
     for l in &mut cfg.lines {
         l.anchor[2] = -100.0;
-        l.length = 1150.0;
+        l.length = Some(1150.0);
     }
     cfg.validate().unwrap();
     cfg
@@ -66,9 +66,9 @@ fn against_catenary(cfg: &SystemConfig, m: &LumpedMass, label: &str) -> (f64, f6
     for (i, f) in m.fairlead_forces().iter().enumerate() {
         let s = st.line_state(i, 0.0).unwrap();
         let h = f[0].hypot(f[1]);
-        let dh = h / s.catenary.h - 1.0;
-        let half = 0.5 * cfg.line_type(i).weight_in_water(&cfg.environment) * cfg.lines[i].length
-            / cfg.lines[i].segments as f64;
+        let dh = h / s.catenary.h() - 1.0;
+        let half = 0.5 * cfg.line_type(i).weight_in_water(&cfg.environment) * cfg.lines[i].total_length()
+            / cfg.lines[i].total_segments() as f64;
         let dv = (f[2] - half) / s.force[2] - 1.0;
         // The horizontal force points from the fairlead to the anchor.
         let dir = (f[0] / h + s.direction[0]).hypot(f[1] / h + s.direction[1]);
@@ -76,7 +76,7 @@ fn against_catenary(cfg: &SystemConfig, m: &LumpedMass, label: &str) -> (f64, f6
             "{label} line {}: H {h:.1} N, catenary {:.1} N ({:+.3}%), V {:+.3}% (with w l0/2), \
              direction off by {dir:.1e}",
             cfg.lines[i].name,
-            s.catenary.h,
+            s.catenary.h(),
             100.0 * dh,
             100.0 * dv
         );
@@ -121,7 +121,7 @@ fn turret3_at_rest_matches_catenary() {
 #[test]
 fn spread8_starts_and_matches_catenary() {
     let cfg = load("spread8");
-    assert!(cfg.lines.iter().all(|l| l.segments == 20));
+    assert!(cfg.lines.iter().all(|l| l.segments == Some(20)));
     let m = starts_at(&cfg, 0.0, "spread8");
     let (dh, dv) = against_catenary(&cfg, &m, "spread8");
     assert!(dh < 0.01 && dv < 0.01, "H off by {dh}, V by {dv}");
@@ -173,8 +173,8 @@ fn spread8_is_as_specified() {
             let l = &cfg.lines[i];
             assert_eq!(l.name, format!("{corner}_{az}"));
             assert_eq!(l.fairlead, fairlead, "{}", l.name);
-            assert_eq!(l.length, 1200.0);
-            assert_eq!(l.line_type, "paper_line");
+            assert_eq!(l.length, Some(1200.0));
+            assert_eq!(l.line_type.as_deref(), Some("paper_line"));
             assert_anchor(&cfg, i, az, 1080.0);
             i += 1;
         }
@@ -193,8 +193,8 @@ fn turret3_is_as_specified() {
     for (i, az) in [0.0, 120.0, 240.0].into_iter().enumerate() {
         let l = &cfg.lines[i];
         assert_eq!(l.fairlead, [80.0, 0.0, -15.0]);
-        assert_eq!(l.length, 680.0);
-        assert_eq!(l.segments, 80);
+        assert_eq!(l.length, Some(680.0));
+        assert_eq!(l.segments, Some(80));
         assert_anchor(&cfg, i, az, 600.0);
         let lt = cfg.line_type(i);
         assert!((lt.diameter - 1.8 * 0.095).abs() < 1e-15, "{}", lt.diameter);
