@@ -7,7 +7,8 @@ FMU := target/fmu/Mooring.fmu
 export MOORING_FMU := $(CURDIR)/$(FMU)
 export MOORING_BIN := $(CURDIR)/target/release/mooring
 
-.PHONY: setup fmu fmu-package test lint bench vessel moordyn-compare
+.PHONY: setup fmu fmu-package install test lint bench vessel moordyn-compare
+PREFIX ?= /usr/local
 
 setup:
 	@tools/setup.sh
@@ -19,6 +20,14 @@ setup:
 fmu-package: setup
 	libs="$$(CARGO=$(CARGO) fmu-build/build-libs.sh)" && \
 		$(CARGO) run --release -p fmu-build -- --system examples/slack.json -o $(FMU) $$libs
+
+## A standalone installation (docs/fmu.md#installing): PREFIX/bin/mooring, PREFIX/bin/fmu-build
+## and the FMU's libraries of build-libs.sh under PREFIX/lib/mooring-fmu/binaries/<platform>/;
+## the installed fmu-build packages an FMU from any directory without cargo or this tree.
+install: setup
+	libs="$$(CARGO=$(CARGO) fmu-build/build-libs.sh)" && \
+		$(CARGO) build --release -p mooring-cli -p fmu-build && \
+		tools/install.sh "$(PREFIX)" $$libs
 
 ## The main job: the FMU, simulated once in each mode through fmpy, and a plot of Fx.
 fmu: fmu-package

@@ -3,8 +3,14 @@
 //! `--library PLATFORM=PATH` (repeatable, one per platform) packages the given files, e.g.
 //! `--library linux64=target/x86_64-unknown-linux-gnu/dist/libmooring_fmu.so --library
 //! win64=target/x86_64-pc-windows-gnu/dist/mooring_fmu.dll` (what `make fmu-package` passes).
-//! Without any, [`build_host_library`] builds the host's library with `cargo build --release`
-//! and packages it as `linux64`.
+//! Without any, [`default_libraries`]:
+//! 1. installed (`make install PREFIX=DIR`): every `DIR/lib/mooring-fmu/binaries/<platform>/
+//!    Mooring.<ext>`, `DIR` being the parent of the folder of the running executable
+//!    (`DIR/bin/fmu-build`); no cargo, no source tree;
+//! 2. else, when the running executable is a build of the source tree it was compiled from
+//!    (inside that tree or `$CARGO_TARGET_DIR`), [`build_host_library`] builds the host's
+//!    library with `cargo build --release` and packages it as `linux64`;
+//! 3. else an error naming where it looked.
 
 use anyhow::{bail, Context, Result};
 use mooring_fmu::fmu::MODEL_IDENTIFIER;
@@ -87,6 +93,69 @@ pub fn sorted(specs: &[LibrarySpec]) -> Result<Vec<LibrarySpec>> {
     Ok(v)
 }
 
+/// The installation's library folder of the executable `exe`: `DIR/lib/mooring-fmu` for
+/// `DIR/bin/fmu-build`.
+pub fn installed_dir(exe: &Path) -> Option<PathBuf> {
+    Some(exe.parent()?.parent()?.join("lib").join("mooring-fmu"))
+}
+
+/// The libraries installed under `dir` (`binaries/<platform>/Mooring.<ext>`), by platform.
+pub fn installed_libraries(dir: &Path) -> Vec<LibrarySpec> {
+    PLATFORMS
+        .iter()
+        .map(|(p, _)| LibrarySpec {
+            platform: p,
+            path: dir.join(archive_name(p)),
+        })
+        .filter(|s| s.path.is_file())
+        .collect()
+}
+
+/// The libraries packaged without `--library` (module docs): installed, or built in the
+/// source tree, or an error saying where they were looked for.
+pub fn default_libraries() -> Result<Vec<LibrarySpec>> {
+    let exe = std::env::current_exe().context("cannot locate the running fmu-build")?;
+    let exe = exe.canonicalize().unwrap_or(exe);
+    let dir = installed_dir(&exe);
+    if let Some(d) = &dir {
+        let found = installed_libraries(d);
+        if !found.is_empty() {
+            return Ok(found);
+        }
+    }
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .expect("fmu-build is inside the workspace")
+        .to_path_buf();
+    let in_tree = root.join("Cargo.toml").is_file()
+        && (exe.starts_with(&root)
+            || std::env::var_os("CARGO_TARGET_DIR")
+                .map(PathBuf::from)
+                .is_some_and(|t| exe.starts_with(t)));
+    if in_tree {
+        return Ok(vec![LibrarySpec {
+            platform: "linux64",
+            path: build_host_library(&root)?,
+        }]);
+    }
+    let looked = dir.map_or_else(
+        || "(no installation folder above the executable)".to_string(),
+        |d| {
+            format!(
+                "{}/binaries/<platform>/{MODEL_IDENTIFIER}.<so|dll|dylib>",
+                d.display()
+            )
+        },
+    );
+    bail!(
+        "no FMU library found: {} is neither an installation (looked for {looked}; \
+         `make install PREFIX=DIR` puts them there) nor a build in the source tree {}; \
+         give the libraries with --library PLATFORM=PATH",
+        exe.display(),
+        root.display()
+    )
+}
+
 /// Builds the host's cdylib (`cargo build --release -p mooring_fmu -p fmu-build`) and returns
 /// its path (`target/release/libmooring_fmu.so`).
 pub fn build_host_library(root: &Path) -> Result<PathBuf> {
@@ -141,5 +210,22 @@ mod tests {
         let v = sorted(&[w.clone(), l.clone()]).unwrap();
         assert_eq!(v, vec![l.clone(), w]);
         assert!(sorted(&[l.clone(), l]).is_err());
+    }
+
+    #[test]
+    fn installed_layout() {
+        let exe = Path::new("/opt/m/bin/fmu-build");
+        let dir = installed_dir(exe).unwrap();
+        assert_eq!(dir, PathBuf::from("/opt/m/lib/mooring-fmu"));
+        let tmp = std::env::temp_dir().join(format!("fmu-build-lib-{}", std::process::id()));
+        std::fs::create_dir_all(tmp.join("binaries/win64")).unwrap();
+        std::fs::create_dir_all(tmp.join("binaries/linux64")).unwrap();
+        assert!(installed_libraries(&tmp).is_empty());
+        std::fs::write(tmp.join("binaries/win64/Mooring.dll"), b"x").unwrap();
+        std::fs::write(tmp.join("binaries/linux64/Mooring.so"), b"x").unwrap();
+        let found = installed_libraries(&tmp);
+        let _ = std::fs::remove_dir_all(&tmp);
+        let platforms: Vec<_> = found.iter().map(|s| s.platform).collect();
+        assert_eq!(platforms, ["linux64", "win64"]);
     }
 }

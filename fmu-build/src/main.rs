@@ -24,23 +24,34 @@
 use anyhow::{bail, Context, Result};
 use clap::Parser;
 use mooring_fmu::fmu::resources::guid;
-use mooring_fmu::fmu::variables::VR_COEFFICIENT0;
+use mooring_fmu::fmu::variables::{ModelKind, VR_COEFFICIENT0};
 use mooring_fmu::fmu::MODEL_IDENTIFIER;
 use mooring_fmu::identification::basis::{coefficient_unit, degree, monomial, Term};
 use mooring_fmu::identification::coefficients::CoefficientFile;
 use mooring_fmu::identification::pipeline::{
-    self, DEFAULT_DRIFT_AMPLITUDE, DEFAULT_DRIFT_PERIOD, DEFAULT_ORDER,
+    self, DEFAULT_DRIFT_AMPLITUDE, DEFAULT_DRIFT_PERIOD, DEFAULT_MULTISINE_PEAK, DEFAULT_ORDER,
 };
 use mooring_fmu::io::config::SystemConfig;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 mod archive;
 mod library;
+mod osp;
 use library::LibrarySpec;
+
+/// The model description's template, compiled in: the packager needs no source tree.
+/// Placeholders (each written as the name between two at-signs): GUID, DESCRIPTION, VERSION,
+/// GENERATION_TOOL, GENERATION_DATE, MODEL_DESCRIPTION, MODEL_MIN, MODEL_MAX (the `model`
+/// parameter, from [`ModelKind::ALL`]), COEFFICIENT_UNITS (Unit elements), START_TIME,
+/// STOP_TIME, STEP_SIZE, COEFFICIENT_VARIABLES (ScalarVariable elements, value references
+/// 100 + i, indices 8 + i). The fixed variables' value references are documented in
+/// src/fmu/variables.rs.
+const TEMPLATE: &str = include_str!("../../modelDescription/modelDescription.xml.in");
 
 #[derive(Parser)]
 #[command(
     name = "fmu-build",
+    version,
     about = "Package the Mooring FMI 2.0 Co-Simulation FMU"
 )]
 struct Args {
@@ -62,6 +73,16 @@ struct Args {
     /// Polynomial order of the identification (without --coefficients): 3 or 5.
     #[arg(long, default_value_t = DEFAULT_ORDER)]
     order: u8,
+    /// Peak of the identification's Schroeder multisine [m] (without --coefficients).
+    #[arg(long, default_value_t = DEFAULT_MULTISINE_PEAK)]
+    multisine_peak: f64,
+    /// Prune terms by backward elimination while the NRMSE stays within (1 + TOL) times the
+    /// full model's (without --coefficients), as `mooring identify --prune`.
+    #[arg(long, value_name = "TOL")]
+    prune: Option<f64>,
+    /// Segments per line (overrides the system file; the packaged system.json records it).
+    #[arg(long)]
+    segments: Option<usize>,
     /// DefaultExperiment stopTime [s].
     #[arg(long, default_value_t = 1000.0)]
     stop_time: f64,
@@ -69,8 +90,9 @@ struct Args {
     #[arg(long, default_value_t = 0.1)]
     step_size: f64,
     /// Package this library for PLATFORM (linux64, win64, darwin64, ...; repeatable, once per
-    /// platform) instead of building the host's, e.g. `--library linux64=libmooring_fmu.so
-    /// --library win64=mooring_fmu.dll`. Without any: `cargo build --release`, as linux64.
+    /// platform), e.g. `--library linux64=libmooring_fmu.so --library win64=mooring_fmu.dll`.
+    /// Without any: the installation's libraries (DIR/lib/mooring-fmu/binaries/, beside
+    /// DIR/bin/fmu-build), or in the source tree `cargo build --release`, as linux64.
     #[arg(long, value_name = "PLATFORM=PATH")]
     library: Vec<LibrarySpec>,
 }
@@ -86,11 +108,24 @@ fn main() -> std::process::ExitCode {
 }
 
 /// The coefficients identified by the one pipeline of `mooring identify`
-/// ([`pipeline::identify`]): the slow drift of the options plus the default multisine and
-/// ramp, one multisine period fitted ([`pipeline::drift_setup`]), no pruning.
+/// ([`pipeline::identify`]): the slow drift and multisine peak of the options, the default
+/// ramp, one multisine period fitted ([`pipeline::drift_setup_with_peak`]), pruned with
+/// `--prune` when given.
 fn identify(system: &SystemConfig, a: &Args) -> Result<CoefficientFile> {
     pipeline::terms(a.order).map_err(anyhow::Error::msg)?;
-    let setup = pipeline::drift_setup(a.drift_period, a.drift_amplitude);
+    if !(a.multisine_peak.is_finite() && a.multisine_peak > 0.0) {
+        bail!(
+            "--multisine-peak must be a positive number of metres, got {}",
+            a.multisine_peak
+        );
+    }
+    if let Some(tol) = a.prune {
+        if !(tol.is_finite() && tol >= 0.0) {
+            bail!("--prune must be a non-negative tolerance, got {tol}");
+        }
+    }
+    let setup =
+        pipeline::drift_setup_with_peak(a.drift_period, a.drift_amplitude, a.multisine_peak);
     setup.signal.validate().map_err(anyhow::Error::msg)?;
     eprintln!(
         "fmu-build: identifying order-{} coefficients of `{}` under {} (fit on [{}, {}) s)",
@@ -100,19 +135,29 @@ fn identify(system: &SystemConfig, a: &Args) -> Result<CoefficientFile> {
         setup.fit_start,
         setup.fit_end
     );
-    let identified = pipeline::identify(system, &setup, a.order, None, &|_| {})
+    let identified = pipeline::identify(system, &setup, a.order, a.prune, &|_| {})
         .map_err(|e| anyhow::anyhow!("identification: {e}"))?;
     Ok(identified.file)
 }
 
 fn run(a: Args) -> Result<()> {
     // 1. Inputs, validated before anything is built.
-    let system_bytes = std::fs::read(&a.system)
+    let mut system_bytes = std::fs::read(&a.system)
         .with_context(|| format!("cannot read the system file {}", a.system.display()))?;
-    let system = SystemConfig::from_json_str(
+    let mut system = SystemConfig::from_json_str(
         std::str::from_utf8(&system_bytes).context("the system file is not UTF-8")?,
         Some(&a.system),
     )?;
+    if let Some(n) = a.segments {
+        // As `mooring identify --segments`; the FMU's system.json is the modified system.
+        system = system.with_segments(n);
+        system.validate().map_err(|mut e| {
+            e.file = Some(a.system.clone());
+            anyhow::anyhow!("with --segments {n}: {e}")
+        })?;
+        system_bytes = serde_json::to_vec_pretty(&system)?;
+        system_bytes.push(b'\n');
+    }
     let times_ok = a.stop_time.is_finite()
         && a.stop_time > 0.0
         && a.step_size.is_finite()
@@ -158,15 +203,8 @@ fn run(a: Args) -> Result<()> {
         .map_err(anyhow::Error::msg)?;
 
     // 2. The libraries.
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .parent()
-        .expect("fmu-build is inside the workspace")
-        .to_path_buf();
     let specs = if a.library.is_empty() {
-        vec![LibrarySpec {
-            platform: "linux64",
-            path: library::build_host_library(&root)?,
-        }]
+        library::default_libraries()?
     } else {
         library::sorted(&a.library)?
     };
@@ -180,11 +218,8 @@ fn run(a: Args) -> Result<()> {
     // 3. The description and the archive.
     let epoch = archive::source_date_epoch()?;
     let zip_time = archive::zip_time(epoch.unwrap_or(archive::DEFAULT_EPOCH))?;
-    let template_path = root.join("modelDescription/modelDescription.xml.in");
-    let template = std::fs::read_to_string(&template_path)
-        .with_context(|| format!("cannot read {}", template_path.display()))?;
     let xml = render(
-        &template,
+        TEMPLATE,
         &guid(&system_bytes, &coefficient_bytes),
         &system,
         &coefficients,
@@ -196,14 +231,18 @@ fn run(a: Args) -> Result<()> {
     entries.push(("resources/system.json".into(), &system_bytes));
     entries.push(("resources/coefficients.json".into(), &coefficient_bytes));
     archive::write(&a.output, &entries, zip_time)?;
+    let osp_path = osp::path_beside(&a.output);
+    std::fs::write(&osp_path, osp::describe(&xml)?)
+        .with_context(|| format!("cannot write {}", osp_path.display()))?;
     let platforms: Vec<&str> = specs.iter().map(|s| s.platform).collect();
     eprintln!(
         "fmu-build: wrote {} ({} coefficients, system `{}`, modelIdentifier {MODEL_IDENTIFIER}, \
-         binaries {})",
+         binaries {}) and {}",
         a.output.display(),
         coefficients.names.len(),
         system.name,
-        platforms.join(", ")
+        platforms.join(", "),
+        osp_path.display()
     );
     Ok(())
 }
@@ -297,7 +336,7 @@ fn render(
         ));
     }
     let description = format!(
-        "Mooring force of the `{}` system ({} lines, depth {} m) for a vessel's surge: the \
+        "Mooring force of the {} system ({} lines, depth {} m) for a vessel's surge: the \
          identified equivalent-force model (order {}) or the lumped-mass cable dynamics. \
          Inputs x, v, a of the fairlead; output Fx = -R.",
         system.name,
@@ -319,6 +358,14 @@ fn render(
             concat!("mooring-fmu fmu-build ", env!("CARGO_PKG_VERSION")),
         )
         .replace("@GENERATION_DATE@", date.unwrap_or_default())
+        .replace("@MODEL_DESCRIPTION@", &xml_escape(&model_description()))
+        .replace("@MODEL_MIN@", &ModelKind::ALL[0].to_int().to_string())
+        .replace(
+            "@MODEL_MAX@",
+            &ModelKind::ALL[ModelKind::ALL.len() - 1]
+                .to_int()
+                .to_string(),
+        )
         .replace("@COEFFICIENT_UNITS@", units.trim_end_matches('\n'))
         .replace("@COEFFICIENT_VARIABLES@", vars.trim_end_matches('\n'))
         .replace("@START_TIME@", "0.0")
@@ -328,6 +375,15 @@ fn render(
         bail!("unfilled placeholder {p} in the template");
     }
     Ok(out)
+}
+
+/// The `model` parameter's description: its values, from [`ModelKind::ALL`].
+fn model_description() -> String {
+    let items: Vec<String> = ModelKind::ALL
+        .iter()
+        .map(|k| format!("{} = {} ({})", k.to_int(), k.name(), k.description()))
+        .collect();
+    format!("Which model runs: {}", items.join("; "))
 }
 
 /// The first `@NAME@` (upper case, digits, `_`) left in `s`.

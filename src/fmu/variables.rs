@@ -8,7 +8,7 @@
 //! | 2 | Real | `a` | input | m/s2 |
 //! | 3 | Real | `Fx` | output (= -R) | N |
 //! | 4 | Real | `a_used` | output: the acceleration the model is driven with | m/s2 |
-//! | 10 | Enumeration (Integer API) | `model` | parameter, fixed (1 equivalent, 2 lumped_mass) | |
+//! | 10 | Integer | `model` | parameter, fixed: the [`ModelKind`] value (1 equivalent, 2 lumped_mass) | |
 //! | 11 | Boolean | `use_acceleration_input` | parameter, fixed | |
 //! | 100 + i | Real | coefficient `i` of the coefficient file (`a1` is 100) | parameter, tunable | derived |
 //!
@@ -26,7 +26,9 @@ pub const VR_FX: u32 = 3;
 /// Output `a_used` [m/s2]: the input `a`, or its estimate from `v` when
 /// `use_acceleration_input` is false.
 pub const VR_A_USED: u32 = 4;
-/// Enumeration parameter `model` (Integer API).
+/// Integer parameter `model`: a [`ModelKind`] value. Declared `Integer` (min/max and the
+/// items in its description, from [`ModelKind::ALL`]) rather than `Enumeration`, which
+/// libcosim ignores.
 pub const VR_MODEL: u32 = 10;
 /// Boolean parameter `use_acceleration_input`.
 pub const VR_USE_ACCELERATION: u32 = 11;
@@ -45,6 +47,10 @@ pub enum ModelKind {
 }
 
 impl ModelKind {
+    /// Every kind, in value order: the packager writes `model`'s min, max and description
+    /// from this list (a test checks it against [`ModelKind::from_int`]).
+    pub const ALL: [ModelKind; 2] = [ModelKind::Equivalent, ModelKind::LumpedMass];
+
     /// The enumeration value (1 or 2).
     pub fn to_int(self) -> i32 {
         match self {
@@ -67,6 +73,16 @@ impl ModelKind {
         match self {
             ModelKind::Equivalent => "equivalent",
             ModelKind::LumpedMass => "lumped_mass",
+        }
+    }
+
+    /// What the kind runs, in plain text (the packaged `model` description).
+    pub fn description(self) -> &'static str {
+        match self {
+            ModelKind::Equivalent => {
+                "identified equivalent-force polynomial in x, v, a (memoryless)"
+            }
+            ModelKind::LumpedMass => "lumped-mass cable dynamics of every line",
         }
     }
 }
@@ -96,6 +112,21 @@ impl RealVar {
                 Some(RealVar::Coefficient((vr - VR_COEFFICIENT0) as usize))
             }
             _ => None,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn all_kinds_listed_in_value_order() {
+        let from_ints: Vec<ModelKind> = (-10..1000).filter_map(ModelKind::from_int).collect();
+        assert_eq!(from_ints, ModelKind::ALL.to_vec());
+        for (i, k) in ModelKind::ALL.iter().enumerate() {
+            assert_eq!(k.to_int(), i as i32 + 1);
+            assert_eq!(ModelKind::from_int(k.to_int()), Some(*k));
         }
     }
 }

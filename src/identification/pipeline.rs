@@ -43,10 +43,19 @@ pub fn terms(order: u8) -> Result<Vec<Term>, IdentifyError> {
 /// The default set-up with a slow drift `drift_period` [s] / `drift_amplitude` [m]: the
 /// default multisine and ramp, sampled every [`DEFAULT_OUTPUT_DT`] s (module docs).
 pub fn drift_setup(drift_period: f64, drift_amplitude: f64) -> Setup {
+    drift_setup_with_peak(drift_period, drift_amplitude, DEFAULT_MULTISINE_PEAK)
+}
+
+/// [`drift_setup`] with a multisine of peak `multisine_peak` [m] (`--multisine-peak`).
+pub fn drift_setup_with_peak(
+    drift_period: f64,
+    drift_amplitude: f64,
+    multisine_peak: f64,
+) -> Setup {
     let signal = Signal::identification(
         drift_period,
         drift_amplitude,
-        Some(Multisine::with_peak(DEFAULT_MULTISINE_PEAK)),
+        Some(Multisine::with_peak(multisine_peak)),
         DEFAULT_RAMP,
     );
     Setup::new(signal, DEFAULT_OUTPUT_DT, DEFAULT_RECORD)
