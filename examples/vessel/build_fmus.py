@@ -122,7 +122,35 @@ def build_vessel(lib: Path, out: Path, case: vc.Case) -> Path:
     xml = model_description("Vessel", "vessel", guid, var, "Surge of a moored vessel, RK4 with the mooring force held over each step")
     path = out / "Vessel.fmu"
     pack(path, "vessel", lib, xml, {"vessel.csv": csv})
+    (out / "Vessel_OspModelDescription.xml").write_text(osp_model_description(var))
     return path
+
+
+# The vessel's side of the OSP-IS groups of Mooring_OspModelDescription.xml (fmu-build/src/osp.rs):
+# the same group names, mirrored causality (the vessel outputs the motion and takes the force).
+OSP_GROUPS = [("output", "m", "LinearDisplacement", "linear_displacement"),
+              ("output", "m/s", "LinearVelocity", "linear_velocity"),
+              ("output", "m/s2", "LinearAcceleration", "linear_acceleration"),
+              ("input", "N", "Force", "force")]
+OSP_BASE_UNITS = {"m": 'm="1"', "m/s": 'm="1" s="-1"', "m/s2": 'm="1" s="-2"', "N": 'kg="1" m="1" s="-2"'}
+
+
+def osp_model_description(variables) -> str:
+    """`Vessel_OspModelDescription.xml`: the variable groups, generated from the variable table
+    (every output x, v, a and input Fx by causality and unit; F_exc is an output in N, not a
+    group member)."""
+    groups, units = [], []
+    for causality, unit, kind, name in OSP_GROUPS:
+        members = [v["name"] for v in variables
+                   if v["causality"] == causality and v.get("unit") == unit and v["name"] != "F_exc"]
+        if members:
+            refs = "".join(f'\n      <Variable ref="{m}" unit="{unit}"/>' for m in members)
+            groups.append(f'    <{kind} name="{name}">{refs}\n    </{kind}>')
+            units.append(f'    <Unit name="{unit}"><BaseUnit {OSP_BASE_UNITS[unit]}/></Unit>')
+    return ('<?xml version="1.0" encoding="UTF-8"?>\n'
+            '<OspModelDescription xmlns="https://open-simulation-platform.com/OspModelDescription/1.0.0" version="1.0">\n'
+            "  <UnitDefinitions>\n" + "\n".join(units) + "\n  </UnitDefinitions>\n"
+            "  <VariableGroups>\n" + "\n".join(groups) + "\n  </VariableGroups>\n</OspModelDescription>\n")
 
 
 def main(argv=None):

@@ -9,7 +9,8 @@ motion x(t_n), v(t_n), a(t_n); then Fx(t_n + h) is exchanged.
   vessel's new motion has been set as the FMU's inputs (Fx is a feedthrough output: a function of
   the inputs and the state). `read="stale"`: read right after doStep, as libcosim does.
 * `run_cosim`: libcosim (libcosimpy), two FMUs, Vessel.fmu (build_fmus.py) and Mooring.fmu,
-  connected x, v (, a) -> Mooring.fmu, Fx -> Vessel.fmu. libcosim reads outputs right after
+  loaded from an OspSystemStructure.xml (`osp_system_structure`) that connects them by their
+  OSP-IS variable groups: x, v (, a) -> Mooring.fmu, Fx -> Vessel.fmu. libcosim reads outputs right after
   fmi2DoStep, before the next inputs are set (the same as `read="stale"`).
 
 Loop handling (`loop`, see README.md):
@@ -24,11 +25,10 @@ from __future__ import annotations
 
 import math
 import os
-import re
 import shutil
 import tempfile
 import time
-import zipfile
+from xml.sax.saxutils import quoteattr
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -166,28 +166,17 @@ def run_cosim(mooring_fmu: str, vessel_fmu: str, model: str = "equivalent", loop
     log_output_level(CosimLogLevel.WARNING)
     tmp = tempfile.mkdtemp(prefix="vessel-cosim-")
     try:
-        moor = enumeration_as_integer(str(Path(mooring_fmu).resolve()), tmp)
+        structure = osp_system_structure(mooring_fmu, vessel_fmu, model, loop, h, m_extra, coefficients)
+        path = Path(tmp) / "OspSystemStructure.xml"
+        path.write_text(structure)
         t_wall = time.perf_counter()
-        ex = CosimExecution.from_step_size(step_ns)
-        iv = ex.add_local_slave(CosimLocalSlave(fmu_path=str(Path(vessel_fmu).resolve()), instance_name="vessel"))
-        im = ex.add_local_slave(CosimLocalSlave(fmu_path=moor, instance_name="mooring"))
+        ex = CosimExecution.from_osp_config_file(str(path))
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
-    if iv < 0 or im < 0:
-        raise RuntimeError(f"libcosim could not load the FMUs (vessel index {iv}, mooring index {im})")
-    ok = ex.integer_initial_value(im, info.vr["model"], MODELS[model])
-    ok &= ex.boolean_initial_value(im, info.vr["use_acceleration_input"], loop != "estimate")
-    ok &= ex.real_initial_value(iv, vinfo["m_extra"], m_extra)
-    for k, v in (coefficients or {}).items():
-        ok &= ex.real_initial_value(im, info.vr[k], float(v))
-    if not ok:
-        raise RuntimeError("libcosim: setting an initial value failed")
-    conns = [(iv, vinfo["x"], im, info.vr["x"]), (iv, vinfo["v"], im, info.vr["v"]), (im, info.vr["Fx"], iv, vinfo["Fx"])]
-    if loop == "delayed":
-        conns.append((iv, vinfo["a"], im, info.vr["a"]))
-    for c in conns:
-        if ex.connect_real_variables(*c) < 0:
-            raise RuntimeError(f"libcosim: connection {c} failed")
+    iv = ex.slave_index_from_instance_name("vessel")
+    im = ex.slave_index_from_instance_name("mooring")
+    if iv is None or im is None:
+        raise RuntimeError(f"libcosim did not load both FMUs (vessel index {iv}, mooring index {im})")
     obs = CosimObserver.create_time_series(buffer_size=n + 16)
     ex.add_observer(obs)
     series = [(iv, vinfo["x"]), (iv, vinfo["v"]), (iv, vinfo["a"]), (im, info.vr["Fx"]), (iv, vinfo["F_exc"])]
@@ -216,26 +205,43 @@ def run_cosim(mooring_fmu: str, vessel_fmu: str, model: str = "equivalent", loop
     return r
 
 
-ENUM_RE = re.compile(r'<Enumeration\s+declaredType="[^"]*"\s*(start="(-?\d+)")?\s*/>')
+def osp_system_structure(mooring_fmu: str, vessel_fmu: str, model: str, loop: str, h: float,
+                         m_extra: float = 0.0, coefficients: dict | None = None) -> str:
+    """The `OspSystemStructure.xml` of the run: Vessel.fmu and Mooring.fmu connected by their
+    OSP-IS variable groups (`<Name>_OspModelDescription.xml` beside each FMU: fmu-build writes
+    Mooring's, build_fmus.py Vessel's), `linear_acceleration` only with loop = delayed, and
+    the parameters set by name: `model` (an Integer) by its value, `use_acceleration_input`,
+    the vessel's `m_extra`, coefficients."""
+    for fmu, name in ((mooring_fmu, "Mooring"), (vessel_fmu, "Vessel")):
+        osp = Path(fmu).resolve().parent / f"{name}_OspModelDescription.xml"
+        if not osp.is_file():
+            raise FileNotFoundError(f"{osp} is missing (fmu-build writes Mooring's, build_fmus.py Vessel's)")
+    groups = ["linear_displacement", "linear_velocity", "force"]
+    if loop == "delayed":
+        groups.insert(2, "linear_acceleration")
+    mooring_values = [f'<InitialValue variable="model"><Integer value="{MODELS[model]}"/></InitialValue>',
+                      '<InitialValue variable="use_acceleration_input">'
+                      f'<Boolean value="{str(loop != "estimate").lower()}"/></InitialValue>']
+    mooring_values += [f'<InitialValue variable={quoteattr(k)}><Real value="{float(v)!r}"/></InitialValue>'
+                       for k, v in (coefficients or {}).items()]
+    vessel_values = [f'<InitialValue variable="m_extra"><Real value="{float(m_extra)!r}"/></InitialValue>']
+    conns = "\n".join(
+        "    <VariableGroupConnection>\n"
+        f'      <VariableGroup simulator="vessel" name="{g}"/>\n'
+        f'      <VariableGroup simulator="mooring" name="{g}"/>\n'
+        "    </VariableGroupConnection>" for g in groups)
 
+    def sim(name, fmu, values):
+        vals = "\n".join(f"        {v}" for v in values)
+        return (f'    <Simulator name="{name}" source={quoteattr(Path(fmu).resolve().as_uri())} stepSize="{h!r}">\n'
+                f"      <InitialValues>\n{vals}\n      </InitialValues>\n    </Simulator>")
 
-def enumeration_as_integer(fmu: str, out_dir: str) -> str:
-    """A copy of `fmu` whose Enumeration variables are declared Integer (same value references,
-    binary and resources untouched). libcosim 0.0.6 ignores FMI 2.0 Enumeration variables ("FMI
-    2.0 Enumeration variable type not supported, variable ... will be ignored"), so `model`
-    could not be set; FMI 2.0 accesses an Enumeration through fmi2SetInteger anyway, so declaring
-    it Integer changes nothing for the FMU. Returns `fmu` itself when it has no Enumeration."""
-    with zipfile.ZipFile(fmu) as z:
-        xml = z.read("modelDescription.xml").decode("utf-8")
-        if not ENUM_RE.search(xml):
-            return fmu
-        new = ENUM_RE.sub(lambda m: f'<Integer start="{m.group(2) or 1}"/>', xml)
-        path = Path(out_dir) / (Path(fmu).stem + "-integer-enum.fmu")
-        with zipfile.ZipFile(path, "w", zipfile.ZIP_DEFLATED) as o:
-            for info in z.infolist():
-                data = new.encode("utf-8") if info.filename == "modelDescription.xml" else z.read(info)
-                o.writestr(info, data)
-    return str(path)
+    return ('<?xml version="1.0" encoding="UTF-8"?>\n'
+            '<OspSystemStructure xmlns="http://opensimulationplatform.com/MSMI/OSPSystemStructure" version="0.1">\n'
+            f"  <StartTime>0.0</StartTime>\n  <BaseStepSize>{h!r}</BaseStepSize>\n  <Algorithm>fixedStep</Algorithm>\n"
+            "  <Simulators>\n" + sim("vessel", vessel_fmu, vessel_values) + "\n"
+            + sim("mooring", mooring_fmu, mooring_values) + "\n  </Simulators>\n"
+            f"  <Connections>\n{conns}\n  </Connections>\n</OspSystemStructure>\n")
 
 
 def mooring_vessel_vrs(vessel_fmu: str) -> dict:
