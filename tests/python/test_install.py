@@ -124,22 +124,18 @@ def test_portable_libraries_in_the_fmu(packaged, tmp_path):
     assert so.stat().st_size < MAX_BYTES, so.stat().st_size
 
 
-def test_missing_libraries_named(prefix, tmp_path):
+def test_missing_libraries_named(prefix, packaged, tmp_path):
     """An fmu-build without its lib/ folder says where it looked and runs no cargo."""
     bare = tmp_path / "bare"
     (bare / "bin").mkdir(parents=True)
     shutil.copy(prefix / "bin" / "fmu-build", bare / "bin" / "fmu-build")
     shutil.copy(ROOT / "examples" / "moderate.json", tmp_path / "m.json")
-    bare_lib = bare / "lib" / "mooring-fmu"
-    coeffs = tmp_path / "c.json"
-    r = subprocess.run(["mooring", "identify", "--system", "m.json", "--no-multisine",
-                        "--drift-period", "100", "--drift-amplitude", "5", "--record", "100",
-                        "-o", str(coeffs)],
-                       cwd=tmp_path, env=clean_env(prefix, tmp_path), capture_output=True, text=True)
-    assert r.returncode == 0, r.stderr
-    r = subprocess.run(["fmu-build", "--system", "m.json", "--coefficients", str(coeffs), "-o", "m.fmu"],
+    with zipfile.ZipFile(packaged[0]) as z:  # coefficients identified for moderate.json
+        (tmp_path / "c.json").write_bytes(z.read("resources/coefficients.json"))
+    r = subprocess.run(["fmu-build", "--system", "m.json", "--coefficients", "c.json", "-o", "m.fmu"],
                        cwd=tmp_path, env=clean_env(bare, tmp_path), capture_output=True, text=True)
     assert r.returncode != 0
+    bare_lib = bare / "lib" / "mooring-fmu"
     assert f"looked for {bare_lib}/binaries/<platform>/Mooring" in r.stderr, r.stderr
     assert "--library" in r.stderr and "cannot run cargo" not in r.stderr, r.stderr
     assert not (tmp_path / "m.fmu").exists()
