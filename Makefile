@@ -17,16 +17,20 @@ setup:
 ## binaries/linux64 (glibc 2.28, stripped) and binaries/win64 (MinGW-w64) built by
 ## fmu-build/build-libs.sh, which says so when it falls back to the plain host build.
 ## SOURCE_DATE_EPOCH, when set, dates the archive's entries and generationDateAndTime.
+## The packager is built with the same package set as `make fmu` and `make install`: the
+## cdylib's unhashed output makes cargo rebuild mooring_fmu whenever the set (so the features
+## of its dependencies) changes.
 fmu-package: setup
 	libs="$$(CARGO=$(CARGO) fmu-build/build-libs.sh)" && \
-		$(CARGO) run --release -p fmu-build -- --system examples/slack.json -o $(FMU) $$libs
+		$(CARGO) build --release -p mooring_fmu -p mooring-cli -p fmu-build && \
+		target/release/fmu-build --system examples/slack.json -o $(FMU) $$libs
 
 ## A standalone installation (docs/fmu.md#installing): PREFIX/bin/mooring, PREFIX/bin/fmu-build
 ## and the FMU's libraries of build-libs.sh under PREFIX/lib/mooring-fmu/binaries/<platform>/;
 ## the installed fmu-build packages an FMU from any directory without cargo or this tree.
 install: setup
 	libs="$$(CARGO=$(CARGO) fmu-build/build-libs.sh)" && \
-		$(CARGO) build --release -p mooring-cli -p fmu-build && \
+		$(CARGO) build --release -p mooring_fmu -p mooring-cli -p fmu-build && \
 		tools/install.sh "$(PREFIX)" $$libs
 
 ## The main job: the FMU, simulated once in each mode through fmpy, and a plot of Fx.

@@ -45,11 +45,12 @@ def mooring_fmu() -> str:
 
 def cosim_fx(fmu: str, model: int | None) -> tuple[np.ndarray, list]:
     """Fx over N steps of H in libcosim alone, input x held at X0, `model` set when given."""
-    from libcosimpy.CosimEnums import CosimVariableType
     from libcosimpy.CosimExecution import CosimExecution
+    from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
     from libcosimpy.CosimObserver import CosimObserver
     from libcosimpy.CosimSlave import CosimLocalSlave
 
+    log_output_level(CosimLogLevel.WARNING)
     ex = CosimExecution.from_step_size(int(round(H * 1e9)))
     i = ex.add_local_slave(CosimLocalSlave(fmu_path=str(Path(fmu).resolve()), instance_name="mooring"))
     assert i >= 0
