@@ -156,14 +156,25 @@ pub fn default_libraries() -> Result<Vec<LibrarySpec>> {
     )
 }
 
-/// Builds the host's cdylib (`cargo build --release -p mooring_fmu -p fmu-build`) and returns
+/// Builds the host's cdylib (`cargo build --release -p mooring_fmu -p mooring-cli -p fmu-build`)
+/// and returns
 /// its path (`target/release/libmooring_fmu.so`).
 pub fn build_host_library(root: &Path) -> Result<PathBuf> {
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
     let status = Command::new(&cargo)
-        // With fmu-build in the package set, the features of shared dependencies unify as
-        // when fmu-build itself was built, so this is a no-op after `cargo run -p fmu-build`.
-        .args(["build", "--release", "-p", "mooring_fmu", "-p", "fmu-build"])
+        // The package set of `make fmu`, `make install` and the README: the features of
+        // shared dependencies unify as there, so this is a no-op after any of them (another
+        // set would rebuild mooring_fmu, whose cdylib output has no hash in its name).
+        .args([
+            "build",
+            "--release",
+            "-p",
+            "mooring_fmu",
+            "-p",
+            "mooring-cli",
+            "-p",
+            "fmu-build",
+        ])
         .current_dir(root)
         .status()
         .with_context(|| format!("cannot run {cargo}"))?;
