@@ -8,14 +8,17 @@
 //! 1. Reads and validates the system and the coefficient file (refuses a missing or invalid
 //!    file, and a coefficient file identified for another system) before building anything;
 //!    without `--coefficients` it identifies them (slow drift `--drift-period` /
-//!    `--drift-amplitude` plus the default multisine, order `--order`).
+//!    `--drift-amplitude` plus the multisine of `--multisine-peak`, order `--order`, pruned
+//!    with `--prune`; `--segments` overrides the system's, as for `mooring identify`).
 //! 2. The libraries: those given by `--library PLATFORM=PATH` (repeatable: `linux64`,
-//!    `win64`, ...; see [`library`]), else the host's cdylib, built with
-//!    `cargo build --release -p mooring_fmu -p fmu-build` and packaged as `linux64`.
+//!    `win64`, ...; see [`library`]), else those of the installation
+//!    (`DIR/lib/mooring-fmu/binaries/<platform>/`, beside `DIR/bin/fmu-build`), else, in the
+//!    source tree, the host's cdylib built with cargo and packaged as `linux64`.
 //! 3. Writes the FMU (a zip, byte-reproducible: see [`archive`]): `modelDescription.xml` from
 //!    `modelDescription/modelDescription.xml.in`, `binaries/<platform>/Mooring.<so|dll|dylib>`
 //!    (sorted by platform), `resources/system.json`, `resources/coefficients.json`.
 //!    `generationDateAndTime` is `SOURCE_DATE_EPOCH` when set, else omitted.
+//! 4. Writes `Mooring_OspModelDescription.xml` beside the FMU ([`osp`]).
 //!
 //! The GUID is derived from the two resource files' bytes and the library version
 //! ([`mooring_fmu::fmu::resources::guid`]); `fmi2Instantiate` recomputes it from the

@@ -1,0 +1,102 @@
+//! `--segments`, `--multisine-peak`, `--prune` and `--version` of the packager: the same
+//! meaning as `mooring identify`'s (one pipeline, `identification::pipeline`), recorded in the
+//! packaged resources; and the OSP description written beside the FMU.
+
+use std::io::Read;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .unwrap()
+        .to_path_buf()
+}
+
+fn entry(fmu: &Path, name: &str) -> String {
+    let f = std::fs::File::open(fmu).unwrap();
+    let mut z = zip::ZipArchive::new(f).unwrap();
+    let mut e = z.by_name(name).unwrap();
+    let mut s = String::new();
+    e.read_to_string(&mut s).unwrap();
+    s
+}
+
+#[test]
+fn version_printed() {
+    let o = Command::new(env!("CARGO_BIN_EXE_fmu-build"))
+        .arg("--version")
+        .output()
+        .unwrap();
+    assert!(o.status.success());
+    assert_eq!(
+        String::from_utf8(o.stdout).unwrap(),
+        format!("fmu-build {}\n", env!("CARGO_PKG_VERSION"))
+    );
+}
+
+#[test]
+fn identification_options_recorded() {
+    let dir = std::env::temp_dir().join(format!("fmu-build-options-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = dir.join("o.fmu");
+    let o = Command::new(env!("CARGO_BIN_EXE_fmu-build"))
+        .current_dir(root())
+        .args(["--system", "examples/slack.json", "--segments", "12"])
+        .args(["--multisine-peak", "2.5", "--prune", "0.05", "-o"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&o.stderr).to_string();
+    assert!(o.status.success(), "{stderr}");
+    let system: serde_json::Value =
+        serde_json::from_str(&entry(&out, "resources/system.json")).unwrap();
+    let lines = system["lines"].as_array().unwrap();
+    assert!(!lines.is_empty());
+    assert!(lines.iter().all(|l| l["segments"] == 12), "{system}");
+    let c: serde_json::Value =
+        serde_json::from_str(&entry(&out, "resources/coefficients.json")).unwrap();
+    // The coefficient file records the modified system, so the FMU accepts it.
+    assert_eq!(c["system"], system);
+    let signal = c["signal"].to_string();
+    assert!(
+        signal.contains("2.5"),
+        "multisine peak not recorded: {signal}"
+    );
+    assert_eq!(c["fit"]["prune_tolerance"], 0.05, "{}", c["fit"]);
+    let n = c["names"].as_array().unwrap().len();
+    assert!(n < 13, "--prune 0.05 kept all {n} terms");
+    let md = entry(&out, "modelDescription.xml");
+    assert!(md.contains("(order 3)"));
+    let osp = std::fs::read_to_string(dir.join("Mooring_OspModelDescription.xml")).unwrap();
+    assert!(osp.contains("<Force name=\"force\">"), "{osp}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn bad_identification_options_refused() {
+    for args in [
+        ["--multisine-peak", "0"],
+        ["--multisine-peak", "nan"],
+        ["--prune", "-1"],
+        ["--segments", "0"],
+    ] {
+        let o = Command::new(env!("CARGO_BIN_EXE_fmu-build"))
+            .current_dir(root())
+            .args([
+                "--system",
+                "examples/slack.json",
+                "-o",
+                "/nonexistent/x.fmu",
+            ])
+            .args(args)
+            .output()
+            .unwrap();
+        assert!(!o.status.success(), "{args:?} accepted");
+        let e = String::from_utf8_lossy(&o.stderr);
+        assert!(
+            e.contains(&args[0][2..]) || e.contains("segments"),
+            "{args:?}: {e}"
+        );
+    }
+}
