@@ -4,7 +4,7 @@ Run by `make test` (MOORING_FMU=target/fmu/Mooring.fmu, MOORING_BIN=target/relea
 A missing FMU or CLI is a failure, not a skip.
 
 Value references (src/fmu/variables.rs): Real x=0, v=1, a=2, Fx=3, a_used=4, coefficient i =
-100+i; Integer (enumeration) model=10 (1 equivalent, 2 lumped_mass); Boolean
+100+i; Integer model=10 (1 equivalent, 2 lumped_mass); Boolean
 use_acceleration_input=11.
 """
 
