@@ -58,10 +58,17 @@ fn identification_options_recorded() {
         serde_json::from_str(&entry(&out, "resources/coefficients.json")).unwrap();
     // The coefficient file records the modified system, so the FMU accepts it.
     assert_eq!(c["system"], system);
-    let signal = c["signal"].to_string();
-    assert!(
-        signal.contains("2.5"),
-        "multisine peak not recorded: {signal}"
+    // The signal of `mooring identify --drift-period 100 --drift-amplitude 20
+    // --multisine-peak 2.5`, by the same pipeline function.
+    let want = mooring_fmu::identification::pipeline::drift_setup_with_peak(100.0, 20.0, 2.5);
+    assert_eq!(
+        c["signal"]["signal"],
+        serde_json::to_value(&want.signal).unwrap()
+    );
+    let default = mooring_fmu::identification::pipeline::drift_setup(100.0, 20.0);
+    assert_ne!(
+        serde_json::to_value(&default.signal).unwrap(),
+        serde_json::to_value(&want.signal).unwrap()
     );
     assert_eq!(c["fit"]["prune_tolerance"], 0.05, "{}", c["fit"]);
     let n = c["names"].as_array().unwrap().len();
@@ -78,7 +85,7 @@ fn bad_identification_options_refused() {
     for args in [
         ["--multisine-peak", "0"],
         ["--multisine-peak", "nan"],
-        ["--prune", "-1"],
+        ["--prune=-1", "--order=3"],
         ["--segments", "0"],
     ] {
         let o = Command::new(env!("CARGO_BIN_EXE_fmu-build"))
@@ -94,8 +101,10 @@ fn bad_identification_options_refused() {
             .unwrap();
         assert!(!o.status.success(), "{args:?} accepted");
         let e = String::from_utf8_lossy(&o.stderr);
+        // Refused by the packager's own check, naming the option (not by clap or a write).
+        let flag = args[0].split('=').next().unwrap();
         assert!(
-            e.contains(&args[0][2..]) || e.contains("segments"),
+            e.contains(&format!("{flag} must")) || e.contains(&format!("with {flag} 0")),
             "{args:?}: {e}"
         );
     }
