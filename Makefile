@@ -7,11 +7,15 @@ FMU := target/fmu/Mooring.fmu
 # the library crate is compiled once for both (cargo's feature unification differs between
 # `-p fmu-build` and `--workspace` with dev-dependencies, and each set is a compilation).
 FMU_BUILD ?= $(CARGO) run --release -p fmu-build --
+# How `make install` builds the binaries it installs; under `make test` (tests/python's
+# test_install.py) the test build's, already there.
+INSTALL_BUILD ?= $(CARGO) build --release -p mooring-cli -p fmu-build
 # The FMU tests (tests/fmu_import.rs, tests/python) find the FMU and the CLI here.
 export MOORING_FMU := $(CURDIR)/$(FMU)
 export MOORING_BIN := $(CURDIR)/target/release/mooring
 
-.PHONY: setup fmu fmu-package test lint bench vessel moordyn-compare
+.PHONY: setup fmu fmu-package install test lint bench vessel moordyn-compare
+PREFIX ?= /usr/local
 
 setup:
 	@tools/setup.sh
@@ -23,6 +27,14 @@ setup:
 fmu-package: setup
 	libs="$$(CARGO=$(CARGO) fmu-build/build-libs.sh)" && \
 		$(FMU_BUILD) --system examples/slack.json -o $(FMU) $$libs
+
+## A standalone installation (docs/fmu.md#installing): PREFIX/bin/mooring, PREFIX/bin/fmu-build
+## and the FMU's libraries of build-libs.sh under PREFIX/lib/mooring-fmu/binaries/<platform>/;
+## the installed fmu-build packages an FMU from any directory without cargo or this tree.
+install: setup
+	libs="$$(CARGO=$(CARGO) fmu-build/build-libs.sh)" && \
+		$(INSTALL_BUILD) && \
+		tools/install.sh "$(PREFIX)" $$libs
 
 ## The main job: the FMU, simulated once in each mode through fmpy, and a plot of Fx.
 fmu: fmu-package
@@ -43,6 +55,7 @@ lint: setup
 ## libcosim), the leak check under valgrind (reduced counts; the full check is
 ## `tests/leak/run.sh 10000 1000`) and the FMU's Windows library under wine against its
 ## Linux library (tests/wine/run.sh).
+test: export INSTALL_BUILD = true
 test: setup lint
 	$(CARGO) test --workspace --release --no-run
 	$(MAKE) --no-print-directory fmu-package FMU_BUILD=target/release/fmu-build
