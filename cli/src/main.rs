@@ -27,6 +27,8 @@ enum Command {
     /// Reproduce the paper's study on the three example systems: identification, validation
     /// and cross-case predictions, tables and figures (index.md, index.html, results.json).
     Report(commands::report::Args),
+    /// Write the JSON Schema of the system file (docs/system.schema.json).
+    Schema(commands::schema::Args),
 }
 
 fn main() -> std::process::ExitCode {
@@ -38,6 +40,7 @@ fn main() -> std::process::ExitCode {
         Command::Predict(a) => commands::predict::run(a),
         Command::Simulate(a) => commands::simulate::run(a),
         Command::Report(a) => commands::report::run(a),
+        Command::Schema(a) => commands::schema::run(a),
     };
     match result {
         Ok(()) => std::process::ExitCode::SUCCESS,

@@ -8,6 +8,7 @@
 //! (as a JSON path such as `lines[1].length`) and says what is wrong.
 
 use crate::io::number::{Num, Vec3};
+use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::fmt;
@@ -20,18 +21,24 @@ pub const MAX_SEGMENTS: usize = 2000;
 pub const MAX_CHORD_STRAIN: f64 = 0.05;
 
 /// A whole mooring system.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct SystemConfig {
     /// Short name, e.g. `slack`.
+    #[schemars(regex(pattern = r"\S"))]
     pub name: String,
     /// Free text: where the numbers come from.
     #[serde(default)]
     pub description: String,
+    /// Water depth, density and gravity.
     pub environment: Environment,
+    /// Seabed contact.
     pub seabed: Seabed,
     /// Line types by name.
+    #[schemars(extend("minProperties" = 1))]
     pub line_types: BTreeMap<String, LineType>,
+    /// The lines, each from its anchor to its fairlead; names unique.
+    #[schemars(length(min = 1))]
     pub lines: Vec<Line>,
     /// Numerical settings of the lumped-mass model.
     #[serde(default)]
@@ -39,83 +46,105 @@ pub struct SystemConfig {
 }
 
 /// Water and gravity.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Environment {
     /// Water depth [m] (seabed at `z = -water_depth`).
+    #[schemars(extend("exclusiveMinimum" = 0), range(max = 1.2e4))]
     pub water_depth: f64,
     /// Water density [kg/m3].
+    #[schemars(extend("exclusiveMinimum" = 0), range(max = 2.0e4))]
     pub water_density: f64,
     /// Gravitational acceleration [m/s2].
+    #[schemars(extend("exclusiveMinimum" = 0), range(max = 100.0))]
     pub gravity: f64,
 }
 
 /// Seabed contact: a vertical spring-damper per unit contact area, no friction
 /// (the same parametrisation as MoorDyn's `kBot`, `cBot`).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Seabed {
     /// Contact stiffness per unit area [N/m3]: pressure per metre of penetration.
+    #[schemars(range(min = 0, max = 1e12))]
     pub stiffness: f64,
     /// Contact damping per unit area [N s/m3]: pressure per m/s of penetration rate.
+    #[schemars(range(min = 0, max = 1e12))]
     pub damping: f64,
 }
 
 /// Properties of one kind of line. Give exactly one of `axial_stiffness` (EA) and
 /// `youngs_modulus` (E, with EA = E pi d^2 / 4).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
+#[schemars(transform = crate::io::schema::one_stiffness)]
 pub struct LineType {
     /// Hydrodynamic diameter [m]: sets the drag area, and the cross-section of
     /// `youngs_modulus`.
+    #[schemars(extend("exclusiveMinimum" = 0), range(max = 100.0))]
     pub diameter: f64,
     /// Volume-equivalent diameter [m] for buoyancy and added mass; `diameter` when absent.
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schemars(extend("exclusiveMinimum" = 0), range(max = 100.0))]
     pub buoyancy_diameter: Option<f64>,
     /// Mass per unit length in air [kg/m].
+    #[schemars(extend("exclusiveMinimum" = 0), range(max = 1e6))]
     pub mass_per_length: f64,
     /// Axial stiffness EA [N].
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schemars(extend("exclusiveMinimum" = 0), range(max = 1e14))]
     pub axial_stiffness: Option<f64>,
     /// Young's modulus E [N/m2].
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schemars(extend("exclusiveMinimum" = 0), range(max = 1e15))]
     pub youngs_modulus: Option<f64>,
     /// Normal drag coefficient [-] (on `diameter` x length).
+    #[schemars(range(min = 0, max = 100.0))]
     pub cdn: f64,
     /// Tangential drag coefficient [-] (on `pi diameter` x length, as in MoorDyn).
+    #[schemars(range(min = 0, max = 100.0))]
     pub cdt: f64,
     /// Normal added-mass coefficient [-] (on the displaced volume).
+    #[schemars(range(min = 0, max = 100.0))]
     pub can: f64,
     /// Tangential added-mass coefficient [-] (on the displaced volume).
+    #[schemars(range(min = 0, max = 100.0))]
     pub cat: f64,
     /// Internal axial damping [N s]: axial force per unit strain rate (MoorDyn's `BA`).
+    #[schemars(range(min = 0, max = 1e14))]
     pub internal_damping: f64,
 }
 
 /// One line from its anchor to its fairlead.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Line {
     /// Name used in outputs (e.g. `west`).
+    #[schemars(regex(pattern = r"\S"))]
     pub name: String,
-    /// Key into [`SystemConfig::line_types`].
+    /// Name of its line type: a key of `line_types`.
     pub line_type: String,
     /// Anchor position [m], on the seabed.
+    #[schemars(transform = crate::io::schema::coordinates)]
     pub anchor: [f64; 3],
     /// Fairlead position at the mean (zero-offset) vessel position [m].
+    #[schemars(transform = crate::io::schema::fairlead)]
     pub fairlead: [f64; 3],
     /// Unstretched length [m].
+    #[schemars(extend("exclusiveMinimum" = 0), range(max = 1e5))]
     pub length: f64,
     /// Number of segments of the lumped-mass discretisation.
+    #[schemars(range(min = 1, max = MAX_SEGMENTS))]
     pub segments: usize,
 }
 
 /// Numerical settings of the lumped-mass model.
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Simulation {
-    /// Integration time step [s]; `None` derives the stable step from the discretisation.
+    /// Integration time step [s]; when absent, the stable step derived from the discretisation.
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schemars(extend("exclusiveMinimum" = 0), range(max = 10.0))]
     pub dt: Option<f64>,
 }
 

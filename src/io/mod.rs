@@ -6,4 +6,5 @@ pub mod csv;
 pub mod dataset;
 pub mod motion;
 pub mod number;
+pub mod schema;
 pub mod textfile;

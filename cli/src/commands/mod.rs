@@ -3,6 +3,7 @@ pub mod identify;
 pub mod output;
 pub mod predict;
 pub mod report;
+pub mod schema;
 pub mod signal;
 pub mod simulate;
 pub mod static_cmd;
