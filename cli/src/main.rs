@@ -29,6 +29,8 @@ enum Command {
     Report(commands::report::Args),
     /// Write the JSON Schema of the system file (docs/system.schema.json).
     Schema(commands::schema::Args),
+    /// Convert a MoorDyn v2 input file (lines.dat) into a system file (JSON).
+    ImportMoordyn(commands::import_moordyn::Args),
 }
 
 fn main() -> std::process::ExitCode {
@@ -41,6 +43,7 @@ fn main() -> std::process::ExitCode {
         Command::Simulate(a) => commands::simulate::run(a),
         Command::Report(a) => commands::report::run(a),
         Command::Schema(a) => commands::schema::run(a),
+        Command::ImportMoordyn(a) => commands::import_moordyn::run(a),
     };
     match result {
         Ok(()) => std::process::ExitCode::SUCCESS,

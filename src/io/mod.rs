@@ -4,7 +4,9 @@
 pub mod config;
 pub mod csv;
 pub mod dataset;
+pub mod moordyn;
 pub mod motion;
+pub mod motion_check;
 pub mod number;
 pub mod schema;
 pub mod textfile;

@@ -211,6 +211,14 @@ pub fn run(a: Args) -> Result<()> {
         return run_simulated(&a, &path, cfg);
     };
     let data = Dataset::read_csv(data_path).map_err(anyhow::Error::msg)?;
+    let (x, v, acc): (Vec<f64>, Vec<f64>, Vec<f64>) = (
+        data.surge.iter().map(|s| s.x).collect(),
+        data.surge.iter().map(|s| s.v).collect(),
+        data.surge.iter().map(|s| s.a).collect(),
+    );
+    for d in mooring_fmu::io::motion_check::check(&data.t, &x, &v, Some(&acc)) {
+        eprintln!("warning: {}: {d}", data_path.display());
+    }
     let start = a.fit_start.unwrap_or(data.t[0]);
     let kept = data.after(start);
     let f = fit_dataset(&kept, a.order, a.prune)

@@ -1,5 +1,6 @@
 //! One module per subcommand; each has `Args` (clap) and `run`.
 pub mod identify;
+pub mod import_moordyn;
 pub mod output;
 pub mod predict;
 pub mod report;

@@ -51,6 +51,9 @@ pub fn run(a: Args) -> Result<()> {
         })?,
     };
     let motion = MotionSeries::from_csv_file(&a.motion)?;
+    for d in mooring_fmu::io::motion_check::check_motion(&motion) {
+        eprintln!("warning: {}: {d}", a.motion.display());
+    }
     if motion.len() < 2 {
         bail!("{}: at least 2 samples are needed", a.motion.display());
     }

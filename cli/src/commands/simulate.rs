@@ -76,6 +76,9 @@ pub fn run(a: Args) -> Result<()> {
         })?;
     }
     let motion = MotionSeries::from_csv_file(&a.motion)?;
+    for d in mooring_fmu::io::motion_check::check_motion(&motion) {
+        eprintln!("warning: {}: {d}", a.motion.display());
+    }
     let names: Vec<String> = cfg.lines.iter().map(|l| l.name.clone()).collect();
     for (i, n) in names.iter().enumerate() {
         if n.contains(',') || n.contains('"') || n.contains('\n') {

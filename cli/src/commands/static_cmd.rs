@@ -23,6 +23,10 @@ pub struct Args {
     /// Also draw the curve (R in kN) to this PNG.
     #[arg(long)]
     plot: Option<PathBuf>,
+    /// Add each line's static force on its fairlead (global frame, N) as columns
+    /// `Fx_<line>,Fy_<line>,Fz_<line>`.
+    #[arg(long)]
+    lines: bool,
 }
 
 pub fn run(a: Args) -> Result<()> {
@@ -40,9 +44,25 @@ pub fn run(a: Args) -> Result<()> {
     let curve = sys
         .curve(a.range, a.points)
         .map_err(|e| anyhow::anyhow!("{}: {e}", a.system.display()))?;
-    let mut out = String::from("x,R\n");
+    let mut out = String::from("x,R");
+    if a.lines {
+        for l in &cfg.lines {
+            write!(out, ",Fx_{0},Fy_{0},Fz_{0}", l.name)?;
+        }
+    }
+    out.push('\n');
     for &(x, r) in &curve {
-        writeln!(out, "{x},{r}")?;
+        write!(out, "{x},{r}")?;
+        if a.lines {
+            for i in 0..sys.line_count() {
+                let f = sys
+                    .line_state(i, x)
+                    .map_err(|e| anyhow::anyhow!("{}: {e}", a.system.display()))?
+                    .force;
+                write!(out, ",{},{},{}", f[0], f[1], f[2])?;
+            }
+        }
+        out.push('\n');
     }
     if let Some(png) = &a.plot {
         let x: Vec<f64> = curve.iter().map(|p| p.0).collect();
