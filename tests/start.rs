@@ -67,8 +67,9 @@ fn against_catenary(cfg: &SystemConfig, m: &LumpedMass, label: &str) -> (f64, f6
         let s = st.line_state(i, 0.0).unwrap();
         let h = f[0].hypot(f[1]);
         let dh = h / s.catenary.h() - 1.0;
-        let half = 0.5 * cfg.line_type(i).weight_in_water(&cfg.environment) * cfg.lines[i].total_length()
-            / cfg.lines[i].total_segments() as f64;
+        let half =
+            0.5 * cfg.line_type(i).weight_in_water(&cfg.environment) * cfg.lines[i].total_length()
+                / cfg.lines[i].total_segments() as f64;
         let dv = (f[2] - half) / s.force[2] - 1.0;
         // The horizontal force points from the fairlead to the anchor.
         let dir = (f[0] / h + s.direction[0]).hypot(f[1] / h + s.direction[1]);

@@ -31,6 +31,10 @@ enum Command {
     /// Reproduce the paper's study on the three example systems: identification, validation
     /// and cross-case predictions, tables and figures (index.md, index.html, results.json).
     Report(commands::report::Args),
+    /// Write the JSON Schema of the system file (docs/system.schema.json).
+    Schema(commands::schema::Args),
+    /// Convert a MoorDyn v2 input file (lines.dat) into a system file (JSON).
+    ImportMoordyn(commands::import_moordyn::Args),
 }
 
 fn main() -> std::process::ExitCode {
@@ -43,6 +47,8 @@ fn main() -> std::process::ExitCode {
         Command::Predict(a) => commands::predict::run(a),
         Command::Simulate(a) => commands::simulate::run(a),
         Command::Report(a) => commands::report::run(a),
+        Command::Schema(a) => commands::schema::run(a),
+        Command::ImportMoordyn(a) => commands::import_moordyn::run(a),
     };
     match result {
         Ok(()) => std::process::ExitCode::SUCCESS,

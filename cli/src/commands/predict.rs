@@ -58,6 +58,9 @@ pub fn run(a: Args) -> Result<()> {
             a.motion.display()
         );
     }
+    for d in mooring_fmu::io::motion_check::check_motion(&motion) {
+        eprintln!("warning: {}: {d}", a.motion.display());
+    }
     if motion.len() < 2 {
         bail!("{}: at least 2 samples are needed", a.motion.display());
     }

@@ -47,6 +47,10 @@ pub struct Args {
     /// Also draw the surge curve (R in kN) to this PNG (the `x,R` form only).
     #[arg(long)]
     plot: Option<PathBuf>,
+    /// Add each line's static force on its fairlead (global frame, N) as columns
+    /// `Fx_<line>,Fy_<line>,Fz_<line>`.
+    #[arg(long)]
+    lines: bool,
 }
 
 /// `x,y,psi` (m, m, rad) as a [`Pose`].
@@ -90,6 +94,9 @@ pub fn run(a: Args) -> Result<()> {
         if a.plot.is_some() {
             bail!("--plot draws the surge curve `x,R` only (without --sweep and --pose)");
         }
+        if a.lines {
+            bail!("--lines adds per-line columns to the surge curve `x,R` only (without --sweep and --pose)");
+        }
         let centre = a.pose.unwrap_or_default();
         let poses: Vec<Pose> = match a.sweep {
             None => vec![centre],
@@ -130,9 +137,22 @@ pub fn run(a: Args) -> Result<()> {
         return super::output::write_text(a.output.as_deref(), &out);
     }
     let curve = sys.curve(range, a.points).map_err(at)?;
-    let mut out = String::from("x,R\n");
+    let mut out = String::from("x,R");
+    if a.lines {
+        for l in &cfg.lines {
+            write!(out, ",Fx_{0},Fy_{0},Fz_{0}", l.name)?;
+        }
+    }
+    out.push('\n');
     for &(x, r) in &curve {
-        writeln!(out, "{x},{r}")?;
+        write!(out, "{x},{r}")?;
+        if a.lines {
+            for i in 0..sys.line_count() {
+                let f = sys.line_state(i, x).map_err(at)?.force;
+                write!(out, ",{},{},{}", f[0], f[1], f[2])?;
+            }
+        }
+        out.push('\n');
     }
     if let Some(png) = &a.plot {
         let x: Vec<f64> = curve.iter().map(|p| p.0).collect();
