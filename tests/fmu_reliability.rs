@@ -37,6 +37,7 @@ const VR_V: u32 = 1;
 const VR_A: u32 = 2;
 const VR_FX: u32 = 3;
 const VR_A_USED: u32 = 4;
+const VR_RANGE_RATIO: u32 = 5;
 const VR_MODEL: u32 = 10;
 const VR_USE_ACC: u32 = 11;
 const VR_COEF0: u32 = 100;
@@ -619,7 +620,7 @@ impl<'a> Runner<'a> {
         vr <= VR_A || (vr >= VR_COEF0 && ((vr - VR_COEF0) as usize) < self.n_coef)
     }
     fn real_gettable(&self, vr: u32) -> bool {
-        self.real_settable(vr) || vr == VR_FX || vr == VR_A_USED
+        self.real_settable(vr) || vr == VR_FX || vr == VR_A_USED || vr == VR_RANGE_RATIO
     }
 
     /// Check a status against the acceptable ones, the log, and move the oracle on.
@@ -716,7 +717,7 @@ impl<'a> Runner<'a> {
                 let accept: &[u32] = if !self.allowed(&[Init]) {
                     &[ERROR]
                 } else if self.t.extreme
-                    || (self.t.kind == 2 && self.t.inputs.iter().any(|u| u.abs() > 20.0))
+                    || (self.t.kind >= 2 && self.t.inputs.iter().any(|u| u.abs() > 20.0))
                 {
                     // The lumped-mass lines may not reach: refused with a reason.
                     &[OK, ERROR]
@@ -774,7 +775,7 @@ impl<'a> Runner<'a> {
                 let accept: &[u32] = if !self.allowed(GET) || !valid {
                     &[ERROR]
                 } else if model_output
-                    && (self.t.extreme || self.t.mode != StepComplete || self.t.kind == 2)
+                    && (self.t.extreme || self.t.mode != StepComplete || self.t.kind >= 2)
                 {
                     // The model may refuse: outside its range, diverged, in error.
                     &[OK, ERROR]
@@ -784,7 +785,7 @@ impl<'a> Runner<'a> {
                 let what = format!("fmi2GetReal({vr:?}) = {out:?}");
                 if self.check(&what, s, accept, n0) == OK {
                     for (r, x) in vr.iter().zip(&out) {
-                        if *r == VR_FX || *r == VR_A_USED {
+                        if *r == VR_FX || *r == VR_A_USED || *r == VR_RANGE_RATIO {
                             assert!(
                                 x.is_finite(),
                                 "{what}: non-finite output with fmi2OK\n{}",
@@ -807,7 +808,7 @@ impl<'a> Runner<'a> {
                 let s = inst.set_integer(&vr, &v);
                 let valid = pairs
                     .iter()
-                    .all(|(r, x)| *r == VR_MODEL && (*x == 1 || *x == 2));
+                    .all(|(r, x)| *r == VR_MODEL && (1..=3).contains(x));
                 let accept: &[u32] = if self.allowed(SET_FIXED) && valid {
                     &[OK]
                 } else {
@@ -897,7 +898,7 @@ impl<'a> Runner<'a> {
                     &[ERROR]
                 } else if !h_ok || !time_close {
                     &[ERROR, DISCARD]
-                } else if !time_exact || self.t.kind == 2 || self.t.extreme || far {
+                } else if !time_exact || self.t.kind >= 2 || self.t.extreme || far {
                     // A rounding difference of the time may be tolerated; a divergence of the
                     // cable model, or a step far out of range, is refused.
                     &[OK, ERROR, DISCARD]
@@ -1163,7 +1164,7 @@ fn real_value() -> impl Strategy<Value = f64> {
 /// type's, one past the coefficients, or any number.
 fn value_reference(n_coef: u32) -> impl Strategy<Value = u32> {
     prop_oneof![
-        30 => 0u32..=4,
+        30 => 0u32..=5,
         10 => VR_COEF0..VR_COEF0 + n_coef,
         1 => Just(VR_MODEL),
         1 => Just(VR_USE_ACC),

@@ -5,10 +5,13 @@
 //!     -o target/fmu/Mooring.fmu
 //! ```
 //!
-//! 1. Reads and validates the system and the coefficient file (refuses a missing or invalid
-//!    file, and a coefficient file identified for another system) before building anything;
-//!    without `--coefficients` it identifies them (slow drift `--drift-period` /
-//!    `--drift-amplitude` plus the default multisine, order `--order`).
+//! 1. Reads and validates the system and the coefficient file, version 1 (polynomial) or 2
+//!    (memory model) (refuses a missing or invalid file, a coefficient file identified for
+//!    another system, and with `--max-nrmse X` one whose recorded fit NRMSE exceeds X % or is
+//!    not finite) before building anything; without `--coefficients` it identifies them (slow
+//!    drift `--drift-period` / `--drift-amplitude` plus the default multisine): `--model
+//!    polynomial` (the default; order `--order`, a version-1 file) or `--model memory` (the
+//!    memory model with its default options, a version-2 file).
 //! 2. The libraries: those given by `--library PLATFORM=PATH` (repeatable: `linux64`,
 //!    `win64`, ...; see [`library`]), else the host's cdylib, built with
 //!    `cargo build --release -p mooring_fmu -p fmu-build` and packaged as `linux64`.
@@ -23,11 +26,14 @@
 
 use anyhow::{bail, Context, Result};
 use clap::Parser;
+use mooring_fmu::fmu::models::fmu_variable_name;
 use mooring_fmu::fmu::resources::guid;
 use mooring_fmu::fmu::variables::VR_COEFFICIENT0;
 use mooring_fmu::fmu::MODEL_IDENTIFIER;
 use mooring_fmu::identification::basis::{coefficient_unit, degree, monomial, Term};
-use mooring_fmu::identification::coefficients::CoefficientFile;
+use mooring_fmu::identification::fit::FitReport;
+use mooring_fmu::identification::memory::file::ModelFile;
+use mooring_fmu::identification::memory::identify::MemoryOptions;
 use mooring_fmu::identification::pipeline::{
     self, DEFAULT_DRIFT_AMPLITUDE, DEFAULT_DRIFT_PERIOD, DEFAULT_ORDER,
 };
@@ -59,9 +65,18 @@ struct Args {
     /// Slow-drift amplitude of the identification signal [m] (without --coefficients).
     #[arg(long, default_value_t = DEFAULT_DRIFT_AMPLITUDE)]
     drift_amplitude: f64,
-    /// Polynomial order of the identification (without --coefficients): 3 or 5.
+    /// The model identified without --coefficients: `polynomial` (order --order, a
+    /// version-1 file) or `memory` (the memory model, a version-2 file).
+    #[arg(long, value_enum, default_value_t = Identified::Polynomial)]
+    model: Identified,
+    /// Polynomial order of the identification (without --coefficients, `--model polynomial`):
+    /// 3 or 5.
     #[arg(long, default_value_t = DEFAULT_ORDER)]
     order: u8,
+    /// Refuse (no FMU written) a coefficient file whose recorded fit NRMSE [%] exceeds this
+    /// (or is not finite); applies to an identified one too.
+    #[arg(long, value_name = "PERCENT")]
+    max_nrmse: Option<f64>,
     /// DefaultExperiment stopTime [s].
     #[arg(long, default_value_t = 1000.0)]
     stop_time: f64,
@@ -73,6 +88,15 @@ struct Args {
     /// --library win64=mooring_fmu.dll`. Without any: `cargo build --release`, as linux64.
     #[arg(long, value_name = "PLATFORM=PATH")]
     library: Vec<LibrarySpec>,
+}
+
+/// What `fmu-build` identifies without `--coefficients`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+enum Identified {
+    /// The odd polynomial in x, v, a (version-1 file).
+    Polynomial,
+    /// The memory model (version-2 file).
+    Memory,
 }
 
 fn main() -> std::process::ExitCode {
@@ -88,21 +112,60 @@ fn main() -> std::process::ExitCode {
 /// The coefficients identified by the one pipeline of `mooring identify`
 /// ([`pipeline::identify`]): the slow drift of the options plus the default multisine and
 /// ramp, one multisine period fitted ([`pipeline::drift_setup`]), no pruning.
-fn identify(system: &SystemConfig, a: &Args) -> Result<CoefficientFile> {
-    pipeline::terms(a.order).map_err(anyhow::Error::msg)?;
+fn identify(system: &SystemConfig, a: &Args) -> Result<ModelFile> {
+    if a.model == Identified::Polynomial {
+        pipeline::terms(a.order).map_err(anyhow::Error::msg)?;
+    }
     let setup = pipeline::drift_setup(a.drift_period, a.drift_amplitude);
     setup.signal.validate().map_err(anyhow::Error::msg)?;
+    let what = match a.model {
+        Identified::Polynomial => format!("order-{} coefficients", a.order),
+        Identified::Memory => "the memory model".to_string(),
+    };
     eprintln!(
-        "fmu-build: identifying order-{} coefficients of `{}` under {} (fit on [{}, {}) s)",
-        a.order,
+        "fmu-build: identifying {what} of `{}` under {} (fit on [{}, {}) s)",
         system.name,
         setup.signal.describe(),
         setup.fit_start,
         setup.fit_end
     );
-    let identified = pipeline::identify(system, &setup, a.order, None, &|_| {})
-        .map_err(|e| anyhow::anyhow!("identification: {e}"))?;
-    Ok(identified.file)
+    let id = |e: mooring_fmu::identification::IdentifyError| anyhow::anyhow!("identification: {e}");
+    Ok(match a.model {
+        Identified::Polynomial => ModelFile::Equivalent(Box::new(
+            pipeline::identify(system, &setup, a.order, None, &|_| {})
+                .map_err(id)?
+                .file,
+        )),
+        Identified::Memory => ModelFile::Memory(Box::new(
+            pipeline::identify_memory(system, &setup, &MemoryOptions::default(), &|_| {})
+                .map_err(id)?
+                .file,
+        )),
+    })
+}
+
+/// The fit report of a file of either version.
+fn fit_report(f: &ModelFile) -> &FitReport {
+    match f {
+        ModelFile::Equivalent(c) => &c.fit,
+        ModelFile::Memory(m) => &m.fit,
+    }
+}
+
+/// `--max-nrmse`: refuse a file whose recorded fit NRMSE exceeds `max` % or is not finite.
+fn check_quality(f: &ModelFile, max: Option<f64>, origin: &str) -> Result<()> {
+    let Some(max) = max else { return Ok(()) };
+    if !(max.is_finite() && max >= 0.0) {
+        bail!("--max-nrmse must be a non-negative percentage, got {max}");
+    }
+    let nrmse = 100.0 * fit_report(f).metrics.nrmse;
+    if !nrmse.is_finite() || nrmse > max {
+        bail!(
+            "{origin}: the recorded fit NRMSE {nrmse:.2} % exceeds --max-nrmse {max} %; \
+             no FMU written"
+        );
+    }
+    Ok(())
 }
 
 fn run(a: Args) -> Result<()> {
@@ -127,8 +190,12 @@ fn run(a: Args) -> Result<()> {
     }
     let coefficients = match &a.coefficients {
         Some(p) => {
-            let c = CoefficientFile::from_file(p)?;
-            match &c.system {
+            let c = ModelFile::from_file(p)?;
+            let recorded = match &c {
+                ModelFile::Equivalent(f) => &f.system,
+                ModelFile::Memory(f) => &f.system,
+            };
+            match recorded {
                 Some(identified) if *identified != system => bail!(
                     "{} was identified for the system `{}`, which differs from {} (`{}`)",
                     p.display(),
@@ -148,10 +215,22 @@ fn run(a: Args) -> Result<()> {
         }
         None => identify(&system, &a)?,
     };
-    check_names(&coefficients.names)?;
-    let coefficient_bytes = match &a.coefficients {
-        Some(p) => std::fs::read(p)?,
-        None => coefficients.to_json_string().into_bytes(),
+    let origin = match &a.coefficients {
+        Some(p) => p.display().to_string(),
+        None => "the identified coefficients".to_string(),
+    };
+    check_quality(&coefficients, a.max_nrmse, &origin)?;
+    let parameters = coefficient_entries(&coefficients);
+    check_names(
+        &parameters
+            .iter()
+            .map(|e| e.name.clone())
+            .collect::<Vec<_>>(),
+    )?;
+    let coefficient_bytes = match (&a.coefficients, &coefficients) {
+        (Some(p), _) => std::fs::read(p)?,
+        (None, ModelFile::Equivalent(c)) => c.to_json_string().into_bytes(),
+        (None, ModelFile::Memory(m)) => m.to_json_string().into_bytes(),
     };
     // The FMU reads exactly these bytes back: check they parse there too.
     mooring_fmu::fmu::models::MooringFactory::from_json(&system_bytes, &coefficient_bytes)
@@ -188,6 +267,7 @@ fn run(a: Args) -> Result<()> {
         &guid(&system_bytes, &coefficient_bytes),
         &system,
         &coefficients,
+        &parameters,
         &a,
         epoch.map(archive::rfc3339).as_deref(),
     )?;
@@ -201,25 +281,29 @@ fn run(a: Args) -> Result<()> {
         "fmu-build: wrote {} ({} coefficients, system `{}`, modelIdentifier {MODEL_IDENTIFIER}, \
          binaries {})",
         a.output.display(),
-        coefficients.names.len(),
+        parameters.len(),
         system.name,
         platforms.join(", ")
     );
     Ok(())
 }
 
-const RESERVED: [&str; 7] = [
+const RESERVED: [&str; 8] = [
     "x",
     "v",
     "a",
     "Fx",
     "a_used",
+    "range_ratio",
     "model",
     "use_acceleration_input",
 ];
 
 fn check_names(names: &[String]) -> Result<()> {
-    for n in names {
+    for (i, n) in names.iter().enumerate() {
+        if names[..i].contains(n) {
+            bail!("coefficient name `{n}` appears twice");
+        }
         let ok = !n.is_empty()
             && n.chars().next().is_some_and(|c| c.is_ascii_alphabetic())
             && n.chars().all(|c| c.is_ascii_alphanumeric() || c == '_');
@@ -249,23 +333,65 @@ fn unit_exponents(t: Term) -> (i32, i32, i32) {
     (1, m, s)
 }
 
+/// One coefficient as an FMU parameter.
+struct Entry {
+    /// The FMU variable name.
+    name: String,
+    /// The monomial it multiplies.
+    monomial: String,
+    /// Its unit's `x^i v^j a^k` exponents (a filtered velocity `z_k` counts as `v`).
+    units_of: Term,
+    /// The start value.
+    value: f64,
+}
+
+/// The coefficients of a file of either version as FMU parameters: version 1 under its
+/// names, version 2 under the first word of its names (`c3 (z1 x)` is `c3`,
+/// [`fmu_variable_name`]).
+fn coefficient_entries(f: &ModelFile) -> Vec<Entry> {
+    match f {
+        ModelFile::Equivalent(c) => c
+            .names
+            .iter()
+            .zip(c.terms.iter().zip(&c.coefficients))
+            .map(|(n, (&t, &value))| Entry {
+                name: n.clone(),
+                monomial: monomial(t),
+                units_of: t,
+                value,
+            })
+            .collect(),
+        ModelFile::Memory(m) => m
+            .names
+            .iter()
+            .zip(m.terms.iter().zip(&m.coefficients))
+            .map(|(n, (t, &value))| {
+                let z: u8 = t[3..].iter().sum();
+                Entry {
+                    name: fmu_variable_name(n),
+                    monomial: mooring_fmu::identification::memory::terms::monomial(t),
+                    units_of: [t[0], t[1] + z, t[2]],
+                    value,
+                }
+            })
+            .collect(),
+    }
+}
+
 fn render(
     template: &str,
     guid: &str,
     system: &SystemConfig,
-    c: &CoefficientFile,
+    c: &ModelFile,
+    entries: &[Entry],
     a: &Args,
     date: Option<&str>,
 ) -> Result<String> {
     let mut units = String::new();
     let mut declared = vec!["m".to_string(), "m/s".into(), "m/s2".into(), "N".into()];
     let mut vars = String::new();
-    for (i, (name, (&term, &value))) in c
-        .names
-        .iter()
-        .zip(c.terms.iter().zip(&c.coefficients))
-        .enumerate()
-    {
+    for (i, e) in entries.iter().enumerate() {
+        let (name, term, value) = (&e.name, e.units_of, e.value);
         let unit = coefficient_unit(term);
         if !declared.contains(&unit) {
             let (kg, m, s) = unit_exponents(term);
@@ -287,23 +413,31 @@ fn render(
              causality=\"parameter\" variability=\"tunable\" initial=\"exact\"\n      \
              description=\"Equivalent-model coefficient of {} in R [{}] (identified; used when model = equivalent)\">\n      \
              <Real unit=\"{}\" start=\"{:?}\"/>\n    </ScalarVariable>\n",
-            8 + i,
+            9 + i,
             xml_escape(name),
             VR_COEFFICIENT0 as usize + i,
-            xml_escape(&monomial(term)),
+            xml_escape(&e.monomial),
             xml_escape(&unit),
             xml_escape(&unit),
             value
         ));
     }
+    let equivalent = match c {
+        ModelFile::Equivalent(c) => format!("model (order {})", c.order),
+        ModelFile::Memory(m) => format!(
+            "memory model (exact quasi-static part, {} filtered velocities with time constants \
+             {:?} s)",
+            m.filters.time_constants.len(),
+            m.filters.time_constants
+        ),
+    };
     let description = format!(
         "Mooring force of the `{}` system ({} lines, depth {} m) for a vessel's surge: the \
-         identified equivalent-force model (order {}) or the lumped-mass cable dynamics. \
-         Inputs x, v, a of the fairlead; output Fx = -R.",
+         identified equivalent-force {equivalent}, the lumped-mass cable dynamics or the \
+         quasi-static catenary. Inputs x, v, a of the fairlead; output Fx = -R.",
         system.name,
         system.lines.len(),
         system.environment.water_depth,
-        c.order
     );
     // Without a date (no SOURCE_DATE_EPOCH) the optional attribute is left out.
     let template = match date {

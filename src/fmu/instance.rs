@@ -11,7 +11,7 @@
 use super::estimator::AccelerationEstimator;
 use super::models;
 use super::resources::{self, ModelFactory};
-use super::variables::{ModelKind, RealVar, VR_MODEL, VR_USE_ACCELERATION};
+use super::variables::{ModelKind, RealVar, RANGE_WARNING_RATIO, VR_MODEL, VR_USE_ACCELERATION};
 use crate::model::{ForceModel, Surge};
 use fmi2_slave::{Context, Instantiation};
 use serde::{Deserialize, Serialize};
@@ -31,6 +31,9 @@ pub struct RunState {
     pub estimator: AccelerationEstimator,
     /// The fairlead (x, v, a) at the end of the last step, until the master sets an input.
     pub held: Option<[f64; 3]>,
+    /// True from the range warning of an excursion (`range_ratio` above
+    /// [`RANGE_WARNING_RATIO`] at the start of a step) until the ratio is back at or below 1.
+    pub range_warned: bool,
 }
 
 impl RunState {
@@ -43,6 +46,7 @@ impl RunState {
             coefficients: factory.coefficient_starts().to_vec(),
             estimator: AccelerationEstimator::new(),
             held: None,
+            range_warned: false,
         }
     }
 }
@@ -113,6 +117,43 @@ impl Mooring {
         Surge { x, v, a }
     }
 
+    /// The `range_ratio` output for the kinematics `s`: the largest `|u| / bound_u` over
+    /// `u = x, v, a` (bounds from [`ModelFactory::identified_bounds`]; a zero bound is
+    /// skipped), 0 when the bounds are unknown; finite (an overflow reads `f64::MAX`).
+    fn range_ratio(&self, s: Surge) -> f64 {
+        let Some(bounds) = self.factory.identified_bounds() else {
+            return 0.0;
+        };
+        [s.x, s.v, s.a]
+            .iter()
+            .zip(bounds)
+            .filter(|(_, b)| b > &0.0)
+            .fold(0.0f64, |r, (u, b)| r.max(u.abs() / b))
+            .min(f64::MAX)
+    }
+
+    /// The range watch at the start of a step from `s` (equivalent mode only: the other
+    /// models are valid at any offset): one warning per excursion above
+    /// [`RANGE_WARNING_RATIO`], re-armed when the ratio is back at or below 1.
+    fn watch_range(&mut self, cx: &Context, s: Surge) {
+        if self.run.kind != ModelKind::Equivalent {
+            return;
+        }
+        let ratio = self.range_ratio(s);
+        if self.run.range_warned {
+            if ratio <= 1.0 {
+                self.run.range_warned = false;
+            }
+        } else if ratio > RANGE_WARNING_RATIO {
+            self.run.range_warned = true;
+            let bounds = self.factory.identified_bounds().unwrap_or_default();
+            cx.logger.warning(&format!(
+                "t = {} s: the inputs x = {} m, v = {} m/s, a = {} m/s2 are outside the range                  the equivalent model was identified on (|x| <= {}, |v| <= {}, |a| <= {}) by a                  factor {ratio:.3} (range_ratio); its force is extrapolated (warned once until                  the inputs are back inside)",
+                cx.time, s.x, s.v, s.a, bounds[0], bounds[1], bounds[2]
+            ));
+        }
+    }
+
     /// `Fx = -R` at time `t`, refusing to return a non-finite number.
     fn force(&mut self, t: f64) -> Result<f64, String> {
         self.sync_coefficients()?;
@@ -143,8 +184,8 @@ impl Mooring {
         if b.kind != ModelKind::Equivalent || b.coefficients == self.run.coefficients {
             return Ok(());
         }
-        // The equivalent model is memoryless; its (empty) state is carried over anyway so that
-        // the rebuild is exact for any model.
+        // The version-1 polynomial is memoryless; the memory model's filter states (version 2)
+        // are carried over, so that tuning a coefficient does not reset the filters.
         let old = b.model.save_state();
         let mut new = self.build(ModelKind::Equivalent, &self.run.coefficients)?;
         new.model
@@ -207,6 +248,7 @@ impl fmi2_slave::Model for Mooring {
                 Some(RealVar::V) => self.run.inputs[1],
                 Some(RealVar::A) => self.run.inputs[2],
                 Some(RealVar::AUsed) => self.surge(cx.time).a,
+                Some(RealVar::RangeRatio) => self.range_ratio(self.surge(cx.time)),
                 Some(RealVar::Coefficient(i)) => self.run.coefficients[i],
                 Some(RealVar::Fx) => match force {
                     Some(f) => f,
@@ -224,7 +266,7 @@ impl fmi2_slave::Model for Mooring {
         // Validate everything first, so a refused call changes nothing.
         for (vr, v) in vrs.iter().zip(values) {
             match RealVar::from_vr(*vr, n) {
-                Some(RealVar::Fx | RealVar::AUsed) => {
+                Some(RealVar::Fx | RealVar::AUsed | RealVar::RangeRatio) => {
                     return Err(format!(
                         "value reference {vr} is an output and cannot be set"
                     ))
@@ -272,7 +314,9 @@ impl fmi2_slave::Model for Mooring {
                 return Err(format!("unknown Integer value reference {vr}"));
             }
             kind = ModelKind::from_int(*v).ok_or_else(|| {
-                format!("`model` must be 1 (equivalent) or 2 (lumped_mass), got {v}")
+                format!(
+                    "`model` must be 1 (equivalent), 2 (lumped_mass) or 3 (quasi_static), got {v}"
+                )
             })?;
         }
         self.run.kind = kind;
@@ -336,6 +380,7 @@ impl fmi2_slave::Model for Mooring {
             return Err("no model (internal error)".into());
         };
         built.model.advance(start, h).map_err(|e| e.to_string())?;
+        self.watch_range(cx, start);
         self.run.estimator.record(t, start.v);
         self.run.held = Some([end.x, end.v, end.a]);
         Ok(())

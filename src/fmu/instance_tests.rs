@@ -61,6 +61,9 @@ impl ModelFactory for TestFactory {
     fn coefficient_starts(&self) -> &[f64] {
         &self.starts
     }
+    fn identified_bounds(&self) -> Option<[f64; 3]> {
+        Some([2.0, 1.0, 10.0])
+    }
     fn fingerprint(&self) -> u64 {
         42
     }
@@ -68,6 +71,7 @@ impl ModelFactory for TestFactory {
         let k = match kind {
             ModelKind::Equivalent => [c[0], c[1], c[2]],
             ModelKind::LumpedMass => [2.0 * c[0], 0.0, 0.0],
+            ModelKind::QuasiStatic => [3.0 * c[0], 0.0, 0.0],
         };
         Ok(Box::new(TestModel { k, s: 0.0 }))
     }
@@ -165,7 +169,7 @@ fn bad_values_are_errors() {
     let mut i = started(1);
     assert_eq!(i.set_integer(&[VR_MODEL], &[1]), Status::Error);
     let mut i = instance();
-    assert_eq!(i.set_integer(&[VR_MODEL], &[3]), Status::Error);
+    assert_eq!(i.set_integer(&[VR_MODEL], &[4]), Status::Error);
     let mut i = started(1);
     assert_eq!(i.set_real(&[VR_X], &[2e6]), Status::Ok);
     assert_eq!(i.do_step(0.0, 0.1), Status::Error, "divergence");
@@ -247,4 +251,49 @@ fn run_state_round_trips_through_bytes() {
         Status::Error,
         "another number of coefficients"
     );
+}
+
+#[test]
+fn range_ratio_and_one_warning_per_excursion() {
+    use crate::fmu::variables::VR_RANGE_RATIO;
+    // TestFactory's identified bounds: |x| <= 2, |v| <= 1, |a| <= 10.
+    let mut i = started(1);
+    let ratio = |i: &mut Instance| {
+        let mut o = [0.0];
+        assert_eq!(i.get_real(&[VR_RANGE_RATIO], &mut o), Status::Ok);
+        o[0]
+    };
+    let warned = |i: &mut Instance| i.snapshot().unwrap().model.run.range_warned;
+    i.set_real(&[VR_X, VR_V, VR_A], &[1.0, -0.5, 2.0]);
+    assert_eq!(ratio(&mut i), 0.5);
+    let mut o = started(1);
+    assert_eq!(
+        o.set_real(&[VR_RANGE_RATIO], &[1.0]),
+        Status::Error,
+        "an output"
+    );
+    let mut t = 0.0;
+    let mut step = |i: &mut Instance, x: f64, v: f64| {
+        i.set_real(&[VR_X, VR_V, VR_A], &[x, v, 0.0]);
+        assert_eq!(i.do_step(t, 0.1), Status::Ok);
+        t += 0.1;
+    };
+    step(&mut i, 2.1, 0.0); // 1.05: outside, but within the 10% margin
+    assert!(!warned(&mut i));
+    step(&mut i, 0.0, -1.2); // 1.2: warned
+    assert!(warned(&mut i));
+    step(&mut i, 3.0, 0.0); // still the same excursion
+    assert!(warned(&mut i));
+    step(&mut i, 2.1, 0.0); // 1.05: not back inside, still armed off
+    assert!(warned(&mut i));
+    step(&mut i, 1.9, 0.0); // back inside: re-armed
+    assert!(!warned(&mut i));
+    i.set_real(&[VR_X, VR_V, VR_A], &[0.0, 0.0, 25.0]);
+    assert_eq!(ratio(&mut i), 2.5);
+    // Other models: the ratio is reported, no warning (they hold at any offset).
+    let mut q = started(3);
+    q.set_real(&[VR_X], &[5.0]);
+    assert_eq!(ratio(&mut q), 2.5);
+    assert_eq!(q.do_step(0.0, 0.1), Status::Ok);
+    assert!(!warned(&mut q));
 }

@@ -1,25 +1,99 @@
 //! The factory of the shipped models, built from the FMU's resources: the equivalent model
-//! from `coefficients.json` and the lumped-mass model from `system.json`.
+//! from `coefficients.json` (version 1: the polynomial; version 2: the memory model), the
+//! lumped-mass and the quasi-static model from `system.json`.
+//!
+//! The equivalent model's coefficients are the FMU's tunable parameters. Their variable names
+//! are the file's names (`a1`, ...) for version 1; for version 2, whose names carry the
+//! monomial (`c3 (z1 x)`), the name's first word (`c3`), see [`fmu_variable_name`].
+//!
+//! The identified bounds behind `range_ratio` ([`ModelFactory::identified_bounds`]): for
+//! `u = x, v, a`, `bound_u = max(|min_u|, |max_u|)` over the file's identified range
+//! (version 2: `identified_range`; version 1 from a generated signal: the recorded signal
+//! sampled at `output_dt` over the fit window `[fit_start, fit_end)`, i.e. the samples the fit
+//! used; version 1 fitted to a data file: none, `range_ratio` is 0 and never warns).
 
 use super::resources::{fingerprint, ModelFactory, ResourceFiles};
 use super::variables::ModelKind;
 use crate::identification::basis::Term;
-use crate::identification::coefficients::CoefficientFile;
+use crate::identification::coefficients::{CoefficientFile, SignalRecord};
 use crate::identification::equivalent::EquivalentModel;
+use crate::identification::memory::file::ModelFile;
+use crate::identification::memory::model::MemoryModel;
 use crate::io::config::SystemConfig;
 use crate::model::ForceModel;
 use crate::physics::lumped::LumpedMass;
+use crate::physics::statics::StaticSystem;
+
+/// The equivalent model's structure (its coefficients are the tunable parameters).
+enum Equivalent {
+    /// Version 1: the terms of the polynomial.
+    Polynomial(Vec<Term>),
+    /// Version 2: the memory model as read (static part, filters, terms).
+    Memory(Box<MemoryModel>),
+}
 
 /// The models of one FMU.
 pub struct MooringFactory {
     system: SystemConfig,
-    terms: Vec<Term>,
+    file: ModelFile,
+    equivalent: Equivalent,
     names: Vec<String>,
     starts: Vec<f64>,
+    bounds: Option<[f64; 3]>,
     fingerprint: u64,
     /// A lumped-mass model at rest, built once per instance on first use (its construction
     /// solves the static equilibrium; later builds clone it).
     lumped: std::sync::OnceLock<Result<LumpedMass, String>>,
+}
+
+/// The FMU variable name of a coefficient named `label` in its file: the first word
+/// (`c3 (z1 x)` is `c3`; `a13` stays `a13`).
+pub fn fmu_variable_name(label: &str) -> String {
+    label.split_whitespace().next().unwrap_or("").to_string()
+}
+
+/// `max(|min|, |max|)` per variable.
+fn bounds_of(min: &[f64], max: &[f64]) -> [f64; 3] {
+    let mut b = [0.0; 3];
+    for (i, b) in b.iter_mut().enumerate() {
+        *b = min[i].abs().max(max[i].abs());
+    }
+    b
+}
+
+/// The identified bounds of a version-1 file (module docs).
+fn v1_bounds(c: &CoefficientFile) -> Option<[f64; 3]> {
+    let SignalRecord::Generated {
+        signal,
+        output_dt,
+        fit_start,
+        fit_end,
+        ..
+    } = &c.signal
+    else {
+        return None;
+    };
+    if !(output_dt.is_finite() && *output_dt > 0.0) {
+        return None;
+    }
+    let first = (fit_start / output_dt).ceil().max(0.0) as u64;
+    let last = (fit_end / output_dt).ceil() as u64;
+    if last <= first || last - first > 50_000_000 {
+        return None;
+    }
+    let (mut lo, mut hi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
+    for k in first..last {
+        let t = k as f64 * output_dt;
+        if t < *fit_start || t >= *fit_end {
+            continue;
+        }
+        let s = signal.eval(t);
+        for (i, u) in [s.x, s.v, s.a].into_iter().enumerate() {
+            lo[i] = lo[i].min(u);
+            hi[i] = hi[i].max(u);
+        }
+    }
+    lo[0].is_finite().then(|| bounds_of(&lo, &hi))
 }
 
 impl MooringFactory {
@@ -34,28 +108,63 @@ impl MooringFactory {
             Some(std::path::Path::new("resources/system.json")),
         )
         .map_err(|e| e.to_string())?;
-        let coeffs = CoefficientFile::from_json_str(
+        let file = ModelFile::from_json_str(
             coeff_text,
             Some(std::path::Path::new("resources/coefficients.json")),
         )
         .map_err(|e| e.to_string())?;
+        let (identified, equivalent, names, starts, bounds) = match &file {
+            ModelFile::Equivalent(c) => (
+                c.system.as_ref(),
+                Equivalent::Polynomial(c.terms.clone()),
+                c.names.clone(),
+                c.coefficients.clone(),
+                v1_bounds(c),
+            ),
+            ModelFile::Memory(f) => {
+                let r = &f.identified_range;
+                (
+                    f.system.as_ref(),
+                    Equivalent::Memory(Box::new(f.model()?)),
+                    f.names.iter().map(|n| fmu_variable_name(n)).collect(),
+                    f.coefficients.clone(),
+                    Some(bounds_of(&r.minimum[..3], &r.maximum[..3])),
+                )
+            }
+        };
         // A file fitted to a record of unknown origin carries no system; one that does must
         // describe the packaged system.
-        if let Some(identified) = coeffs.system.as_ref().filter(|s| **s != system) {
+        if let Some(identified) = identified.filter(|s| **s != system) {
             return Err(format!(
                 "resources/coefficients.json was identified for the system `{}`, which differs \
                  from resources/system.json (`{}`)",
                 identified.name, system.name
             ));
         }
+        for (i, n) in names.iter().enumerate() {
+            if n.is_empty() || names[..i].contains(n) {
+                return Err(format!(
+                    "resources/coefficients.json: coefficient {} has an empty or repeated \
+                     variable name `{n}`",
+                    i + 1
+                ));
+            }
+        }
         Ok(MooringFactory {
             system,
-            terms: coeffs.terms.clone(),
-            names: coeffs.names.clone(),
-            starts: coeffs.coefficients.clone(),
+            file,
+            equivalent,
+            names,
+            starts,
+            bounds,
             fingerprint: fingerprint(system_json, coefficients_json),
             lumped: std::sync::OnceLock::new(),
         })
+    }
+
+    /// The coefficient file as read.
+    pub fn file(&self) -> &ModelFile {
+        &self.file
     }
 }
 
@@ -68,17 +177,26 @@ impl ModelFactory for MooringFactory {
         &self.starts
     }
 
+    fn identified_bounds(&self) -> Option<[f64; 3]> {
+        self.bounds
+    }
+
     fn fingerprint(&self) -> u64 {
         self.fingerprint
     }
 
     fn build(&self, kind: ModelKind, coefficients: &[f64]) -> Result<Box<dyn ForceModel>, String> {
         match kind {
-            ModelKind::Equivalent => {
-                let m = EquivalentModel::new(self.terms.clone(), coefficients.to_vec())
-                    .map_err(|e| e.to_string())?;
-                Ok(Box::new(m))
-            }
+            ModelKind::Equivalent => match &self.equivalent {
+                Equivalent::Polynomial(terms) => {
+                    let m = EquivalentModel::new(terms.clone(), coefficients.to_vec())
+                        .map_err(|e| e.to_string())?;
+                    Ok(Box::new(m))
+                }
+                Equivalent::Memory(proto) => {
+                    Ok(Box::new(proto.with_coefficients(coefficients.to_vec())?))
+                }
+            },
             ModelKind::LumpedMass => {
                 let proto = self
                     .lumped
@@ -88,6 +206,7 @@ impl ModelFactory for MooringFactory {
                     Err(e) => Err(e.clone()),
                 }
             }
+            ModelKind::QuasiStatic => Ok(Box::new(StaticSystem::new(&self.system))),
         }
     }
 }

@@ -16,6 +16,11 @@ pub trait ModelFactory: Send {
     fn coefficient_names(&self) -> &[String];
     /// The coefficients' values in the coefficient file (the parameters' start values).
     fn coefficient_starts(&self) -> &[f64];
+    /// `max(|min|, |max|)` of `x`, `v`, `a` over the equivalent model's identified range,
+    /// when known (the denominators of the `range_ratio` output); `None`: unknown.
+    fn identified_bounds(&self) -> Option<[f64; 3]> {
+        None
+    }
     /// A fingerprint of the configuration (system and coefficient file): FMU states carry it
     /// and a state with another fingerprint is refused.
     fn fingerprint(&self) -> u64;

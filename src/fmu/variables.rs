@@ -8,7 +8,8 @@
 //! | 2 | Real | `a` | input | m/s2 |
 //! | 3 | Real | `Fx` | output (= -R) | N |
 //! | 4 | Real | `a_used` | output: the acceleration the model is driven with | m/s2 |
-//! | 10 | Enumeration (Integer API) | `model` | parameter, fixed (1 equivalent, 2 lumped_mass) | |
+//! | 5 | Real | `range_ratio` | output: largest `\|u\| / bound_u` over `u = x, v, a_used`, `bound_u` the largest \|value\| of `u` in the coefficient file's identified range (0 when the file records none) | 1 |
+//! | 10 | Enumeration (Integer API) | `model` | parameter, fixed (1 equivalent, 2 lumped_mass, 3 quasi_static) | |
 //! | 11 | Boolean | `use_acceleration_input` | parameter, fixed | |
 //! | 100 + i | Real | coefficient `i` of the coefficient file (`a1` is 100) | parameter, tunable | derived |
 //!
@@ -26,6 +27,13 @@ pub const VR_FX: u32 = 3;
 /// Output `a_used` [m/s2]: the input `a`, or its estimate from `v` when
 /// `use_acceleration_input` is false.
 pub const VR_A_USED: u32 = 4;
+/// Output `range_ratio` [-]: how far the inputs are outside the range the equivalent model
+/// was identified on (`> 1`: outside; the FMU warns once per excursion above
+/// [`RANGE_WARNING_RATIO`]).
+pub const VR_RANGE_RATIO: u32 = 5;
+/// `range_ratio` above which the FMU logs a warning (once per excursion: re-armed when the
+/// ratio is back at or below 1).
+pub const RANGE_WARNING_RATIO: f64 = 1.1;
 /// Enumeration parameter `model` (Integer API).
 pub const VR_MODEL: u32 = 10;
 /// Boolean parameter `use_acceleration_input`.
@@ -38,18 +46,22 @@ use serde::{Deserialize, Serialize};
 /// Which model the FMU runs (the `model` enumeration parameter).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 pub enum ModelKind {
-    /// The identified equivalent-force model (memoryless polynomial), item 1.
+    /// The identified equivalent-force model (the coefficient file: a memoryless polynomial,
+    /// version 1, or the memory model, version 2), item 1.
     Equivalent,
     /// The lumped-mass cable-dynamics model, item 2.
     LumpedMass,
+    /// The exact quasi-static catenary reaction at the offset (no dynamics), item 3.
+    QuasiStatic,
 }
 
 impl ModelKind {
-    /// The enumeration value (1 or 2).
+    /// The enumeration value (1, 2 or 3).
     pub fn to_int(self) -> i32 {
         match self {
             ModelKind::Equivalent => 1,
             ModelKind::LumpedMass => 2,
+            ModelKind::QuasiStatic => 3,
         }
     }
 
@@ -58,6 +70,7 @@ impl ModelKind {
         match v {
             1 => Some(ModelKind::Equivalent),
             2 => Some(ModelKind::LumpedMass),
+            3 => Some(ModelKind::QuasiStatic),
             _ => None,
         }
     }
@@ -67,6 +80,7 @@ impl ModelKind {
         match self {
             ModelKind::Equivalent => "equivalent",
             ModelKind::LumpedMass => "lumped_mass",
+            ModelKind::QuasiStatic => "quasi_static",
         }
     }
 }
@@ -79,6 +93,7 @@ pub enum RealVar {
     A,
     Fx,
     AUsed,
+    RangeRatio,
     /// Coefficient `i` of the coefficient file.
     Coefficient(usize),
 }
@@ -92,6 +107,7 @@ impl RealVar {
             VR_A => Some(RealVar::A),
             VR_FX => Some(RealVar::Fx),
             VR_A_USED => Some(RealVar::AUsed),
+            VR_RANGE_RATIO => Some(RealVar::RangeRatio),
             _ if vr >= VR_COEFFICIENT0 && ((vr - VR_COEFFICIENT0) as usize) < n_coefficients => {
                 Some(RealVar::Coefficient((vr - VR_COEFFICIENT0) as usize))
             }

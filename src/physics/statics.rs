@@ -4,6 +4,7 @@
 //! anchor and its (offset) fairlead. Forces are in the global frame of [`crate::io::config`].
 
 use crate::io::config::SystemConfig;
+use crate::model::{ForceModel, ModelError, Reaction, Surge};
 use crate::physics::catenary::{Catenary, CatenaryError, LineProps};
 
 /// The static model of a mooring system.
@@ -125,6 +126,54 @@ impl StaticSystem {
                 Ok((x, self.reaction(x)?))
             })
             .collect()
+    }
+}
+
+/// The quasi-static model as a [`ForceModel`] (the FMU's `quasi_static` mode): memoryless,
+/// `R = reaction(x)` at the fairlead offset, `v` and `a` ignored. Bit-identical to
+/// [`StaticSystem::reaction`] (and so to `mooring static`).
+impl ForceModel for StaticSystem {
+    fn initialize(&mut self, start: Surge) -> Result<(), ModelError> {
+        self.reaction(start.x)
+            .map(|_| ())
+            .map_err(|e| ModelError::OutOfRange(format!("x = {} m: {e}", start.x)))
+    }
+
+    fn reaction(&self, now: Surge) -> Result<Reaction, ModelError> {
+        if !now.x.is_finite() {
+            return Err(ModelError::InvalidInput(format!(
+                "non-finite offset x = {}",
+                now.x
+            )));
+        }
+        StaticSystem::reaction(self, now.x)
+            .map(Reaction)
+            .map_err(|e| ModelError::OutOfRange(format!("x = {} m: {e}", now.x)))
+    }
+
+    fn advance(&mut self, _start: Surge, h: f64) -> Result<(), ModelError> {
+        if h.is_finite() && h > 0.0 {
+            Ok(())
+        } else {
+            Err(ModelError::InvalidInput(format!(
+                "the step must be positive and finite, got {h} s"
+            )))
+        }
+    }
+
+    fn save_state(&self) -> Vec<f64> {
+        Vec::new()
+    }
+
+    fn restore_state(&mut self, state: &[f64]) -> Result<(), ModelError> {
+        if state.is_empty() {
+            Ok(())
+        } else {
+            Err(ModelError::InvalidInput(format!(
+                "the quasi-static model has no state, got {} values",
+                state.len()
+            )))
+        }
     }
 }
 

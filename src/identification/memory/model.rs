@@ -64,6 +64,17 @@ impl MemoryModel {
         })
     }
 
+    /// The same model (static part, filters, terms) with other coefficients, at rest (`z = 0`):
+    /// the FMU's tunable coefficients.
+    pub fn with_coefficients(&self, coefficients: Vec<f64>) -> Result<MemoryModel, String> {
+        MemoryModel::new(
+            self.statics.clone(),
+            self.filters.clone(),
+            self.terms.clone(),
+            coefficients,
+        )
+    }
+
     /// The remainder `sum_n c_n phi_n` [N] at `s` with filter states `z`.
     pub fn remainder(&self, s: Surge, z: &[f64]) -> f64 {
         let mut vars = [0.0f64; 16];
