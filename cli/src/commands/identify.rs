@@ -4,6 +4,17 @@
 //! identification signal (slow drift + Schroeder multisine, ramped in over `--ramp` s) for
 //! `ramp + 800` s, sampled every `--output-dt` s (0.05 s); the samples of
 //! `[ramp, ramp + 800)` (exactly one multisine period, 16000 samples) are fitted.
+//!
+//! `--model polynomial` (default) fits the odd polynomial of `--order` and writes a
+//! version-1 file; `--model memory` identifies the memory model (exact quasi-static part when
+//! the system is known, filtered velocities with time constants chosen on the held-out end of
+//! the window, even terms when the static curve is not odd;
+//! [`mooring_fmu::identification::memory`]) and writes a version-2 file.
+//!
+//! Quality gates, on the fit window, before anything is written: non-finite fit metrics or
+//! coefficients are an error (non-zero exit, no file); a fit with NRMSE above
+//! [`WARN_NRMSE`] or R^2 below [`WARN_R_SQUARED`] is written with a warning on standard
+//! error; `--max-nrmse X` refuses (non-zero exit, no file) a fit whose NRMSE exceeds X %.
 use super::signal::SignalArgs;
 use anyhow::{bail, Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
@@ -11,6 +22,11 @@ use mooring_fmu::identification::basis::{coefficient_unit, monomial};
 use mooring_fmu::identification::coefficients::{CoefficientFile, SignalRecord};
 use mooring_fmu::identification::experiment::Setup;
 use mooring_fmu::identification::fit::{fit, fit_pruned, Fit};
+use mooring_fmu::identification::memory::file::MemoryFile;
+use mooring_fmu::identification::memory::identify::{
+    identify_memory_record, MemoryFit, MemoryOptions,
+};
+use mooring_fmu::identification::memory::terms::variable_names;
 use mooring_fmu::identification::metrics::Metrics;
 use mooring_fmu::identification::pipeline::{
     self, DEFAULT_ORDER, DEFAULT_OUTPUT_DT, DEFAULT_RECORD,
@@ -30,9 +46,16 @@ pub struct Args {
     /// Fit this `t,x,v,a,R` CSV (SI units) instead of simulating.
     #[arg(long)]
     data: Option<PathBuf>,
+    /// The model: `polynomial` (the odd polynomial of --order, a version-1 file) or `memory`
+    /// (quasi-static part + filtered-velocity memory, a version-2 file).
+    #[arg(long, value_enum, default_value_t = ModelChoice::Polynomial)]
+    model: ModelChoice,
     /// Order of the odd polynomial basis: 3 (13 terms) or 5 (34 terms).
     #[arg(long, default_value_t = DEFAULT_ORDER)]
     order: u8,
+    /// Refuse (non-zero exit, no file written) a fit whose NRMSE exceeds this [%].
+    #[arg(long, value_name = "PERCENT")]
+    max_nrmse: Option<f64>,
     /// Prune terms by backward elimination while the NRMSE stays within (1 + TOL) times the
     /// full model's.
     #[arg(long, value_name = "TOL")]
@@ -61,6 +84,125 @@ pub struct Args {
     /// Output coefficient file (JSON).
     #[arg(short, long)]
     output: PathBuf,
+}
+
+/// Which model `mooring identify` fits.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum ModelChoice {
+    /// The odd polynomial in x, v, a (version-1 file).
+    Polynomial,
+    /// The memory model (version-2 file).
+    Memory,
+}
+
+/// A fit with NRMSE above this (a fraction: 25 %) is written with a warning.
+pub const WARN_NRMSE: f64 = 0.25;
+/// A fit with R^2 below this is written with a warning.
+pub const WARN_R_SQUARED: f64 = 0.9;
+
+/// The quality gates (module docs) on the fit metrics `m` and the coefficients `c`: `Err`
+/// refuses the fit, `Ok(Some(text))` is a warning to print.
+pub fn quality_gate(m: &Metrics, c: &[f64], max_nrmse: Option<f64>) -> Result<Option<String>> {
+    if let Some(max) = max_nrmse {
+        if !(max.is_finite() && max >= 0.0) {
+            bail!("--max-nrmse must be a non-negative percentage, got {max}");
+        }
+    }
+    let finite = [m.nrmse, m.r_squared, m.rms_error, m.std_model, m.peak_model]
+        .iter()
+        .all(|v| v.is_finite());
+    if !finite || c.iter().any(|v| !v.is_finite()) {
+        bail!(
+            "the fit is not usable: non-finite fit metrics or coefficients (NRMSE {}, R^2 {}); \
+             no file written",
+            m.nrmse,
+            m.r_squared
+        );
+    }
+    if let Some(max) = max_nrmse {
+        if 100.0 * m.nrmse > max {
+            bail!(
+                "the fit's NRMSE {:.2} % exceeds --max-nrmse {max} % (R^2 {:.4}); no file written",
+                100.0 * m.nrmse,
+                m.r_squared
+            );
+        }
+    }
+    Ok(
+        (m.nrmse > WARN_NRMSE || m.r_squared < WARN_R_SQUARED).then(|| {
+            format!(
+                "warning: poor fit: NRMSE {:.2} % (warning above {} %), R^2 {:.4} (warning below \
+                 {}); the model does not reproduce the force of its own identification record",
+                100.0 * m.nrmse,
+                100.0 * WARN_NRMSE,
+                m.r_squared,
+                WARN_R_SQUARED
+            )
+        }),
+    )
+}
+
+/// Apply the gates and print a warning.
+fn gate(m: &Metrics, c: &[f64], max_nrmse: Option<f64>) -> Result<()> {
+    if let Some(w) = quality_gate(m, c, max_nrmse)? {
+        eprintln!("identify: {w}");
+    }
+    Ok(())
+}
+
+/// The memory model's coefficient table, time constants, identified range and fit report.
+pub fn memory_table(f: &MemoryFit) -> String {
+    let mut s = String::from("coef                 value            std error\n");
+    for (n, (name, c)) in f.names.iter().zip(f.model.coefficients()).enumerate() {
+        let _ = writeln!(
+            s,
+            "{name:<20} {c:>+16.6e} {:>16.6e}",
+            f.report.standard_errors[n]
+        );
+    }
+    let _ = writeln!(
+        s,
+        "static part: {}",
+        if f.model.statics().is_some() {
+            "exact catenary (tabulated)"
+        } else {
+            "none"
+        }
+    );
+    let _ = writeln!(
+        s,
+        "filters: time constants {:?} s (held-out NRMSE of the best set {:.3} %); even terms: {}",
+        f.model.filters().taus(),
+        100.0
+            * f.candidates
+                .iter()
+                .map(|c| c.1)
+                .fold(f64::INFINITY, f64::min),
+        f.even
+    );
+    let _ = writeln!(s, "identified range:");
+    for (name, (lo, hi)) in variable_names(f.model.filters().len()).iter().zip(&f.range) {
+        let _ = writeln!(s, "  {name:<3} [{lo:.4}, {hi:.4}]");
+    }
+    if !f.report.pruned.is_empty() {
+        let _ = writeln!(s, "pruned: {}", f.report.pruned.join(", "));
+    }
+    let _ = writeln!(s, "fit:");
+    s.push_str(&metrics_table(&f.report.metrics));
+    let _ = writeln!(
+        s,
+        "  condition number (scaled) {:.3e}",
+        f.report.condition_number
+    );
+    s
+}
+
+fn memory_options(a: &Args, statics: bool) -> MemoryOptions {
+    MemoryOptions {
+        statics,
+        prune: a.prune,
+        ..MemoryOptions::default()
+    }
 }
 
 /// Periodograms of `reference` and `model` (sampled every `dt` s) as CSV
@@ -213,8 +355,6 @@ pub fn run(a: Args) -> Result<()> {
     let data = Dataset::read_csv(data_path).map_err(anyhow::Error::msg)?;
     let start = a.fit_start.unwrap_or(data.t[0]);
     let kept = data.after(start);
-    let f = fit_dataset(&kept, a.order, a.prune)
-        .map_err(|e| anyhow::anyhow!("{}: {e}", data_path.display()))?;
     let record = SignalRecord::Data {
         file: data_path.display().to_string(),
         fit_start: start,
@@ -224,6 +364,32 @@ pub fn run(a: Args) -> Result<()> {
             data_path.display()
         ),
     };
+    if a.model == ModelChoice::Memory {
+        if a.psd.is_some() {
+            bail!("--psd is available with --model polynomial only (use `mooring predict --psd`)");
+        }
+        let system = cfg.map(|(_, c)| c);
+        let end = data.t[data.t.len() - 1] + 1.0;
+        let f = identify_memory_record(
+            system.as_ref(),
+            &data,
+            start,
+            end,
+            &memory_options(&a, system.is_some()),
+        )
+        .map_err(|e| anyhow::anyhow!("{}: {e}", data_path.display()))?;
+        gate(&f.report.metrics, f.model.coefficients(), a.max_nrmse)
+            .map_err(|e| anyhow::anyhow!("{}: {e}", data_path.display()))?;
+        let file = MemoryFile::from_fit(&f, system, record);
+        super::output::write_text(Some(&a.output), &file.to_json_string())?;
+        print!("{}", memory_table(&f));
+        println!("wrote {}", a.output.display());
+        return Ok(());
+    }
+    let f = fit_dataset(&kept, a.order, a.prune)
+        .map_err(|e| anyhow::anyhow!("{}: {e}", data_path.display()))?;
+    gate(&f.report.metrics, &f.coefficients, a.max_nrmse)
+        .map_err(|e| anyhow::anyhow!("{}: {e}", data_path.display()))?;
     write_psd(a.psd.as_deref(), &f, &kept)
         .map_err(|e| anyhow::anyhow!("{}: {e}", data_path.display()))?;
     let file = CoefficientFile::from_fit(&f, a.order, cfg.map(|(_, c)| c), record);
@@ -234,7 +400,11 @@ pub fn run(a: Args) -> Result<()> {
 }
 
 fn run_simulated(a: &Args, system: &std::path::Path, cfg: SystemConfig) -> Result<()> {
-    pipeline::terms(a.order).map_err(anyhow::Error::msg)?;
+    if a.model == ModelChoice::Polynomial {
+        pipeline::terms(a.order).map_err(anyhow::Error::msg)?;
+    } else if a.psd.is_some() {
+        bail!("--psd is available with --model polynomial only (use `mooring predict --psd`)");
+    }
     if !(a.output_dt.is_finite() && a.output_dt > 0.0) {
         bail!(
             "--output-dt must be a positive number of seconds, got {}",
@@ -271,6 +441,31 @@ fn run_simulated(a: &Args, system: &std::path::Path, cfg: SystemConfig) -> Resul
         }
     };
     let started = std::time::Instant::now();
+    if a.model == ModelChoice::Memory {
+        let id = pipeline::identify_memory(&cfg, &setup, &memory_options(a, true), &progress)
+            .map_err(|e| anyhow::anyhow!("{}: {e}", system.display()))?;
+        if let Some(b) = &bar {
+            b.finish_and_clear();
+        }
+        eprintln!(
+            "identify: simulation and fit took {:.1} s",
+            started.elapsed().as_secs_f64()
+        );
+        if let Some(p) = &a.save_record {
+            super::output::write_text(Some(p), &id.record.to_csv_string())
+                .with_context(|| format!("cannot save the record to {}", p.display()))?;
+        }
+        gate(
+            &id.fit.report.metrics,
+            id.fit.model.coefficients(),
+            a.max_nrmse,
+        )
+        .map_err(|e| anyhow::anyhow!("{}: {e}", system.display()))?;
+        super::output::write_text(Some(&a.output), &id.file.to_json_string())?;
+        print!("{}", memory_table(&id.fit));
+        println!("wrote {}", a.output.display());
+        return Ok(());
+    }
     let pipeline::Identified {
         fit: f,
         record: all,
@@ -288,6 +483,8 @@ fn run_simulated(a: &Args, system: &std::path::Path, cfg: SystemConfig) -> Resul
         super::output::write_text(Some(p), &all.to_csv_string())
             .with_context(|| format!("cannot save the record to {}", p.display()))?;
     }
+    gate(&f.report.metrics, &f.coefficients, a.max_nrmse)
+        .map_err(|e| anyhow::anyhow!("{}: {e}", system.display()))?;
     write_psd(
         a.psd.as_deref(),
         &f,

@@ -5,7 +5,7 @@
 //! reaction, then an advance over the sample interval with constant-acceleration
 //! extrapolation ([`mooring_fmu::model::host::run_samples`]).
 use anyhow::{bail, Context, Result};
-use mooring_fmu::identification::coefficients::CoefficientFile;
+use mooring_fmu::identification::memory::file::ModelFile;
 use mooring_fmu::identification::metrics::metrics;
 use mooring_fmu::io::config::SystemConfig;
 use mooring_fmu::io::motion::MotionSeries;
@@ -17,7 +17,8 @@ use std::path::PathBuf;
 
 #[derive(clap::Args)]
 pub struct Args {
-    /// Coefficient file (JSON) written by `mooring identify`.
+    /// Coefficient file (JSON) written by `mooring identify`: version 1 (polynomial) or 2
+    /// (memory model).
     #[arg(long)]
     coefficients: PathBuf,
     /// System configuration (JSON) of the reference lumped-mass model (default: the system
@@ -40,10 +41,14 @@ pub struct Args {
 }
 
 pub fn run(a: Args) -> Result<()> {
-    let file = CoefficientFile::from_file(&a.coefficients)?;
+    let file = ModelFile::from_file(&a.coefficients)?;
+    let (recorded, n_terms) = match &file {
+        ModelFile::Equivalent(f) => (&f.system, f.terms.len()),
+        ModelFile::Memory(f) => (&f.system, f.terms.len()),
+    };
     let cfg = match &a.system {
         Some(p) => SystemConfig::from_file(p)?,
-        None => file.system.clone().ok_or_else(|| {
+        None => recorded.clone().ok_or_else(|| {
             anyhow::anyhow!(
                 "{} records no system (it was fitted to a record of unknown origin): give --system",
                 a.coefficients.display()
@@ -74,7 +79,7 @@ pub fn run(a: Args) -> Result<()> {
         b.finish_and_clear();
     }
     let mut model = file.model();
-    let r_mod = run_samples(&mut model, &motion.t, &samples, &|_| {})
+    let r_mod = run_samples(model.as_mut(), &motion.t, &samples, &|_| {})
         .with_context(|| format!("identified model on {}", a.motion.display()))?;
     let k = motion.t.partition_point(|&t| t < a.skip);
     if motion.len() - k < 2 {
@@ -84,7 +89,7 @@ pub fn run(a: Args) -> Result<()> {
     println!(
         "predict: {} ({} terms) against the lumped-mass model of `{}` on {} (t >= {} s):",
         a.coefficients.display(),
-        file.terms.len(),
+        n_terms,
         cfg.name,
         a.motion.display(),
         a.skip
