@@ -3,8 +3,12 @@ SHELL := /bin/bash
 CARGO ?= cargo
 PY := .venv/bin/python
 FMU := target/fmu/Mooring.fmu
-# The FMU tests (tests/fmu_import.rs, tests/python) find the FMU and the CLI here.
+# The same FMU with the memory model (a version-2 coefficient file, issue 12).
+MEMORY_FMU := target/fmu/MooringMemory.fmu
+# The FMU tests (tests/fmu_import.rs, tests/fmu_memory.rs, tests/python) find the FMUs and
+# the CLI here.
 export MOORING_FMU := $(CURDIR)/$(FMU)
+export MOORING_MEMORY_FMU := $(CURDIR)/$(MEMORY_FMU)
 export MOORING_BIN := $(CURDIR)/target/release/mooring
 
 .PHONY: setup fmu fmu-package test lint bench vessel moordyn-compare
@@ -12,13 +16,16 @@ export MOORING_BIN := $(CURDIR)/target/release/mooring
 setup:
 	@tools/setup.sh
 
-## Package the FMU of the slack system (identifies the coefficients: S10020, order 3), with
+## Package the FMU of the slack system (identifies the coefficients: S10020, order 3), and
+## MooringMemory.fmu (the memory model identified on the same motion), both with
 ## binaries/linux64 (glibc 2.28, stripped) and binaries/win64 (MinGW-w64) built by
 ## fmu-build/build-libs.sh, which says so when it falls back to the plain host build.
 ## SOURCE_DATE_EPOCH, when set, dates the archive's entries and generationDateAndTime.
 fmu-package: setup
 	libs="$$(CARGO=$(CARGO) fmu-build/build-libs.sh)" && \
-		$(CARGO) run --release -p fmu-build -- --system examples/slack.json -o $(FMU) $$libs
+		$(CARGO) run --release -p fmu-build -- --system examples/slack.json -o $(FMU) $$libs && \
+		$(CARGO) run --release -p fmu-build -- --system examples/slack.json --model memory \
+			-o $(MEMORY_FMU) $$libs
 
 ## The main job: the FMU, simulated once in each mode through fmpy, and a plot of Fx.
 fmu: fmu-package

@@ -67,3 +67,57 @@ fn coefficient_file_that_is_not_one() {
     assert!(!ok);
     assert!(err.contains("not a coefficient file"), "{err}");
 }
+
+/// `--max-nrmse`: a file whose recorded fit NRMSE exceeds it is refused (no FMU); below it
+/// the packager goes on (and fails later, at the nonexistent library). Version 1 (order 3)
+/// and version 2 (memory model) files of the slack system.
+#[test]
+fn max_nrmse_refuses_a_poor_fit() {
+    use mooring_fmu::identification::memory::identify::MemoryOptions;
+    use mooring_fmu::identification::pipeline::{drift_setup, identify, identify_memory};
+    let system =
+        mooring_fmu::io::config::SystemConfig::from_file(root().join("examples/slack.json"))
+            .unwrap();
+    let setup = drift_setup(100.0, 20.0);
+    let dir = std::env::temp_dir();
+    let v1 = identify(&system, &setup, 3, None, &|_| {}).unwrap();
+    let v2 = identify_memory(&system, &setup, &MemoryOptions::default(), &|_| {}).unwrap();
+    let files = [
+        (
+            "v1",
+            v1.file.to_json_string(),
+            100.0 * v1.file.fit.metrics.nrmse,
+        ),
+        (
+            "v2",
+            v2.file.to_json_string(),
+            100.0 * v2.file.fit.metrics.nrmse,
+        ),
+    ];
+    for (name, text, nrmse) in files {
+        let p = dir.join(format!(
+            "fmu-build-nrmse-{}-{name}.json",
+            std::process::id()
+        ));
+        std::fs::write(&p, text).unwrap();
+        let below = format!("{}", (nrmse - 1.0).floor());
+        let above = format!("{}", (nrmse + 1.0).ceil());
+        let base = [
+            "--system",
+            "examples/slack.json",
+            "--coefficients",
+            p.to_str().unwrap(),
+            "--max-nrmse",
+        ];
+        let (ok, err) = run(&[&base[..], &[below.as_str()]].concat(), "nrmse-low");
+        assert!(!ok);
+        assert!(err.contains("exceeds --max-nrmse"), "{name}: {err}");
+        let (ok, err) = run(&[&base[..], &[above.as_str()]].concat(), "nrmse-high");
+        assert!(!ok, "the library does not exist");
+        assert!(
+            !err.contains("exceeds --max-nrmse") && err.contains("library"),
+            "{name} ({nrmse:.2} %, --max-nrmse {above}): {err}"
+        );
+        std::fs::remove_file(&p).unwrap();
+    }
+}
