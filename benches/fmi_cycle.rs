@@ -1,9 +1,11 @@
 //! Cost of one host cycle through the C ABI: `fmi2SetReal` (x, v, a) + `fmi2DoStep` (h = 0.1 s)
-//! + `fmi2GetReal` (Fx), in each mode.
+//! + `fmi2GetReal` (Fx), in each mode, and in the equivalent mode of the memory-model FMU
+//! (row `memory`: a version-2 coefficient file, issue 12).
 //!
 //! The exported `extern "C"` functions are called directly from the linked rlib (the same code
-//! as in `Mooring.so`), with the resources of the packaged FMU (`MOORING_FMU`, default
-//! `target/fmu/Mooring.fmu`; `make fmu-package` builds it).
+//! as in `Mooring.so`), with the resources of the packaged FMUs (`MOORING_FMU`, default
+//! `target/fmu/Mooring.fmu`, and `MOORING_MEMORY_FMU`, default `target/fmu/MooringMemory.fmu`;
+//! `make fmu-package` builds both).
 //!
 //! ```sh
 //! make bench   # cargo bench --bench fmi_cycle
@@ -18,13 +20,16 @@ use mooring_fmu::fmu::variables::{VR_A, VR_FX, VR_MODEL, VR_V, VR_X};
 use std::ffi::CString;
 use std::hint::black_box;
 
+fn import(var: &str, default: &str) -> Fmi2Import {
+    let path = std::env::var(var)
+        .unwrap_or_else(|_| format!("{}/target/fmu/{default}", env!("CARGO_MANIFEST_DIR")));
+    fmi::import::from_path(&path)
+        .unwrap_or_else(|e| panic!("cannot import {path} ({e}); build it with `make fmu-package`"))
+}
+
 fn bench(c: &mut Criterion) {
-    let path = std::env::var("MOORING_FMU")
-        .unwrap_or_else(|_| format!("{}/target/fmu/Mooring.fmu", env!("CARGO_MANIFEST_DIR")));
-    let imp: Fmi2Import = fmi::import::from_path(&path)
-        .unwrap_or_else(|e| panic!("cannot import {path} ({e}); build it with `make fmu-package`"));
-    let guid = CString::new(imp.model_description().guid.as_str()).unwrap();
-    let location = CString::new(imp.canonical_resource_path_string()).unwrap();
+    let default = import("MOORING_FMU", "Mooring.fmu");
+    let memory = import("MOORING_MEMORY_FMU", "MooringMemory.fmu");
     let name = CString::new("bench").unwrap();
     let callbacks = fmi2CallbackFunctions {
         logger: None,
@@ -34,7 +39,14 @@ fn bench(c: &mut Criterion) {
         componentEnvironment: std::ptr::null_mut(),
     };
     let h = 0.1;
-    for (kind, label) in [(1, "equivalent"), (2, "lumped_mass")] {
+    for (imp, kind, label) in [
+        (&default, 1, "equivalent"),
+        (&memory, 1, "memory"),
+        (&default, 3, "quasi_static"),
+        (&default, 2, "lumped_mass"),
+    ] {
+        let guid = CString::new(imp.model_description().guid.as_str()).unwrap();
+        let location = CString::new(imp.canonical_resource_path_string()).unwrap();
         // SAFETY: valid C strings and callback struct that outlive the instance; the
         // instance is used from this thread only and freed at the end.
         unsafe {

@@ -148,7 +148,10 @@ impl Mooring {
             self.run.range_warned = true;
             let bounds = self.factory.identified_bounds().unwrap_or_default();
             cx.logger.warning(&format!(
-                "t = {} s: the inputs x = {} m, v = {} m/s, a = {} m/s2 are outside the range                  the equivalent model was identified on (|x| <= {}, |v| <= {}, |a| <= {}) by a                  factor {ratio:.3} (range_ratio); its force is extrapolated (warned once until                  the inputs are back inside)",
+                "t = {} s: the inputs x = {} m, v = {} m/s, a = {} m/s2 are outside the range \
+                 the equivalent model was identified on (|x| <= {}, |v| <= {}, |a| <= {}) by a \
+                 factor {ratio:.3} (range_ratio); its force is extrapolated (warned once until \
+                 the inputs are back inside)",
                 cx.time, s.x, s.v, s.a, bounds[0], bounds[1], bounds[2]
             ));
         }
