@@ -9,7 +9,7 @@ use std::process::Command;
 const CASES: [&str; 9] = [
     "S10020", "S10040", "S20040", "MS10020", "MS10040", "MS20040", "T10020", "T10040", "T20040",
 ];
-const MODELS: [&str; 5] = ["order3", "order5", "pruned", "static", "linear"];
+const MODELS: [&str; 6] = ["order3", "order5", "pruned", "static", "linear", "memory"];
 const METRICS: [&str; 6] = [
     "std_reference",
     "std_model",
@@ -90,6 +90,7 @@ fn quick_report_is_complete() {
     );
     let tol = finite(&json["settings"]["prune_tolerance"], "prune_tolerance");
     let mut signals_total = 0;
+    let mut cross = Vec::new();
     for code in CASES {
         let case = &cases[code];
         let coefs = &case["coefficients"];
@@ -136,6 +137,34 @@ fn quick_report_is_complete() {
             "{code}: order-3 NRMSE {}",
             nrmse("order3")
         );
+        // Issue 12 (reduced: the quick report's 200 s records and 10-segment lines): the
+        // memory model identifies every case better than order 3, with its time constants
+        // and identified range recorded.
+        println!(
+            "{code}: identification NRMSE order 3 {:.2} %, memory {:.2} %, taus {}",
+            100.0 * nrmse("order3"),
+            100.0 * nrmse("memory"),
+            coefs["memory"]["time_constants"]
+        );
+        assert!(nrmse("memory") < nrmse("order3"), "{code}");
+        assert_eq!(
+            coefs["memory"]["identified_range"]["minimum"]
+                .as_array()
+                .unwrap()
+                .len(),
+            3 + coefs["memory"]["time_constants"].as_array().unwrap().len()
+        );
+        for (key, s) in signals {
+            if s["kind"] == "cross-case" {
+                let e = finite(&s["models"]["memory"]["relative_std_error"], "std error");
+                println!("{code} -> {key}: memory std error {:+.2} %", 100.0 * e);
+                cross.push((format!("{code} -> {key}"), e));
+            }
+        }
+    }
+    assert_eq!(cross.len(), 3);
+    for (what, e) in &cross {
+        assert!(e.abs() <= 0.10, "{what}: memory std error {e}");
     }
     // 9 identifications + 15 validation and cross-case predictions.
     assert_eq!(signals_total, 24);

@@ -175,6 +175,8 @@ fn headline(report: &Report) -> Block {
         "order 3 NRMSE [%]",
         "quasi-static NRMSE [%]",
         "linear NRMSE [%]",
+        "memory std err [%]",
+        "memory NRMSE [%]",
     ];
     let mut rows = Vec::new();
     for c in &report.cases {
@@ -194,6 +196,8 @@ fn headline(report: &Report) -> Block {
                 pct_abs(m.nrmse),
                 pct_abs(r.metrics(ModelKind::Static).nrmse),
                 pct_abs(r.metrics(ModelKind::Linear).nrmse),
+                pct(r.metrics(ModelKind::Memory).relative_std_error),
+                pct_abs(r.metrics(ModelKind::Memory).nrmse),
             ]);
         }
     }
@@ -292,6 +296,33 @@ fn findings(report: &Report) -> String {
         per_system.join(", ")
     );
     s
+}
+
+/// The memory model of a case: time constants chosen on the held-out end of the window, the
+/// identified range of every variable, the fit.
+fn memory_block(c: &CaseResult) -> Block {
+    let f = &c.models.memory;
+    let r = &f.identified_range;
+    let ranges: Vec<String> = r
+        .variables
+        .iter()
+        .zip(r.minimum.iter().zip(&r.maximum))
+        .map(|(v, (lo, hi))| format!("{v} in [{lo:.3}, {hi:.3}]"))
+        .collect();
+    Block::Paragraph(format!(
+        "Memory model: time constants {:?} s, {} terms{}, identification NRMSE {:.2}%, R^2 \
+         {:.4}; identified range (m, m/s, m/s2): {}.",
+        f.filters.time_constants,
+        f.terms.len(),
+        if f.static_part.is_some() {
+            " plus the tabulated catenary"
+        } else {
+            ""
+        },
+        100.0 * f.fit.metrics.nrmse,
+        f.fit.metrics.r_squared,
+        ranges.join(", ")
+    ))
 }
 
 fn coefficient_table(c: &CaseResult) -> Block {
@@ -471,6 +502,7 @@ pub fn build(report: &Report, figs: &Figures) -> Document {
             r = c.offset_range,
         )));
         b.push(coefficient_table(c));
+        b.push(memory_block(c));
         b.push(Block::Heading(3, "Metrics".into()));
         b.push(metrics_table(c));
         b.push(Block::Heading(3, "Figures".into()));

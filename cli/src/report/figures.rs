@@ -41,14 +41,15 @@ fn kn(v: &[f64]) -> Vec<f64> {
     v.iter().map(|r| r / 1e3).collect()
 }
 
-/// Time trace over the first `trace_window` s after the ramp: lumped mass, order 3 and the
-/// quasi-static model.
+/// Time trace over the first `trace_window` s after the ramp: lumped mass, order 3, the
+/// quasi-static and the memory model.
 fn trace(path: &Path, case: &str, run: &Run, window: f64) -> Result<(), String> {
     let t0 = run.data.t.first().copied().unwrap_or(0.0);
     let t1 = (t0 + window).min(run.data.t.last().copied().unwrap_or(t0));
     let reference = kn(&run.data.r);
     let order3 = kn(run.response(ModelKind::Order3));
     let quasi = kn(run.response(ModelKind::Static));
+    let memory = kn(run.response(ModelKind::Memory));
     let title = format!(
         "{case}, {}: {} - horizontal reaction",
         run.label,
@@ -78,6 +79,11 @@ fn trace(path: &Path, case: &str, run: &Run, window: f64) -> Result<(), String> 
                 label: ModelKind::Static.label().into(),
                 x: &run.data.t,
                 y: &quasi,
+            },
+            Series {
+                label: ModelKind::Memory.label().into(),
+                x: &run.data.t,
+                y: &memory,
             },
         ],
     )

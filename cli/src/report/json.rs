@@ -58,6 +58,16 @@ fn case(c: &CaseResult) -> Value {
             "linear": coefficients(&m.linear),
             "static": coefficients(&m.static3),
             "static5": coefficients(&m.static5),
+            "memory": {
+                "names": m.memory.names,
+                "terms": m.memory.terms,
+                "values": m.memory.coefficients,
+                "standard_errors": m.memory.fit.standard_errors,
+                "condition_number": m.memory.fit.condition_number,
+                "time_constants": m.memory.filters.time_constants,
+                "identified_range": m.memory.identified_range,
+                "fit": m.memory.fit.metrics,
+            },
         },
         "signals": signals,
     })

@@ -10,7 +10,9 @@
 //!    catenary's `R(x)` over the case's offset range (drift amplitude + multisine peak);
 //! 4. compares, on the identification record and on every validation and cross-case
 //!    record ([`cases::predictions`]), each model (order 3, order 5, pruned, quasi-static
-//!    catenary `R(x(t))`, linear) with the lumped-mass reaction, by
+//!    catenary `R(x(t))`, linear, and the memory model of issue 12, identified on the same
+//!    record with its time constants chosen on the held-out end of the window) with the
+//!    lumped-mass reaction, by
 //!    [`mooring_fmu::identification::metrics::metrics`] (the numbers of `mooring predict`);
 //! 5. writes `index.md`, `index.html`, `results.json` and the PNG figures ([`write`](fn@write)).
 //!
@@ -30,12 +32,16 @@ pub use results::{CaseModels, CaseResult, ModelKind, Report, Run, RunKind, Syste
 
 use cases::{Case, Excitation, Prediction, System};
 use mooring_fmu::identification::basis::{odd_terms, Term};
+use mooring_fmu::identification::coefficients::SignalRecord;
 use mooring_fmu::identification::equivalent::EquivalentModel;
 use mooring_fmu::identification::experiment::{simulate_setup, Setup};
 use mooring_fmu::identification::fit::{fit, fit_curve, fit_pruned, Fit};
+use mooring_fmu::identification::memory::file::MemoryFile;
+use mooring_fmu::identification::memory::identify::{identify_memory_record, MemoryOptions};
 use mooring_fmu::identification::metrics::{metrics, Metrics};
 use mooring_fmu::io::config::SystemConfig;
 use mooring_fmu::io::dataset::Dataset;
+use mooring_fmu::model::host::run_samples;
 use mooring_fmu::physics::lumped;
 use mooring_fmu::physics::statics::StaticSystem;
 use rayon::prelude::*;
@@ -209,13 +215,21 @@ fn load_systems(settings: &Settings) -> Result<BTreeMap<System, SystemConfig>, R
         .collect()
 }
 
-/// Simulate `excitation` on `cfg` and keep the record after the ramp.
+/// A simulated record: the whole run from rest (the memory model's filters need it) and the
+/// analysed window after the ramp.
+struct Record {
+    all: Dataset,
+    window: Dataset,
+    setup: Setup,
+}
+
+/// Simulate `excitation` on `cfg`; the record after the ramp and the whole run.
 fn simulate(
     cfg: &SystemConfig,
     excitation: &Excitation,
     settings: &Settings,
     progress: &dyn Progress,
-) -> Result<Dataset, ReportError> {
+) -> Result<Record, ReportError> {
     let signal = excitation.signal(settings.ramp, settings.multisine_peak);
     signal.validate().map_err(|e| ReportError(e.to_string()))?;
     let length = excitation.record_length(settings.multisine_record, settings.sine_record);
@@ -243,7 +257,11 @@ fn simulate(
             excitation.describe()
         ))
     })?;
-    Ok(all.window(setup.fit_start, setup.fit_end))
+    Ok(Record {
+        window: all.window(setup.fit_start, setup.fit_end),
+        all,
+        setup,
+    })
 }
 
 /// Odd polynomial fit of the catenary's R(x) over `[-range, range]` with `terms`.
@@ -255,12 +273,31 @@ fn static_fit(sys: &StaticSystem, range: f64, terms: &[Term]) -> Result<Fit, Rep
 }
 
 fn identify_case(
-    data: &Dataset,
+    rec: &Record,
+    cfg: &SystemConfig,
     sys: &StaticSystem,
     case: &Case,
     settings: &Settings,
 ) -> Result<CaseModels, ReportError> {
+    let data = &rec.window;
     let ctx = format!("identification of {}", case.code);
+    let (fit_start, fit_end) = (rec.setup.fit_start, rec.setup.fit_end);
+    let memory = identify_memory_record(
+        Some(cfg),
+        &rec.all,
+        fit_start,
+        fit_end,
+        &MemoryOptions::default(),
+    )
+    .map_err(|e| err(&ctx)(&e))?;
+    let signal = SignalRecord::Generated {
+        description: rec.setup.signal.describe(),
+        signal: rec.setup.signal.clone(),
+        duration: fit_end,
+        output_dt: rec.setup.output_dt,
+        fit_start,
+        fit_end,
+    };
     let terms = |order: u8| odd_terms(order).expect("orders 1, 3 and 5 exist");
     let range = case.offset_range(settings.multisine_peak);
     Ok(CaseModels {
@@ -271,20 +308,30 @@ fn identify_case(
         linear: fit(&data.surge, &data.r, &terms(1)).map_err(|e| err(&ctx)(&e))?,
         static3: static_fit(sys, range, &[[1, 0, 0], [3, 0, 0]])?,
         static5: static_fit(sys, range, &[[1, 0, 0], [3, 0, 0], [5, 0, 0]])?,
+        memory: Box::new(MemoryFile::from_fit(&memory, Some(cfg.clone()), signal)),
     })
 }
 
-/// Every model's response to `data` and its metrics.
+/// Every model's response to the record's window and its metrics. The memory model is driven
+/// through the whole record from rest (as a host drives it) and compared on the window.
 fn evaluate(
     models: &CaseModels,
     sys: &StaticSystem,
-    data: &Dataset,
+    rec: &Record,
     ctx: &str,
 ) -> Result<Vec<(ModelKind, Vec<f64>, Metrics)>, ReportError> {
+    let data = &rec.window;
     ModelKind::ALL
         .iter()
         .map(|&kind| {
             let response: Vec<f64> = match models.identified(kind) {
+                None if kind == ModelKind::Memory => {
+                    let mut m = models.memory.model().map_err(|e| err(ctx)(&e))?;
+                    let all = run_samples(&mut m, &rec.all.t, &rec.all.surge, &|_| {})
+                        .map_err(|e| err(ctx)(&e))?;
+                    let k0 = rec.all.t.partition_point(|&t| t < rec.setup.fit_start);
+                    all[k0..k0 + data.t.len()].to_vec()
+                }
                 Some(f) => {
                     let m = EquivalentModel::new(f.terms.clone(), f.coefficients.clone())
                         .map_err(|e| err(ctx)(&e))?;
@@ -315,11 +362,11 @@ pub fn run(settings: &Settings, progress: &dyn Progress) -> Result<Report, Repor
         .map(|(&s, c)| (s, StaticSystem::new(c)))
         .collect();
     let keys = plan();
-    let records: Vec<Dataset> = keys
+    let records: Vec<Record> = keys
         .par_iter()
         .map(|k| simulate(&configs[&k.system], &k.excitation, settings, progress))
         .collect::<Result<_, _>>()?;
-    let record = |system: System, ex: &Excitation| -> &Dataset {
+    let record = |system: System, ex: &Excitation| -> &Record {
         let i = keys
             .iter()
             .position(|k| k.system == system && &k.excitation == ex)
@@ -335,7 +382,7 @@ pub fn run(settings: &Settings, progress: &dyn Progress) -> Result<Report, Repor
             let sys = &statics[&case.system];
             let ex = case.excitation();
             let data = record(case.system, &ex);
-            let models = identify_case(data, sys, case, settings)?;
+            let models = identify_case(data, &configs[&case.system], sys, case, settings)?;
             let mut runs = Vec::new();
             let ident = Run {
                 key: "identification".into(),
@@ -344,7 +391,7 @@ pub fn run(settings: &Settings, progress: &dyn Progress) -> Result<Report, Repor
                 signal: ex.signal(settings.ramp, settings.multisine_peak),
                 models: evaluate(&models, sys, data, &case.code)?,
                 excitation: ex,
-                data: data.clone(),
+                data: data.window.clone(),
             };
             progress.advance(1);
             runs.push(ident);
@@ -364,7 +411,7 @@ pub fn run(settings: &Settings, progress: &dyn Progress) -> Result<Report, Repor
                         signal: p.excitation.signal(settings.ramp, settings.multisine_peak),
                         models: evaluate(&models, sys, data, &ctx)?,
                         excitation: p.excitation.clone(),
-                        data: data.clone(),
+                        data: data.window.clone(),
                     };
                     progress.advance(1);
                     Ok(r)
@@ -469,6 +516,6 @@ mod tests {
     #[test]
     fn model_keys_are_distinct() {
         let keys: std::collections::BTreeSet<_> = ModelKind::ALL.iter().map(|m| m.key()).collect();
-        assert_eq!(keys.len(), 5);
+        assert_eq!(keys.len(), 6);
     }
 }

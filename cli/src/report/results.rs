@@ -4,12 +4,13 @@
 use super::cases::{Case, Excitation, PredictionKind, System};
 use super::Settings;
 use mooring_fmu::identification::fit::Fit;
+use mooring_fmu::identification::memory::file::MemoryFile;
 use mooring_fmu::identification::metrics::Metrics;
 use mooring_fmu::identification::signal::Signal;
 use mooring_fmu::io::dataset::Dataset;
 use std::collections::BTreeMap;
 
-/// The five models compared.
+/// The six models compared.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum ModelKind {
     /// Identified, all 13 odd terms up to degree 3.
@@ -22,16 +23,20 @@ pub enum ModelKind {
     Static,
     /// `a1 x + a3 v + a4 a`, fitted on the identification record.
     Linear,
+    /// The memory model (issue 12): exact quasi-static part plus filtered-velocity memory,
+    /// identified on the same record.
+    Memory,
 }
 
 impl ModelKind {
-    /// All five, in table order.
-    pub const ALL: [ModelKind; 5] = [
+    /// All six, in table order.
+    pub const ALL: [ModelKind; 6] = [
         ModelKind::Order3,
         ModelKind::Order5,
         ModelKind::Pruned,
         ModelKind::Static,
         ModelKind::Linear,
+        ModelKind::Memory,
     ];
 
     /// Key in `results.json`.
@@ -42,6 +47,7 @@ impl ModelKind {
             ModelKind::Pruned => "pruned",
             ModelKind::Static => "static",
             ModelKind::Linear => "linear",
+            ModelKind::Memory => "memory",
         }
     }
 
@@ -53,6 +59,7 @@ impl ModelKind {
             ModelKind::Pruned => "order 3 pruned",
             ModelKind::Static => "quasi-static",
             ModelKind::Linear => "linear",
+            ModelKind::Memory => "memory",
         }
     }
 }
@@ -140,17 +147,21 @@ pub struct CaseModels {
     pub static3: Fit,
     /// Static quintic: x, x^3, x^5 fitted to the catenary's R(x).
     pub static5: Fit,
+    /// The memory model (issue 12) identified on the same record, as its version-2 file
+    /// (time constants, identified range, coefficients, fit report).
+    pub memory: Box<MemoryFile>,
 }
 
 impl CaseModels {
-    /// The fit behind an identified `model` (`None` for the quasi-static one).
+    /// The fit behind an identified polynomial `model` (`None` for the quasi-static and the
+    /// memory model).
     pub fn identified(&self, model: ModelKind) -> Option<&Fit> {
         match model {
             ModelKind::Order3 => Some(&self.order3),
             ModelKind::Order5 => Some(&self.order5),
             ModelKind::Pruned => Some(&self.pruned),
             ModelKind::Linear => Some(&self.linear),
-            ModelKind::Static => None,
+            ModelKind::Static | ModelKind::Memory => None,
         }
     }
 }
