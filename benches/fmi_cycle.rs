@@ -1,6 +1,6 @@
 //! Cost of one host cycle through the C ABI: `fmi2SetReal` (x, v, a) + `fmi2DoStep` (h = 0.1 s)
-//! + `fmi2GetReal` (Fx), in each mode, and in the equivalent mode of the memory-model FMU
-//! (row `memory`: a version-2 coefficient file, issue 12).
+//! + `fmi2GetReal` (Fx), in each mode, and in the equivalent mode of the memory-model FMU,
+//!   row `memory` (a version-2 coefficient file, issue 12).
 //!
 //! The exported `extern "C"` functions are called directly from the linked rlib (the same code
 //! as in `Mooring.so`), with the resources of the packaged FMUs (`MOORING_FMU`, default
