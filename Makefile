@@ -10,8 +10,12 @@ FMU_BUILD ?= $(CARGO) run --release -p fmu-build --
 # How `make install` builds the binaries it installs; under `make test` (tests/python's
 # test_install.py) the test build's, already there.
 INSTALL_BUILD ?= $(CARGO) build --release -p mooring-cli -p fmu-build
-# The FMU tests (tests/fmu_import.rs, tests/python) find the FMU and the CLI here.
+# The same FMU with the memory model (a version-2 coefficient file, issue 12).
+MEMORY_FMU := target/fmu/MooringMemory.fmu
+# The FMU tests (tests/fmu_import.rs, tests/fmu_memory.rs, tests/python) find the FMUs and
+# the CLI here.
 export MOORING_FMU := $(CURDIR)/$(FMU)
+export MOORING_MEMORY_FMU := $(CURDIR)/$(MEMORY_FMU)
 export MOORING_BIN := $(CURDIR)/target/release/mooring
 
 .PHONY: setup fmu fmu-package install test lint bench vessel moordyn-compare
@@ -20,13 +24,15 @@ PREFIX ?= /usr/local
 setup:
 	@tools/setup.sh
 
-## Package the FMU of the slack system (identifies the coefficients: S10020, order 3), with
+## Package the FMU of the slack system (identifies the coefficients: S10020, order 3), and
+## MooringMemory.fmu (the memory model identified on the same motion), both with
 ## binaries/linux64 (glibc 2.28, stripped) and binaries/win64 (MinGW-w64) built by
 ## fmu-build/build-libs.sh, which says so when it falls back to the plain host build.
 ## SOURCE_DATE_EPOCH, when set, dates the archive's entries and generationDateAndTime.
 fmu-package: setup
 	libs="$$(CARGO=$(CARGO) fmu-build/build-libs.sh)" && \
-		$(FMU_BUILD) --system examples/slack.json -o $(FMU) $$libs
+		$(FMU_BUILD) --system examples/slack.json -o $(FMU) $$libs && \
+		$(FMU_BUILD) --system examples/slack.json --model memory -o $(MEMORY_FMU) $$libs
 
 ## A standalone installation (docs/fmu.md#installing): PREFIX/bin/mooring, PREFIX/bin/fmu-build
 ## and the FMU's libraries of build-libs.sh under PREFIX/lib/mooring-fmu/binaries/<platform>/;

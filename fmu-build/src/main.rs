@@ -5,11 +5,14 @@
 //!     -o target/fmu/Mooring.fmu
 //! ```
 //!
-//! 1. Reads and validates the system and the coefficient file (refuses a missing or invalid
-//!    file, and a coefficient file identified for another system) before building anything;
-//!    without `--coefficients` it identifies them (slow drift `--drift-period` /
-//!    `--drift-amplitude` plus the multisine of `--multisine-peak`, order `--order`, pruned
-//!    with `--prune`; `--segments` overrides the system's, as for `mooring identify`).
+//! 1. Reads and validates the system and the coefficient file, version 1 (polynomial) or 2
+//!    (memory model) (refuses a missing or invalid file, a coefficient file identified for
+//!    another system, and with `--max-nrmse X` one whose recorded fit NRMSE exceeds X % or is
+//!    not finite) before building anything; without `--coefficients` it identifies them (slow
+//!    drift `--drift-period` / `--drift-amplitude` plus the multisine of `--multisine-peak`;
+//!    `--segments` overrides the system's, as for `mooring identify`): `--model polynomial`
+//!    (the default; order `--order`, pruned with `--prune`, a version-1 file) or `--model
+//!    memory` (the memory model with its default options, a version-2 file).
 //! 2. The libraries: those given by `--library PLATFORM=PATH` (repeatable: `linux64`,
 //!    `win64`, ...; see [`library`]), else those of the installation
 //!    (`DIR/lib/mooring-fmu/binaries/<platform>/`, beside `DIR/bin/fmu-build`), else, in the
@@ -27,11 +30,14 @@
 
 use anyhow::{bail, Context, Result};
 use clap::Parser;
+use mooring_fmu::fmu::models::fmu_variable_name;
 use mooring_fmu::fmu::resources::guid;
 use mooring_fmu::fmu::variables::{ModelKind, VR_COEFFICIENT0};
 use mooring_fmu::fmu::MODEL_IDENTIFIER;
 use mooring_fmu::identification::basis::{coefficient_unit, degree, monomial, Term};
-use mooring_fmu::identification::coefficients::CoefficientFile;
+use mooring_fmu::identification::fit::FitReport;
+use mooring_fmu::identification::memory::file::ModelFile;
+use mooring_fmu::identification::memory::identify::MemoryOptions;
 use mooring_fmu::identification::pipeline::{
     self, DEFAULT_DRIFT_AMPLITUDE, DEFAULT_DRIFT_PERIOD, DEFAULT_MULTISINE_PEAK, DEFAULT_ORDER,
 };
@@ -74,7 +80,12 @@ struct Args {
     /// Slow-drift amplitude of the identification signal [m] (without --coefficients).
     #[arg(long, default_value_t = DEFAULT_DRIFT_AMPLITUDE)]
     drift_amplitude: f64,
-    /// Polynomial order of the identification (without --coefficients): 3 or 5.
+    /// The model identified without --coefficients: `polynomial` (order --order, a
+    /// version-1 file) or `memory` (the memory model, a version-2 file).
+    #[arg(long, value_enum, default_value_t = Identified::Polynomial)]
+    model: Identified,
+    /// Polynomial order of the identification (without --coefficients, `--model polynomial`):
+    /// 3 or 5.
     #[arg(long, default_value_t = DEFAULT_ORDER)]
     order: u8,
     /// Peak of the identification's Schroeder multisine [m] (without --coefficients).
@@ -87,6 +98,10 @@ struct Args {
     /// Segments per line (overrides the system file; the packaged system.json records it).
     #[arg(long)]
     segments: Option<usize>,
+    /// Refuse (no FMU written) a coefficient file whose recorded fit NRMSE [%] exceeds this
+    /// (or is not finite); applies to an identified one too.
+    #[arg(long, value_name = "PERCENT")]
+    max_nrmse: Option<f64>,
     /// DefaultExperiment stopTime [s].
     #[arg(long, default_value_t = 1000.0)]
     stop_time: f64,
@@ -102,6 +117,15 @@ struct Args {
     library: Vec<LibrarySpec>,
 }
 
+/// What `fmu-build` identifies without `--coefficients`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+enum Identified {
+    /// The odd polynomial in x, v, a (version-1 file).
+    Polynomial,
+    /// The memory model (version-2 file).
+    Memory,
+}
+
 fn main() -> std::process::ExitCode {
     match run(Args::parse()) {
         Ok(()) => std::process::ExitCode::SUCCESS,
@@ -113,11 +137,13 @@ fn main() -> std::process::ExitCode {
 }
 
 /// The coefficients identified by the one pipeline of `mooring identify`
-/// ([`pipeline::identify`]): the slow drift and multisine peak of the options, the default
-/// ramp, one multisine period fitted ([`pipeline::drift_setup_with_peak`]), pruned with
-/// `--prune` when given.
-fn identify(system: &SystemConfig, a: &Args) -> Result<CoefficientFile> {
-    pipeline::terms(a.order).map_err(anyhow::Error::msg)?;
+/// ([`pipeline::identify`], [`pipeline::identify_memory`]): the slow drift and multisine
+/// peak of the options, the default ramp, one multisine period fitted
+/// ([`pipeline::drift_setup_with_peak`]); the polynomial pruned with `--prune` when given.
+fn identify(system: &SystemConfig, a: &Args) -> Result<ModelFile> {
+    if a.model == Identified::Polynomial {
+        pipeline::terms(a.order).map_err(anyhow::Error::msg)?;
+    }
     if !(a.multisine_peak.is_finite() && a.multisine_peak > 0.0) {
         bail!(
             "--multisine-peak must be a positive number of metres, got {}",
@@ -128,21 +154,61 @@ fn identify(system: &SystemConfig, a: &Args) -> Result<CoefficientFile> {
         if !(tol.is_finite() && tol >= 0.0) {
             bail!("--prune must be a non-negative tolerance, got {tol}");
         }
+        if a.model == Identified::Memory {
+            bail!("--prune applies to --model polynomial (the memory model is not pruned)");
+        }
     }
     let setup =
         pipeline::drift_setup_with_peak(a.drift_period, a.drift_amplitude, a.multisine_peak);
     setup.signal.validate().map_err(anyhow::Error::msg)?;
+    let what = match a.model {
+        Identified::Polynomial => format!("order-{} coefficients", a.order),
+        Identified::Memory => "the memory model".to_string(),
+    };
     eprintln!(
-        "fmu-build: identifying order-{} coefficients of `{}` under {} (fit on [{}, {}) s)",
-        a.order,
+        "fmu-build: identifying {what} of `{}` under {} (fit on [{}, {}) s)",
         system.name,
         setup.signal.describe(),
         setup.fit_start,
         setup.fit_end
     );
-    let identified = pipeline::identify(system, &setup, a.order, a.prune, &|_| {})
-        .map_err(|e| anyhow::anyhow!("identification: {e}"))?;
-    Ok(identified.file)
+    let id = |e: mooring_fmu::identification::IdentifyError| anyhow::anyhow!("identification: {e}");
+    Ok(match a.model {
+        Identified::Polynomial => ModelFile::Equivalent(Box::new(
+            pipeline::identify(system, &setup, a.order, a.prune, &|_| {})
+                .map_err(id)?
+                .file,
+        )),
+        Identified::Memory => ModelFile::Memory(Box::new(
+            pipeline::identify_memory(system, &setup, &MemoryOptions::default(), &|_| {})
+                .map_err(id)?
+                .file,
+        )),
+    })
+}
+
+/// The fit report of a file of either version.
+fn fit_report(f: &ModelFile) -> &FitReport {
+    match f {
+        ModelFile::Equivalent(c) => &c.fit,
+        ModelFile::Memory(m) => &m.fit,
+    }
+}
+
+/// `--max-nrmse`: refuse a file whose recorded fit NRMSE exceeds `max` % or is not finite.
+fn check_quality(f: &ModelFile, max: Option<f64>, origin: &str) -> Result<()> {
+    let Some(max) = max else { return Ok(()) };
+    if !(max.is_finite() && max >= 0.0) {
+        bail!("--max-nrmse must be a non-negative percentage, got {max}");
+    }
+    let nrmse = 100.0 * fit_report(f).metrics.nrmse;
+    if !nrmse.is_finite() || nrmse > max {
+        bail!(
+            "{origin}: the recorded fit NRMSE {nrmse:.2} % exceeds --max-nrmse {max} %; \
+             no FMU written"
+        );
+    }
+    Ok(())
 }
 
 fn run(a: Args) -> Result<()> {
@@ -177,8 +243,12 @@ fn run(a: Args) -> Result<()> {
     }
     let coefficients = match &a.coefficients {
         Some(p) => {
-            let c = CoefficientFile::from_file(p)?;
-            match &c.system {
+            let c = ModelFile::from_file(p)?;
+            let recorded = match &c {
+                ModelFile::Equivalent(f) => &f.system,
+                ModelFile::Memory(f) => &f.system,
+            };
+            match recorded {
                 Some(identified) if *identified != system => bail!(
                     "{} was identified for the system `{}`, which differs from {} (`{}`)",
                     p.display(),
@@ -198,10 +268,22 @@ fn run(a: Args) -> Result<()> {
         }
         None => identify(&system, &a)?,
     };
-    check_names(&coefficients.names)?;
-    let coefficient_bytes = match &a.coefficients {
-        Some(p) => std::fs::read(p)?,
-        None => coefficients.to_json_string().into_bytes(),
+    let origin = match &a.coefficients {
+        Some(p) => p.display().to_string(),
+        None => "the identified coefficients".to_string(),
+    };
+    check_quality(&coefficients, a.max_nrmse, &origin)?;
+    let parameters = coefficient_entries(&coefficients);
+    check_names(
+        &parameters
+            .iter()
+            .map(|e| e.name.clone())
+            .collect::<Vec<_>>(),
+    )?;
+    let coefficient_bytes = match (&a.coefficients, &coefficients) {
+        (Some(p), _) => std::fs::read(p)?,
+        (None, ModelFile::Equivalent(c)) => c.to_json_string().into_bytes(),
+        (None, ModelFile::Memory(m)) => m.to_json_string().into_bytes(),
     };
     // The FMU reads exactly these bytes back: check they parse there too.
     mooring_fmu::fmu::models::MooringFactory::from_json(&system_bytes, &coefficient_bytes)
@@ -228,6 +310,7 @@ fn run(a: Args) -> Result<()> {
         &guid(&system_bytes, &coefficient_bytes),
         &system,
         &coefficients,
+        &parameters,
         &a,
         epoch.map(archive::rfc3339).as_deref(),
     )?;
@@ -244,7 +327,7 @@ fn run(a: Args) -> Result<()> {
         "fmu-build: wrote {} ({} coefficients, system `{}`, modelIdentifier {MODEL_IDENTIFIER}, \
          binaries {}) and {}",
         a.output.display(),
-        coefficients.names.len(),
+        parameters.len(),
         system.name,
         platforms.join(", "),
         osp_path.display()
@@ -252,18 +335,22 @@ fn run(a: Args) -> Result<()> {
     Ok(())
 }
 
-const RESERVED: [&str; 7] = [
+const RESERVED: [&str; 8] = [
     "x",
     "v",
     "a",
     "Fx",
     "a_used",
+    "range_ratio",
     "model",
     "use_acceleration_input",
 ];
 
 fn check_names(names: &[String]) -> Result<()> {
-    for n in names {
+    for (i, n) in names.iter().enumerate() {
+        if names[..i].contains(n) {
+            bail!("coefficient name `{n}` appears twice");
+        }
         let ok = !n.is_empty()
             && n.chars().next().is_some_and(|c| c.is_ascii_alphabetic())
             && n.chars().all(|c| c.is_ascii_alphanumeric() || c == '_');
@@ -293,23 +380,65 @@ fn unit_exponents(t: Term) -> (i32, i32, i32) {
     (1, m, s)
 }
 
+/// One coefficient as an FMU parameter.
+struct Entry {
+    /// The FMU variable name.
+    name: String,
+    /// The monomial it multiplies.
+    monomial: String,
+    /// Its unit's `x^i v^j a^k` exponents (a filtered velocity `z_k` counts as `v`).
+    units_of: Term,
+    /// The start value.
+    value: f64,
+}
+
+/// The coefficients of a file of either version as FMU parameters: version 1 under its
+/// names, version 2 under the first word of its names (`c3 (z1 x)` is `c3`,
+/// [`fmu_variable_name`]).
+fn coefficient_entries(f: &ModelFile) -> Vec<Entry> {
+    match f {
+        ModelFile::Equivalent(c) => c
+            .names
+            .iter()
+            .zip(c.terms.iter().zip(&c.coefficients))
+            .map(|(n, (&t, &value))| Entry {
+                name: n.clone(),
+                monomial: monomial(t),
+                units_of: t,
+                value,
+            })
+            .collect(),
+        ModelFile::Memory(m) => m
+            .names
+            .iter()
+            .zip(m.terms.iter().zip(&m.coefficients))
+            .map(|(n, (t, &value))| {
+                let z: u8 = t[3..].iter().sum();
+                Entry {
+                    name: fmu_variable_name(n),
+                    monomial: mooring_fmu::identification::memory::terms::monomial(t),
+                    units_of: [t[0], t[1] + z, t[2]],
+                    value,
+                }
+            })
+            .collect(),
+    }
+}
+
 fn render(
     template: &str,
     guid: &str,
     system: &SystemConfig,
-    c: &CoefficientFile,
+    c: &ModelFile,
+    entries: &[Entry],
     a: &Args,
     date: Option<&str>,
 ) -> Result<String> {
     let mut units = String::new();
     let mut declared = vec!["m".to_string(), "m/s".into(), "m/s2".into(), "N".into()];
     let mut vars = String::new();
-    for (i, (name, (&term, &value))) in c
-        .names
-        .iter()
-        .zip(c.terms.iter().zip(&c.coefficients))
-        .enumerate()
-    {
+    for (i, e) in entries.iter().enumerate() {
+        let (name, term, value) = (&e.name, e.units_of, e.value);
         let unit = coefficient_unit(term);
         if !declared.contains(&unit) {
             let (kg, m, s) = unit_exponents(term);
@@ -331,23 +460,31 @@ fn render(
              causality=\"parameter\" variability=\"tunable\" initial=\"exact\"\n      \
              description=\"Equivalent-model coefficient of {} in R [{}] (identified; used when model = equivalent)\">\n      \
              <Real unit=\"{}\" start=\"{:?}\"/>\n    </ScalarVariable>\n",
-            8 + i,
+            9 + i,
             xml_escape(name),
             VR_COEFFICIENT0 as usize + i,
-            xml_escape(&monomial(term)),
+            xml_escape(&e.monomial),
             xml_escape(&unit),
             xml_escape(&unit),
             value
         ));
     }
+    let equivalent = match c {
+        ModelFile::Equivalent(c) => format!("model (order {})", c.order),
+        ModelFile::Memory(m) => format!(
+            "memory model (exact quasi-static part, {} filtered velocities with time constants \
+             {:?} s)",
+            m.filters.time_constants.len(),
+            m.filters.time_constants
+        ),
+    };
     let description = format!(
         "Mooring force of the {} system ({} lines, depth {} m) for a vessel's surge: the \
-         identified equivalent-force model (order {}) or the lumped-mass cable dynamics. \
-         Inputs x, v, a of the fairlead; output Fx = -R.",
+         identified equivalent-force {equivalent}, the lumped-mass cable dynamics or the \
+         quasi-static catenary. Inputs x, v, a of the fairlead; output Fx = -R.",
         system.name,
         system.lines.len(),
         system.environment.water_depth,
-        c.order
     );
     // Without a date (no SOURCE_DATE_EPOCH) the optional attribute is left out.
     let template = match date {

@@ -188,7 +188,13 @@ mod tests {
             x[k] = x[k - 1] + 0.1 * 0.5 * (v[k - 1] + v[k]);
         }
         let a = estimate_acceleration(&t, &v);
-        let m = MotionSeries { t, x, v, a };
+        let m = MotionSeries {
+            t,
+            x,
+            v,
+            a,
+            sway_yaw: None,
+        };
         assert!(check_motion(&m).is_empty());
         let mut m2 = m.clone();
         m2.a = vec![0.0; 200];

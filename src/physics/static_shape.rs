@@ -384,7 +384,7 @@ mod tests {
         cfg.environment.water_depth = 100.0;
         for l in &mut cfg.lines {
             l.anchor[2] = -100.0;
-            l.length = 1150.0;
+            l.length = Some(1150.0);
         }
         cfg.validate().unwrap();
         cfg
