@@ -72,7 +72,7 @@ test: setup lint
 
 ## Cost of one fmi2SetReal + fmi2DoStep + fmi2GetReal cycle in each mode.
 bench:
-	$(CARGO) bench --bench fmi_cycle
+	$(CARGO) bench -p mooring-fmu-binary --bench fmi_cycle
 
 ## Side by side with MoorDyn (benches/moordyn/README.md): installs moordyn into .venv, about
 ## 8 minutes; options through ARGS, e.g. make moordyn-compare ARGS="--sweep 10,20 --repeat 1".

@@ -19,8 +19,8 @@
 //! Case counts: `PROPTEST_CASES` overrides the defaults below (256 equivalent, 48 lumped mass).
 #![allow(clippy::missing_safety_doc)]
 
-use mooring_fmu::fmu::exports::*;
 use mooring_fmu::fmu::ffi::*;
+use mooring_fmu_binary::*;
 use proptest::prelude::*;
 use std::ffi::{c_char, c_void, CStr, CString};
 use std::path::{Path, PathBuf};

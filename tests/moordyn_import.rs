@@ -95,8 +95,8 @@ fn one_to_one(original: &SystemConfig, conv: &SystemConfig) {
         assert_eq!(lo.length, lc.length);
         assert_eq!(lo.segments, lc.segments);
         let (to, tc) = (
-            &original.line_types[&lo.line_type],
-            &conv.line_types[&lc.line_type],
+            &original.line_types[lo.line_type.as_deref().expect("a uniform line")],
+            &conv.line_types[lc.line_type.as_deref().expect("a uniform line")],
         );
         assert_eq!(to.mass_per_length, tc.mass_per_length);
         assert_eq!(tc.axial_stiffness, Some(to.ea()), "EA written exactly");

@@ -2,27 +2,27 @@
 //! + `fmi2GetReal` (Fx), in each mode, and in the equivalent mode of the memory-model FMU,
 //!   row `memory` (a version-2 coefficient file, issue 12).
 //!
-//! The exported `extern "C"` functions are called directly from the linked rlib (the same code
-//! as in `Mooring.so`), with the resources of the packaged FMUs (`MOORING_FMU`, default
+//! The exported `extern "C"` functions are called directly from this crate's rlib (the same
+//! code as in `Mooring.so`), with the resources of the packaged FMUs (`MOORING_FMU`, default
 //! `target/fmu/Mooring.fmu`, and `MOORING_MEMORY_FMU`, default `target/fmu/MooringMemory.fmu`;
 //! `make fmu-package` builds both).
 //!
 //! ```sh
-//! make bench   # cargo bench --bench fmi_cycle
+//! make bench   # cargo bench -p mooring-fmu-binary --bench fmi_cycle
 //! ```
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use fmi::fmi2::import::Fmi2Import;
 use fmi::traits::FmiImport;
-use mooring_fmu::fmu::exports::*;
 use mooring_fmu::fmu::ffi::{fmi2CallbackFunctions, fmi2Status_fmi2OK, fmi2Type_fmi2CoSimulation};
 use mooring_fmu::fmu::variables::{VR_A, VR_FX, VR_MODEL, VR_V, VR_X};
+use mooring_fmu_binary::*;
 use std::ffi::CString;
 use std::hint::black_box;
 
 fn import(var: &str, default: &str) -> Fmi2Import {
     let path = std::env::var(var)
-        .unwrap_or_else(|_| format!("{}/target/fmu/{default}", env!("CARGO_MANIFEST_DIR")));
+        .unwrap_or_else(|_| format!("{}/../target/fmu/{default}", env!("CARGO_MANIFEST_DIR")));
     fmi::import::from_path(&path)
         .unwrap_or_else(|e| panic!("cannot import {path} ({e}); build it with `make fmu-package`"))
 }
