@@ -40,10 +40,16 @@ fn identification_options_recorded() {
     let dir = std::env::temp_dir().join(format!("fmu-build-options-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let out = dir.join("o.fmu");
+    // Library bytes stand in for the FMU's library (this test reads the resources only;
+    // without --library the in-tree packager would build the host's with cargo).
+    let lib = dir.join("lib.so");
+    std::fs::write(&lib, b"\x7fELF stand-in library bytes".repeat(100)).unwrap();
     let o = Command::new(env!("CARGO_BIN_EXE_fmu-build"))
         .current_dir(root())
         .args(["--system", "examples/slack.json", "--segments", "12"])
-        .args(["--multisine-peak", "2.5", "--prune", "0.05", "-o"])
+        .args(["--multisine-peak", "2.5", "--prune", "0.05"])
+        .arg(format!("--library=linux64={}", lib.display()))
+        .arg("-o")
         .arg(&out)
         .output()
         .unwrap();

@@ -61,6 +61,32 @@ fn bounds_of(min: &[f64], max: &[f64]) -> [f64; 3] {
     b
 }
 
+/// Largest number of samples [`v1_bounds`] evaluates (the default window is 16000); a file
+/// asking for more gets no bounds (`range_ratio` 0) rather than a slow instantiation.
+const MAX_BOUND_SAMPLES: u64 = 200_000;
+
+/// [`v1_bounds`], computed once per process for each coefficient file (by its bytes): the
+/// signal's evaluation over the window costs tens of milliseconds, and a host instantiates
+/// the same FMU many times.
+fn v1_bounds_cached(c: &CoefficientFile, bytes: &[u8]) -> Option<[f64; 3]> {
+    use std::collections::HashMap;
+    use std::hash::{Hash, Hasher};
+    use std::sync::{Mutex, OnceLock};
+    static CACHE: OnceLock<Mutex<HashMap<(u64, usize), Option<[f64; 3]>>>> = OnceLock::new();
+    let mut h = std::collections::hash_map::DefaultHasher::new();
+    bytes.hash(&mut h);
+    let key = (h.finish(), bytes.len());
+    let cache = CACHE.get_or_init(|| Mutex::new(HashMap::new()));
+    if let Some(b) = cache.lock().ok().and_then(|m| m.get(&key).copied()) {
+        return b;
+    }
+    let b = v1_bounds(c);
+    if let Ok(mut m) = cache.lock() {
+        m.insert(key, b);
+    }
+    b
+}
+
 /// The identified bounds of a version-1 file (module docs).
 fn v1_bounds(c: &CoefficientFile) -> Option<[f64; 3]> {
     let SignalRecord::Generated {
@@ -78,7 +104,7 @@ fn v1_bounds(c: &CoefficientFile) -> Option<[f64; 3]> {
     }
     let first = (fit_start / output_dt).ceil().max(0.0) as u64;
     let last = (fit_end / output_dt).ceil() as u64;
-    if last <= first || last - first > 50_000_000 {
+    if last <= first || last - first > MAX_BOUND_SAMPLES {
         return None;
     }
     let (mut lo, mut hi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
@@ -119,7 +145,7 @@ impl MooringFactory {
                 Equivalent::Polynomial(c.terms.clone()),
                 c.names.clone(),
                 c.coefficients.clone(),
-                v1_bounds(c),
+                v1_bounds_cached(c, coefficients_json),
             ),
             ModelFile::Memory(f) => {
                 let r = &f.identified_range;
