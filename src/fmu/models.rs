@@ -72,7 +72,8 @@ fn v1_bounds_cached(c: &CoefficientFile, bytes: &[u8]) -> Option<[f64; 3]> {
     use std::collections::HashMap;
     use std::hash::{Hash, Hasher};
     use std::sync::{Mutex, OnceLock};
-    static CACHE: OnceLock<Mutex<HashMap<(u64, usize), Option<[f64; 3]>>>> = OnceLock::new();
+    type Bounds = Option<[f64; 3]>;
+    static CACHE: OnceLock<Mutex<HashMap<(u64, usize), Bounds>>> = OnceLock::new();
     let mut h = std::collections::hash_map::DefaultHasher::new();
     bytes.hash(&mut h);
     let key = (h.finish(), bytes.len());
