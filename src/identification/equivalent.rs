@@ -6,7 +6,7 @@
 
 use crate::identification::basis::{Basis, BasisError, Term};
 use crate::io::number::Num;
-use crate::model::{ForceModel, ModelError, Reaction, Surge};
+use crate::model::{check_step, restore_memoryless, ForceModel, ModelError, Reaction, Surge};
 
 /// The polynomial model (terms and coefficients in N-m-s units).
 #[derive(Clone, Debug, PartialEq)]
@@ -107,14 +107,7 @@ impl ForceModel for EquivalentModel {
 
     fn advance(&mut self, start: Surge, h: f64) -> Result<(), ModelError> {
         check_surge(start)?;
-        if h.is_finite() && h > 0.0 {
-            Ok(())
-        } else {
-            Err(ModelError::InvalidInput(format!(
-                "the step must be positive and finite, got {} s",
-                Num(h)
-            )))
-        }
+        check_step(h)
     }
 
     fn save_state(&self) -> Vec<f64> {
@@ -122,14 +115,7 @@ impl ForceModel for EquivalentModel {
     }
 
     fn restore_state(&mut self, state: &[f64]) -> Result<(), ModelError> {
-        if state.is_empty() {
-            Ok(())
-        } else {
-            Err(ModelError::InvalidInput(format!(
-                "the equivalent-force model is memoryless: expected an empty state, got {} values",
-                state.len()
-            )))
-        }
+        restore_memoryless("equivalent-force model", state)
     }
 }
 

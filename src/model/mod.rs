@@ -13,7 +13,34 @@
 
 pub mod host;
 
+use crate::io::number::Num;
 use std::fmt;
+
+/// The check of [`ForceModel::advance`]'s step `h` [s]: positive and finite, written once for
+/// every model.
+pub fn check_step(h: f64) -> Result<(), ModelError> {
+    if h.is_finite() && h > 0.0 {
+        Ok(())
+    } else {
+        Err(ModelError::InvalidInput(format!(
+            "the step must be positive and finite, got {} s",
+            Num(h)
+        )))
+    }
+}
+
+/// [`ForceModel::restore_state`] of a memoryless model (`what` names it): only the empty
+/// state its `save_state` gives is accepted.
+pub fn restore_memoryless(what: &str, state: &[f64]) -> Result<(), ModelError> {
+    if state.is_empty() {
+        Ok(())
+    } else {
+        Err(ModelError::InvalidInput(format!(
+            "the {what} is memoryless: expected an empty state, got {} values",
+            state.len()
+        )))
+    }
+}
 
 /// Fairlead surge kinematics relative to the mean (static) position.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]

@@ -293,12 +293,7 @@ impl LumpedMass {
         path: &dyn Fn(f64) -> VesselMotion,
     ) -> Result<(), ModelError> {
         self.check_usable()?;
-        if !(h.is_finite() && h > 0.0) {
-            return Err(ModelError::InvalidInput(format!(
-                "the step must be positive and finite, got {} s",
-                Num(h)
-            )));
-        }
+        crate::model::check_step(h)?;
         let ratio = (h / self.dt_max).ceil();
         if ratio > MAX_SUBSTEPS {
             return Err(ModelError::InvalidInput(format!(

@@ -22,7 +22,7 @@
 //! `K_yy` N/m; `K_x psi`, `K_y psi` N/rad; `K_psi x`, `K_psi y` N m/m; `K_psi psi` N m/rad.
 
 use crate::io::config::SystemConfig;
-use crate::model::{ForceModel, ModelError, Reaction, Surge};
+use crate::model::{check_step, restore_memoryless, ForceModel, ModelError, Reaction, Surge};
 use crate::physics::catenary::{Catenary, CatenaryError, LineProps};
 use crate::physics::kinematics::{BodyPoint, Pose, RigidMap, VesselMotion};
 use crate::physics::multisection::{SectionedCatenary, SectionedLine};
@@ -367,13 +367,7 @@ impl ForceModel for StaticSystem {
     }
 
     fn advance(&mut self, _start: Surge, h: f64) -> Result<(), ModelError> {
-        if h.is_finite() && h > 0.0 {
-            Ok(())
-        } else {
-            Err(ModelError::InvalidInput(format!(
-                "the step must be positive and finite, got {h} s"
-            )))
-        }
+        check_step(h)
     }
 
     fn save_state(&self) -> Vec<f64> {
@@ -381,14 +375,7 @@ impl ForceModel for StaticSystem {
     }
 
     fn restore_state(&mut self, state: &[f64]) -> Result<(), ModelError> {
-        if state.is_empty() {
-            Ok(())
-        } else {
-            Err(ModelError::InvalidInput(format!(
-                "the quasi-static model has no state, got {} values",
-                state.len()
-            )))
-        }
+        restore_memoryless("quasi-static model", state)
     }
 }
 

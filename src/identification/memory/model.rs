@@ -10,8 +10,7 @@
 use crate::identification::memory::filters::FilterBank;
 use crate::identification::memory::quasistatic::QuasiStatic;
 use crate::identification::memory::terms::{check_terms, eval_monomial};
-use crate::io::number::Num;
-use crate::model::{ForceModel, ModelError, Reaction, Surge};
+use crate::model::{check_step, ForceModel, ModelError, Reaction, Surge};
 
 /// The memory model.
 #[derive(Clone, Debug)]
@@ -138,12 +137,7 @@ impl ForceModel for MemoryModel {
 
     fn advance(&mut self, start: Surge, h: f64) -> Result<(), ModelError> {
         check_surge(start)?;
-        if !(h.is_finite() && h > 0.0) {
-            return Err(ModelError::InvalidInput(format!(
-                "the step must be positive and finite, got {} s",
-                Num(h)
-            )));
-        }
+        check_step(h)?;
         let mut z = self.z.clone();
         self.filters.step(&mut z, start.v, start.a, h);
         if let Some(k) = z.iter().position(|v| !v.is_finite()) {
