@@ -66,10 +66,10 @@ def test_model_is_an_integer_with_its_values(text):
     root = ET.fromstring(text)
     sv = next(v for v in root.iter("ScalarVariable") if v.get("name") == "model")
     i = sv.find("Integer")
-    assert i is not None and (i.get("min"), i.get("max"), i.get("start")) == ("1", "2", "1")
+    assert i is not None and (i.get("min"), i.get("max"), i.get("start")) == ("1", "3", "1")
     # One "N = name (what)" per ModelKind item, max the last: generated from ModelKind::ALL.
     items = re.findall(r"(\d+) = (\w+) \(", sv.get("description"))
-    assert items == [("1", "equivalent"), ("2", "lumped_mass")], sv.get("description")
+    assert items == [("1", "equivalent"), ("2", "lumped_mass"), ("3", "quasi_static")], sv.get("description")
     assert i.get("max") == items[-1][0]
     assert root.find("TypeDefinitions") is None
 

@@ -77,8 +77,9 @@ def test_libcosim_lists_model_as_integer(mooring_fmu):
     assert CosimVariableCausality(model[0].causality) == CosimVariableCausality.PARAMETER
     md = read_model_description(mooring_fmu)
     mv = next(v for v in md.modelVariables if v.name == "model")
-    assert mv.type == "Integer" and (mv.min, mv.max) == ("1", "2"), (mv.type, mv.min, mv.max)
+    assert mv.type == "Integer" and (mv.min, mv.max) == ("1", "3"), (mv.type, mv.min, mv.max)
     assert "2 = lumped_mass" in mv.description and "1 = equivalent" in mv.description
+    assert "3 = quasi_static" in mv.description
 
 
 def test_libcosim_sets_model_2_and_runs_lumped_mass(mooring_fmu):
