@@ -121,6 +121,19 @@ fn quick_report_is_complete() {
                     );
                 }
                 assert!(finite(&models[model]["std_reference"], "std") > 0.0);
+                // The residual's mean and bands add up (Parseval) to its NRMSE.
+                let b = &s["residual_bands"][model];
+                let part = |k: &str| finite(&b[k], &format!("{code} {key} {model} {k}"));
+                let total = ["mean", "low", "wave", "high"]
+                    .iter()
+                    .map(|k| part(k).powi(2))
+                    .sum::<f64>()
+                    .sqrt();
+                let nrmse = finite(&models[model]["nrmse"], "nrmse");
+                assert!(
+                    (total - nrmse).abs() <= 1e-9 * nrmse.max(1e-12),
+                    "{code} {key} {model}: bands give {total}, NRMSE {nrmse}"
+                );
             }
         }
         // Least squares on nested term sets over the same record: more terms never fit worse.

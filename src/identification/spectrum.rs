@@ -29,6 +29,18 @@ impl Psd {
     pub fn integral(&self) -> f64 {
         self.density.iter().sum::<f64>() * self.df()
     }
+
+    /// The variance in the band `lo <= f < hi` [unit^2]: `sum density * df` over its bins.
+    /// Bands that tile `[0, inf)` add up to [`Psd::integral`].
+    pub fn band(&self, lo: f64, hi: f64) -> f64 {
+        self.frequency
+            .iter()
+            .zip(&self.density)
+            .filter(|(f, _)| **f >= lo && **f < hi)
+            .map(|(_, d)| d)
+            .sum::<f64>()
+            * self.df()
+    }
 }
 
 /// One-sided spectrum of `x` (mean removed) with window `w` (same length), normalised by
@@ -118,6 +130,26 @@ mod tests {
     fn variance(x: &[f64]) -> f64 {
         let m = x.iter().sum::<f64>() / x.len() as f64;
         x.iter().map(|v| (v - m) * (v - m)).sum::<f64>() / x.len() as f64
+    }
+
+    #[test]
+    fn band_variance_finds_each_tone_and_tiles_the_total() {
+        // Two tones on exact bins of a 100 s record: 0.1 Hz (amplitude 2, variance 2) and
+        // 0.4 Hz (amplitude 1, variance 0.5).
+        let dt = 0.05;
+        let x: Vec<f64> = (0..2000)
+            .map(|i| {
+                let t = i as f64 * dt;
+                2.0 * (2.0 * std::f64::consts::PI * 0.1 * t).sin()
+                    + (2.0 * std::f64::consts::PI * 0.4 * t).cos()
+            })
+            .collect();
+        let p = periodogram(&x, dt);
+        assert!((p.band(0.05, 0.25) - 2.0).abs() < 1e-9);
+        assert!((p.band(0.25, f64::INFINITY) - 0.5).abs() < 1e-9);
+        assert!(p.band(0.0, 0.05).abs() < 1e-9);
+        let tiles = p.band(0.0, 0.05) + p.band(0.05, 0.25) + p.band(0.25, f64::INFINITY);
+        assert!((tiles - p.integral()).abs() < 1e-12 * p.integral());
     }
 
     #[test]

@@ -2,6 +2,7 @@
 //! HTML page (figures as `<img>` with paths relative to the page).
 
 use super::figures::Figures;
+use super::residual::{residual_bands, wave_band_bottom, wave_band_top};
 use super::{CaseResult, ModelKind, Report, Run, RunKind};
 use mooring_fmu::identification::basis::{coefficient_unit, monomial, ORDER3};
 use mooring_fmu::identification::fit::Fit;
@@ -392,6 +393,38 @@ fn metrics_table(c: &CaseResult) -> Block {
     }
 }
 
+/// Where the memory model's and order 3's errors are in frequency ([`residual_bands`]).
+fn residual_table(c: &CaseResult, dt: f64) -> Block {
+    let header = [
+        "signal".to_string(),
+        "model".to_string(),
+        "NRMSE [%]".to_string(),
+        "mean [%]".to_string(),
+        format!("below {:.4} Hz [%]", wave_band_bottom()),
+        format!("{:.4}-{:.4} Hz [%]", wave_band_bottom(), wave_band_top()),
+        format!("above {:.4} Hz [%]", wave_band_top()),
+    ];
+    let mut rows = Vec::new();
+    for r in &c.runs {
+        for k in [ModelKind::Memory, ModelKind::Order3] {
+            let e = residual_bands(r, k, dt);
+            rows.push(vec![
+                signal_label(r),
+                k.label().to_string(),
+                pct_abs(r.metrics(k).nrmse),
+                pct_abs(e.mean),
+                pct_abs(e.low),
+                pct_abs(e.wave),
+                pct_abs(e.high),
+            ]);
+        }
+    }
+    Block::Table {
+        header: header.to_vec(),
+        rows,
+    }
+}
+
 /// The whole report.
 pub fn build(report: &Report, figs: &Figures) -> Document {
     let s = &report.settings;
@@ -505,6 +538,14 @@ pub fn build(report: &Report, figs: &Figures) -> Document {
         b.push(memory_block(c));
         b.push(Block::Heading(3, "Metrics".into()));
         b.push(metrics_table(c));
+        b.push(Block::Heading(3, "Where the error is".into()));
+        b.push(Block::Paragraph(
+            "The residual R_model - R_lm split into its mean and three bands of its periodogram, \
+             each as sqrt(variance) / std(R_lm), so NRMSE^2 is the sum of their squares: below \
+             the multisine (slow drift, difference frequencies), the multisine band, above it."
+                .into(),
+        ));
+        b.push(residual_table(c, s.output_dt));
         b.push(Block::Heading(3, "Figures".into()));
         for r in &c.runs {
             let (trace, psd) = &figs.runs[&(c.case.code.clone(), r.key.clone())];

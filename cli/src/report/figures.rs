@@ -89,11 +89,20 @@ fn trace(path: &Path, case: &str, run: &Run, window: f64) -> Result<(), String> 
     )
 }
 
-/// Unsmoothed periodograms of the lumped-mass and order-3 reactions over the whole record,
-/// 0 to `fmax` Hz, log scale; the legend gives both standard deviations.
+/// Unsmoothed periodograms over the whole record, 0 to `fmax` Hz, log scale: the lumped-mass,
+/// order-3 and memory reactions and the memory model's residual `R_memory - R_lm` (where its
+/// error is, report section "Where the error is"); the legend gives the standard deviations.
 fn psd(path: &Path, case: &str, run: &Run, dt: f64, fmax: f64) -> Result<(), String> {
     let reference = periodogram(&kn(&run.data.r), dt);
     let model = periodogram(&kn(run.response(ModelKind::Order3)), dt);
+    let memory = periodogram(&kn(run.response(ModelKind::Memory)), dt);
+    let residual: Vec<f64> = run
+        .response(ModelKind::Memory)
+        .iter()
+        .zip(&run.data.r)
+        .map(|(m, r)| (m - r) / 1e3)
+        .collect();
+    let error = periodogram(&residual, dt);
     // Floor at 1e-8 of the peak: the bins between the tones of a pure sinusoid hold only
     // rounding noise, which would otherwise stretch the log axis over many empty decades.
     let top = reference
@@ -107,6 +116,7 @@ fn psd(path: &Path, case: &str, run: &Run, dt: f64, fmax: f64) -> Result<(), Str
     let floor = top * 1e-8;
     let clamp = |d: &[f64]| -> Vec<f64> { d.iter().map(|v| v.max(floor)).collect() };
     let (dr, dm) = (clamp(&reference.density), clamp(&model.density));
+    let (dmem, derr) = (clamp(&memory.density), clamp(&error.density));
     let m = run.metrics(ModelKind::Order3);
     let title = format!("{case}, {}: spectrum of R", run.label);
     plot::lines_styled(
@@ -132,6 +142,24 @@ fn psd(path: &Path, case: &str, run: &Run, dt: f64, fmax: f64) -> Result<(), Str
                 ),
                 x: &model.frequency,
                 y: &dm,
+            },
+            Series {
+                label: format!(
+                    "{} (std {:.1} kN)",
+                    ModelKind::Memory.label(),
+                    run.metrics(ModelKind::Memory).std_model / 1e3
+                ),
+                x: &memory.frequency,
+                y: &dmem,
+            },
+            Series {
+                label: format!(
+                    "{} residual (RMS {:.1} kN)",
+                    ModelKind::Memory.label(),
+                    run.metrics(ModelKind::Memory).rms_error / 1e3
+                ),
+                x: &error.frequency,
+                y: &derr,
             },
         ],
         Style { log_y: true },

@@ -1,6 +1,7 @@
 //! `results.json`: every number of the report's tables, for machines (schema in README,
 //! "Report"). SI units throughout (N, m, s).
 
+use super::residual::residual_bands;
 use super::{CaseResult, ModelKind, Report, RunKind};
 use mooring_fmu::identification::basis::{coefficient_unit, monomial};
 use mooring_fmu::identification::fit::Fit;
@@ -20,7 +21,7 @@ fn coefficients(f: &Fit) -> Value {
     })
 }
 
-fn case(c: &CaseResult) -> Value {
+fn case(c: &CaseResult, dt: f64) -> Value {
     let m = &c.models;
     let mut signals = Map::new();
     for r in &c.runs {
@@ -28,6 +29,11 @@ fn case(c: &CaseResult) -> Value {
             .models
             .iter()
             .map(|(k, _, metrics)| (k.key().to_string(), json!(metrics)))
+            .collect();
+        let bands: Map<String, Value> = r
+            .models
+            .iter()
+            .map(|(k, _, _)| (k.key().to_string(), json!(residual_bands(r, *k, dt))))
             .collect();
         let kind = match &r.kind {
             RunKind::Identification => "identification",
@@ -43,6 +49,7 @@ fn case(c: &CaseResult) -> Value {
                 "start": r.data.t.first(),
                 "samples": r.data.t.len(),
                 "models": models,
+                "residual_bands": bands,
             }),
         );
     }
@@ -95,7 +102,7 @@ pub fn results(report: &Report) -> Value {
     let cases: Map<String, Value> = report
         .cases
         .iter()
-        .map(|c| (c.case.code.clone(), case(c)))
+        .map(|c| (c.case.code.clone(), case(c, s.output_dt)))
         .collect();
     json!({
         "format": "mooring-fmu/report",

@@ -26,6 +26,7 @@ pub mod cases;
 mod document;
 mod figures;
 mod json;
+mod residual;
 mod results;
 
 pub use results::{CaseModels, CaseResult, ModelKind, Report, Run, RunKind, SystemSummary};
