@@ -129,24 +129,21 @@ impl LineParams {
     /// Symplectic Euler applied to a damped oscillator `x'' + g x' + w^2 x = 0`
     /// (`v += dt (-w^2 x - g v); x += dt v`) is stable iff `w^2 dt^2 + 2 g dt < 4`, i.e.
     /// `dt < 4 / (g + sqrt(g^2 + 4 w^2))` (which is `2/w` without damping and `2/g` = `2m/c`
-    /// without stiffness). With the damping at the new velocity (`(m + dt c) v+ = m v +
-    /// dt (-k x)`, the seabed damper of [`crate::physics::node`]) it is stable iff
-    /// `w^2 dt^2 < 4 + 2 g dt`: that damping does not lower the limit and is left out of `g`.
-    /// The highest mode of a free node is bounded (Gershgorin) by the sum of what acts on it,
-    /// with the lightest node mass `m* = m + min(a_n, a_t)`:
+    /// without stiffness). The highest mode of a free node is bounded (Gershgorin) by the sum
+    /// of what acts on it, with the lightest node mass `m* = m + min(a_n, a_t)`:
     /// * axial chain: `w_a^2 = 4 EA / (l0 m*)` (two segments of stiffness `EA/l0`, the
     ///   highest chain mode is `2 sqrt(k/m)`), `g_a = 4 BA / (l0 m*)` (the damper `BA/l0`
-    ///   of each segment, same mode shape; explicit);
-    /// * seabed contact: `w_s^2 = k_b d l0 / m*` (its damper `c_b d l0` implicit);
+    ///   of each segment, same mode shape);
+    /// * seabed contact: `w_s^2 = k_b d l0 / m*`, `g_s = c_b d l0 / m*`;
     ///
-    /// and `w^2 = w_a^2 + w_s^2`, `g = g_a`. The geometric (transverse) stiffness
+    /// and `w^2 = w_a^2 + w_s^2`, `g = g_a + g_s`. The geometric (transverse) stiffness
     /// `T / l` is below 1% of `EA / l0` for these lines and the drag is a weak, velocity
     /// dependent damping: both are left to the safety factor.
     pub fn critical_time_step(&self) -> f64 {
         let m = self.mass + self.added_normal.min(self.added_tangential);
-        let (kb, _) = self.seabed.node_coefficients(self.contact_area);
+        let (kb, cb) = self.seabed.node_coefficients(self.contact_area);
         let w2 = 4.0 * self.ea / (self.l0 * m) + kb / m;
-        let g = 4.0 * self.ba / (self.l0 * m);
+        let g = 4.0 * self.ba / (self.l0 * m) + cb / m;
         4.0 / (g + (g * g + 4.0 * w2).sqrt())
     }
 }
@@ -354,8 +351,8 @@ impl LumpedLine {
         self.vel[n] = Vec3::new(v, 0.0, 0.0);
     }
 
-    /// One step of `dt` [s] (symplectic Euler: `v += dt a(x, v)`, then `x += dt v`, with
-    /// `a = A^-1 F`, the seabed damper implicit, [`crate::physics::node`]), the fairlead node being at its current position and velocity during the
+    /// One explicit step of `dt` [s] (symplectic Euler: `v += dt a(x, v)`, then
+    /// `x += dt v`), the fairlead node being at its current position and velocity during the
     /// force evaluation and moved to surge `(x_next, v_next)` at the end; returns the health
     /// of the state (largest strain before the update, largest speed after it).
     pub fn step(&mut self, dt: f64, x_next: f64, v_next: f64) -> StepHealth {
@@ -417,12 +414,11 @@ impl LumpedLine {
             None => {
                 let laws = UniformLaws {
                     seg: law,
-                    node: NodeLaw::new(&self.params, dt),
+                    node: NodeLaw::new(&self.params),
                 };
                 self.step_with(&laws, dt, strain_limit, speed2_limit)
             }
-            Some(mut s) => {
-                s.set_step(dt);
+            Some(s) => {
                 let h = self.step_with(&*s, dt, strain_limit, speed2_limit);
                 self.sections = Some(s);
                 h
@@ -499,23 +495,17 @@ impl LumpedLine {
     }
 
     /// The accelerations of all nodes [m/s2] (anchor and fairlead entries 0) and the segment
-    /// vectors [m] of the current state, by the force evaluation of a step of `dt` [s]
-    /// (`A^-1 F` of [`crate::physics::node`]; `dt = 0`: `M^-1 F`).
-    pub(crate) fn node_accelerations(&self, dt: f64) -> (Vec<Vec3>, Vec<Vec3>) {
+    /// vectors [m] of the current state, by the force evaluation of the step.
+    pub(crate) fn node_accelerations(&self) -> (Vec<Vec3>, Vec<Vec3>) {
         let n = self.params.segments;
         let mut seg_d = vec![Vec3::zeros(); n];
         let mut seg_f = vec![Vec3::zeros(); n];
         let mut acc = vec![Vec3::zeros(); n + 1];
-        let sections = self.sections.as_ref().map(|s| {
-            let mut s = s.clone();
-            s.set_step(dt);
-            s
-        });
-        match &sections {
+        match &self.sections {
             None => accelerations(
                 &UniformLaws {
                     seg: self.params.segment_law(),
-                    node: NodeLaw::new(&self.params, dt),
+                    node: NodeLaw::new(&self.params),
                 },
                 &self.pos,
                 &self.vel,
@@ -556,7 +546,7 @@ impl LumpedLine {
         let p = &self.params;
         let n = p.segments;
         let law = p.segment_law();
-        let (acc, seg_d) = self.node_accelerations(dt);
+        let (acc, seg_d) = self.node_accelerations();
         let (mut kin, mut grav, mut ela, mut bed) = (0.0, 0.0, 0.0, 0.0);
         for i in 1..n {
             let p = self.node_params(i);

@@ -13,7 +13,7 @@ pub(crate) fn slack() -> SystemConfig {
 /// whole state), then symplectic Euler component by component.
 fn reference_step(line: &mut LumpedLine, dt: f64, x_next: f64, v_next: f64) {
     let n = line.params.segments;
-    let (acc, _) = line.node_accelerations(dt);
+    let (acc, _) = line.node_accelerations();
     let free = line.pos[1..n].iter_mut().zip(&mut line.vel[1..n]);
     for ((r, v), a) in free.zip(&acc[1..n]) {
         for c in 0..3 {
@@ -71,7 +71,7 @@ fn mass_matrix_inverse_is_exact() {
     }
     // With EA = 0 there is no force: set a force via a pseudo weight and check a.
     line.params.weight = 1000.0;
-    let (acc, _) = line.node_accelerations(0.0);
+    let (acc, _) = line.node_accelerations();
     let q = (line.pos[3] - line.pos[1]).normalize();
     let a = acc[2];
     // M a should equal (0, 0, -1000).

@@ -18,22 +18,6 @@
 //! `m = mu l0`, added masses `a_n = rho Can A_b l0` normal and `a_t = rho Cat A_b l0`
 //! tangential to `q`), whose exact inverse gives the acceleration [m/s2]
 //! `a = M^-1 F = F / (m + a_n) + (q.F) q (1/(m + a_t) - 1/(m + a_n))`.
-//!
-//! # The seabed damper treated implicitly (the time step's `A`)
-//! The time step ([`crate::physics::line`]) advances `v+ = v + dt A^-1 F(x, v)` with
-//! `A = M + dt c_b e_z e_z^T` instead of `M^-1 F`, `c_b = c d l0` [N s/m] the seabed damper of
-//! a node that presses on the seabed (0 otherwise): `M (v+ - v)/dt = F(x, v) - c_b e_z
-//! e_z^T (v+ - v)`, the seabed damping taken at the new vertical velocity (linearly implicit)
-//! and the rest explicit, so the seabed damper no longer limits the stable step (see
-//! [`crate::physics::line::LineParams::critical_time_step`]). It is a rank-one update of `M`,
-//! inverted by Sherman-Morrison: with `w = M^-1 e_z = e_z / (m + a_n) + q q_z k`,
-//! `k = 1/(m + a_t) - 1/(m + a_n)`, and `a0 = M^-1 F`,
-//! `a = a0 - w (s a0_z) / (1 + s w_z)`, `s = dt c_b`. With `dt = 0`, no contact or no seabed
-//! damping, `A = M` to the last bit. (The internal axial damping stays explicit: taken
-//! implicitly along the node's tangent, `A = M + 2 dt (BA/l0) q q^T`, the same device adds
-//! `2 dt BA/l0` to the tangential inertia of every motion, and a surging catenary moves along
-//! itself: measured on the 840 s comparison run of the slack system, its error against the
-//! 160-segment reference went from 5.2% to 12.5% at 20 segments and from 1.9% to 21% at 80.)
 
 use crate::physics::line::LineParams;
 use crate::physics::seabed::NodeContact;
@@ -46,8 +30,6 @@ pub(crate) struct NodeLaw {
     inv_mn: f64,
     /// `1 / (m + a_t) - 1 / (m + a_n)` [1/kg].
     inv_mt_minus_mn: f64,
-    /// `s = dt c_b` [kg]: the implicit seabed damping (module docs).
-    bed_implicit: f64,
     /// Net weight of a node `w l0` [N].
     weight: f64,
     /// Normal drag factor `1/2 rho CDn d l0` [kg/m].
@@ -59,21 +41,18 @@ pub(crate) struct NodeLaw {
 }
 
 impl NodeLaw {
-    /// The node constants of a line for the time step `dt` [s] (a few divisions); `dt = 0`
-    /// gives the plain `M^-1 F`.
+    /// The node constants of a line (a few divisions).
     #[inline]
-    pub(crate) fn new(p: &LineParams, dt: f64) -> NodeLaw {
+    pub(crate) fn new(p: &LineParams) -> NodeLaw {
         let inv_mn = 1.0 / (p.mass + p.added_normal);
         let inv_mt = 1.0 / (p.mass + p.added_tangential);
-        let bed = p.seabed.node(p.contact_area);
         NodeLaw {
             inv_mn,
             inv_mt_minus_mn: inv_mt - inv_mn,
-            bed_implicit: dt * bed.damping(),
             weight: p.weight,
             drag_normal: p.drag_normal,
             drag_tangential: p.drag_tangential,
-            bed,
+            bed: p.seabed.node(p.contact_area),
         }
     }
 
@@ -107,19 +86,9 @@ impl NodeLaw {
         let ct = self.drag_tangential * ut.abs() * ut;
         f -= un * cn + q * ct;
         // Seabed.
-        let bed = self.bed.force(z, u.z);
-        f.z += bed;
-        // a0 = M^-1 f = f / (m + a_n) + (q.f) q (1/(m + a_t) - 1/(m + a_n)).
+        f.z += self.bed.force(z, u.z);
+        // a = M^-1 f = f / (m + a_n) + (q.f) q (1/(m + a_t) - 1/(m + a_n)).
         let s = f.dot(&q) * self.inv_mt_minus_mn;
-        let a = f * self.inv_mn + q * s;
-        if bed > 0.0 && self.bed_implicit > 0.0 {
-            // The seabed damper at the new velocity (Sherman-Morrison, module docs).
-            let k = q.z * self.inv_mt_minus_mn;
-            let w = Vec3::new(q.x * k, q.y * k, self.inv_mn + q.z * k);
-            let c = self.bed_implicit * a.z / (1.0 + self.bed_implicit * w.z);
-            a - w * c
-        } else {
-            a
-        }
+        f * self.inv_mn + q * s
     }
 }

@@ -92,12 +92,6 @@ pub struct NodeContact {
 }
 
 impl NodeContact {
-    /// Node contact damping `c d l` [N s/m].
-    #[inline]
-    pub fn damping(&self) -> f64 {
-        self.damping
-    }
-
     /// Vertical contact force [N] (>= 0, upwards) on the node at height `z` [m] moving at
     /// `vz` [m/s]: `max(0, k d l p - c d l vz)` for a penetration `p = -depth - z > 0`, else 0.
     #[inline(always)]

@@ -53,11 +53,8 @@ pub struct SectionLaws {
     /// The per-node constants of each node (`N + 1`; the anchor's and the fairlead's are
     /// those of their one segment's section, unused by the dynamics).
     pub(crate) node_params: Vec<LineParams>,
-    /// The force assembly of each node (`N + 1`, from `node_params`) for the time step
-    /// `node_dt` ([`crate::physics::node`]: the implicit damping depends on it).
+    /// The force assembly of each node (`N + 1`, from `node_params`).
     pub(crate) node: Vec<NodeLaw>,
-    /// The time step [s] `node` was derived for.
-    pub(crate) node_dt: f64,
     /// Unstretched arc length from the anchor of each node [m] (`N + 1`).
     pub(crate) arc: Vec<f64>,
 }
@@ -129,26 +126,14 @@ impl SectionLaws {
                 }
             })
             .collect();
-        let node = node_params.iter().map(|p| NodeLaw::new(p, 0.0)).collect();
+        let node = node_params.iter().map(NodeLaw::new).collect();
         Some(SectionLaws {
             sections: params,
             seg,
             node_params,
             node,
-            node_dt: 0.0,
             arc,
         })
-    }
-
-    /// The node laws for the time step `dt` [s] (derived again only when `dt` changed).
-    #[inline]
-    pub(crate) fn set_step(&mut self, dt: f64) {
-        if dt.to_bits() != self.node_dt.to_bits() {
-            for (law, p) in self.node.iter_mut().zip(&self.node_params) {
-                *law = NodeLaw::new(p, dt);
-            }
-            self.node_dt = dt;
-        }
     }
 
     /// Critical time step [s] (no safety factor): the smallest of the sections'

@@ -340,7 +340,7 @@ mod tests {
         assert!(r < 1e-6 * line.params.weight, "imbalance {r} N");
         // Accelerations at rest vanish (no damping or drag at rest).
         let n = line.params.segments;
-        let (acc, _) = line.node_accelerations(0.0);
+        let (acc, _) = line.node_accelerations();
         for a in &acc[1..n] {
             assert!(a.norm() < 1e-6, "{a:?}");
         }
