@@ -607,3 +607,70 @@ fn rest_holds_from_coarse_to_fine() {
         }
     }
 }
+
+/// The error of the lumped-mass model against its own 160-segment reference, RMS of `R` over
+/// [20, 120] s (sampled every 0.5 s) relative to the reference's std(R), at 20, 40 and 80
+/// segments, on 120 s of the slack system under a 20 m / 100 s drift plus the multisine,
+/// ramped in over 10 s: the shortened run of `benches/moordyn/compare.py`'s error.
+fn error_against_160_segments() -> Vec<(usize, f64)> {
+    let ex = Excitation {
+        a_sd: 20.0,
+        t_sd: 100.0,
+        ramp: 10.0,
+    };
+    let run = |n: usize| -> Vec<f64> {
+        let mut m = LumpedMass::new(&load("slack").with_segments(n)).unwrap();
+        let mut r = Vec::new();
+        for k in 0..240 {
+            let t0 = 0.5 * k as f64;
+            m.advance_with(0.5, &|s| ex.at(t0 + s)).unwrap();
+            if t0 + 0.5 >= 20.0 {
+                r.push(m.reaction(ex.at(t0 + 0.5)).unwrap().newtons());
+            }
+        }
+        r
+    };
+    let reference = run(160);
+    let sd = std_dev(&reference);
+    [20, 40, 80]
+        .into_iter()
+        .map(|n| {
+            let r = run(n);
+            let rms = (r
+                .iter()
+                .zip(&reference)
+                .map(|(a, b)| (a - b).powi(2))
+                .sum::<f64>()
+                / r.len() as f64)
+                .sqrt();
+            (n, rms / sd)
+        })
+        .collect()
+}
+
+/// (issue 16) The error against the 160-segment reference at each segment count is not larger
+/// than main's at 5a92d30 (`cargo test --release --test lumped accuracy_is_not_worse --
+/// --nocapture` on that commit's `src/` printed these: the explicit scheme at 0.8 x
+/// `4 / (g + sqrt(g^2 + 4 w^2))`). Allowed: 1% of the value above it. It fails for the seabed
+/// damper taken at the new velocity with the step that allows (docs/performance.md, issue
+/// 16: 2.502 / 1.596 / 0.781%, 2-5% above these).
+#[test]
+fn accuracy_is_not_worse() {
+    let before = [(20, BEFORE_20), (40, BEFORE_40), (80, BEFORE_80)];
+    let now = error_against_160_segments();
+    for ((n, e), (nb, eb)) in now.iter().zip(before) {
+        assert_eq!(*n, nb);
+        println!(
+            "{n} segments: error against 160 segments {:.4}% (before {:.4}%)",
+            100.0 * e,
+            100.0 * eb
+        );
+    }
+    for ((n, e), (_, eb)) in now.iter().zip(before) {
+        assert!(*e <= 1.01 * eb, "{n} segments: {e} > {eb}");
+    }
+}
+/// Main's errors (the command in [`accuracy_is_not_worse`]'s docs), 20 / 40 / 80 segments.
+const BEFORE_20: f64 = 0.024585;
+const BEFORE_40: f64 = 0.015401;
+const BEFORE_80: f64 = 0.007408;
