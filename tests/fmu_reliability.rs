@@ -1459,7 +1459,8 @@ fn lumped_mass_beyond_range_at_initialization() {
         let t = Instant::now();
         let s = inst.exit_init();
         assert!(
-            t.elapsed() < Duration::from_secs(5),
+            // A hang detector (the refusal must not loop), not a speed assertion.
+            t.elapsed() < Duration::from_secs(60),
             "x = {x}: initialization took {:?}",
             t.elapsed()
         );
@@ -1638,8 +1639,10 @@ fn max_rss_kb() -> i64 {
 }
 
 const CHILD_MEMORY: u64 = 2 << 30;
-/// Time limit of one hostile instantiation (in the child, measured around fmi2Instantiate).
-const INSTANTIATE_LIMIT: Duration = Duration::from_secs(3);
+/// Time limit of one hostile instantiation (in the child, measured around fmi2Instantiate): a
+/// hang detector, not a speed assertion (speed is measured in benches; on a loaded 2-core machine
+/// the 15 MiB case took 3.7 s where it takes well under 1 s alone). The measured time is printed.
+const INSTANTIATE_LIMIT: Duration = Duration::from_secs(60);
 
 #[test]
 #[ignore = "entry point of the child processes of the other tests"]

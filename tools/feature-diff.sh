@@ -1,0 +1,22 @@
+#!/usr/bin/env bash
+# Prints the dependency features that `cargo test --workspace` resolves but the README's
+# `cargo build -p mooring-cli -p fmu-build` does not (each such difference makes `make test`
+# compile the crates above that dependency twice). Empty output: feature-unify/Cargo.toml is
+# complete.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+tree() { cargo tree "$@" -f '{p} [{f}]' --prefix none 2>/dev/null | sort -u; }
+python3 - <(tree --workspace -e normal,build,dev) <(tree -p mooring-cli -p fmu-build -e normal,build) <<'PY'
+import re, sys
+def load(path):
+    d = {}
+    for line in open(path):
+        m = re.match(r'(\S+ v\S+)(?: \(.*?\))? \[(.*)\]', line.strip())
+        if m:
+            d.setdefault(m.group(1), set()).update(f for f in m.group(2).split(',') if f)
+    return d
+ws, bins = load(sys.argv[1]), load(sys.argv[2])
+for k in sorted(bins):
+    if k in ws and ws[k] != bins[k]:
+        print(k, 'test build only:', ','.join(sorted(ws[k] - bins[k])))
+PY
