@@ -12,6 +12,7 @@ pub mod memory;
 pub mod metrics;
 pub mod pipeline;
 pub mod signal;
+pub mod spread;
 pub mod spectrum;
 
 use std::fmt;

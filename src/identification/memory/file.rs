@@ -293,6 +293,12 @@ impl ModelFile {
             .and_then(|v| v.get("version").and_then(|v| v.as_u64()));
         if version == Some(VERSION2 as u64) {
             MemoryFile::from_json_str(text, origin).map(|f| ModelFile::Memory(Box::new(f)))
+        } else if version == Some(crate::identification::spread::file::VERSION3 as u64) {
+            Err(CoefficientError {
+                file: origin.map(Path::to_path_buf),
+                message: "a version-3 file is the equivalent model of a whole spread (three                           degrees of freedom); this surge-only reader takes versions 1 and 2                           (read it with `SpreadFile`, e.g. `mooring predict`)"
+                    .into(),
+            })
         } else {
             CoefficientFile::from_json_str(text, origin).map(|f| ModelFile::Equivalent(Box::new(f)))
         }

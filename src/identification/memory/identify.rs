@@ -15,7 +15,7 @@ use crate::identification::fit::{fit_columns, FitReport};
 use crate::identification::memory::filters::{filter_record, FilterBank};
 use crate::identification::memory::model::MemoryModel;
 use crate::identification::memory::quasistatic::QuasiStatic;
-use crate::identification::memory::terms::{default_terms, eval_monomial, monomial};
+use crate::identification::memory::terms::{check_terms, default_terms, eval_monomial, monomial};
 use crate::identification::metrics::metrics;
 use crate::identification::IdentifyError;
 use crate::io::config::SystemConfig;
@@ -45,6 +45,9 @@ pub struct MemoryOptions {
     pub holdout: f64,
     /// Pruning tolerance of the final fit (as [`crate::identification::fit::fit_pruned`]).
     pub prune: Option<f64>,
+    /// The terms (exponent tuples over `x, v, a, z_1..z_m`, `m = filters`), when not the
+    /// default ([`default_terms`]).
+    pub terms: Option<Vec<Vec<u8>>>,
 }
 
 impl Default for MemoryOptions {
@@ -56,6 +59,7 @@ impl Default for MemoryOptions {
             statics: true,
             holdout: DEFAULT_HOLDOUT,
             prune: None,
+            terms: None,
         }
     }
 }
@@ -185,7 +189,13 @@ pub fn identify_memory_record(
     };
     let target: Vec<f64> = (0..n_all).map(|k| record.r[k] - qs[k]).collect();
     let m = opts.filters;
-    let terms = default_terms(m, even);
+    let terms = match &opts.terms {
+        Some(t) => {
+            check_terms(t, m).map_err(|e| IdentifyError(format!("terms: {e}")))?;
+            t.clone()
+        }
+        None => default_terms(m, even),
+    };
     let labels: Vec<String> = terms
         .iter()
         .enumerate()

@@ -11,8 +11,16 @@
 //! margin for the variation of `f''''` inside an interval), and is tested at random points.
 //! Beyond the table the catenary is evaluated directly (exact but slower; a catenary that
 //! cannot be solved there is an out-of-range error).
+//!
+//! The tabulated quantity ([`Quantity`]) is the reaction `R_qs(x)` (the memory model) or the
+//! lines' vertical fairlead force `V(x) = sum_i V_i` [N] (positive: the lines pull the
+//! fairlead down; the spread model's per-line vertical force, [`crate::identification::spread`]),
+//! whose node slopes are central differences of the catenary over [`VERTICAL_SLOPE_STEP`]
+//! (the catenary gives no analytic `dV/dx`; the error bound is measured against the catenary
+//! all the same).
 
 use crate::io::config::SystemConfig;
+use crate::physics::catenary::CatenaryError;
 use crate::physics::statics::StaticSystem;
 
 /// Number of table nodes.
@@ -22,10 +30,43 @@ pub const MARGIN_FRACTION: f64 = 0.1;
 /// Smallest table margin [m].
 pub const MIN_MARGIN: f64 = 5.0;
 
-/// The tabulated quasi-static reaction and the catenary behind it.
+/// Offset step of the central-difference slopes of the vertical force [m].
+pub const VERTICAL_SLOPE_STEP: f64 = 1e-3;
+
+/// What a [`QuasiStatic`] table holds.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Quantity {
+    /// The horizontal reaction `R_qs(x)` [N] ([`StaticSystem::reaction`]).
+    Reaction,
+    /// The vertical fairlead force `V(x)` [N] of all lines, positive downwards on the vessel.
+    Vertical,
+}
+
+impl Quantity {
+    fn value(self, system: &StaticSystem, x: f64) -> Result<f64, CatenaryError> {
+        match self {
+            Quantity::Reaction => system.reaction(x),
+            Quantity::Vertical => (0..system.line_count())
+                .try_fold(0.0, |v, i| Ok(v - system.line_state(i, x)?.force[2])),
+        }
+    }
+
+    fn slope(self, system: &StaticSystem, x: f64) -> Result<f64, CatenaryError> {
+        match self {
+            Quantity::Reaction => system.stiffness(x),
+            Quantity::Vertical => {
+                let d = VERTICAL_SLOPE_STEP;
+                Ok((self.value(system, x + d)? - self.value(system, x - d)?) / (2.0 * d))
+            }
+        }
+    }
+}
+
+/// The tabulated quasi-static reaction (or vertical force) and the catenary behind it.
 #[derive(Clone, Debug)]
 pub struct QuasiStatic {
     system: StaticSystem,
+    quantity: Quantity,
     x: Vec<f64>,
     r: Vec<f64>,
     slope: Vec<f64>,
@@ -36,7 +77,13 @@ pub struct QuasiStatic {
 type Table = (Vec<f64>, Vec<f64>, Vec<f64>);
 
 /// The table `(x, R, dR/dx)` of `system` over `[lo, hi]` with `n` nodes.
-fn tabulate(system: &StaticSystem, lo: f64, hi: f64, n: usize) -> Result<Table, String> {
+fn tabulate(
+    system: &StaticSystem,
+    quantity: Quantity,
+    lo: f64,
+    hi: f64,
+    n: usize,
+) -> Result<Table, String> {
     let x: Vec<f64> = (0..n)
         .map(|k| lo + (hi - lo) * k as f64 / (n - 1) as f64)
         .collect();
@@ -44,13 +91,13 @@ fn tabulate(system: &StaticSystem, lo: f64, hi: f64, n: usize) -> Result<Table, 
     let mut slope = Vec::with_capacity(n);
     for &xk in &x {
         r.push(
-            system
-                .reaction(xk)
+            quantity
+                .value(system, xk)
                 .map_err(|e| format!("static reaction at x = {xk} m: {e}"))?,
         );
         slope.push(
-            system
-                .stiffness(xk)
+            quantity
+                .slope(system, xk)
                 .map_err(|e| format!("static stiffness at x = {xk} m: {e}"))?,
         );
     }
@@ -61,14 +108,25 @@ impl QuasiStatic {
     /// Tabulate the catenary of `cfg` over the identified offsets `[x_min, x_max]` [m] plus the
     /// margin (module docs) and measure the interpolation error.
     pub fn build(cfg: &SystemConfig, x_min: f64, x_max: f64) -> Result<QuasiStatic, String> {
+        Self::build_quantity(cfg, Quantity::Reaction, x_min, x_max)
+    }
+
+    /// [`QuasiStatic::build`] of `quantity`.
+    pub fn build_quantity(
+        cfg: &SystemConfig,
+        quantity: Quantity,
+        x_min: f64,
+        x_max: f64,
+    ) -> Result<QuasiStatic, String> {
         if !(x_min.is_finite() && x_max.is_finite() && x_min <= x_max) {
             return Err(format!("bad identified range [{x_min}, {x_max}] m"));
         }
         let margin = (MARGIN_FRACTION * (x_max - x_min)).max(MIN_MARGIN);
         let system = StaticSystem::new(cfg);
-        let (x, r, slope) = tabulate(&system, x_min - margin, x_max + margin, NODES)?;
+        let (x, r, slope) = tabulate(&system, quantity, x_min - margin, x_max + margin, NODES)?;
         let mut q = QuasiStatic {
             system,
+            quantity,
             x,
             r,
             slope,
@@ -78,9 +136,8 @@ impl QuasiStatic {
         for i in 0..q.x.len() - 1 {
             for f in [0.25, 0.5, 0.75] {
                 let xm = q.x[i] + f * (q.x[i + 1] - q.x[i]);
-                let exact = q
-                    .system
-                    .reaction(xm)
+                let exact = quantity
+                    .value(&q.system, xm)
                     .map_err(|e| format!("static reaction at x = {xm} m: {e}"))?;
                 worst = worst.max((q.hermite(i, xm) - exact).abs());
             }
@@ -93,6 +150,18 @@ impl QuasiStatic {
     /// three arrays of one length >= 2, all finite, `error_bound` finite and >= 0.
     pub fn from_table(
         cfg: &SystemConfig,
+        x: Vec<f64>,
+        r: Vec<f64>,
+        slope: Vec<f64>,
+        error_bound: f64,
+    ) -> Result<QuasiStatic, String> {
+        Self::from_table_quantity(cfg, Quantity::Reaction, x, r, slope, error_bound)
+    }
+
+    /// [`QuasiStatic::from_table`] of `quantity`.
+    pub fn from_table_quantity(
+        cfg: &SystemConfig,
+        quantity: Quantity,
         x: Vec<f64>,
         r: Vec<f64>,
         slope: Vec<f64>,
@@ -124,6 +193,7 @@ impl QuasiStatic {
         }
         Ok(QuasiStatic {
             system: StaticSystem::new(cfg),
+            quantity,
             x,
             r,
             slope,
@@ -157,15 +227,22 @@ impl QuasiStatic {
             let i = (((x - lo) / dx) as usize).min(n - 2);
             Ok(self.hermite(i, x))
         } else {
-            self.system
-                .reaction(x)
+            self.quantity
+                .value(&self.system, x)
                 .map_err(|e| format!("the static catenary at x = {x} m: {e}"))
         }
     }
 
     /// The exact catenary value (no table) [N].
     pub fn exact(&self, x: f64) -> Result<f64, String> {
-        self.system.reaction(x).map_err(|e| e.to_string())
+        self.quantity
+            .value(&self.system, x)
+            .map_err(|e| e.to_string())
+    }
+
+    /// The tabulated quantity.
+    pub fn quantity(&self) -> Quantity {
+        self.quantity
     }
 
     /// The stated bound of the interpolation error inside the table [N].

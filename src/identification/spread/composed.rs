@@ -1,0 +1,253 @@
+//! The equivalent model of a spread: every line's model ([`super::line_model`]) evaluated at
+//! its own fairlead and in its actual direction, summed into the loads on the vessel.
+//!
+//! For line `i` with anchor `q_i` and body-frame fairlead `p_b,i`, at the vessel motion `now`:
+//! the fairlead's kinematics by rigid-body motion ([`crate::physics::kinematics::RigidMap`]),
+//! its line frame ([`super::frame::LineFrame`]: `e_i`, `x`, `u`, `a_u`, `w`, `a_w`), the
+//! forces `(R, T, V)` of its model with its states, and the force on the fairlead
+//! `f_i = -R e_i - T n_i - V e_z` [N]. Then, as the lumped-mass spread
+//! ([`crate::physics::spread`]): `Fx, Fy, Fz = sum f_i` [N],
+//! `Mz = sum (rho_x f_y - rho_y f_x)` [N m] (`rho_i = Rz(psi) p_b,i`), and the tension
+//! estimate of line `i` `|f_i| = sqrt(R^2 + T^2 + V^2)` [N] (its horizontal and vertical force).
+//!
+//! State: the filter states of every line in line order (each line's in-line, then
+//! transverse ones). `initialize(start)` sets each line's states to its `u`, `w` at `start`;
+//! `advance(start, h)` steps every line's filters exactly along `u + a_u s`, `w + a_w s`
+//! from the line frame at `start` (the projections at `start` held through the step).
+
+use crate::identification::spread::frame::LineFrame;
+use crate::identification::spread::line_model::LineModel;
+use crate::identification::spread::lines::SpreadLine;
+use crate::io::number::Num;
+use crate::model::{check_step, ModelError};
+use crate::physics::kinematics::{BodyPoint, RigidMap, VesselMotion};
+use crate::physics::statics::Loads;
+use crate::physics::vector::Vec3;
+
+/// One line of the composed model.
+#[derive(Clone, Debug)]
+struct Placed {
+    model: usize,
+    anchor: [f64; 3],
+    body: BodyPoint,
+    /// First state of the line.
+    first: usize,
+}
+
+/// The equivalent model of a spread (module docs).
+#[derive(Clone, Debug)]
+pub struct SpreadEquivalent {
+    models: Vec<LineModel>,
+    lines: Vec<Placed>,
+    origin: Vec3,
+    z: Vec<f64>,
+    scratch: Vec<f64>,
+}
+
+fn check_motion(m: &VesselMotion) -> Result<(), ModelError> {
+    if m.is_finite() {
+        Ok(())
+    } else {
+        Err(ModelError::InvalidInput(format!(
+            "non-finite vessel motion {m:?}"
+        )))
+    }
+}
+
+impl SpreadEquivalent {
+    /// The model of the lines `lines` (each naming its model in `models`) for a vessel
+    /// whose reference point's mean position is `origin` [m].
+    pub fn new(
+        models: Vec<LineModel>,
+        lines: &[SpreadLine],
+        origin: [f64; 3],
+    ) -> Result<SpreadEquivalent, String> {
+        let mut placed = Vec::with_capacity(lines.len());
+        let mut first = 0;
+        for l in lines {
+            let m = models.get(l.model).ok_or_else(|| {
+                format!(
+                    "line `{}` uses model {} of {}",
+                    l.name,
+                    l.model,
+                    models.len()
+                )
+            })?;
+            placed.push(Placed {
+                model: l.model,
+                anchor: l.anchor,
+                body: BodyPoint(Vec3::from(l.fairlead)),
+                first,
+            });
+            first += m.states();
+        }
+        Ok(SpreadEquivalent {
+            models,
+            lines: placed,
+            origin: Vec3::from(origin),
+            z: vec![0.0; first],
+            scratch: vec![0.0; first],
+        })
+    }
+
+    /// The line models.
+    pub fn models(&self) -> &[LineModel] {
+        &self.models
+    }
+
+    /// Number of lines.
+    pub fn line_count(&self) -> usize {
+        self.lines.len()
+    }
+
+    #[inline]
+    fn frame(&self, map: &RigidMap, i: usize) -> Result<(LineFrame, &LineModel), ModelError> {
+        let l = &self.lines[i];
+        let m = &self.models[l.model];
+        let k = map.point(l.body);
+        LineFrame::new(l.anchor, m.span, &k).map(|f| (f, m)).ok_or_else(|| {
+            ModelError::OutOfRange(format!("the fairlead of line {} is over its anchor", i + 1))
+        })
+    }
+
+    /// Set the states from `start` (module docs).
+    pub fn initialize(&mut self, start: &VesselMotion) -> Result<(), ModelError> {
+        check_motion(start)?;
+        let map = start.rigid_map(self.origin);
+        let mut z = std::mem::take(&mut self.z);
+        let result = (0..self.lines.len()).try_for_each(|i| {
+            let (f, m) = self.frame(&map, i)?;
+            let first = self.lines[i].first;
+            m.start(&f, &mut z[first..first + m.states()]);
+            Ok(())
+        });
+        self.z = z;
+        result
+    }
+
+    /// The loads on the vessel at `now` (module docs) into `out`. Does not change the state.
+    pub fn loads(&self, now: &VesselMotion, out: &mut Loads) -> Result<(), ModelError> {
+        check_motion(now)?;
+        let map = now.rigid_map(self.origin);
+        out.fx = 0.0;
+        out.fy = 0.0;
+        out.fz = 0.0;
+        out.mz = 0.0;
+        out.tensions.clear();
+        for (i, l) in self.lines.iter().enumerate() {
+            let (frame, m) = self.frame(&map, i)?;
+            let (r, t, v) = m
+                .forces(&frame, &self.z[l.first..l.first + m.states()])
+                .map_err(ModelError::OutOfRange)?;
+            let f = frame.force(r, t, v);
+            let rho = map.rotate(l.body);
+            out.fx += f.x;
+            out.fy += f.y;
+            out.fz += f.z;
+            out.mz += rho.x * f.y - rho.y * f.x;
+            out.tensions.push(f.norm());
+        }
+        if ![out.fx, out.fy, out.fz, out.mz]
+            .iter()
+            .all(|q| q.is_finite())
+        {
+            return Err(ModelError::OutOfRange(format!(
+                "the spread's equivalent model overflows: Fx {}, Fy {}, Fz {}, Mz {}",
+                Num(out.fx),
+                Num(out.fy),
+                Num(out.fz),
+                Num(out.mz)
+            )));
+        }
+        Ok(())
+    }
+
+    /// Advance the states by `h` [s] from `start` (module docs).
+    pub fn advance(&mut self, start: &VesselMotion, h: f64) -> Result<(), ModelError> {
+        check_motion(start)?;
+        check_step(h)?;
+        let map = start.rigid_map(self.origin);
+        let mut next = std::mem::take(&mut self.scratch);
+        next.copy_from_slice(&self.z);
+        let result = (0..self.lines.len()).try_for_each(|i| {
+            let (f, m) = self.frame(&map, i)?;
+            let first = self.lines[i].first;
+            m.step(&f, &mut next[first..first + m.states()], h);
+            Ok(())
+        });
+        if let Err(e) = result {
+            self.scratch = next;
+            return Err(e);
+        }
+        if let Some(k) = next.iter().position(|v| !v.is_finite()) {
+            self.scratch = next;
+            return Err(ModelError::Diverged {
+                t: f64::NAN,
+                reason: format!("filter state {} became non-finite", k + 1),
+            });
+        }
+        self.scratch = std::mem::replace(&mut self.z, next);
+        Ok(())
+    }
+
+    /// The filter states of every line (module docs).
+    pub fn save_state(&self) -> Vec<f64> {
+        self.z.clone()
+    }
+
+    /// Restore states saved by [`SpreadEquivalent::save_state`].
+    pub fn restore_state(&mut self, state: &[f64]) -> Result<(), ModelError> {
+        if state.len() != self.z.len() {
+            return Err(ModelError::InvalidInput(format!(
+                "the spread's equivalent model has {} filter states, got {} values",
+                self.z.len(),
+                state.len()
+            )));
+        }
+        if let Some(k) = state.iter().position(|v| !v.is_finite()) {
+            return Err(ModelError::InvalidInput(format!(
+                "filter state {} is not finite ({})",
+                k + 1,
+                state[k]
+            )));
+        }
+        self.z.copy_from_slice(state);
+        Ok(())
+    }
+}
+
+/// The composed model driven through sampled motions as a host does: `initialize(q_0)`, then
+/// for each sample the loads at `q_i` and, but for the last, the advance from `q_i` over
+/// `t_{i+1} - t_i`. (The host loop of [`crate::model::host`] drives surge-only models; this
+/// is its three-degree-of-freedom form for this model until the seam carries a
+/// [`VesselMotion`].)
+pub fn run_motion(
+    model: &mut SpreadEquivalent,
+    t: &[f64],
+    motion: &[VesselMotion],
+) -> Result<Vec<Loads>, ModelError> {
+    if t.is_empty() || t.len() != motion.len() {
+        return Err(ModelError::InvalidInput(format!(
+            "{} times and {} motions",
+            t.len(),
+            motion.len()
+        )));
+    }
+    model.initialize(&motion[0])?;
+    let mut out = Vec::with_capacity(t.len());
+    for i in 0..t.len() {
+        let mut l = Loads {
+            fx: 0.0,
+            fy: 0.0,
+            fz: 0.0,
+            mz: 0.0,
+            tensions: Vec::with_capacity(model.line_count()),
+        };
+        model.loads(&motion[i], &mut l)?;
+        out.push(l);
+        if i + 1 < t.len() {
+            model.advance(&motion[i], t[i + 1] - t[i])?;
+        }
+    }
+    Ok(out)
+}

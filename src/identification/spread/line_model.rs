@@ -1,0 +1,140 @@
+//! The equivalent model of one line, in its own frame ([`super::frame`]):
+//!
+//! * in-line restoring force `R = H_qs(X0 + x) + sum_n c_n phi_n(x, u, a_u, z_1..z_m)` [N]:
+//!   the exact quasi-static horizontal force of the canonical line ([`super::lines`],
+//!   tabulated, [`QuasiStatic`]) plus the memory model's remainder with filters of the in-line
+//!   velocity `u` (a [`MemoryModel`] without static part's terms and filters; its state
+//!   `z_k` [m/s] is the line's);
+//! * transverse restoring force `T = sum_n d_n psi_n(x, w, a_w, y_1..y_p)` [N]: the drag and
+//!   inertia the transverse velocity `w` carries (a [`MemoryModel`] with the terms of
+//!   [`transverse_terms`], odd in `w`, `a_w` and the filtered transverse velocities `y_k`);
+//!   the quasi-static transverse force is zero in the line's own frame, the catenary's
+//!   rotation with the line being exact in the composition;
+//! * vertical force `V = V_qs(X0 + x)` [N] (positive downwards), the catenary's, tabulated.
+//!
+//! The filters step exactly along `u0 + a_u s` and `w0 + a_w s` over a step
+//! ([`crate::identification::memory::filters`]).
+
+use crate::identification::memory::model::MemoryModel;
+use crate::identification::memory::quasistatic::QuasiStatic;
+use crate::identification::spread::frame::LineFrame;
+use crate::model::Surge;
+
+/// The transverse term set for `m` filters over `x, w, a_w, y_1..y_m`: `w`, `a_w`, `w^3`,
+/// `w x`, `w x^2`, `a_w x`, then for each filter `y_k`, `y_k x`, `y_k x^2` (odd in the
+/// transverse variables: mirroring the line's plane negates `T`).
+pub fn transverse_terms(m: usize) -> Vec<Vec<u8>> {
+    let pad = |t: [u8; 3]| {
+        let mut v = t.to_vec();
+        v.resize(3 + m, 0);
+        v
+    };
+    let mut terms: Vec<Vec<u8>> = [
+        [0, 1, 0],
+        [0, 0, 1],
+        [0, 3, 0],
+        [1, 1, 0],
+        [2, 1, 0],
+        [1, 0, 1],
+    ]
+    .iter()
+    .map(|&t| pad(t))
+    .collect();
+    for k in 0..m {
+        for xe in 0..=2u8 {
+            let mut t = pad([xe, 0, 0]);
+            t[3 + k] = 1;
+            terms.push(t);
+        }
+    }
+    terms
+}
+
+/// One line's model (module docs).
+#[derive(Clone, Debug)]
+pub struct LineModel {
+    /// Mean-pose horizontal span `X0` [m].
+    pub span: f64,
+    /// In-line: the static part `H_qs` and the remainder.
+    pub inline: MemoryModel,
+    /// Transverse remainder (no static part).
+    pub transverse: MemoryModel,
+    /// Vertical force table.
+    pub vertical: QuasiStatic,
+}
+
+impl LineModel {
+    /// A model from its parts: `inline` must have a static part, `transverse` none.
+    pub fn new(
+        span: f64,
+        inline: MemoryModel,
+        transverse: MemoryModel,
+        vertical: QuasiStatic,
+    ) -> Result<LineModel, String> {
+        if inline.statics().is_none() {
+            return Err("the in-line model needs its quasi-static part".into());
+        }
+        if transverse.statics().is_some() {
+            return Err("the transverse model has no quasi-static part".into());
+        }
+        if !(span.is_finite() && span > 0.0) {
+            return Err(format!("bad span {span} m"));
+        }
+        Ok(LineModel {
+            span,
+            inline,
+            transverse,
+            vertical,
+        })
+    }
+
+    /// Number of in-line filter states.
+    pub fn inline_states(&self) -> usize {
+        self.inline.filters().len()
+    }
+
+    /// Number of states (in-line, then transverse).
+    pub fn states(&self) -> usize {
+        self.inline.filters().len() + self.transverse.filters().len()
+    }
+
+    /// `(R, T, V)` [N] in the frame `f` with states `z` (in-line, then transverse).
+    #[inline]
+    pub fn forces(&self, f: &LineFrame, z: &[f64]) -> Result<(f64, f64, f64), String> {
+        let (zi, zt) = z.split_at(self.inline_states());
+        let statics = self.inline.statics().expect("checked in LineModel::new");
+        let r = statics.eval(f.x)?
+            + self.inline.remainder(
+                Surge {
+                    x: f.x,
+                    v: f.u,
+                    a: f.au,
+                },
+                zi,
+            );
+        let t = self.transverse.remainder(
+            Surge {
+                x: f.x,
+                v: f.w,
+                a: f.aw,
+            },
+            zt,
+        );
+        Ok((r, t, self.vertical.eval(f.x)?))
+    }
+
+    /// The states at rest-consistent start: `z_k = u`, `y_k = w`.
+    pub fn start(&self, f: &LineFrame, z: &mut [f64]) {
+        let (zi, zt) = z.split_at_mut(self.inline_states());
+        zi.iter_mut().for_each(|q| *q = f.u);
+        zt.iter_mut().for_each(|q| *q = f.w);
+    }
+
+    /// Advance the states over `h` [s] from the frame `f`.
+    #[inline]
+    pub fn step(&self, f: &LineFrame, z: &mut [f64], h: f64) {
+        let (zi, zt) = z.split_at_mut(self.inline_states());
+        self.inline.filters().step(zi, f.u, f.au, h);
+        self.transverse.filters().step(zt, f.w, f.aw, h);
+    }
+}
