@@ -8,7 +8,8 @@
 //!   transverse remainders with filter states ([`line_model`]), and its identification
 //!   ([`identify`]);
 //! * the composed model of the spread ([`composed`]), a whole spread's identification
-//!   ([`system`]) and the coefficient file version 3 ([`file`]).
+//!   ([`system`]), the coefficient file version 3 ([`file`]) and the validation against the
+//!   lumped-mass spread ([`validate`]).
 pub mod composed;
 pub mod file;
 pub mod frame;
@@ -17,3 +18,4 @@ pub mod line_model;
 pub mod lines;
 pub mod record;
 pub mod system;
+pub mod validate;
