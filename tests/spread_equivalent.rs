@@ -1,11 +1,27 @@
-//! The equivalent model of a spread (issue 14).
+//! The equivalent model of a spread (issue 14): the paper's two-line systems line by line
+//! against the vessel-level memory model, spread8's symmetries, synthetic recovery of a
+//! transverse term, the version-3 file and the state round trip.
 
-use mooring_fmu::identification::memory::identify::MemoryOptions;
-use mooring_fmu::identification::spread::identify::LineSetup;
-use mooring_fmu::identification::spread::system::identify_spread;
-use mooring_fmu::identification::spread::validate::{validate, validation_motion};
+use mooring_fmu::identification::coefficients::CoefficientError;
+use mooring_fmu::identification::memory::file::ModelFile;
+use mooring_fmu::identification::memory::filters::{filter_record, FilterBank};
+use mooring_fmu::identification::memory::identify::{identify_memory_record, MemoryOptions};
+use mooring_fmu::identification::memory::model::MemoryModel;
+use mooring_fmu::identification::metrics::metrics;
+use mooring_fmu::identification::pipeline::{drift_setup, identify_memory};
+use mooring_fmu::identification::signal::{Component, Multisine, Signal};
+use mooring_fmu::identification::spread::composed::{run_motion, SpreadEquivalent};
+use mooring_fmu::identification::spread::file::SpreadFile;
+use mooring_fmu::identification::spread::identify::{LineSetup, DEFAULT_DRIFT, DEFAULT_PEAK};
+use mooring_fmu::identification::spread::line_model::transverse_terms;
+use mooring_fmu::identification::spread::record::PlanarSignal;
+use mooring_fmu::identification::spread::system::{identify_spread, SpreadFit};
+use mooring_fmu::identification::spread::validate::validation_motion;
 use mooring_fmu::io::config::SystemConfig;
-use std::time::Instant;
+use mooring_fmu::io::dataset::Dataset;
+use mooring_fmu::model::Surge;
+use mooring_fmu::physics::kinematics::VesselMotion;
+use mooring_fmu::physics::statics::Loads;
 
 fn system(name: &str) -> SystemConfig {
     SystemConfig::from_file(format!(
@@ -15,26 +31,282 @@ fn system(name: &str) -> SystemConfig {
     .unwrap()
 }
 
+/// A shortened identification (200 s after the ramp) to keep the tests quick.
+fn short_fit(name: &str) -> SpreadFit {
+    let setup = LineSetup::new(DEFAULT_DRIFT, DEFAULT_PEAK, DEFAULT_PEAK, 200.0);
+    identify_spread(&system(name), &setup, &MemoryOptions::default(), &|_, _| {}).unwrap()
+}
+
+/// Samples of `motion` every 0.1 s over `[0, duration]`.
+fn samples(motion: &PlanarSignal, duration: f64) -> (Vec<f64>, Vec<VesselMotion>) {
+    let t: Vec<f64> = (0..=(duration / 0.1) as usize)
+        .map(|k| k as f64 * 0.1)
+        .collect();
+    let m = t.iter().map(|&t| motion.eval(t)).collect();
+    (t, m)
+}
+
+fn drift_and_multisine(period: f64, amplitude: f64, f0: f64, peak: f64) -> Signal {
+    let m = Multisine {
+        harmonics: 40,
+        f0,
+        df: 0.005,
+        amplitude: 1.0,
+    };
+    Signal {
+        components: vec![
+            Component::Sine {
+                period,
+                amplitude,
+                phase: 0.3,
+            },
+            Component::Multisine(Multisine {
+                amplitude: peak / m.unit_peak(),
+                ..m
+            }),
+        ],
+        ramp: 20.0,
+    }
+}
+
+/// For the paper's two-line systems in pure surge, the line-by-line model (one line
+/// identified alone, in-line and transverse) reproduces the vessel-level memory model's
+/// identification accuracy: NRMSE of `Fx = -R` on the vessel-level identification record
+/// within 5 points of the vessel-level model's own.
 #[test]
-#[ignore]
-fn explore() {
-    for name in ["spread8", "turret3"] {
+fn paper_systems_line_by_line_match_the_vessel_level_model() {
+    for name in ["slack", "moderate", "taut"] {
         let cfg = system(name);
-        let t0 = Instant::now();
-        let fit = identify_spread(&cfg, &LineSetup::default(), &MemoryOptions::default(), &|_, _| {}).unwrap();
-        println!("{name}: identified {} models in {:.2} s", fit.fits.len(), t0.elapsed().as_secs_f64());
-        for f in &fit.fits {
-            println!("  inline nrmse {:.4} taus {:?}, transverse nrmse {:.4} taus {:?} vertical nrmse {:.4}",
-                f.inline.report.metrics.nrmse, f.inline.model.filters().taus(),
-                f.transverse.report.metrics.nrmse, f.transverse.model.filters().taus(), f.vertical.nrmse);
-        }
-        let t0 = Instant::now();
-        let v = validate(&cfg, &fit.model(), &validation_motion(), 840.0, 0.05, 40.0, &|_| {}).unwrap();
-        println!("  validation {:.2} s", t0.elapsed().as_secs_f64());
-        for (label, m) in [("eq", &v.equivalent_metrics), ("qs", &v.quasi_static_metrics)] {
-            println!("  {label}: Fx nrmse {:.4} std {:+.4} | Fy {:.4} {:+.4} | Mz {:.4} {:+.4} | T {:.4} {:+.4}",
-                m.fx.nrmse, m.fx.relative_std_error, m.fy.nrmse, m.fy.relative_std_error,
-                m.mz.nrmse, m.mz.relative_std_error, m.tension.nrmse, m.tension.relative_std_error);
+        let setup = drift_setup(100.0, 20.0);
+        let vessel = identify_memory(&cfg, &setup, &MemoryOptions::default(), &|_| {}).unwrap();
+        let fit = identify_spread(
+            &cfg,
+            &LineSetup::default(),
+            &MemoryOptions::default(),
+            &|_, _| {},
+        )
+        .unwrap();
+        assert_eq!(fit.fits.len(), 1, "{name}: the two lines are one model");
+        let rec = &vessel.record;
+        let motion: Vec<VesselMotion> = rec
+            .surge
+            .iter()
+            .map(|s| VesselMotion::surge(s.x, s.v, s.a))
+            .collect();
+        let loads = run_motion(&mut fit.model(), &rec.t, &motion).unwrap();
+        let w0 = rec.t.partition_point(|&t| t < setup.fit_start);
+        let w1 = rec.t.partition_point(|&t| t < setup.fit_end);
+        let composed: Vec<f64> = loads[w0..w1].iter().map(|l| -l.fx).collect();
+        let line = metrics(&rec.r[w0..w1], &composed).unwrap().nrmse;
+        let own = vessel.fit.report.metrics.nrmse;
+        println!("{name}: vessel-level NRMSE {own:.4}, line by line {line:.4}");
+        assert!(
+            (line - own).abs() < 0.05,
+            "{name}: line by line {line:.4} vs vessel-level {own:.4}"
+        );
+    }
+}
+
+fn force_scale(loads: &[Loads]) -> f64 {
+    loads
+        .iter()
+        .map(|l| l.tensions.iter().sum::<f64>())
+        .fold(0.0, f64::max)
+}
+
+/// spread8 is symmetric about the x axis and under a half turn: the composed model's `Fy` on
+/// a pure surge motion is zero, and a pure yaw motion gives `Mz` with `Fx = Fy = 0`, to
+/// rounding relative to the force scale (the sum of the tensions).
+#[test]
+fn spread8_symmetries() {
+    let fit = short_fit("spread8");
+    assert_eq!(fit.fits.len(), 1, "spread8's eight lines are one model");
+    let surge = PlanarSignal {
+        x: Some(drift_and_multisine(100.0, 15.0, 0.05, 2.0)),
+        y: None,
+        psi: None,
+    };
+    let (t, m) = samples(&surge, 300.0);
+    let loads = run_motion(&mut fit.model(), &t, &m).unwrap();
+    let scale = force_scale(&loads);
+    let fx = loads.iter().fold(0.0f64, |p, l| p.max(l.fx.abs()));
+    let fy = loads.iter().fold(0.0f64, |p, l| p.max(l.fy.abs()));
+    println!("surge: max |Fx| {fx:.4e}, max |Fy| {fy:.4e}, scale {scale:.4e}");
+    assert!(fx > 1e-3 * scale, "surge gives Fx");
+    assert!(fy <= 1e-12 * scale, "surge: Fy {fy} of {scale}");
+    let yaw = PlanarSignal {
+        x: None,
+        y: None,
+        psi: Some(drift_and_multisine(150.0, 0.04, 0.05, 0.01)),
+    };
+    let (t, m) = samples(&yaw, 300.0);
+    let loads = run_motion(&mut fit.model(), &t, &m).unwrap();
+    let scale = force_scale(&loads);
+    let fx = loads.iter().fold(0.0f64, |p, l| p.max(l.fx.abs()));
+    let fy = loads.iter().fold(0.0f64, |p, l| p.max(l.fy.abs()));
+    let mz = loads.iter().fold(0.0f64, |p, l| p.max(l.mz.abs()));
+    println!("yaw: max |Fx| {fx:.4e}, |Fy| {fy:.4e}, |Mz| {mz:.4e}, scale {scale:.4e}");
+    assert!(mz > 1e-3 * scale * 10.0, "yaw gives Mz");
+    assert!(fx <= 1e-12 * scale && fy <= 1e-12 * scale, "yaw: Fx {fx}, Fy {fy}");
+}
+
+/// Deterministic noise in [-1, 1).
+fn lcg(state: &mut u64) -> f64 {
+    *state = state
+        .wrapping_mul(6364136223846793005)
+        .wrapping_add(1442695040888963407);
+    ((*state >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+}
+
+/// Forces from a known transverse model (filters of 1 and 6 s, drag, inertia, filtered and
+/// offset-dependent terms) plus noise of 1e-3 of their standard deviation: the
+/// identification finds the time constants and the coefficients.
+#[test]
+fn synthetic_recovery_of_a_transverse_model() {
+    let setup = LineSetup::default();
+    let (x_sig, w_sig) = (
+        setup.motion.x.clone().unwrap(),
+        setup.motion.y.clone().unwrap(),
+    );
+    let t: Vec<f64> = (0..(setup.fit_end / setup.output_dt) as usize)
+        .map(|k| k as f64 * setup.output_dt)
+        .collect();
+    // Transverse variables: x the in-line offset, v, a the transverse velocity, acceleration.
+    let surge: Vec<Surge> = t
+        .iter()
+        .map(|&t| {
+            let (x, w) = (x_sig.eval(t), w_sig.eval(t));
+            Surge {
+                x: x.x,
+                v: w.v,
+                a: w.a,
+            }
+        })
+        .collect();
+    let terms = transverse_terms(2);
+    let mut c = vec![0.0; terms.len()];
+    c[0] = 4.0e4; // w
+    c[1] = 2.0e4; // a_w
+    c[2] = 3.0e4; // w^3
+    c[3] = 500.0; // w x
+    c[6] = -2.5e4; // y1
+    c[7] = 300.0; // y1 x
+    c[9] = 1.5e4; // y2
+    let truth =
+        MemoryModel::new(None, FilterBank::new(vec![1.0, 6.0]).unwrap(), terms.clone(), c.clone())
+            .unwrap();
+    let v: Vec<f64> = surge.iter().map(|s| s.v).collect();
+    let a: Vec<f64> = surge.iter().map(|s| s.a).collect();
+    let z1 = filter_record(1.0, &t, &v, &a);
+    let z2 = filter_record(6.0, &t, &v, &a);
+    let clean: Vec<f64> = (0..t.len())
+        .map(|k| truth.remainder(surge[k], &[z1[k], z2[k]]))
+        .collect();
+    let m = clean.iter().sum::<f64>() / clean.len() as f64;
+    let sd = (clean.iter().map(|r| (r - m).powi(2)).sum::<f64>() / clean.len() as f64).sqrt();
+    let mut state = 7u64;
+    let r: Vec<f64> = clean.iter().map(|r| r + 1e-3 * sd * lcg(&mut state)).collect();
+    let rec = Dataset { t, surge, r };
+    let opts = MemoryOptions {
+        statics: false,
+        even: Some(false),
+        terms: Some(terms),
+        ..MemoryOptions::default()
+    };
+    let f = identify_memory_record(None, &rec, setup.fit_start, setup.fit_end, &opts).unwrap();
+    assert_eq!(f.model.filters().taus(), &[1.0, 6.0]);
+    let nrmse = f.report.metrics.nrmse;
+    println!("transverse synthetic: NRMSE {nrmse:.3e}");
+    // Uniform noise of half-width 1e-3 sd has an RMS of 1e-3 sd / sqrt(3) = 5.77e-4 sd.
+    assert!(nrmse < 0.7e-3, "NRMSE {nrmse} not at the noise level 5.8e-4");
+    assert!(nrmse > 0.45e-3, "NRMSE {nrmse} below the noise: overfitted?");
+    for (k, (&got, &want)) in f.model.coefficients().iter().zip(&c).enumerate() {
+        if want != 0.0 {
+            assert!(
+                (got - want).abs() < 0.02 * want.abs(),
+                "coefficient {k}: {got} vs {want}"
+            );
         }
     }
+}
+
+fn bits(l: &[Loads]) -> Vec<u64> {
+    l.iter()
+        .flat_map(|l| {
+            [l.fx, l.fy, l.fz, l.mz]
+                .into_iter()
+                .chain(l.tensions.iter().copied())
+                .map(f64::to_bits)
+                .collect::<Vec<_>>()
+        })
+        .collect()
+}
+
+/// The version-3 file reads back to bit-identical predictions; a bad file is refused with a
+/// clear message; the surge-only reader refuses version 3 clearly; the state round trip
+/// continues bit-identically.
+#[test]
+fn file_round_trip_and_state() {
+    let fit = short_fit("turret3");
+    let file = SpreadFile::from_fit(&fit);
+    let text = file.to_json_string();
+    let back = SpreadFile::from_json_str(&text, None).unwrap();
+    assert_eq!(back, file);
+    let (t, m) = samples(&validation_motion(), 200.0);
+    let a = run_motion(&mut fit.model(), &t, &m).unwrap();
+    let b = run_motion(&mut back.model().unwrap(), &t, &m).unwrap();
+    assert_eq!(bits(&a), bits(&b));
+    // Bad files.
+    let err = |f: &SpreadFile| -> CoefficientError {
+        SpreadFile::from_json_str(&f.to_json_string(), None).unwrap_err()
+    };
+    let mut bad = file.clone();
+    bad.lines[1].model = 1;
+    assert!(err(&bad).message.contains("lines"), "{}", err(&bad).message);
+    let mut bad = file.clone();
+    bad.models[0].span += 1.0;
+    assert!(err(&bad).message.contains("span"), "{}", err(&bad).message);
+    let mut bad = file.clone();
+    bad.models[0].transverse.coefficients.pop();
+    assert!(
+        err(&bad).message.contains("transverse"),
+        "{}",
+        err(&bad).message
+    );
+    assert!(SpreadFile::from_json_str("{\"version\": 2}", None).is_err());
+    let e = ModelFile::from_json_str(&text, None).unwrap_err();
+    assert!(e.message.contains("version-3"), "{}", e.message);
+    // State: save half way, continue; restore, continue: bit-identical.
+    let mut model: SpreadEquivalent = back.model().unwrap();
+    let half = t.len() / 2;
+    model.initialize(&m[0]).unwrap();
+    for i in 0..half {
+        model.advance(&m[i], t[i + 1] - t[i]).unwrap();
+    }
+    let saved = model.save_state();
+    assert_eq!(saved.len(), 3 * 4, "two in-line and two transverse filters per line");
+    let go = |model: &mut SpreadEquivalent| {
+        let mut out = Vec::new();
+        for i in half..t.len() - 1 {
+            let mut l = Loads {
+                fx: 0.0,
+                fy: 0.0,
+                fz: 0.0,
+                mz: 0.0,
+                tensions: Vec::new(),
+            };
+            model.loads(&m[i], &mut l).unwrap();
+            out.push(l);
+            model.advance(&m[i], t[i + 1] - t[i]).unwrap();
+        }
+        out
+    };
+    let first = go(&mut model);
+    model.restore_state(&saved).unwrap();
+    let second = go(&mut model);
+    assert_eq!(bits(&first), bits(&second));
+    assert!(model.restore_state(&saved[1..]).is_err());
+    let mut nan = saved.clone();
+    nan[0] = f64::NAN;
+    assert!(model.restore_state(&nan).is_err());
 }
