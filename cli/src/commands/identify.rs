@@ -11,6 +11,9 @@
 //! the window, even terms when the static curve is not odd;
 //! [`mooring_fmu::identification::memory`]) and writes a version-2 file.
 //!
+//! `--per-line` (the default for a system with a line out of the x-z plane) identifies every
+//! distinct line on its own and writes the spread's file, version 3 ([`super::spread`]).
+//!
 //! Quality gates, on the fit window, before anything is written: non-finite fit metrics or
 //! coefficients are an error (non-zero exit, no file); a fit with NRMSE above
 //! [`WARN_NRMSE`] or R^2 below [`WARN_R_SQUARED`] is written with a warning on standard
@@ -81,6 +84,11 @@ pub struct Args {
     /// (CSV `f,PSD_reference,PSD_model`; Hz, N^2 s).
     #[arg(long)]
     psd: Option<PathBuf>,
+    /// Identify line by line (the spread's equivalent model, a version-3 file): the default
+    /// for a system with a line out of the x-z plane (spread8, turret3); the paper's
+    /// two-line systems keep the vessel-level fit unless this is given.
+    #[arg(long, conflicts_with = "data")]
+    per_line: bool,
     /// Output coefficient file (JSON).
     #[arg(short, long)]
     output: PathBuf,
@@ -350,6 +358,9 @@ pub fn run(a: Args) -> Result<()> {
         let Some((path, cfg)) = cfg else {
             bail!("--system is required unless --data is given");
         };
+        if a.per_line || super::spread::is_spread(&cfg) {
+            return super::spread::identify(&path, cfg, &a.output, a.max_nrmse);
+        }
         return run_simulated(&a, &path, cfg);
     };
     let data = Dataset::read_csv(data_path).map_err(anyhow::Error::msg)?;

@@ -7,4 +7,5 @@ pub mod report;
 pub mod schema;
 pub mod signal;
 pub mod simulate;
+pub mod spread;
 pub mod static_cmd;

@@ -4,9 +4,12 @@
 //! simulate` (and an FMU host) drives a model: initialise at sample 0, then per sample the
 //! reaction, then an advance over the sample interval with constant-acceleration
 //! extrapolation ([`mooring_fmu::model::host::run_samples`]).
+//!
+//! A version-3 (spread) file: [`super::spread::predict`].
 use anyhow::{bail, Context, Result};
 use mooring_fmu::identification::memory::file::ModelFile;
 use mooring_fmu::identification::metrics::metrics;
+use mooring_fmu::identification::spread::file::SpreadFile;
 use mooring_fmu::io::config::SystemConfig;
 use mooring_fmu::io::motion::MotionSeries;
 use mooring_fmu::model::host::run_samples;
@@ -25,9 +28,14 @@ pub struct Args {
     /// recorded in the coefficient file).
     #[arg(long)]
     system: Option<PathBuf>,
-    /// Fairlead motion (CSV `t,x,v[,a]`, e.g. from `mooring signal`).
+    /// Fairlead motion (CSV `t,x,v[,a]`, e.g. from `mooring signal`); required for version 1
+    /// and 2 files. A version-3 (spread) file runs under the built-in three-degree-of-freedom
+    /// validation motion instead.
     #[arg(long)]
-    motion: PathBuf,
+    motion: Option<PathBuf>,
+    /// For a version-3 file: write the trace and spectrum plots (PNG) into this directory.
+    #[arg(long)]
+    plots: Option<PathBuf>,
     /// Samples before this time are left out of the metrics [s] (default: 0).
     #[arg(long, default_value_t = 0.0)]
     skip: f64,
@@ -41,7 +49,26 @@ pub struct Args {
 }
 
 pub fn run(a: Args) -> Result<()> {
-    let file = ModelFile::from_file(&a.coefficients)?;
+    let text = mooring_fmu::io::textfile::read(&a.coefficients)
+        .with_context(|| format!("cannot read {}", a.coefficients.display()))?;
+    if SpreadFile::is_version3(&text) {
+        if a.motion.is_some() || a.system.is_some() || a.psd.is_some() {
+            bail!(
+                "{}: a spread (version-3) file is validated under the built-in 3-DOF motion                  against its own system; --motion, --system and --psd do not apply",
+                a.coefficients.display()
+            );
+        }
+        return super::spread::predict(
+            &a.coefficients,
+            &text,
+            a.plots.as_deref(),
+            a.output.as_deref(),
+        );
+    }
+    let Some(motion_path) = &a.motion else {
+        bail!("--motion is required for a version-1 or version-2 file");
+    };
+    let file = ModelFile::from_json_str(&text, Some(&a.coefficients))?;
     let (recorded, n_terms) = match &file {
         ModelFile::Equivalent(f) => (&f.system, f.terms.len()),
         ModelFile::Memory(f) => (&f.system, f.terms.len()),
@@ -55,19 +82,19 @@ pub fn run(a: Args) -> Result<()> {
             )
         })?,
     };
-    let motion = MotionSeries::from_csv_file(&a.motion)?;
+    let motion = MotionSeries::from_csv_file(motion_path)?;
     if !motion.is_surge_only() {
         bail!(
             "{}: the equivalent-force model is surge-only; give a surge motion file `t,x,v[,a]` \
              (a `t,x,y,psi` file runs with `mooring simulate`)",
-            a.motion.display()
+            motion_path.display()
         );
     }
     for d in mooring_fmu::io::motion_check::check_motion(&motion) {
-        eprintln!("warning: {}: {d}", a.motion.display());
+        eprintln!("warning: {}: {d}", motion_path.display());
     }
     if motion.len() < 2 {
-        bail!("{}: at least 2 samples are needed", a.motion.display());
+        bail!("{}: at least 2 samples are needed", motion_path.display());
     }
     if !(a.skip.is_finite() && a.skip >= 0.0) {
         bail!(
@@ -84,13 +111,13 @@ pub fn run(a: Args) -> Result<()> {
         }
     };
     let r_ref = run_samples(&mut reference, &motion.t, &samples, &progress)
-        .with_context(|| format!("lumped-mass model on {}", a.motion.display()))?;
+        .with_context(|| format!("lumped-mass model on {}", motion_path.display()))?;
     if let Some(b) = &bar {
         b.finish_and_clear();
     }
     let mut model = file.model();
     let r_mod = run_samples(model.as_mut(), &motion.t, &samples, &|_| {})
-        .with_context(|| format!("identified model on {}", a.motion.display()))?;
+        .with_context(|| format!("identified model on {}", motion_path.display()))?;
     let k = motion.t.partition_point(|&t| t < a.skip);
     if motion.len() - k < 2 {
         bail!("--skip {} leaves fewer than 2 samples", a.skip);
@@ -101,7 +128,7 @@ pub fn run(a: Args) -> Result<()> {
         a.coefficients.display(),
         n_terms,
         cfg.name,
-        a.motion.display(),
+        motion_path.display(),
         a.skip
     );
     print!("{}", super::identify::metrics_table(&m));
@@ -113,7 +140,7 @@ pub fn run(a: Args) -> Result<()> {
         {
             bail!(
                 "{}: --psd needs uniformly sampled motion",
-                a.motion.display()
+                motion_path.display()
             );
         }
         let text = super::identify::psd_csv(&r_ref[k..], &r_mod[k..], dt, 1.0);

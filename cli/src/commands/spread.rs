@@ -1,0 +1,287 @@
+//! The spread's equivalent model on the command line
+//! ([`mooring_fmu::identification::spread`]):
+//!
+//! * `mooring identify --system S --per-line` (the default for a system with a line out of
+//!   the x-z plane): every distinct line identified on its canonical one-line system, in
+//!   parallel (rayon), the composed model's file (version 3) written;
+//! * `mooring predict --coefficients F` for a version-3 file: the lumped-mass spread, the
+//!   composed model and the quasi-static model under the validation motion
+//!   ([`validation_motion`], not used for identification): NRMSE, std and peak errors of `Fx`,
+//!   `Fy`, `Mz` and the most loaded line's tension; optionally the traces (CSV), and plots of
+//!   the traces and spectra.
+use anyhow::{anyhow, bail, Context, Result};
+use mooring_fmu::identification::memory::identify::MemoryOptions;
+use mooring_fmu::identification::metrics::Metrics;
+use mooring_fmu::identification::spectrum::periodogram;
+use mooring_fmu::identification::spread::file::SpreadFile;
+use mooring_fmu::identification::spread::identify::{identify_line, LineSetup};
+use mooring_fmu::identification::spread::lines::DistinctLines;
+use mooring_fmu::identification::spread::system::SpreadFit;
+use mooring_fmu::identification::spread::validate::{
+    validate, validation_motion, LoadMetrics, Validation, VALIDATION_RAMP,
+};
+use mooring_fmu::io::config::SystemConfig;
+use mooring_fmu::physics::statics::Loads;
+use mooring_cli::plot::{self, Figure, Panel, Series, Style};
+use rayon::prelude::*;
+use std::fmt::Write;
+use std::path::Path;
+use std::time::Instant;
+
+/// Validation record length after the ramp [s].
+pub const VALIDATION_WINDOW: f64 = 800.0;
+/// Validation sample interval [s].
+pub const VALIDATION_DT: f64 = 0.05;
+
+/// True when some line's anchor or fairlead is off the x-z plane (a spread, not a surge
+/// system of the paper's kind).
+pub fn is_spread(cfg: &SystemConfig) -> bool {
+    (0..cfg.lines.len()).any(|i| cfg.lines[i].anchor[1] != 0.0 || cfg.fairlead_earth(i)[1] != 0.0)
+}
+
+/// Identify `cfg` line by line and write the version-3 file to `output`.
+pub fn identify(system: &Path, cfg: SystemConfig, output: &Path, max_nrmse: Option<f64>) -> Result<()> {
+    let t0 = Instant::now();
+    let cpu0 = mooring_fmu::cputime::process();
+    let grouped = DistinctLines::of(&cfg);
+    let setup = LineSetup::default();
+    let options = MemoryOptions::default();
+    let bar = super::identify::progress_bar(&format!(
+        "{} distinct line(s)",
+        grouped.models.len()
+    ));
+    let done = std::sync::atomic::AtomicU64::new(0);
+    let n = grouped.models.len() as u64;
+    let fits = grouped
+        .models
+        .par_iter()
+        .map(|class| {
+            let f = identify_line(class, &setup, &options, &|_| {});
+            let k = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+            if let Some(b) = &bar {
+                b.set_position(k * 1000 / n);
+            }
+            f
+        })
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(|e| anyhow!("{}: {e}", system.display()))?;
+    if let Some(b) = &bar {
+        b.finish_and_clear();
+    }
+    let fit = SpreadFit::new(cfg, setup, fits).map_err(anyhow::Error::msg)?;
+    for f in &fit.fits {
+        for m in [&f.inline, &f.transverse] {
+            let warning =
+                super::identify::quality_gate(&m.report.metrics, m.model.coefficients(), max_nrmse)?;
+            if let Some(w) = warning {
+                eprintln!("warning: {}: {w}", system.display());
+            }
+        }
+    }
+    let file = SpreadFile::from_fit(&fit);
+    super::output::write_text(Some(output), &file.to_json_string())?;
+    let wall = t0.elapsed().as_secs_f64();
+    let cpu = cpu0.and_then(|c0| mooring_fmu::cputime::process().map(|c1| c1 - c0));
+    print!("{}", identify_table(&fit, &file));
+    println!(
+        "identified {} line(s) as {} model(s) in {wall:.2} s wall, {} CPU on {} threads",
+        fit.lines.lines.len(),
+        fit.fits.len(),
+        cpu.map_or("n/a".to_string(), |c| format!("{c:.2} s")),
+        rayon::current_num_threads()
+    );
+    println!("wrote {}", output.display());
+    Ok(())
+}
+
+fn identify_table(fit: &SpreadFit, file: &SpreadFile) -> String {
+    let mut s = String::new();
+    for (k, (m, f)) in file.models.iter().zip(&fit.fits).enumerate() {
+        let _ = writeln!(
+            s,
+            "model {k}: lines {}; span {:.2} m, height {:.2} m",
+            m.members.join(", "),
+            m.span,
+            m.height
+        );
+        for (label, mf) in [("in-line", &f.inline), ("transverse", &f.transverse)] {
+            let r = &mf.report.metrics;
+            let (lo, hi) = mf.range[0];
+            let _ = writeln!(
+                s,
+                "  {label:<10} taus {:?} s, {} terms: NRMSE {:.2} %, std error {:+.2} %, \
+                 x in [{lo:.2}, {hi:.2}] m",
+                mf.model.filters().taus(),
+                mf.model.terms().len(),
+                100.0 * r.nrmse,
+                100.0 * r.relative_std_error
+            );
+        }
+        let _ = writeln!(
+            s,
+            "  vertical   quasi-static table (error bound {:.3e} N): NRMSE {:.2} % against \
+             the lumped-mass vertical force",
+            f.model.vertical.error_bound(),
+            100.0 * f.vertical.nrmse
+        );
+    }
+    s
+}
+
+fn row(s: &mut String, name: &str, m: &Metrics) {
+    let _ = writeln!(
+        s,
+        "  {name:<12} {:>8.2} {:>+9.2} {:>+9.2}",
+        100.0 * m.nrmse,
+        100.0 * m.relative_std_error,
+        100.0 * m.relative_peak_error
+    );
+}
+
+fn table(label: &str, m: &LoadMetrics, line: &str) -> String {
+    let mut s = format!("{label}:\n  {:<12} {:>8} {:>9} {:>9}\n", "", "NRMSE %", "std %", "peak %");
+    row(&mut s, "Fx", &m.fx);
+    row(&mut s, "Fy", &m.fy);
+    row(&mut s, "Mz", &m.mz);
+    row(&mut s, &format!("T {line}"), &m.tension);
+    s
+}
+
+type Column = (&'static str, &'static str, f64, fn(&Loads, usize) -> f64);
+
+const COLUMNS: [Column; 4] = [
+    ("Fx", "Fx [kN]", 1e-3, |l, _| l.fx),
+    ("Fy", "Fy [kN]", 1e-3, |l, _| l.fy),
+    ("Mz", "Mz [MN m]", 1e-6, |l, _| l.mz),
+    ("T", "T [kN]", 1e-3, |l, k| l.tensions[k]),
+];
+
+fn plots(dir: &Path, v: &Validation, name: &str) -> Result<()> {
+    let line = v.line;
+    let col = |l: &[Loads], c: &Column| l.iter().map(|q| c.3(q, line) * c.2).collect::<Vec<f64>>();
+    let traces: Vec<[Vec<f64>; 3]> = COLUMNS
+        .iter()
+        .map(|c| [col(&v.lumped, c), col(&v.equivalent, c), col(&v.quasi_static, c)])
+        .collect();
+    let labels = ["lumped mass", "equivalent", "quasi-static"];
+    let end = v.t[v.t.len() - 1];
+    let panels: Vec<Panel> = COLUMNS
+        .iter()
+        .zip(&traces)
+        .map(|(c, d)| Panel {
+            y_label: c.1,
+            series: (0..3)
+                .map(|j| Series {
+                    label: labels[j].into(),
+                    x: &v.t,
+                    y: &d[j],
+                })
+                .collect(),
+        })
+        .collect();
+    let trace = dir.join(format!("{name}_trace.png"));
+    plot::stacked(
+        &trace,
+        &format!("{name}: loads under the validation motion (last 200 s)"),
+        "Time t [s]",
+        Some((end - 200.0, end)),
+        &panels,
+        (1100, 1000),
+    )
+    .map_err(anyhow::Error::msg)?;
+    println!("wrote {}", trace.display());
+    for (c, d) in COLUMNS.iter().zip(&traces) {
+        let spectra: Vec<_> = d.iter().map(|y| periodogram(y, VALIDATION_DT)).collect();
+        let k = spectra[0]
+            .frequency
+            .partition_point(|&f| f <= 0.4);
+        let series: Vec<Series> = (0..3)
+            .map(|j| Series {
+                label: labels[j].into(),
+                x: &spectra[j].frequency[1..k],
+                y: &spectra[j].density[1..k],
+            })
+            .collect();
+        let path = dir.join(format!("{name}_psd_{}.png", c.0));
+        plot::lines_styled(
+            &path,
+            &Figure {
+                title: &format!("{name}: spectrum of {}", c.0),
+                x_label: "Frequency f [Hz]",
+                y_label: "PSD [unit^2 s]",
+                x_range: None,
+                size: (1000, 600),
+            },
+            &series,
+            Style { log_y: true },
+        )
+        .map_err(anyhow::Error::msg)?;
+        println!("wrote {}", path.display());
+    }
+    Ok(())
+}
+
+/// `mooring predict` of a version-3 file (module docs).
+pub fn predict(coefficients: &Path, text: &str, plot_dir: Option<&Path>, output: Option<&Path>) -> Result<()> {
+    let file = SpreadFile::from_json_str(text, Some(coefficients))?;
+    let model = file.model().map_err(anyhow::Error::msg)?;
+    let cfg = &file.system;
+    let motion = validation_motion();
+    let bar = super::identify::progress_bar("lumped-mass spread");
+    let progress = |f: f64| {
+        if let Some(b) = &bar {
+            b.set_position((f * 1000.0) as u64);
+        }
+    };
+    let t0 = Instant::now();
+    let v = validate(
+        cfg,
+        &model,
+        &motion,
+        VALIDATION_RAMP + VALIDATION_WINDOW,
+        VALIDATION_DT,
+        VALIDATION_RAMP,
+        &progress,
+    )
+    .with_context(|| format!("validation of {}", coefficients.display()))?;
+    if let Some(b) = &bar {
+        b.finish_and_clear();
+    }
+    let line = &cfg.lines[v.line].name;
+    println!(
+        "predict: {} against the lumped-mass spread `{}` under the validation motion ({}; \
+         {} samples from t = {VALIDATION_RAMP} s; {:.2} s)",
+        coefficients.display(),
+        cfg.name,
+        motion.describe(),
+        v.t.len(),
+        t0.elapsed().as_secs_f64()
+    );
+    print!("{}", table("equivalent model", &v.equivalent_metrics, line));
+    print!("{}", table("quasi-static model", &v.quasi_static_metrics, line));
+    if let Some(p) = output {
+        let mut out = String::from("t");
+        for m in ["lumped", "equivalent", "quasi_static"] {
+            for c in ["Fx", "Fy", "Mz", "T"] {
+                let _ = write!(out, ",{c}_{m}");
+            }
+        }
+        out.push('\n');
+        for i in 0..v.t.len() {
+            let _ = write!(out, "{}", v.t[i]);
+            for l in [&v.lumped[i], &v.equivalent[i], &v.quasi_static[i]] {
+                let _ = write!(out, ",{},{},{},{}", l.fx, l.fy, l.mz, l.tensions[v.line]);
+            }
+            out.push('\n');
+        }
+        super::output::write_text(Some(p), &out)?;
+        println!("wrote {}", p.display());
+    }
+    if let Some(d) = plot_dir {
+        if d.exists() && !d.is_dir() {
+            bail!("--plots {}: not a directory", d.display());
+        }
+        plots(d, &v, &cfg.name)?;
+    }
+    Ok(())
+}
