@@ -24,7 +24,9 @@ fn step(c: &mut Criterion) {
         let fit = identify_spread(&cfg, &setup, &MemoryOptions::default(), &|_, _| {}).unwrap();
         let mut model = fit.model();
         let motion = validation_motion();
-        let samples: Vec<_> = (0..1000).map(|k| motion.eval(100.0 + 0.05 * k as f64)).collect();
+        let samples: Vec<_> = (0..1000)
+            .map(|k| motion.eval(100.0 + 0.05 * k as f64))
+            .collect();
         model.initialize(&samples[0]).unwrap();
         let mut out = Loads {
             fx: 0.0,

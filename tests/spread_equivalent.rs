@@ -147,7 +147,10 @@ fn spread8_symmetries() {
     let mz = loads.iter().fold(0.0f64, |p, l| p.max(l.mz.abs()));
     println!("yaw: max |Fx| {fx:.4e}, |Fy| {fy:.4e}, |Mz| {mz:.4e}, scale {scale:.4e}");
     assert!(mz > 1e-3 * scale * 10.0, "yaw gives Mz");
-    assert!(fx <= 1e-12 * scale && fy <= 1e-12 * scale, "yaw: Fx {fx}, Fy {fy}");
+    assert!(
+        fx <= 1e-12 * scale && fy <= 1e-12 * scale,
+        "yaw: Fx {fx}, Fy {fy}"
+    );
 }
 
 /// Deterministic noise in [-1, 1).
@@ -192,9 +195,13 @@ fn synthetic_recovery_of_a_transverse_model() {
     c[6] = -2.5e4; // y1
     c[7] = 300.0; // y1 x
     c[9] = 1.5e4; // y2
-    let truth =
-        MemoryModel::new(None, FilterBank::new(vec![1.0, 6.0]).unwrap(), terms.clone(), c.clone())
-            .unwrap();
+    let truth = MemoryModel::new(
+        None,
+        FilterBank::new(vec![1.0, 6.0]).unwrap(),
+        terms.clone(),
+        c.clone(),
+    )
+    .unwrap();
     let v: Vec<f64> = surge.iter().map(|s| s.v).collect();
     let a: Vec<f64> = surge.iter().map(|s| s.a).collect();
     let z1 = filter_record(1.0, &t, &v, &a);
@@ -205,7 +212,10 @@ fn synthetic_recovery_of_a_transverse_model() {
     let m = clean.iter().sum::<f64>() / clean.len() as f64;
     let sd = (clean.iter().map(|r| (r - m).powi(2)).sum::<f64>() / clean.len() as f64).sqrt();
     let mut state = 7u64;
-    let r: Vec<f64> = clean.iter().map(|r| r + 1e-3 * sd * lcg(&mut state)).collect();
+    let r: Vec<f64> = clean
+        .iter()
+        .map(|r| r + 1e-3 * sd * lcg(&mut state))
+        .collect();
     let rec = Dataset { t, surge, r };
     let opts = MemoryOptions {
         statics: false,
@@ -218,8 +228,14 @@ fn synthetic_recovery_of_a_transverse_model() {
     let nrmse = f.report.metrics.nrmse;
     println!("transverse synthetic: NRMSE {nrmse:.3e}");
     // Uniform noise of half-width 1e-3 sd has an RMS of 1e-3 sd / sqrt(3) = 5.77e-4 sd.
-    assert!(nrmse < 0.7e-3, "NRMSE {nrmse} not at the noise level 5.8e-4");
-    assert!(nrmse > 0.45e-3, "NRMSE {nrmse} below the noise: overfitted?");
+    assert!(
+        nrmse < 0.7e-3,
+        "NRMSE {nrmse} not at the noise level 5.8e-4"
+    );
+    assert!(
+        nrmse > 0.45e-3,
+        "NRMSE {nrmse} below the noise: overfitted?"
+    );
     for (k, (&got, &want)) in f.model.coefficients().iter().zip(&c).enumerate() {
         if want != 0.0 {
             assert!(
@@ -284,7 +300,11 @@ fn file_round_trip_and_state() {
         model.advance(&m[i], t[i + 1] - t[i]).unwrap();
     }
     let saved = model.save_state();
-    assert_eq!(saved.len(), 3 * 4, "two in-line and two transverse filters per line");
+    assert_eq!(
+        saved.len(),
+        3 * 4,
+        "two in-line and two transverse filters per line"
+    );
     let go = |model: &mut SpreadEquivalent| {
         let mut out = Vec::new();
         for i in half..t.len() - 1 {

@@ -12,8 +12,8 @@ pub mod memory;
 pub mod metrics;
 pub mod pipeline;
 pub mod signal;
-pub mod spread;
 pub mod spectrum;
+pub mod spread;
 
 use std::fmt;
 

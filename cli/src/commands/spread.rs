@@ -10,6 +10,7 @@
 //!   `Fy`, `Mz` and the most loaded line's tension; optionally the traces (CSV), and plots of
 //!   the traces and spectra.
 use anyhow::{anyhow, bail, Context, Result};
+use mooring_cli::plot::{self, Figure, Panel, Series, Style};
 use mooring_fmu::identification::memory::identify::MemoryOptions;
 use mooring_fmu::identification::metrics::Metrics;
 use mooring_fmu::identification::spectrum::periodogram;
@@ -22,7 +23,6 @@ use mooring_fmu::identification::spread::validate::{
 };
 use mooring_fmu::io::config::SystemConfig;
 use mooring_fmu::physics::statics::Loads;
-use mooring_cli::plot::{self, Figure, Panel, Series, Style};
 use rayon::prelude::*;
 use std::fmt::Write;
 use std::path::Path;
@@ -40,16 +40,18 @@ pub fn is_spread(cfg: &SystemConfig) -> bool {
 }
 
 /// Identify `cfg` line by line and write the version-3 file to `output`.
-pub fn identify(system: &Path, cfg: SystemConfig, output: &Path, max_nrmse: Option<f64>) -> Result<()> {
+pub fn identify(
+    system: &Path,
+    cfg: SystemConfig,
+    output: &Path,
+    max_nrmse: Option<f64>,
+) -> Result<()> {
     let t0 = Instant::now();
     let cpu0 = mooring_fmu::cputime::process();
     let grouped = DistinctLines::of(&cfg);
     let setup = LineSetup::default();
     let options = MemoryOptions::default();
-    let bar = super::identify::progress_bar(&format!(
-        "{} distinct line(s)",
-        grouped.models.len()
-    ));
+    let bar = super::identify::progress_bar(&format!("{} distinct line(s)", grouped.models.len()));
     let done = std::sync::atomic::AtomicU64::new(0);
     let n = grouped.models.len() as u64;
     let fits = grouped
@@ -71,8 +73,11 @@ pub fn identify(system: &Path, cfg: SystemConfig, output: &Path, max_nrmse: Opti
     let fit = SpreadFit::new(cfg, setup, fits).map_err(anyhow::Error::msg)?;
     for f in &fit.fits {
         for m in [&f.inline, &f.transverse] {
-            let warning =
-                super::identify::quality_gate(&m.report.metrics, m.model.coefficients(), max_nrmse)?;
+            let warning = super::identify::quality_gate(
+                &m.report.metrics,
+                m.model.coefficients(),
+                max_nrmse,
+            )?;
             if let Some(w) = warning {
                 eprintln!("warning: {}: {w}", system.display());
             }
@@ -139,7 +144,10 @@ fn row(s: &mut String, name: &str, m: &Metrics) {
 }
 
 fn table(label: &str, m: &LoadMetrics, line: &str) -> String {
-    let mut s = format!("{label}:\n  {:<12} {:>8} {:>9} {:>9}\n", "", "NRMSE %", "std %", "peak %");
+    let mut s = format!(
+        "{label}:\n  {:<12} {:>8} {:>9} {:>9}\n",
+        "", "NRMSE %", "std %", "peak %"
+    );
     row(&mut s, "Fx", &m.fx);
     row(&mut s, "Fy", &m.fy);
     row(&mut s, "Mz", &m.mz);
@@ -161,7 +169,13 @@ fn plots(dir: &Path, v: &Validation, name: &str) -> Result<()> {
     let col = |l: &[Loads], c: &Column| l.iter().map(|q| c.3(q, line) * c.2).collect::<Vec<f64>>();
     let traces: Vec<[Vec<f64>; 3]> = COLUMNS
         .iter()
-        .map(|c| [col(&v.lumped, c), col(&v.equivalent, c), col(&v.quasi_static, c)])
+        .map(|c| {
+            [
+                col(&v.lumped, c),
+                col(&v.equivalent, c),
+                col(&v.quasi_static, c),
+            ]
+        })
         .collect();
     let labels = ["lumped mass", "equivalent", "quasi-static"];
     let end = v.t[v.t.len() - 1];
@@ -192,9 +206,7 @@ fn plots(dir: &Path, v: &Validation, name: &str) -> Result<()> {
     println!("wrote {}", trace.display());
     for (c, d) in COLUMNS.iter().zip(&traces) {
         let spectra: Vec<_> = d.iter().map(|y| periodogram(y, VALIDATION_DT)).collect();
-        let k = spectra[0]
-            .frequency
-            .partition_point(|&f| f <= 0.4);
+        let k = spectra[0].frequency.partition_point(|&f| f <= 0.4);
         let series: Vec<Series> = (0..3)
             .map(|j| Series {
                 label: labels[j].into(),
@@ -222,7 +234,12 @@ fn plots(dir: &Path, v: &Validation, name: &str) -> Result<()> {
 }
 
 /// `mooring predict` of a version-3 file (module docs).
-pub fn predict(coefficients: &Path, text: &str, plot_dir: Option<&Path>, output: Option<&Path>) -> Result<()> {
+pub fn predict(
+    coefficients: &Path,
+    text: &str,
+    plot_dir: Option<&Path>,
+    output: Option<&Path>,
+) -> Result<()> {
     let file = SpreadFile::from_json_str(text, Some(coefficients))?;
     let model = file.model().map_err(anyhow::Error::msg)?;
     let cfg = &file.system;
@@ -258,7 +275,10 @@ pub fn predict(coefficients: &Path, text: &str, plot_dir: Option<&Path>, output:
         t0.elapsed().as_secs_f64()
     );
     print!("{}", table("equivalent model", &v.equivalent_metrics, line));
-    print!("{}", table("quasi-static model", &v.quasi_static_metrics, line));
+    print!(
+        "{}",
+        table("quasi-static model", &v.quasi_static_metrics, line)
+    );
     if let Some(p) = output {
         let mut out = String::from("t");
         for m in ["lumped", "equivalent", "quasi_static"] {

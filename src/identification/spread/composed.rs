@@ -105,9 +105,11 @@ impl SpreadEquivalent {
         let l = &self.lines[i];
         let m = &self.models[l.model];
         let k = map.point(l.body);
-        LineFrame::new(l.anchor, m.span, &k).map(|f| (f, m)).ok_or_else(|| {
-            ModelError::OutOfRange(format!("the fairlead of line {} is over its anchor", i + 1))
-        })
+        LineFrame::new(l.anchor, m.span, &k)
+            .map(|f| (f, m))
+            .ok_or_else(|| {
+                ModelError::OutOfRange(format!("the fairlead of line {} is over its anchor", i + 1))
+            })
     }
 
     /// Set the states from `start` (module docs).

@@ -21,7 +21,7 @@
 
 use crate::identification::coefficients::{CoefficientError, SignalRecord, FORMAT};
 use crate::identification::memory::file::{MemoryFile, StaticPart};
-use crate::identification::memory::quasistatic::{QuasiStatic, Quantity};
+use crate::identification::memory::quasistatic::{Quantity, QuasiStatic};
 use crate::identification::metrics::Metrics;
 use crate::identification::spread::composed::SpreadEquivalent;
 use crate::identification::spread::identify::LineSetup;
@@ -99,10 +99,7 @@ pub struct SpreadFile {
 fn signal(setup: &LineSetup, s: &Option<crate::identification::signal::Signal>) -> SignalRecord {
     let signal = s.clone().expect("a line setup drives x and y");
     SignalRecord::Generated {
-        description: format!(
-            "canonical line under {}",
-            setup.motion.describe()
-        ),
+        description: format!("canonical line under {}", setup.motion.describe()),
         signal,
         duration: setup.fit_end,
         output_dt: setup.output_dt,
@@ -282,8 +279,7 @@ impl SpreadFile {
             }
             if m.inline.static_part.is_none() || m.transverse.static_part.is_some() {
                 return Err(at(
-                    "the in-line model needs a static part and the transverse one has none"
-                        .into(),
+                    "the in-line model needs a static part and the transverse one has none".into(),
                 ));
             }
             if m.vertical.kind != VERTICAL_KIND {

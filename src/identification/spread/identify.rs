@@ -15,7 +15,7 @@
 //!    compared with the recorded one.
 
 use crate::identification::memory::identify::{identify_memory_record, MemoryFit, MemoryOptions};
-use crate::identification::memory::quasistatic::{QuasiStatic, Quantity};
+use crate::identification::memory::quasistatic::{Quantity, QuasiStatic};
 use crate::identification::metrics::{metrics, Metrics};
 use crate::identification::signal::{Component, Multisine, Signal};
 use crate::identification::spread::frame::LineFrame;
@@ -210,14 +210,9 @@ pub fn fit_line(
         terms: Some(transverse_terms(options.filters)),
         ..options.clone()
     };
-    let transverse = identify_memory_record(
-        None,
-        &rec.transverse,
-        fit_start,
-        fit_end,
-        &transverse_opts,
-    )
-    .map_err(|e| IdentifyError(format!("transverse fit: {e}")))?;
+    let transverse =
+        identify_memory_record(None, &rec.transverse, fit_start, fit_end, &transverse_opts)
+            .map_err(|e| IdentifyError(format!("transverse fit: {e}")))?;
     let (lo, hi) = inline.range[0];
     let vertical = QuasiStatic::build_quantity(cfg, Quantity::Vertical, lo, hi).map_err(err)?;
     let w0 = rec.inline.t.partition_point(|&t| t < fit_start);

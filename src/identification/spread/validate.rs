@@ -92,7 +92,11 @@ pub struct Validation {
     pub quasi_static_metrics: LoadMetrics,
 }
 
-fn compare(reference: &[Loads], model: &[Loads], line: usize) -> Result<LoadMetrics, IdentifyError> {
+fn compare(
+    reference: &[Loads],
+    model: &[Loads],
+    line: usize,
+) -> Result<LoadMetrics, IdentifyError> {
     let col = |l: &[Loads], f: &dyn Fn(&Loads) -> f64| l.iter().map(f).collect::<Vec<f64>>();
     let m = |f: &dyn Fn(&Loads) -> f64| metrics(&col(reference, f), &col(model, f));
     Ok(LoadMetrics {
