@@ -42,7 +42,7 @@ impl LineFrame {
     pub fn new(anchor: [f64; 3], span0: f64, k: &PointKinematics) -> Option<LineFrame> {
         let (dx, dy) = (k.position.x - anchor[0], k.position.y - anchor[1]);
         let span = dx.hypot(dy);
-        if !(span > 0.0) {
+        if span.is_nan() || span <= 0.0 {
             return None;
         }
         let e = [dx / span, dy / span];
