@@ -65,12 +65,35 @@ impl FilterBank {
             *zk = step_one(*zk, tau, v0, a0, h);
         }
     }
+
+    /// The decay factors `exp(-h / tau_k)` of a step of `h` [s] (the first [`FilterBank::len`]
+    /// entries), to step several inputs through the same `h` with [`FilterBank::step_with`].
+    pub fn decays(&self, h: f64) -> [f64; MAX_FILTERS] {
+        let mut e = [0.0; MAX_FILTERS];
+        for (ek, &tau) in e.iter_mut().zip(&self.taus) {
+            *ek = (-h / tau).exp();
+        }
+        e
+    }
+
+    /// [`FilterBank::step`] with the decays of [`FilterBank::decays`] for the same `h`
+    /// (bit-identical to it).
+    pub fn step_with(&self, z: &mut [f64], v0: f64, a0: f64, h: f64, decays: &[f64]) {
+        for ((zk, &tau), &e) in z.iter_mut().zip(&self.taus).zip(decays) {
+            *zk = step_decayed(*zk, e, tau, v0, a0, h);
+        }
+    }
 }
 
 /// One filter's exact step (module docs).
 #[inline]
 pub fn step_one(z0: f64, tau: f64, v0: f64, a0: f64, h: f64) -> f64 {
-    let e = (-h / tau).exp();
+    step_decayed(z0, (-h / tau).exp(), tau, v0, a0, h)
+}
+
+/// [`step_one`] with `e = exp(-h / tau)` given.
+#[inline]
+fn step_decayed(z0: f64, e: f64, tau: f64, v0: f64, a0: f64, h: f64) -> f64 {
     e * z0 + (1.0 - e) * (v0 - a0 * tau) + a0 * h
 }
 
@@ -112,6 +135,18 @@ mod tests {
                 (one - two).abs() <= 1e-12 * (1.0 + one.abs()),
                 "{one} {two}"
             );
+        }
+    }
+
+    #[test]
+    fn step_with_decays_is_bit_identical() {
+        let bank = FilterBank::new(vec![0.3, 1.0, 6.0]).unwrap();
+        for &(v0, a0, h) in &[(0.4, -0.2, 0.05), (-1.2, 0.7, 3.0), (2.0, -3.0, 7.0)] {
+            let mut a = [0.1, -0.5, 0.9];
+            let mut b = a;
+            bank.step(&mut a, v0, a0, h);
+            bank.step_with(&mut b, v0, a0, h, &bank.decays(h));
+            assert_eq!(a.map(f64::to_bits), b.map(f64::to_bits));
         }
     }
 

@@ -9,7 +9,7 @@
 
 use crate::identification::memory::filters::FilterBank;
 use crate::identification::memory::quasistatic::QuasiStatic;
-use crate::identification::memory::terms::{check_terms, eval_monomial};
+use crate::identification::memory::terms::check_terms;
 use crate::model::{check_step, ForceModel, ModelError, Reaction, Surge};
 
 /// The memory model.
@@ -19,6 +19,13 @@ pub struct MemoryModel {
     filters: FilterBank,
     terms: Vec<Vec<u8>>,
     coefficients: Vec<f64>,
+    /// Each term's variable indices, each repeated by its exponent, in variable order, all
+    /// terms one after another: the multiplications of
+    /// [`crate::identification::memory::terms::eval_monomial`] in its order, so the
+    /// remainder is bit-identical to it without visiting the zero exponents.
+    factors: Vec<u8>,
+    /// `factors[ends[n-1]..ends[n]]` are term `n`'s.
+    ends: Vec<usize>,
     z: Vec<f64>,
 }
 
@@ -54,11 +61,21 @@ impl MemoryModel {
             return Err(format!("coefficient {} is not finite", n + 1));
         }
         let m = filters.len();
+        let mut factors = Vec::new();
+        let mut ends = Vec::with_capacity(terms.len());
+        for t in &terms {
+            for (i, &e) in t.iter().enumerate() {
+                factors.extend(std::iter::repeat_n(i as u8, e as usize));
+            }
+            ends.push(factors.len());
+        }
         Ok(MemoryModel {
             statics,
             filters,
             terms,
             coefficients,
+            factors,
+            ends,
             z: vec![0.0; m],
         })
     }
@@ -82,11 +99,19 @@ impl MemoryModel {
         vars[1] = s.v;
         vars[2] = s.a;
         vars[3..3 + m].copy_from_slice(&z[..m]);
-        let vars = &vars[..3 + m];
-        self.terms
+        let mut start = 0;
+        self.ends
             .iter()
             .zip(&self.coefficients)
-            .map(|(t, c)| c * eval_monomial(t, vars))
+            .map(|(&end, c)| {
+                // eval_monomial's products, in its order (see `factors`).
+                let mut p = 1.0;
+                for &i in &self.factors[start..end] {
+                    p *= vars[i as usize];
+                }
+                start = end;
+                c * p
+            })
             .sum()
     }
 
@@ -171,5 +196,43 @@ impl ForceModel for MemoryModel {
         }
         self.z.copy_from_slice(state);
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::identification::memory::terms::{default_terms, eval_monomial};
+
+    /// The remainder is `sum c_n eval_monomial(t_n, vars)` to the last bit.
+    #[test]
+    fn remainder_is_bit_identical_to_the_monomials() {
+        let terms = default_terms(2, true);
+        let c: Vec<f64> = (0..terms.len())
+            .map(|n| 1.0e4 / (1.0 + n as f64) * if n % 3 == 0 { -1.0 } else { 1.0 })
+            .collect();
+        let m = MemoryModel::new(
+            None,
+            FilterBank::new(vec![1.0, 6.0]).unwrap(),
+            terms.clone(),
+            c.clone(),
+        )
+        .unwrap();
+        for k in 0..200 {
+            let q = k as f64 * 0.37;
+            let s = Surge {
+                x: 20.0 * q.sin(),
+                v: 1.3 * (1.7 * q).cos(),
+                a: -0.4 * (2.3 * q).sin(),
+            };
+            let z = [0.9 * (0.5 * q).cos(), -0.2 * q.sin()];
+            let vars = [s.x, s.v, s.a, z[0], z[1]];
+            let direct: f64 = terms
+                .iter()
+                .zip(&c)
+                .map(|(t, c)| c * eval_monomial(t, &vars))
+                .sum();
+            assert_eq!(m.remainder(s, &z).to_bits(), direct.to_bits());
+        }
     }
 }

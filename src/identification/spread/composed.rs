@@ -16,7 +16,8 @@
 //! from the line frame at `start` (the projections at `start` held through the step).
 
 use crate::identification::spread::frame::LineFrame;
-use crate::identification::spread::line_model::LineModel;
+use crate::identification::memory::filters::MAX_FILTERS;
+use crate::identification::spread::line_model::{Decays, LineModel};
 use crate::identification::spread::lines::SpreadLine;
 use crate::io::number::Num;
 use crate::model::{check_step, ModelError};
@@ -42,6 +43,8 @@ pub struct SpreadEquivalent {
     origin: Vec3,
     z: Vec<f64>,
     scratch: Vec<f64>,
+    /// Each model's filter decays of the last step length (computed once per model per step).
+    decays: Vec<Decays>,
 }
 
 fn check_motion(m: &VesselMotion) -> Result<(), ModelError> {
@@ -82,11 +85,12 @@ impl SpreadEquivalent {
             first += m.states();
         }
         Ok(SpreadEquivalent {
-            models,
             lines: placed,
             origin: Vec3::from(origin),
             z: vec![0.0; first],
             scratch: vec![0.0; first],
+            decays: vec![([0.0; MAX_FILTERS], [0.0; MAX_FILTERS]); models.len()],
+            models,
         })
     }
 
@@ -171,10 +175,13 @@ impl SpreadEquivalent {
         let map = start.rigid_map(self.origin);
         let mut next = std::mem::take(&mut self.scratch);
         next.copy_from_slice(&self.z);
+        for (d, m) in self.decays.iter_mut().zip(&self.models) {
+            *d = m.decays(h);
+        }
         let result = (0..self.lines.len()).try_for_each(|i| {
             let (f, m) = self.frame(&map, i)?;
-            let first = self.lines[i].first;
-            m.step(&f, &mut next[first..first + m.states()], h);
+            let l = &self.lines[i];
+            m.step(&f, &mut next[l.first..l.first + m.states()], h, &self.decays[l.model]);
             Ok(())
         });
         if let Err(e) = result {

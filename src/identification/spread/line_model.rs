@@ -15,6 +15,7 @@
 //! The filters step exactly along `u0 + a_u s` and `w0 + a_w s` over a step
 //! ([`crate::identification::memory::filters`]).
 
+use crate::identification::memory::filters::MAX_FILTERS;
 use crate::identification::memory::model::MemoryModel;
 use crate::identification::memory::quasistatic::QuasiStatic;
 use crate::identification::spread::frame::LineFrame;
@@ -49,6 +50,9 @@ pub fn transverse_terms(m: usize) -> Vec<Vec<u8>> {
     }
     terms
 }
+
+/// The decay factors of one step of a line's in-line and transverse filters.
+pub type Decays = ([f64; MAX_FILTERS], [f64; MAX_FILTERS]);
 
 /// One line's model (module docs).
 #[derive(Clone, Debug)]
@@ -130,11 +134,20 @@ impl LineModel {
         zt.iter_mut().for_each(|q| *q = f.w);
     }
 
-    /// Advance the states over `h` [s] from the frame `f`.
+    /// The decay factors of a step of `h` [s] of the in-line and the transverse filters
+    /// ([`crate::identification::memory::filters::FilterBank::decays`]).
+    pub fn decays(&self, h: f64) -> Decays {
+        (
+            self.inline.filters().decays(h),
+            self.transverse.filters().decays(h),
+        )
+    }
+
+    /// Advance the states over `h` [s] from the frame `f`, with `d = self.decays(h)`.
     #[inline]
-    pub fn step(&self, f: &LineFrame, z: &mut [f64], h: f64) {
+    pub fn step(&self, f: &LineFrame, z: &mut [f64], h: f64, d: &Decays) {
         let (zi, zt) = z.split_at_mut(self.inline_states());
-        self.inline.filters().step(zi, f.u, f.au, h);
-        self.transverse.filters().step(zt, f.w, f.aw, h);
+        self.inline.filters().step_with(zi, f.u, f.au, h, &d.0);
+        self.transverse.filters().step_with(zt, f.w, f.aw, h, &d.1);
     }
 }
