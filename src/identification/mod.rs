@@ -13,6 +13,7 @@ pub mod metrics;
 pub mod pipeline;
 pub mod signal;
 pub mod spectrum;
+pub mod spread;
 
 use std::fmt;
 
