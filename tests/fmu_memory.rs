@@ -245,7 +245,7 @@ fn variable_steps_agree_with_fixed_within_the_filter_discretisation_error() {
     let surge: Vec<Surge> = fixed.iter().map(|&t| sig.eval(t)).collect();
     let mut probe = model.clone();
     use mooring_fmu::model::ForceModel;
-    probe.initialize(surge[0]).unwrap();
+    probe.initialize(&surge[0].motion()).unwrap();
     let (mut compared, mut worst_ratio, mut worst_diff) = (0, 0.0f64, 0.0f64);
     let mut next = 0;
     for (i, &t) in fixed.iter().enumerate() {
@@ -271,7 +271,7 @@ fn variable_steps_agree_with_fixed_within_the_filter_discretisation_error() {
             compared += 1;
         }
         if i + 1 < fixed.len() {
-            probe.advance(surge[i], fixed[i + 1] - t).unwrap();
+            probe.advance(&surge[i].motion(), fixed[i + 1] - t).unwrap();
         }
     }
     eprintln!(

@@ -10,7 +10,7 @@ use mooring_fmu::identification::metrics::metrics;
 use mooring_fmu::identification::signal::{Multisine, Signal};
 use mooring_fmu::identification::spectrum::periodogram;
 use mooring_fmu::io::config::SystemConfig;
-use mooring_fmu::model::{ForceModel, Surge};
+use mooring_fmu::model::{ForceModel, Surge, SurgeReaction};
 use std::path::Path;
 
 const DT: f64 = 0.05;
@@ -306,7 +306,7 @@ fn coefficient_file_round_trip_is_bit_identical() {
         assert_eq!(a.to_bits(), b.to_bits());
     }
     let (m1, mut m2) = (file.model(), back.model());
-    m2.initialize(Surge::default()).unwrap();
+    m2.initialize(&(Surge::default()).motion()).unwrap();
     for s in identification_kinematics().iter().step_by(13) {
         assert_eq!(
             m1.evaluate(*s).0.to_bits(),

@@ -4,7 +4,7 @@
 mod common;
 
 use mooring_fmu::io::config::SystemConfig;
-use mooring_fmu::model::{ForceModel, ModelError, Surge};
+use mooring_fmu::model::{ForceModel, ModelError, Surge, SurgeReaction};
 use mooring_fmu::physics::lumped::{simulate, LumpedMass};
 use mooring_fmu::physics::statics::StaticSystem;
 use std::f64::consts::PI;
@@ -81,11 +81,11 @@ fn held_still_matches_catenary() {
         let st = StaticSystem::new(&cfg);
         for x0 in [0.0, 15.0] {
             let mut m = LumpedMass::new(&cfg).unwrap();
-            m.initialize(still(x0)).unwrap();
+            m.initialize(&(still(x0)).motion()).unwrap();
             let f0 = m.fairlead_forces();
             let mut worst_move: f64 = 0.0;
             for _ in 0..60 {
-                m.advance(still(x0), 1.0).unwrap();
+                m.advance(&(still(x0)).motion(), 1.0).unwrap();
                 for (f, g) in m.fairlead_forces().iter().zip(&f0) {
                     let mv = (0..3).map(|c| (f[c] - g[c]).abs()).fold(0.0, f64::max);
                     worst_move = worst_move.max(mv / (g[0].hypot(g[2])));
@@ -194,7 +194,7 @@ fn energy_drift(name: &str, step_factor: f64) -> (f64, f64) {
     assert!(excess > 0.0);
     let mut series = Vec::new();
     for _ in 0..1000 {
-        m.advance(still(0.0), 0.1).unwrap();
+        m.advance(&(still(0.0)).motion(), 0.1).unwrap();
         series.push(m.energy().total());
     }
     let mean = |s: &[f64]| s.iter().sum::<f64>() / s.len() as f64;
@@ -274,10 +274,10 @@ fn too_large_step_diverges() {
         Err(ModelError::Diverged { .. })
     ));
     assert!(matches!(
-        m.advance(still(0.0), 0.1),
+        m.advance(&(still(0.0)).motion(), 0.1),
         Err(ModelError::Diverged { .. })
     ));
-    m.initialize(still(0.0)).unwrap();
+    m.initialize(&(still(0.0)).motion()).unwrap();
     assert!(m.reaction(still(0.0)).is_ok());
 }
 
@@ -288,9 +288,9 @@ fn too_large_step_diverges() {
 fn divergence_rolls_back_to_the_start_of_the_call() {
     let cfg = load("slack");
     let mut m = LumpedMass::new(&cfg).unwrap();
-    m.advance(still(1.0), 5.0).unwrap();
+    m.advance(&(still(1.0)).motion(), 5.0).unwrap();
     let before = m.save_state();
-    let e = m.advance(still(1e6), 0.01).unwrap_err();
+    let e = m.advance(&(still(1e6)).motion(), 0.01).unwrap_err();
     println!("fairlead jumped by 1e6 m: {e}");
     assert!(matches!(e, ModelError::Diverged { .. }), "{e}");
     let after = m.save_state();
@@ -298,7 +298,7 @@ fn divergence_rolls_back_to_the_start_of_the_call() {
     assert!(after.iter().all(|v| v.is_finite()));
     assert!(m.reaction(still(1.0)).is_err());
     m.restore_state(&after).unwrap();
-    m.advance(still(1.0), 1.0).unwrap();
+    m.advance(&(still(1.0)).motion(), 1.0).unwrap();
     assert!(m.reaction(still(1.0)).unwrap().newtons().is_finite());
 }
 
@@ -309,13 +309,13 @@ fn unreachable_offset_is_refused_at_initialisation() {
     let cfg = load("slack");
     let mut m = LumpedMass::new(&cfg).unwrap();
     for x in [-1e12, -2000.0, 500.0, 1e6] {
-        let e = m.initialize(still(x)).unwrap_err();
+        let e = m.initialize(&(still(x)).motion()).unwrap_err();
         println!("x = {x:e}: {e}");
         assert!(matches!(e, ModelError::OutOfRange(_)), "x = {x}: {e}");
         assert!(m.reaction(still(0.0)).is_err());
-        assert!(m.advance(still(0.0), 0.1).is_err());
+        assert!(m.advance(&(still(0.0)).motion(), 0.1).is_err());
     }
-    m.initialize(still(20.0)).unwrap();
+    m.initialize(&(still(20.0)).motion()).unwrap();
     assert!(m.reaction(still(20.0)).unwrap().newtons() > 0.0);
 }
 
@@ -327,11 +327,11 @@ fn too_long_step_is_refused_up_front() {
     let mut m = LumpedMass::new(&cfg).unwrap();
     let h = (mooring_fmu::physics::lumped::MAX_SUBSTEPS + 10.0) * m.time_step();
     let before = m.save_state();
-    let e = m.advance(still(0.0), h).unwrap_err();
+    let e = m.advance(&(still(0.0)).motion(), h).unwrap_err();
     println!("{e}");
     assert!(matches!(e, ModelError::InvalidInput(_)), "{e}");
     assert_eq!(m.save_state(), before);
-    m.advance(still(0.0), 1.0).unwrap();
+    m.advance(&(still(0.0)).motion(), 1.0).unwrap();
 }
 
 /// (Test 4a') The derived step has a margin, in accuracy and not only in divergence: 60 s of a
@@ -455,8 +455,8 @@ fn state_round_trip_is_bit_identical() {
     let t0 = a.time();
     for k in 0..50 {
         let start = ex.at(t0 + 0.1 * k as f64);
-        a.advance(start, 0.1).unwrap();
-        b.advance(start, 0.1).unwrap();
+        a.advance(&start.motion(), 0.1).unwrap();
+        b.advance(&start.motion(), 0.1).unwrap();
         let now = ex.at(t0 + 0.1 * (k + 1) as f64);
         assert_eq!(
             a.reaction(now).unwrap().newtons().to_bits(),
@@ -539,7 +539,7 @@ fn simulate_command_matches_the_host_loop() {
             .unwrap();
     let cfg = load("slack").with_segments(16);
     let mut m = LumpedMass::new(&cfg).unwrap();
-    m.initialize(series.sample(0)).unwrap();
+    m.initialize(&(series.sample(0)).motion()).unwrap();
     for i in 0..series.len() {
         let now = series.sample(i);
         let r = m.reaction(now).unwrap().newtons();
@@ -557,7 +557,8 @@ fn simulate_command_matches_the_host_loop() {
         assert_eq!(row[5], tens[0]);
         assert_eq!(row[6], tens[1]);
         if i + 1 < series.len() {
-            m.advance(now, series.t[i + 1] - series.t[i]).unwrap();
+            m.advance(&now.motion(), series.t[i + 1] - series.t[i])
+                .unwrap();
         }
     }
     assert!(rows.next().is_none());
@@ -594,9 +595,9 @@ fn rest_holds_from_coarse_to_fine() {
             for x in [-50.0, 50.0] {
                 let cfg = load(name).with_segments(n);
                 let mut m = LumpedMass::new(&cfg).unwrap();
-                m.initialize(still(x)).unwrap();
+                m.initialize(&(still(x)).motion()).unwrap();
                 let r0 = m.reaction(still(x)).unwrap().newtons();
-                m.advance(still(x), 2.0)
+                m.advance(&(still(x)).motion(), 2.0)
                     .unwrap_or_else(|e| panic!("{name}, {n} segments, x = {x}: {e}"));
                 let r1 = m.reaction(still(x)).unwrap().newtons();
                 assert!(

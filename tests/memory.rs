@@ -248,15 +248,16 @@ fn filter_step_and_state() {
         v: 0.4,
         a: -0.3,
     };
-    one.initialize(start).unwrap();
+    one.initialize(&start.motion()).unwrap();
     assert_eq!(one.save_state(), vec![0.4; 3]);
     let mut two = one.clone();
     for h in [0.05, 0.7, 4.0] {
         let s0 = one.save_state();
-        one.advance(start, h).unwrap();
+        one.advance(&start.motion(), h).unwrap();
         two.restore_state(&s0).unwrap();
-        two.advance(start, h / 2.0).unwrap();
-        two.advance(start.extrapolate(h / 2.0), h / 2.0).unwrap();
+        two.advance(&start.motion(), h / 2.0).unwrap();
+        two.advance(&(start.extrapolate(h / 2.0)).motion(), h / 2.0)
+            .unwrap();
         for (p, q) in one.save_state().iter().zip(two.save_state()) {
             assert!(
                 (p - q).abs() <= 1e-12 * (1.0 + p.abs()),
@@ -267,7 +268,7 @@ fn filter_step_and_state() {
     }
     assert!(one.restore_state(&[1.0, 2.0]).is_err());
     assert!(one.restore_state(&[1.0, f64::NAN, 2.0]).is_err());
-    assert!(one.advance(start, 0.0).is_err());
+    assert!(one.advance(&start.motion(), 0.0).is_err());
 }
 
 #[test]

@@ -6,7 +6,7 @@
 mod common;
 
 use mooring_fmu::io::config::SystemConfig;
-use mooring_fmu::model::{ForceModel, Surge};
+use mooring_fmu::model::{ForceModel, Surge, SurgeReaction};
 use mooring_fmu::physics::catenary::{Catenary, LineProps};
 use mooring_fmu::physics::kinematics::{Pose, VesselMotion};
 use mooring_fmu::physics::lumped::LumpedMass;
@@ -301,7 +301,7 @@ fn pure_surge_through_the_spread_path_is_bit_identical() {
                 a: -6.0 * w * w * (w * t).sin(),
             }
         };
-        a.initialize(at(0.0)).unwrap();
+        a.initialize(&(at(0.0)).motion()).unwrap();
         let s0 = at(0.0);
         b.initialize_motion(&VesselMotion::surge(s0.x, s0.v, s0.a))
             .unwrap();
@@ -315,7 +315,7 @@ fn pure_surge_through_the_spread_path_is_bit_identical() {
             for (x, y) in ta.iter().zip(&l.tensions) {
                 assert_eq!(x.to_bits(), y.to_bits());
             }
-            a.advance(s, h).unwrap();
+            a.advance(&s.motion(), h).unwrap();
             b.advance_from(&m, h).unwrap();
         }
         assert_eq!(a.save_state(), b.save_state());

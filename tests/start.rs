@@ -40,11 +40,11 @@ fn slack_at_100m() -> SystemConfig {
 fn starts_at(cfg: &SystemConfig, x: f64, label: &str) -> LumpedMass {
     let mut m = LumpedMass::new(cfg).unwrap_or_else(|e| panic!("{label}: {e}"));
     if x != 0.0 {
-        m.initialize(still(x))
+        m.initialize(&(still(x)).motion())
             .unwrap_or_else(|e| panic!("{label}: {e}"));
     }
     let f0 = m.fairlead_forces();
-    m.advance(still(x), 2.0)
+    m.advance(&(still(x)).motion(), 2.0)
         .unwrap_or_else(|e| panic!("{label}: {e}"));
     let mut worst: f64 = 0.0;
     for (f, g) in m.fairlead_forces().iter().zip(&f0) {

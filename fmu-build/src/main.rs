@@ -30,9 +30,9 @@
 
 use anyhow::{bail, Context, Result};
 use clap::Parser;
-use mooring_fmu::fmu::models::fmu_variable_name;
+use mooring_fmu::fmu::models::{fmu_variable_name, surge_only_refusal};
 use mooring_fmu::fmu::resources::guid;
-use mooring_fmu::fmu::variables::{ModelKind, VR_COEFFICIENT0};
+use mooring_fmu::fmu::variables::{ModelKind, VR_COEFFICIENT0, VR_TENSION0};
 use mooring_fmu::fmu::MODEL_IDENTIFIER;
 use mooring_fmu::identification::basis::{coefficient_unit, degree, monomial, Term};
 use mooring_fmu::identification::fit::FitReport;
@@ -51,11 +51,13 @@ use library::LibrarySpec;
 
 /// The model description's template, compiled in: the packager needs no source tree.
 /// Placeholders (each written as the name between two at-signs): GUID, DESCRIPTION, VERSION,
-/// GENERATION_TOOL, GENERATION_DATE, MODEL_DESCRIPTION, MODEL_MIN, MODEL_MAX (the `model`
+/// GENERATION_TOOL, GENERATION_DATE, MODEL_DESCRIPTION, MODEL_START, MODEL_MIN, MODEL_MAX (the `model`
 /// parameter, from [`ModelKind::ALL`]), COEFFICIENT_UNITS (Unit elements), START_TIME,
-/// STOP_TIME, STEP_SIZE, COEFFICIENT_VARIABLES (ScalarVariable elements, value references
-/// 100 + i, indices 8 + i). The fixed variables' value references are documented in
-/// src/fmu/variables.rs.
+/// STOP_TIME, STEP_SIZE, TENSION_VARIABLES (one `T_<line>` output per line, value references
+/// 1000 + i, indices 20 + i), COEFFICIENT_VARIABLES (ScalarVariable elements, value references
+/// 100 + i, indices 20 + lines + i), ALL_INPUTS (the dependencies of an output on the nine
+/// motion inputs), TENSION_OUTPUTS and TENSION_INITIAL (the tensions' ModelStructure
+/// entries). The fixed variables' value references are documented in src/fmu/variables.rs.
 const TEMPLATE: &str = include_str!("../../modelDescription/modelDescription.xml.in");
 
 #[derive(Parser)]
@@ -264,9 +266,24 @@ fn run(a: Args) -> Result<()> {
                     a.system.display()
                 ),
             }
-            c
+            Some(c)
         }
-        None => identify(&system, &a)?,
+        None => match surge_only_refusal(&system) {
+            // The equivalent models are surge-only: none is identified for a system they
+            // cannot stand for, and the FMU refuses its equivalent mode.
+            Some(reason) => {
+                eprintln!(
+                    "fmu-build: note: no equivalent model identified ({reason}); the FMU \
+                     runs lumped_mass (the default) and quasi_static"
+                );
+                None
+            }
+            None => Some(identify(&system, &a)?),
+        },
+    };
+    let coefficients = match coefficients {
+        Some(c) => c,
+        None => return package(&a, &system, &system_bytes, None, &[], &[]),
     };
     let origin = match &a.coefficients {
         Some(p) => p.display().to_string(),
@@ -285,8 +302,28 @@ fn run(a: Args) -> Result<()> {
         (None, ModelFile::Equivalent(c)) => c.to_json_string().into_bytes(),
         (None, ModelFile::Memory(m)) => m.to_json_string().into_bytes(),
     };
+    package(
+        &a,
+        &system,
+        &system_bytes,
+        Some(&coefficients),
+        &parameters,
+        &coefficient_bytes,
+    )
+}
+
+/// Steps 2 to 4 of the module docs: the libraries, the description and the archive; without a
+/// coefficient file (`c` None, `coefficient_bytes` empty) no `resources/coefficients.json`.
+fn package(
+    a: &Args,
+    system: &SystemConfig,
+    system_bytes: &[u8],
+    c: Option<&ModelFile>,
+    parameters: &[Entry],
+    coefficient_bytes: &[u8],
+) -> Result<()> {
     // The FMU reads exactly these bytes back: check they parse there too.
-    mooring_fmu::fmu::models::MooringFactory::from_json(&system_bytes, &coefficient_bytes)
+    mooring_fmu::fmu::models::MooringFactory::from_json(system_bytes, coefficient_bytes)
         .map_err(anyhow::Error::msg)?;
 
     // 2. The libraries.
@@ -307,17 +344,19 @@ fn run(a: Args) -> Result<()> {
     let zip_time = archive::zip_time(epoch.unwrap_or(archive::DEFAULT_EPOCH))?;
     let xml = render(
         TEMPLATE,
-        &guid(&system_bytes, &coefficient_bytes),
-        &system,
-        &coefficients,
-        &parameters,
-        &a,
+        &guid(system_bytes, coefficient_bytes),
+        system,
+        c,
+        parameters,
+        a,
         epoch.map(archive::rfc3339).as_deref(),
     )?;
     let mut entries: Vec<(String, &[u8])> = vec![("modelDescription.xml".into(), xml.as_bytes())];
     entries.extend(libraries.iter().map(|(n, b)| (n.clone(), b.as_slice())));
-    entries.push(("resources/system.json".into(), &system_bytes));
-    entries.push(("resources/coefficients.json".into(), &coefficient_bytes));
+    entries.push(("resources/system.json".into(), system_bytes));
+    if c.is_some() {
+        entries.push(("resources/coefficients.json".into(), coefficient_bytes));
+    }
     archive::write(&a.output, &entries, zip_time)?;
     let osp_path = osp::path_beside(&a.output);
     std::fs::write(&osp_path, osp::describe(&xml)?)
@@ -335,7 +374,7 @@ fn run(a: Args) -> Result<()> {
     Ok(())
 }
 
-const RESERVED: [&str; 8] = [
+const RESERVED: [&str; 19] = [
     "x",
     "v",
     "a",
@@ -344,7 +383,25 @@ const RESERVED: [&str; 8] = [
     "range_ratio",
     "model",
     "use_acceleration_input",
+    "y",
+    "psi",
+    "vy",
+    "r",
+    "ay",
+    "r_dot",
+    "Fy",
+    "Fz",
+    "Mz",
+    "ay_used",
+    "r_dot_used",
 ];
+
+/// Index (1-based, in ModelVariables) of the first `T_<line>` variable: after the 19 fixed
+/// variables of the template.
+const FIRST_TENSION_INDEX: usize = 20;
+/// The model-description indices of the nine motion inputs (x, v, a, y, psi, vy, r, ay,
+/// r_dot).
+const INPUT_INDICES: [usize; 9] = [1, 2, 3, 9, 10, 11, 12, 13, 14];
 
 fn check_names(names: &[String]) -> Result<()> {
     for (i, n) in names.iter().enumerate() {
@@ -357,7 +414,7 @@ fn check_names(names: &[String]) -> Result<()> {
         if !ok {
             bail!("coefficient name `{n}` is not a valid FMU variable name (letters, digits, _)");
         }
-        if RESERVED.contains(&n.as_str()) {
+        if RESERVED.contains(&n.as_str()) || n.starts_with("T_") {
             bail!("coefficient name `{n}` clashes with a variable of the FMU");
         }
     }
@@ -429,13 +486,46 @@ fn render(
     template: &str,
     guid: &str,
     system: &SystemConfig,
-    c: &ModelFile,
+    c: Option<&ModelFile>,
     entries: &[Entry],
     a: &Args,
     date: Option<&str>,
 ) -> Result<String> {
     let mut units = String::new();
-    let mut declared = vec!["m".to_string(), "m/s".into(), "m/s2".into(), "N".into()];
+    let mut declared = vec![
+        "m".to_string(),
+        "m/s".into(),
+        "m/s2".into(),
+        "N".into(),
+        "rad".into(),
+        "rad/s".into(),
+        "rad/s2".into(),
+        "N.m".into(),
+    ];
+    let lines = system.lines.len();
+    let all_inputs = format!(
+        "dependencies=\"{}\" dependenciesKind=\"{}\"",
+        INPUT_INDICES.map(|i| i.to_string()).join(" "),
+        ["dependent"; 9].join(" ")
+    );
+    let (mut tensions, mut t_outputs, mut t_initial) =
+        (String::new(), String::new(), String::new());
+    for (i, l) in system.lines.iter().enumerate() {
+        let index = FIRST_TENSION_INDEX + i;
+        tensions.push_str(&format!(
+            "    <!-- index {index} -->\n    <ScalarVariable name=\"T_{}\" valueReference=\"{}\" \
+             causality=\"output\" variability=\"continuous\" initial=\"calculated\"\n      \
+             description=\"Fairlead tension of line {} (in the equivalent mode the quasi-static value at the pose)\">\n      \
+             <Real unit=\"N\"/>\n    </ScalarVariable>\n",
+            xml_escape(&l.name),
+            VR_TENSION0 as usize + i,
+            xml_escape(&l.name),
+        ));
+        t_outputs.push_str(&format!(
+            "      <Unknown index=\"{index}\" {all_inputs}/>\n"
+        ));
+        t_initial.push_str(&format!("      <Unknown index=\"{index}\"/>\n"));
+    }
     let mut vars = String::new();
     for (i, e) in entries.iter().enumerate() {
         let (name, term, value) = (&e.name, e.units_of, e.value);
@@ -460,7 +550,7 @@ fn render(
              causality=\"parameter\" variability=\"tunable\" initial=\"exact\"\n      \
              description=\"Equivalent-model coefficient of {} in R [{}] (identified; used when model = equivalent)\">\n      \
              <Real unit=\"{}\" start=\"{:?}\"/>\n    </ScalarVariable>\n",
-            9 + i,
+            FIRST_TENSION_INDEX + lines + i,
             xml_escape(name),
             VR_COEFFICIENT0 as usize + i,
             xml_escape(&e.monomial),
@@ -470,22 +560,31 @@ fn render(
         ));
     }
     let equivalent = match c {
-        ModelFile::Equivalent(c) => format!("model (order {})", c.order),
-        ModelFile::Memory(m) => format!(
-            "memory model (exact quasi-static part, {} filtered velocities with time constants \
-             {:?} s)",
+        Some(ModelFile::Equivalent(c)) => format!(
+            "the identified equivalent-force model (order {}, surge only)",
+            c.order
+        ),
+        Some(ModelFile::Memory(m)) => format!(
+            "the identified equivalent-force memory model (surge only; exact quasi-static \
+             part, {} filtered velocities with time constants {:?} s)",
             m.filters.time_constants.len(),
             m.filters.time_constants
         ),
+        None => "no equivalent model (model = equivalent is refused)".to_string(),
     };
     let description = format!(
-        "Mooring force of the {} system ({} lines, depth {} m) for a vessel's surge: the \
-         identified equivalent-force {equivalent}, the lumped-mass cable dynamics or the \
-         quasi-static catenary. Inputs x, v, a of the fairlead; output Fx = -R.",
+        "Mooring loads of the {} system ({} lines, depth {} m) on a vessel in surge, sway and \
+         yaw: {equivalent}, the lumped-mass cable dynamics or the quasi-static catenary. Inputs x, v, a (surge), y, psi, vy, r, ay, \
+         r_dot; outputs Fx, Fy, Fz, Mz and each line's fairlead tension T_<line>.",
         system.name,
         system.lines.len(),
         system.environment.water_depth,
     );
+    // The FMU's default model (its factory's `default_kind`): equivalent when there is one.
+    let start_kind = match (c, surge_only_refusal(system)) {
+        (Some(_), None) => ModelKind::Equivalent,
+        _ => ModelKind::LumpedMass,
+    };
     // Without a date (no SOURCE_DATE_EPOCH) the optional attribute is left out.
     let template = match date {
         Some(_) => template.to_string(),
@@ -501,6 +600,7 @@ fn render(
         )
         .replace("@GENERATION_DATE@", date.unwrap_or_default())
         .replace("@MODEL_DESCRIPTION@", &xml_escape(&model_description()))
+        .replace("@MODEL_START@", &start_kind.to_int().to_string())
         .replace("@MODEL_MIN@", &ModelKind::ALL[0].to_int().to_string())
         .replace(
             "@MODEL_MAX@",
@@ -509,7 +609,11 @@ fn render(
                 .to_string(),
         )
         .replace("@COEFFICIENT_UNITS@", units.trim_end_matches('\n'))
+        .replace("@TENSION_VARIABLES@", tensions.trim_end_matches('\n'))
         .replace("@COEFFICIENT_VARIABLES@", vars.trim_end_matches('\n'))
+        .replace("@TENSION_OUTPUTS@", t_outputs.trim_end_matches('\n'))
+        .replace("@TENSION_INITIAL@", t_initial.trim_end_matches('\n'))
+        .replace("@ALL_INPUTS@", &all_inputs)
         .replace("@START_TIME@", "0.0")
         .replace("@STOP_TIME@", &format!("{:?}", a.stop_time))
         .replace("@STEP_SIZE@", &format!("{:?}", a.step_size));

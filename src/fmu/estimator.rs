@@ -1,7 +1,8 @@
-//! Fairlead acceleration estimated from velocity samples, for hosts that give only `x` and `v`.
+//! Vessel accelerations estimated from velocity samples, for hosts that give only the pose and
+//! its rates.
 //!
-//! The estimator is a backward difference of the velocity between the previous communication
-//! point and now:
+//! The estimator is, for each degree of freedom (`vx`, `vy`, `r` to `ax`, `ay`, `r_dot`), a
+//! backward difference of the velocity between the previous communication point and now:
 //!
 //! `a_est(t_k) = (v(t_k) - v(t_{k-1})) / (t_k - t_{k-1})`
 //!
@@ -12,11 +13,11 @@
 
 use serde::{Deserialize, Serialize};
 
-/// Memory of the velocity estimator: the velocity at the last communication point.
+/// Memory of the velocity estimator: the velocities at the last communication point.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct AccelerationEstimator {
-    /// `(t, v)` at the previous communication point, `None` before the first step.
-    last: Option<(f64, f64)>,
+    /// `(t, [vx, vy, r])` at the previous communication point, `None` before the first step.
+    last: Option<(f64, [f64; 3])>,
 }
 
 impl AccelerationEstimator {
@@ -25,24 +26,25 @@ impl AccelerationEstimator {
         Self::default()
     }
 
-    /// The estimate at time `t` for the velocity `v` now: the backward difference against the
-    /// last recorded sample, or 0 without one (or when `t` is not after it).
-    pub fn estimate(&self, t: f64, v: f64) -> f64 {
+    /// The estimates at time `t` for the velocities `v` (`vx`, `vy`, `r`) now: the backward
+    /// differences against the last recorded sample, each 0 without one (or when `t` is not
+    /// after it, or where the difference is not finite).
+    pub fn estimate(&self, t: f64, v: [f64; 3]) -> [f64; 3] {
         match self.last {
             Some((tp, vp)) if t > tp => {
-                let a = (v - vp) / (t - tp);
-                if a.is_finite() {
-                    a
-                } else {
-                    0.0
+                let mut a = [0.0; 3];
+                for k in 0..3 {
+                    let d = (v[k] - vp[k]) / (t - tp);
+                    a[k] = if d.is_finite() { d } else { 0.0 };
                 }
+                a
             }
-            _ => 0.0,
+            _ => [0.0; 3],
         }
     }
 
     /// Record the sample `(t, v)` of a communication point (called at the start of each step).
-    pub fn record(&mut self, t: f64, v: f64) {
+    pub fn record(&mut self, t: f64, v: [f64; 3]) {
         self.last = Some((t, v));
     }
 }
@@ -54,10 +56,13 @@ mod tests {
     #[test]
     fn first_step_is_zero_then_backward_difference() {
         let mut e = AccelerationEstimator::new();
-        assert_eq!(e.estimate(0.0, 3.0), 0.0);
-        e.record(0.0, 3.0);
-        assert_eq!(e.estimate(0.0, 5.0), 0.0);
-        assert!((e.estimate(0.5, 4.0) - 2.0).abs() < 1e-15);
+        assert_eq!(e.estimate(0.0, [3.0, 1.0, 0.1]), [0.0; 3]);
+        e.record(0.0, [3.0, 1.0, 0.1]);
+        assert_eq!(e.estimate(0.0, [5.0, 2.0, 0.2]), [0.0; 3]);
+        let a = e.estimate(0.5, [4.0, 0.0, 0.3]);
+        assert!((a[0] - 2.0).abs() < 1e-15);
+        assert!((a[1] + 2.0).abs() < 1e-15);
+        assert!((a[2] - 0.4).abs() < 1e-15);
     }
 
     #[test]
@@ -67,9 +72,9 @@ mod tests {
         let (w, h) = (2.0 * std::f64::consts::PI / 10.0, 0.1);
         let mut e = AccelerationEstimator::new();
         let t0 = 3.0;
-        e.record(t0, (w * t0).sin());
+        e.record(t0, [(w * t0).sin(); 3]);
         let t1 = t0 + h;
-        let est = e.estimate(t1, (w * t1).sin());
+        let est = e.estimate(t1, [(w * t1).sin(); 3])[2];
         let mid = w * (w * (t1 - h / 2.0)).cos() * (w * h / 2.0).sin() / (w * h / 2.0);
         assert!((est - mid).abs() < 1e-12, "{est} {mid}");
     }

@@ -7,12 +7,23 @@
 //! The force model itself is derived: built from the run state's kind and coefficients (by
 //! [`Mooring::build`], the one place that builds models) at `fmi2ExitInitializationMode`,
 //! rebuilt when a tuned coefficient or a restored state asks for another one.
+//!
+//! The inputs are the vessel's motion in three degrees of freedom ([`MOTION_INPUTS`]); the
+//! outputs the loads of [`ForceModel::loads`] (`Fx, Fy, Fz, Mz`, `T_<line>`), computed once
+//! per `fmi2GetReal` call that reads any of them, into one buffer the instance reuses. In the
+//! equivalent mode (surge-only models) `Fy = Mz = 0`, a nonzero sway or yaw input is refused
+//! once the mode is fixed (and by the model itself at initialization), and `Fz`, `T_<line>`
+//! are the quasi-static values at the pose, computed only when read (so reading `Fx` alone
+//! costs what it did).
 
 use super::estimator::AccelerationEstimator;
 use super::models;
 use super::resources::{self, ModelFactory};
-use super::variables::{ModelKind, RealVar, RANGE_WARNING_RATIO, VR_MODEL, VR_USE_ACCELERATION};
-use crate::model::{ForceModel, Surge};
+use super::variables::{
+    ModelKind, RealVar, MOTION_INPUTS, RANGE_WARNING_RATIO, VR_MODEL, VR_USE_ACCELERATION,
+};
+use crate::model::{ForceModel, Loads, Surge};
+use crate::physics::kinematics::{Pose, PoseAccel, PoseRate, VesselMotion};
 use fmi2_slave::{Context, Instantiation};
 use serde::{Deserialize, Serialize};
 
@@ -23,14 +34,17 @@ pub struct RunState {
     pub kind: ModelKind,
     /// The `use_acceleration_input` parameter.
     pub use_acceleration_input: bool,
-    /// Inputs `x` [m], `v` [m/s], `a` [m/s2].
-    pub inputs: [f64; 3],
+    /// The motion inputs of [`MOTION_INPUTS`]: `x` [m], `v` [m/s], `a` [m/s2], `y` [m],
+    /// `psi` [rad], `vy` [m/s], `r` [rad/s], `ay` [m/s2], `r_dot` [rad/s2].
+    pub inputs: [f64; 9],
     /// The equivalent model's coefficients (tunable parameters).
     pub coefficients: Vec<f64>,
-    /// The velocity sample of the last communication point, for `a` from `v`.
+    /// The velocity samples of the last communication point, for the accelerations from the
+    /// velocities.
     pub estimator: AccelerationEstimator,
-    /// The fairlead (x, v, a) at the end of the last step, until the master sets an input.
-    pub held: Option<[f64; 3]>,
+    /// The vessel motion at the end of the last step (layout of `inputs`), until the master
+    /// sets an input.
+    pub held: Option<[f64; 9]>,
     /// True from the range warning of an excursion (`range_ratio` above
     /// [`RANGE_WARNING_RATIO`] at the start of a step) until the ratio is back at or below 1.
     pub range_warned: bool,
@@ -40,9 +54,9 @@ impl RunState {
     /// The start values.
     fn start(factory: &dyn ModelFactory) -> RunState {
         RunState {
-            kind: ModelKind::Equivalent,
+            kind: factory.default_kind(),
             use_acceleration_input: true,
-            inputs: [0.0; 3],
+            inputs: [0.0; 9],
             coefficients: factory.coefficient_starts().to_vec(),
             estimator: AccelerationEstimator::new(),
             held: None,
@@ -59,6 +73,42 @@ pub struct Saved {
     pub model: Option<Vec<f64>>,
 }
 
+/// The motion of the inputs' layout ([`MOTION_INPUTS`]).
+fn motion_of(u: &[f64; 9]) -> VesselMotion {
+    VesselMotion {
+        pose: Pose {
+            x: u[0],
+            y: u[3],
+            psi: u[4],
+        },
+        rate: PoseRate {
+            vx: u[1],
+            vy: u[5],
+            r: u[6],
+        },
+        accel: PoseAccel {
+            ax: u[2],
+            ay: u[7],
+            r_dot: u[8],
+        },
+    }
+}
+
+/// The inputs' layout of a motion (inverse of [`motion_of`]).
+fn array_of(m: &VesselMotion) -> [f64; 9] {
+    let (p, r, a) = (&m.pose, &m.rate, &m.accel);
+    [p.x, r.vx, a.ax, p.y, p.psi, r.vy, r.r, a.ay, a.r_dot]
+}
+
+/// The surge part of a motion.
+fn surge_of(m: &VesselMotion) -> Surge {
+    Surge {
+        x: m.pose.x,
+        v: m.rate.vx,
+        a: m.accel.ax,
+    }
+}
+
 /// A force model and what it was built from.
 struct Built {
     kind: ModelKind,
@@ -71,16 +121,24 @@ pub struct Mooring {
     factory: Box<dyn ModelFactory>,
     run: RunState,
     built: Option<Built>,
+    /// The loads of the last output read (reused buffer, not state).
+    loads: Loads,
+    /// The quasi-static model behind `Fz` and `T_<line>` in the equivalent mode, built on
+    /// first use (memoryless, not state).
+    statics: Option<Box<dyn ForceModel>>,
 }
 
 impl Mooring {
     /// A model at its start values.
     pub fn new(factory: Box<dyn ModelFactory>) -> Mooring {
         let run = RunState::start(&*factory);
+        let lines = factory.line_names().len();
         Mooring {
             factory,
             run,
             built: None,
+            loads: Loads::with_lines(lines),
+            statics: None,
         }
     }
 
@@ -97,24 +155,27 @@ impl Mooring {
         })
     }
 
-    /// The surge kinematics the model is driven with at time `t`.
+    /// The vessel motion the model is driven with at time `t`.
     ///
-    /// After `fmi2DoStep` and until the master sets an input, this is the fairlead where the
-    /// step left it: the step's start kinematics extrapolated through the step (constant
-    /// acceleration), which is the path the model followed. Reading `Fx` there (as fmpy's
+    /// After `fmi2DoStep` and until the master sets an input, this is the vessel where the
+    /// step left it: the step's start motion extrapolated through the step (constant
+    /// accelerations), which is the path the model followed. Reading `Fx` there (as fmpy's
     /// `simulate_fmu` does before it sets the next inputs) gives the force at the end of the
-    /// step, not the force of stale inputs against the advanced line state.
-    fn surge(&self, t: f64) -> Surge {
-        if let Some([x, v, a]) = self.run.held {
-            return Surge { x, v, a };
+    /// step, not the force of stale inputs against the advanced line state. With
+    /// `use_acceleration_input` false the accelerations are the estimator's.
+    fn motion(&self, t: f64) -> VesselMotion {
+        if let Some(held) = &self.run.held {
+            return motion_of(held);
         }
-        let [x, v, a] = self.run.inputs;
-        let a = if self.run.use_acceleration_input {
-            a
-        } else {
-            self.run.estimator.estimate(t, v)
-        };
-        Surge { x, v, a }
+        let mut m = motion_of(&self.run.inputs);
+        if !self.run.use_acceleration_input {
+            let [ax, ay, r_dot] = self
+                .run
+                .estimator
+                .estimate(t, [m.rate.vx, m.rate.vy, m.rate.r]);
+            m.accel = PoseAccel { ax, ay, r_dot };
+        }
+        m
     }
 
     /// The `range_ratio` output for the kinematics `s`: the largest `|u| / bound_u` over
@@ -157,27 +218,58 @@ impl Mooring {
         }
     }
 
-    /// `Fx = -R` at time `t`, refusing to return a non-finite number.
-    fn force(&mut self, t: f64) -> Result<f64, String> {
+    /// The loads at time `t` into `self.loads`, refusing non-finite ones.
+    fn compute_loads(&mut self, t: f64) -> Result<(), String> {
         self.sync_coefficients()?;
-        let now = self.surge(t);
+        let now = self.motion(t);
         let r = match &self.built {
-            Some(b) => b.model.reaction(now),
+            Some(b) => b.model.loads(&now, &mut self.loads),
             None => {
                 // Initialization mode: the model is built at fmi2ExitInitializationMode.
                 // Build a temporary one to report the initial value.
                 let mut b = self.build(self.run.kind, &self.run.coefficients)?;
-                b.model.initialize(now).and_then(|()| b.model.reaction(now))
+                b.model
+                    .initialize(&now)
+                    .and_then(|()| b.model.loads(&now, &mut self.loads))
             }
         };
-        match r {
-            Ok(r) if r.0.is_finite() => Ok(r.on_vessel()),
-            Ok(r) => Err(format!(
-                "the {} model gave a non-finite force ({}) at t = {t} s",
+        r.map_err(|e| e.to_string())?;
+        self.check_finite(t, &self.loads)
+    }
+
+    /// The quasi-static loads at the pose of time `t` into `out` (the equivalent mode's `Fz`
+    /// and `T_<line>`).
+    fn compute_static(&mut self, t: f64, out: &mut Loads) -> Result<(), String> {
+        let now = self.motion(t);
+        if self.statics.is_none() {
+            let m = self
+                .factory
+                .build(ModelKind::QuasiStatic, &self.run.coefficients)
+                .map_err(|e| format!("cannot build the quasi-static model: {e}"))?;
+            self.statics = Some(m);
+        }
+        let Some(m) = &self.statics else {
+            return Err("no quasi-static model (internal error)".into());
+        };
+        m.loads(&now, out).map_err(|e| e.to_string())?;
+        self.check_finite(t, out)
+    }
+
+    /// Refuse non-finite loads.
+    fn check_finite(&self, t: f64, l: &Loads) -> Result<(), String> {
+        if l.is_finite() && l.tensions.iter().all(|q| q.is_finite()) {
+            Ok(())
+        } else {
+            Err(format!(
+                "the {} model gave non-finite loads (Fx {}, Fy {}, Fz {}, Mz {}, tensions {:?}) \
+                 at t = {t} s",
                 self.run.kind.name(),
-                r.0
-            )),
-            Err(e) => Err(e.to_string()),
+                l.fx,
+                l.fy,
+                l.fz,
+                l.mz,
+                l.tensions
+            ))
         }
     }
 
@@ -243,33 +335,50 @@ impl fmi2_slave::Model for Mooring {
     }
 
     fn get_real(&mut self, cx: &Context, vrs: &[u32], out: &mut [f64]) -> Result<(), String> {
-        let n = self.run.coefficients.len();
-        let mut force: Option<f64> = None;
+        let (n, lines) = (self.run.coefficients.len(), self.factory.line_names().len());
+        let equivalent = self.run.kind == ModelKind::Equivalent;
+        let (mut have, mut statics) = (false, None::<Loads>);
         for (vr, o) in vrs.iter().zip(out.iter_mut()) {
-            *o = match RealVar::from_vr(*vr, n) {
-                Some(RealVar::X) => self.run.inputs[0],
-                Some(RealVar::V) => self.run.inputs[1],
-                Some(RealVar::A) => self.run.inputs[2],
-                Some(RealVar::AUsed) => self.surge(cx.time).a,
-                Some(RealVar::RangeRatio) => self.range_ratio(self.surge(cx.time)),
-                Some(RealVar::Coefficient(i)) => self.run.coefficients[i],
-                Some(RealVar::Fx) => match force {
-                    Some(f) => f,
-                    None => *force.insert(self.force(cx.time)?),
-                },
-                None => return Err(format!("unknown Real value reference {vr}")),
+            let var = RealVar::from_vr(*vr, n, lines)
+                .ok_or_else(|| format!("unknown Real value reference {vr}"))?;
+            *o = match var {
+                RealVar::Input(k) => self.run.inputs[k],
+                RealVar::AccelUsed(k) => {
+                    let a = self.motion(cx.time).accel;
+                    [a.ax, a.ay, a.r_dot][k]
+                }
+                RealVar::RangeRatio => self.range_ratio(surge_of(&self.motion(cx.time))),
+                RealVar::Coefficient(i) => self.run.coefficients[i],
+                RealVar::Fz | RealVar::Tension(_) if equivalent => {
+                    if statics.is_none() {
+                        let mut l = Loads::with_lines(lines);
+                        self.compute_static(cx.time, &mut l)?;
+                        statics = Some(l);
+                    }
+                    let l = statics.as_ref().map_or(&self.loads, |l| l);
+                    pick(var, l)?
+                }
+                _ => {
+                    if !have {
+                        self.compute_loads(cx.time)?;
+                        have = true;
+                    }
+                    pick(var, &self.loads)?
+                }
             };
         }
         Ok(())
     }
 
-    /// Inputs and tunable coefficients; non-finite values are refused.
-    fn set_real(&mut self, _: &Context, vrs: &[u32], values: &[f64]) -> Result<(), String> {
-        let n = self.run.coefficients.len();
+    /// Motion inputs and tunable coefficients; non-finite values are refused, and so is a
+    /// nonzero sway or yaw input once the equivalent (surge-only) mode is fixed.
+    fn set_real(&mut self, cx: &Context, vrs: &[u32], values: &[f64]) -> Result<(), String> {
+        let (n, lines) = (self.run.coefficients.len(), self.factory.line_names().len());
+        let surge_only = self.run.kind == ModelKind::Equivalent && !cx.before_initialization_end();
         // Validate everything first, so a refused call changes nothing.
         for (vr, v) in vrs.iter().zip(values) {
-            match RealVar::from_vr(*vr, n) {
-                Some(RealVar::Fx | RealVar::AUsed | RealVar::RangeRatio) => {
+            match RealVar::from_vr(*vr, n, lines) {
+                Some(var) if var.is_output() => {
                     return Err(format!(
                         "value reference {vr} is an output and cannot be set"
                     ))
@@ -278,18 +387,23 @@ impl fmi2_slave::Model for Mooring {
                 Some(_) if !v.is_finite() => {
                     return Err(format!("non-finite value {v} for value reference {vr}"))
                 }
+                Some(RealVar::Input(k)) if k >= 3 && surge_only && *v != 0.0 => {
+                    let (_, name, unit) = MOTION_INPUTS[k];
+                    return Err(format!(
+                        "{name} = {v} {unit}: the equivalent model is surge-only (it was \
+                         identified on surge motions); y, psi and their rates must stay 0 \
+                         (use model = lumped_mass or quasi_static for sway and yaw)"
+                    ));
+                }
                 Some(_) => {}
             }
         }
         for (vr, v) in vrs.iter().zip(values) {
-            let var = RealVar::from_vr(*vr, n);
-            if matches!(var, Some(RealVar::X | RealVar::V | RealVar::A)) {
-                self.run.held = None;
-            }
-            match var {
-                Some(RealVar::X) => self.run.inputs[0] = *v,
-                Some(RealVar::V) => self.run.inputs[1] = *v,
-                Some(RealVar::A) => self.run.inputs[2] = *v,
+            match RealVar::from_vr(*vr, n, lines) {
+                Some(RealVar::Input(k)) => {
+                    self.run.held = None;
+                    self.run.inputs[k] = *v;
+                }
                 Some(RealVar::Coefficient(i)) => self.run.coefficients[i] = *v,
                 _ => unreachable!("validated above"),
             }
@@ -352,14 +466,17 @@ impl fmi2_slave::Model for Mooring {
     /// Build the model and put it in static equilibrium at the current inputs.
     fn exit_initialization_mode(&mut self, cx: &Context) -> Result<(), String> {
         let mut built = self.build(self.run.kind, &self.run.coefficients)?;
-        let start = self.surge(cx.time);
-        built.model.initialize(start).map_err(|e| e.to_string())?;
+        let start = self.motion(cx.time);
+        built.model.initialize(&start).map_err(|e| e.to_string())?;
         self.built = Some(built);
+        let p = start.pose;
         cx.logger.event(&format!(
-            "initialized the {} model at t = {} s, x = {} m",
+            "initialized the {} model at t = {} s, x = {} m, y = {} m, psi = {} rad",
             self.run.kind.name(),
             cx.time,
-            start.x
+            p.x,
+            p.y,
+            p.psi
         ));
         Ok(())
     }
@@ -367,25 +484,27 @@ impl fmi2_slave::Model for Mooring {
     /// Advance the model by `h` from the current inputs.
     fn do_step(&mut self, cx: &Context, t: f64, h: f64) -> Result<(), String> {
         self.sync_coefficients()?;
-        let start = self.surge(cx.time);
-        // The fairlead is held at the end of the step until the next input: refuse a step
+        let start = self.motion(cx.time);
+        // The vessel is held at the end of the step until the next input: refuse a step
         // that takes it to non-finite kinematics (it could be saved in an FMU state, but
         // never read back, and no force exists there).
         let end = start.extrapolate(h);
         if !end.is_finite() {
+            let s = surge_of(&start);
             return Err(format!(
-                "a step of {h:e} s from x = {} m, v = {} m/s, a = {} m/s2 takes the \
-                 fairlead to non-finite kinematics",
-                start.x, start.v, start.a
+                "a step of {h:e} s from x = {} m, v = {} m/s, a = {} m/s2 (y = {} m, \
+                 psi = {} rad) takes the vessel to non-finite kinematics",
+                s.x, s.v, s.a, start.pose.y, start.pose.psi
             ));
         }
         let Some(built) = self.built.as_mut() else {
             return Err("no model (internal error)".into());
         };
-        built.model.advance(start, h).map_err(|e| e.to_string())?;
-        self.watch_range(cx, start);
-        self.run.estimator.record(t, start.v);
-        self.run.held = Some([end.x, end.v, end.a]);
+        built.model.advance(&start, h).map_err(|e| e.to_string())?;
+        self.watch_range(cx, surge_of(&start));
+        let r = start.rate;
+        self.run.estimator.record(t, [r.vx, r.vy, r.r]);
+        self.run.held = Some(array_of(&end));
         Ok(())
     }
 
@@ -421,6 +540,24 @@ impl fmi2_slave::Model for Mooring {
         self.run = s.run.clone();
         Ok(())
     }
+}
+
+/// Output `var` of the loads `l`.
+fn pick(var: RealVar, l: &Loads) -> Result<f64, String> {
+    Ok(match var {
+        RealVar::Fx => l.fx,
+        RealVar::Fy => l.fy,
+        RealVar::Fz => l.fz,
+        RealVar::Mz => l.mz,
+        RealVar::Tension(i) => *l.tensions.get(i).ok_or_else(|| {
+            format!(
+                "the model gave {} tensions, line {} has none (internal error)",
+                l.tensions.len(),
+                i + 1
+            )
+        })?,
+        _ => return Err(format!("{var:?} is not a load (internal error)")),
+    })
 }
 
 #[cfg(test)]

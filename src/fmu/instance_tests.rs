@@ -2,7 +2,7 @@
 
 use super::*;
 use crate::fmu::variables::{VR_A, VR_A_USED, VR_COEFFICIENT0, VR_FX, VR_V, VR_X};
-use crate::model::{ModelError, Reaction};
+use crate::model::{surge_loads, ModelError, Reaction, VesselMotion};
 use fmi2_slave::{Logger, Mode, Snapshot, Status};
 
 pub type Instance = fmi2_slave::Instance<Mooring>;
@@ -15,16 +15,20 @@ pub struct TestModel {
 }
 
 impl ForceModel for TestModel {
-    fn initialize(&mut self, _start: Surge) -> Result<(), ModelError> {
+    fn initialize(&mut self, _start: &VesselMotion) -> Result<(), ModelError> {
         self.s = 0.0;
         Ok(())
     }
-    fn reaction(&self, n: Surge) -> Result<Reaction, ModelError> {
-        Ok(Reaction(
-            self.k[0] * n.x + self.k[1] * n.v + self.k[2] * n.a + self.s,
-        ))
+    fn loads(&self, m: &VesselMotion, out: &mut Loads) -> Result<(), ModelError> {
+        let n = surge_of(m);
+        surge_loads(
+            Reaction(self.k[0] * n.x + self.k[1] * n.v + self.k[2] * n.a + self.s),
+            out,
+        );
+        Ok(())
     }
-    fn advance(&mut self, start: Surge, h: f64) -> Result<(), ModelError> {
+    fn advance(&mut self, start: &VesselMotion, h: f64) -> Result<(), ModelError> {
+        let start = surge_of(start);
         if start.x.abs() > 1e6 {
             return Err(ModelError::Diverged {
                 t: 0.0,

@@ -6,6 +6,13 @@
 //! are the file's names (`a1`, ...) for version 1; for version 2, whose names carry the
 //! monomial (`c3 (z1 x)`), the name's first word (`c3`), see [`fmu_variable_name`].
 //!
+//! The equivalent model is surge-only: it is built only for a *surge-only system*
+//! ([`surge_only_refusal`]), every anchor and every fairlead (at the mean pose) in the vertical
+//! plane `y = y_ref` through the vessel's reference point, as the paper's systems are. Such a
+//! system under a pure surge motion has `Fy = Mz = 0` exactly (every line force lies in that
+//! plane and every lever arm along x), which is what the identified model represents; for any
+//! other system (spread8, turret3) the equivalent mode is refused with the reason.
+//!
 //! The identified bounds behind `range_ratio` ([`ModelFactory::identified_bounds`]): for
 //! `u = x, v, a`, `bound_u = max(|min_u|, |max_u|)` over the file's identified range
 //! (version 2: `identified_range`; version 1 from a generated signal: the recorded signal
@@ -35,12 +42,17 @@ enum Equivalent {
 /// The models of one FMU.
 pub struct MooringFactory {
     system: SystemConfig,
-    file: ModelFile,
-    equivalent: Equivalent,
+    /// The coefficient file; `None` for an FMU packaged without one (no equivalent model).
+    file: Option<ModelFile>,
+    equivalent: Option<Equivalent>,
     names: Vec<String>,
     starts: Vec<f64>,
     bounds: Option<[f64; 3]>,
     fingerprint: u64,
+    /// The lines' names (the `T_<name>` outputs).
+    lines: Vec<String>,
+    /// Why the equivalent model is refused for this system ([`surge_only_refusal`]).
+    refusal: Option<String>,
     /// A lumped-mass model at rest, built once per instance on first use (its construction
     /// solves the static equilibrium; later builds clone it).
     lumped: std::sync::OnceLock<Result<LumpedMass, String>>,
@@ -50,6 +62,31 @@ pub struct MooringFactory {
 /// (`c3 (z1 x)` is `c3`; `a13` stays `a13`).
 pub fn fmu_variable_name(label: &str) -> String {
     label.split_whitespace().next().unwrap_or("").to_string()
+}
+
+/// Why the surge-only equivalent model cannot stand for `system` (module docs), `None` for a
+/// surge-only system: the first anchor or fairlead off the vertical plane `y = y_ref` through
+/// the reference point.
+pub fn surge_only_refusal(system: &SystemConfig) -> Option<String> {
+    let y_ref = system.reference_point()[1];
+    for (i, l) in system.lines.iter().enumerate() {
+        for (what, y) in [
+            ("anchor", l.anchor[1]),
+            ("fairlead", system.fairlead_earth(i)[1]),
+        ] {
+            if y != y_ref {
+                return Some(format!(
+                    "the equivalent model is surge-only and the system `{}` is not: line `{}`'s \
+                     {what} is at y = {y} m, off the vertical plane y = {y_ref} m of the \
+                     reference point (a surge of this system has sway forces or a yaw moment \
+                     the identified model does not represent); use model = lumped_mass (2) or \
+                     quasi_static (3)",
+                    system.name, l.name
+                ));
+            }
+        }
+    }
+    None
 }
 
 /// `max(|min|, |max|)` per variable.
@@ -128,13 +165,35 @@ impl MooringFactory {
     pub fn from_json(system_json: &[u8], coefficients_json: &[u8]) -> Result<Self, String> {
         let system_text = std::str::from_utf8(system_json)
             .map_err(|e| format!("resources/system.json is not UTF-8: {e}"))?;
-        let coeff_text = std::str::from_utf8(coefficients_json)
-            .map_err(|e| format!("resources/coefficients.json is not UTF-8: {e}"))?;
         let system = SystemConfig::from_json_str(
             system_text,
             Some(std::path::Path::new("resources/system.json")),
         )
         .map_err(|e| e.to_string())?;
+        let lines = system.lines.iter().map(|l| l.name.clone()).collect();
+        let refusal = surge_only_refusal(&system);
+        if coefficients_json.is_empty() {
+            // Packaged without an equivalent model.
+            let refusal = refusal.unwrap_or_else(|| {
+                "this FMU was packaged without an equivalent model (no \
+                 resources/coefficients.json); use model = lumped_mass (2) or quasi_static (3)"
+                    .into()
+            });
+            return Ok(MooringFactory {
+                lines,
+                refusal: Some(refusal),
+                system,
+                file: None,
+                equivalent: None,
+                names: Vec::new(),
+                starts: Vec::new(),
+                bounds: None,
+                fingerprint: fingerprint(system_json, coefficients_json),
+                lumped: std::sync::OnceLock::new(),
+            });
+        }
+        let coeff_text = std::str::from_utf8(coefficients_json)
+            .map_err(|e| format!("resources/coefficients.json is not UTF-8: {e}"))?;
         let file = ModelFile::from_json_str(
             coeff_text,
             Some(std::path::Path::new("resources/coefficients.json")),
@@ -168,6 +227,14 @@ impl MooringFactory {
                 identified.name, system.name
             ));
         }
+        if names.len() > super::variables::MAX_COEFFICIENTS {
+            return Err(format!(
+                "resources/coefficients.json has {} coefficients, more than the {} an FMU \
+                 has value references for",
+                names.len(),
+                super::variables::MAX_COEFFICIENTS
+            ));
+        }
         for (i, n) in names.iter().enumerate() {
             if n.is_empty() || names[..i].contains(n) {
                 return Err(format!(
@@ -178,9 +245,11 @@ impl MooringFactory {
             }
         }
         Ok(MooringFactory {
+            lines,
+            refusal,
             system,
-            file,
-            equivalent,
+            file: Some(file),
+            equivalent: Some(equivalent),
             names,
             starts,
             bounds,
@@ -189,9 +258,9 @@ impl MooringFactory {
         })
     }
 
-    /// The coefficient file as read.
-    pub fn file(&self) -> &ModelFile {
-        &self.file
+    /// The coefficient file as read (`None`: packaged without one).
+    pub fn file(&self) -> Option<&ModelFile> {
+        self.file.as_ref()
     }
 }
 
@@ -212,9 +281,25 @@ impl ModelFactory for MooringFactory {
         self.fingerprint
     }
 
+    fn line_names(&self) -> &[String] {
+        &self.lines
+    }
+
+    /// `equivalent` when the FMU has a usable equivalent model, else `lumped_mass`.
+    fn default_kind(&self) -> ModelKind {
+        if self.refusal.is_none() {
+            ModelKind::Equivalent
+        } else {
+            ModelKind::LumpedMass
+        }
+    }
+
     fn build(&self, kind: ModelKind, coefficients: &[f64]) -> Result<Box<dyn ForceModel>, String> {
         match kind {
-            ModelKind::Equivalent => match &self.equivalent {
+            ModelKind::Equivalent if self.refusal.is_some() => {
+                Err(self.refusal.clone().unwrap_or_default())
+            }
+            ModelKind::Equivalent => match self.equivalent.as_ref().ok_or("no equivalent model")? {
                 Equivalent::Polynomial(terms) => {
                     let m = EquivalentModel::new(terms.clone(), coefficients.to_vec())
                         .map_err(|e| e.to_string())?;

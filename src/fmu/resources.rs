@@ -21,9 +21,17 @@ pub trait ModelFactory: Send {
     fn identified_bounds(&self) -> Option<[f64; 3]> {
         None
     }
+    /// The lines' names, in configuration order (the `T_<name>` outputs; none by default).
+    fn line_names(&self) -> &[String] {
+        &[]
+    }
     /// A fingerprint of the configuration (system and coefficient file): FMU states carry it
     /// and a state with another fingerprint is refused.
     fn fingerprint(&self) -> u64;
+    /// The `model` parameter's start value.
+    fn default_kind(&self) -> ModelKind {
+        ModelKind::Equivalent
+    }
     /// A new model of `kind`; `coefficients` (one per name) are used by the equivalent model.
     fn build(&self, kind: ModelKind, coefficients: &[f64]) -> Result<Box<dyn ForceModel>, String>;
 }
@@ -66,7 +74,9 @@ pub fn guid(system_json: &[u8], coefficients_json: &[u8]) -> String {
     )
 }
 
-/// The two resource files' bytes.
+/// The two resource files' bytes. `coefficients` is empty when the FMU has no
+/// `coefficients.json` (packaged without an equivalent model, e.g. for a system that is not
+/// surge-only: its `model = equivalent` is refused).
 pub struct ResourceFiles {
     pub system: Vec<u8>,
     pub coefficients: Vec<u8>,
@@ -76,7 +86,8 @@ pub struct ResourceFiles {
 /// Largest accepted resource file (a hostile or broken FMU cannot make us read gigabytes).
 pub const MAX_RESOURCE_BYTES: u64 = 16 << 20;
 
-/// Read `system.json` and `coefficients.json` from the resource directory.
+/// Read `system.json` and `coefficients.json` (optional: empty when absent) from the resource
+/// directory.
 pub fn read_resources(dir: &Path) -> Result<ResourceFiles, String> {
     // Only a regular file, bounded: a device (/dev/zero), FIFO or /proc file reports length 0
     // and would be read without end (or block) in the host's process.
@@ -87,7 +98,11 @@ pub fn read_resources(dir: &Path) -> Result<ResourceFiles, String> {
     };
     Ok(ResourceFiles {
         system: read("system.json")?,
-        coefficients: read("coefficients.json")?,
+        coefficients: if dir.join("coefficients.json").exists() {
+            read("coefficients.json")?
+        } else {
+            Vec::new()
+        },
         dir: dir.to_path_buf(),
     })
 }

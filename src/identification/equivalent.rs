@@ -6,7 +6,10 @@
 
 use crate::identification::basis::{Basis, BasisError, Term};
 use crate::io::number::Num;
-use crate::model::{check_step, restore_memoryless, ForceModel, ModelError, Reaction, Surge};
+use crate::model::{
+    check_step, restore_memoryless, surge_loads, surge_only, ForceModel, Loads, ModelError,
+    Reaction, Surge, VesselMotion,
+};
 
 /// The polynomial model (terms and coefficients in N-m-s units).
 #[derive(Clone, Debug, PartialEq)]
@@ -76,6 +79,9 @@ impl EquivalentModel {
     }
 }
 
+/// The model's name in refusals.
+const WHAT: &str = "equivalent-force model";
+
 fn check_surge(s: Surge) -> Result<(), ModelError> {
     if s.is_finite() {
         Ok(())
@@ -87,16 +93,20 @@ fn check_surge(s: Surge) -> Result<(), ModelError> {
     }
 }
 
+/// Surge-only ([`surge_only`]: a sway or yaw component is refused): `Fx = -R(x, v, a)`,
+/// `Fy = Fz = Mz = 0`, no tensions ([`crate::model::loads`]).
 impl ForceModel for EquivalentModel {
-    fn initialize(&mut self, start: Surge) -> Result<(), ModelError> {
-        check_surge(start)
+    fn initialize(&mut self, start: &VesselMotion) -> Result<(), ModelError> {
+        check_surge(surge_only(WHAT, start)?)
     }
 
-    fn reaction(&self, now: Surge) -> Result<Reaction, ModelError> {
+    fn loads(&self, now: &VesselMotion, out: &mut Loads) -> Result<(), ModelError> {
+        let now = surge_only(WHAT, now)?;
         check_surge(now)?;
         let r = self.evaluate(now);
         if r.0.is_finite() {
-            Ok(r)
+            surge_loads(r, out);
+            Ok(())
         } else {
             Err(ModelError::OutOfRange(format!(
                 "the polynomial overflows at x = {}, v = {}, a = {}",
@@ -105,8 +115,8 @@ impl ForceModel for EquivalentModel {
         }
     }
 
-    fn advance(&mut self, start: Surge, h: f64) -> Result<(), ModelError> {
-        check_surge(start)?;
+    fn advance(&mut self, start: &VesselMotion, h: f64) -> Result<(), ModelError> {
+        check_surge(surge_only(WHAT, start)?)?;
         check_step(h)
     }
 
@@ -123,6 +133,7 @@ impl ForceModel for EquivalentModel {
 mod tests {
     use super::*;
     use crate::identification::basis::ORDER3;
+    use crate::model::SurgeReaction;
 
     #[test]
     fn evaluates_and_validates() {
@@ -140,8 +151,8 @@ mod tests {
         assert_eq!(m.evaluate(s).0, 2e5 + 1e4 + 80.0);
         assert!(m.set_coefficient(13, 1.0).is_err());
         assert!(m.set_coefficient(0, f64::NAN).is_err());
-        assert!(m.advance(s, 0.0).is_err());
-        assert!(m.advance(s, 0.1).is_ok());
+        assert!(m.advance(&s.motion(), 0.0).is_err());
+        assert!(m.advance(&s.motion(), 0.1).is_ok());
         assert!(m.save_state().is_empty());
         assert!(m.restore_state(&[1.0]).is_err());
         assert!(m.reaction(Surge { x: f64::NAN, ..s }).is_err());

@@ -1,18 +1,22 @@
-//! The host loop, written once: drive a [`ForceModel`] through sampled fairlead kinematics as
-//! an FMI importer (or `mooring simulate`, `mooring predict`, the identification run) does.
+//! The host loop, written once: drive a [`ForceModel`] through sampled vessel motions as an
+//! FMI importer (or `mooring simulate`, `mooring predict`, the identification run) does.
 //!
-//! With samples `q_0 .. q_{n-1}` at times `t_0 < .. < t_{n-1}` [s]:
+//! With samples `q_0 .. q_{n-1}` ([`VesselMotion`]s) at times `t_0 < .. < t_{n-1}` [s]:
 //! 1. `initialize(q_0)`;
-//! 2. for each `i`: `R_i = reaction(q_i)` [N], handed to the observer with the model (for
-//!    extra outputs such as line tensions), then, unless `i` is the last sample, the advance
+//! 2. for each `i`: `L_i = loads(q_i)` (written into one [`Loads`] the loop owns and reuses),
+//!    handed to the observer with the model, then, unless `i` is the last sample, the advance
 //!    over `h_i = t_{i+1} - t_i` starting from `q_i`.
 //!
 //! The advance is the caller's choice: [`ForceModel::advance`] (constant-acceleration
-//! extrapolation of `q_i` through the interval, [`Surge::extrapolate`], what a host that only
-//! knows the samples does; [`run_samples`]) or a model-specific one that follows the exact
-//! imposed path (the lumped-mass record of [`crate::physics::lumped::simulate`]).
+//! extrapolation of `q_i` through the interval, [`VesselMotion::extrapolate`], what a host
+//! that only knows the samples does; [`run_samples`], [`run_motion`]) or a model-specific one
+//! that follows the exact imposed path (the lumped-mass record of
+//! [`crate::physics::lumped::simulate`]).
+//!
+//! A surge-only host ([`run_samples`]) gives [`Surge`] samples: `q_i = VesselMotion::surge(x,
+//! v, a)` and `R_i = -Fx_i`, bit for bit the surge model's numbers.
 
-use crate::model::{ForceModel, ModelError, Reaction, Surge};
+use crate::model::{ForceModel, Loads, ModelError, Surge, VesselMotion};
 use std::fmt;
 
 /// Where the host loop stopped, and why.
@@ -20,7 +24,7 @@ use std::fmt;
 pub enum HostError {
     /// `initialize` at the first sample failed.
     Initialize(ModelError),
-    /// `reaction` at sample `i` (0-based) failed.
+    /// `loads` at sample `i` (0-based) failed.
     Reaction { i: usize, error: ModelError },
     /// The advance from sample `i` (0-based) to sample `i + 1` failed.
     Advance { i: usize, error: ModelError },
@@ -58,16 +62,16 @@ impl std::error::Error for HostError {}
 /// The advance of a host loop: `(model, i, h)` moves the model from sample `i` over `h` [s].
 pub type Advance<'a, M> = dyn FnMut(&mut M, usize, f64) -> Result<(), ModelError> + 'a;
 
-/// What the host loop reports at each sample: `(model, i, q_i, R_i)`, after the reaction and
+/// What the host loop reports at each sample: `(model, i, q_i, L_i)`, after the loads and
 /// before the advance.
-pub type Observer<'a, M> = dyn FnMut(&M, usize, Surge, Reaction) + 'a;
+pub type Observer<'a, M> = dyn FnMut(&M, usize, &VesselMotion, &Loads) + 'a;
 
-/// The host loop of the module docs over the times `t` [s] and the kinematics `sample(i)`.
+/// The host loop of the module docs over the times `t` [s] and the motions `sample(i)`.
 /// `progress(fraction)` is called at the start, now and then, and at the end.
 pub fn drive<M: ForceModel + ?Sized>(
     model: &mut M,
     t: &[f64],
-    sample: &dyn Fn(usize) -> Surge,
+    sample: &dyn Fn(usize) -> VesselMotion,
     advance: &mut Advance<'_, M>,
     observe: &mut Observer<'_, M>,
     progress: &dyn Fn(f64),
@@ -76,15 +80,18 @@ pub fn drive<M: ForceModel + ?Sized>(
     if n == 0 {
         return Err(HostError::NoSamples);
     }
-    model.initialize(sample(0)).map_err(HostError::Initialize)?;
+    model
+        .initialize(&sample(0))
+        .map_err(HostError::Initialize)?;
+    let mut loads = Loads::default();
     let every = (n / 200).max(1);
     progress(0.0);
     for i in 0..n {
         let now = sample(i);
-        let r = model
-            .reaction(now)
+        model
+            .loads(&now, &mut loads)
             .map_err(|error| HostError::Reaction { i, error })?;
-        observe(model, i, now, r);
+        observe(model, i, &now, &loads);
         if i + 1 < n {
             advance(model, i, t[i + 1] - t[i]).map_err(|error| HostError::Advance { i, error })?;
         }
@@ -97,7 +104,33 @@ pub fn drive<M: ForceModel + ?Sized>(
 }
 
 /// [`drive`] with the extrapolating advance ([`ForceModel::advance`] from `samples[i]`), as a
-/// host that only knows the samples does. Returns `R_i` [N].
+/// host that only knows the samples does. Calls `observe(i, L_i)` at each sample.
+pub fn run_motion(
+    model: &mut dyn ForceModel,
+    t: &[f64],
+    samples: &[VesselMotion],
+    observe: &mut dyn FnMut(usize, &Loads),
+    progress: &dyn Fn(f64),
+) -> Result<(), HostError> {
+    let n = samples.len();
+    if t.len() != n {
+        return Err(HostError::Initialize(ModelError::InvalidInput(format!(
+            "{} times but {n} samples",
+            t.len()
+        ))));
+    }
+    drive(
+        model,
+        t,
+        &|i| samples[i],
+        &mut |m, i, h| m.advance(&samples[i], h),
+        &mut |_, i, _, l| observe(i, l),
+        progress,
+    )
+}
+
+/// [`run_motion`] for a surge-only host: the samples are [`Surge`]s (`y = psi = 0`); returns
+/// `R_i = -Fx_i` [N].
 pub fn run_samples(
     model: &mut dyn ForceModel,
     t: &[f64],
@@ -111,22 +144,17 @@ pub fn run_samples(
             t.len()
         )));
     }
+    let motions: Vec<VesselMotion> = samples.iter().map(Surge::motion).collect();
     let mut out = Vec::with_capacity(n);
-    drive(
-        model,
-        t,
-        &|i| samples[i],
-        &mut |m, i, h| m.advance(samples[i], h),
-        &mut |_, _, _, r| out.push(r.newtons()),
-        progress,
-    )
-    .map_err(HostError::into_model_error)?;
+    run_motion(model, t, &motions, &mut |_, l| out.push(-l.fx), progress)
+        .map_err(HostError::into_model_error)?;
     Ok(out)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::model::Reaction;
 
     /// A model that integrates `x` (its state) and reports it as the reaction, recording the
     /// calls it gets.
@@ -138,20 +166,21 @@ mod tests {
     }
 
     impl ForceModel for Probe {
-        fn initialize(&mut self, start: Surge) -> Result<(), ModelError> {
-            self.state = start.x;
-            self.calls.push(format!("init {}", start.x));
+        fn initialize(&mut self, start: &VesselMotion) -> Result<(), ModelError> {
+            self.state = start.pose.x;
+            self.calls.push(format!("init {}", start.pose.x));
             Ok(())
         }
-        fn reaction(&self, now: Surge) -> Result<Reaction, ModelError> {
-            Ok(Reaction(self.state + now.v))
+        fn loads(&self, now: &VesselMotion, out: &mut Loads) -> Result<(), ModelError> {
+            crate::model::surge_loads(Reaction(self.state + now.rate.vx), out);
+            Ok(())
         }
-        fn advance(&mut self, start: Surge, h: f64) -> Result<(), ModelError> {
+        fn advance(&mut self, start: &VesselMotion, h: f64) -> Result<(), ModelError> {
             if self.fail_advance_at == Some(self.calls.len()) {
                 return Err(ModelError::InvalidInput("refused".into()));
             }
-            self.state = start.extrapolate(h).x;
-            self.calls.push(format!("advance {} {h}", start.x));
+            self.state = start.extrapolate(h).pose.x;
+            self.calls.push(format!("advance {} {h}", start.pose.x));
             Ok(())
         }
         fn save_state(&self) -> Vec<f64> {
@@ -189,8 +218,8 @@ mod tests {
         let e = drive(
             &mut m,
             &t,
-            &|i| s[i],
-            &mut |m, i, h| m.advance(s[i], h),
+            &|i| s[i].motion(),
+            &mut |m, i, h| m.advance(&s[i].motion(), h),
             &mut |_, _, _, _| {},
             &|_| {},
         )
@@ -201,8 +230,8 @@ mod tests {
             drive(
                 &mut m,
                 &[],
-                &|i| s[i],
-                &mut |m, i, h| m.advance(s[i], h),
+                &|i| s[i].motion(),
+                &mut |m, i, h| m.advance(&s[i].motion(), h),
                 &mut |_, _, _, _| {},
                 &|_| {}
             ),

@@ -8,13 +8,57 @@
 //!   impose the motion (positive restoring). The force of the lines on the vessel is
 //!   `Fx = -R`, given by [`Reaction::on_vessel`].
 //!
-//! The host's calling pattern (initialize, then per sample the reaction and the advance) is
+//! * The seam is in three degrees of freedom: the vessel's motion [`VesselMotion`] (pose
+//!   `x, y, psi`, earth-frame rates and accelerations, [`crate::physics::kinematics`]) in,
+//!   the [`Loads`] on the vessel (`Fx, Fy, Fz, Mz`, each line's fairlead tension) out. The
+//!   surge vocabulary is the case `y = psi = 0`: `Surge { x, v, a }` is
+//!   `VesselMotion::surge(x, v, a)` ([`Surge::motion`]) and `R = -Fx`
+//!   ([`SurgeReaction::reaction`]).
+//!
+//! The host's calling pattern (initialize, then per sample the loads and the advance) is
 //! written once, in [`host`].
 
 pub mod host;
+pub mod loads;
 
 use crate::io::number::Num;
+pub use crate::model::loads::Loads;
+pub use crate::physics::kinematics::VesselMotion;
 use std::fmt;
+
+/// The surge part of `now` for a surge-only model (`x = now.pose.x`, `v = now.rate.vx`,
+/// `a = now.accel.ax`): `what` names the model in the refusal of a motion with a nonzero
+/// (or non-finite) sway or yaw component, which such a model cannot represent.
+pub fn surge_only(what: &str, now: &VesselMotion) -> Result<Surge, ModelError> {
+    let (p, r, a) = (&now.pose, &now.rate, &now.accel);
+    if [p.y, p.psi, r.vy, r.r, a.ay, a.r_dot]
+        .iter()
+        .any(|q| *q != 0.0)
+    {
+        return Err(ModelError::InvalidInput(format!(
+            "the {what} is surge-only: y = {} m, psi = {} rad, vy = {} m/s, r = {} rad/s, \
+             ay = {} m/s2, r_dot = {} rad/s2 must all be 0",
+            Num(p.y),
+            Num(p.psi),
+            Num(r.vy),
+            Num(r.r),
+            Num(a.ay),
+            Num(a.r_dot)
+        )));
+    }
+    Ok(Surge {
+        x: p.x,
+        v: r.vx,
+        a: a.ax,
+    })
+}
+
+/// `out` for a surge-only model's reaction `r`: `Fx = -R`, `Fy = Fz = Mz = 0`, no tensions.
+#[inline]
+pub fn surge_loads(r: Reaction, out: &mut Loads) {
+    out.clear();
+    out.fx = r.on_vessel();
+}
 
 /// The check of [`ForceModel::advance`]'s step `h` [s]: positive and finite, written once for
 /// every model.
@@ -71,6 +115,12 @@ impl Surge {
     pub fn is_finite(&self) -> bool {
         self.x.is_finite() && self.v.is_finite() && self.a.is_finite()
     }
+
+    /// The vessel motion of this surge: `VesselMotion::surge(x, v, a)`.
+    #[inline]
+    pub fn motion(&self) -> VesselMotion {
+        VesselMotion::surge(self.x, self.v, self.a)
+    }
 }
 
 /// Horizontal mooring reaction `R` [N]: the force applied at the fairlead to impose the
@@ -120,22 +170,23 @@ impl fmt::Display for ModelError {
 
 impl std::error::Error for ModelError {}
 
-/// A mooring force model driven by fairlead surge kinematics.
+/// A mooring force model driven by the vessel's motion in three degrees of freedom.
 ///
 /// The calling pattern of a host is: [`initialize`](ForceModel::initialize) once with the
-/// initial kinematics, then repeatedly [`reaction`](ForceModel::reaction) (the force for the
-/// kinematics now) and [`advance`](ForceModel::advance) (move time forward by one step).
+/// initial motion, then repeatedly [`loads`](ForceModel::loads) (the loads for the motion
+/// now) and [`advance`](ForceModel::advance) (move time forward by one step).
 pub trait ForceModel: Send {
-    /// Put the model at rest in static equilibrium with the fairlead at `start`.
-    fn initialize(&mut self, start: Surge) -> Result<(), ModelError>;
+    /// Put the model at rest in static equilibrium with the vessel at `start`.
+    fn initialize(&mut self, start: &VesselMotion) -> Result<(), ModelError>;
 
-    /// The reaction for the fairlead at `now`, given the model's current internal state.
-    /// Does not change the state.
-    fn reaction(&self, now: Surge) -> Result<Reaction, ModelError>;
+    /// The loads of the lines on the vessel (Fx, Fy, Fz, Mz about the reference point, each
+    /// line's fairlead tension; [`loads`]) for the vessel at `now`, given the model's current
+    /// internal state, written into `out` (the host's, reused). Does not change the state.
+    fn loads(&self, now: &VesselMotion, out: &mut Loads) -> Result<(), ModelError>;
 
-    /// Advance the internal state by `h` [s] (> 0), the fairlead starting at `start` and
-    /// following [`Surge::extrapolate`] through the step.
-    fn advance(&mut self, start: Surge, h: f64) -> Result<(), ModelError>;
+    /// Advance the internal state by `h` [s] (> 0), the vessel starting at `start` and
+    /// following [`VesselMotion::extrapolate`] (constant accelerations) through the step.
+    fn advance(&mut self, start: &VesselMotion, h: f64) -> Result<(), ModelError>;
 
     /// The complete internal state as numbers (empty for a memoryless model).
     fn save_state(&self) -> Vec<f64>;
@@ -144,4 +195,20 @@ pub trait ForceModel: Send {
     /// from the same configuration. A state of the wrong length or with non-finite values is
     /// refused.
     fn restore_state(&mut self, state: &[f64]) -> Result<(), ModelError>;
+}
+
+/// The surge vocabulary over the seam, for surge-only hosts (identification, `predict`, the
+/// report, tests): the reaction `R = -Fx` [N] for the surge `now` (`y = psi = 0`). It
+/// allocates the loads it reads; a host loop uses [`ForceModel::loads`] with its own.
+pub trait SurgeReaction {
+    /// `R = -Fx` at `now`.
+    fn reaction(&self, now: Surge) -> Result<Reaction, ModelError>;
+}
+
+impl<M: ForceModel + ?Sized> SurgeReaction for M {
+    fn reaction(&self, now: Surge) -> Result<Reaction, ModelError> {
+        let mut out = Loads::default();
+        self.loads(&now.motion(), &mut out)?;
+        Ok(Reaction(-out.fx))
+    }
 }

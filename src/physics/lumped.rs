@@ -49,12 +49,12 @@
 //! A non-finite state, a node faster than 1e3 m/s or a segment strain above 50% ends the
 //! run with [`ModelError::Diverged`]; the lines are put back as they were at the start of the
 //! failed [`ForceModel::advance`] (so a saved state is always finite), and the model refuses
-//! [`ForceModel::reaction`] and [`ForceModel::advance`] until it is initialised or restored
+//! [`ForceModel::loads`] and [`ForceModel::advance`] until it is initialised or restored
 //! again. A communication step needing more than [`MAX_SUBSTEPS`] sub-steps is refused.
 
 use crate::io::config::SystemConfig;
 use crate::io::number::Num;
-use crate::model::{ForceModel, ModelError, Reaction, Surge};
+use crate::model::{ForceModel, Loads, ModelError, Surge};
 use crate::physics::kinematics::VesselMotion;
 use crate::physics::line::{LineParams, LumpedLine};
 use crate::physics::sections::SectionLaws;
@@ -126,7 +126,7 @@ impl LumpedMass {
             checkpoint: Vec::new(),
             origin: Vec3::from(cfg.reference_point()),
         };
-        m.initialize(Surge::default())?;
+        m.initialize_motion(&VesselMotion::default())?;
         Ok(m)
     }
 
@@ -163,7 +163,7 @@ impl LumpedMass {
     }
 
     /// Force of each line on the fairlead [N], global frame, with the fairlead at `now`
-    /// (other nodes as in the state), as used by [`ForceModel::reaction`].
+    /// (other nodes as in the state), as in [`ForceModel::loads`].
     pub fn fairlead_forces_at(&self, now: Surge) -> Vec<Vec3> {
         self.lines
             .iter()
@@ -210,11 +210,6 @@ impl LumpedMass {
             }),
             None => Ok(()),
         }
-    }
-
-    /// Each line at rest at `start`; refuses an offset the lines cannot reach.
-    fn place_lines(&mut self, start: Surge) -> Result<(), ModelError> {
-        self.place_lines_at(&VesselMotion::surge(start.x, start.v, start.a))
     }
 
     /// Each line at rest with its fairlead at the vessel motion `start`; refuses a pose the
@@ -367,46 +362,20 @@ impl LumpedMass {
 }
 
 impl ForceModel for LumpedMass {
-    /// At rest in discrete static equilibrium on the catenary at `start.x`; time 0.
-    fn initialize(&mut self, start: Surge) -> Result<(), ModelError> {
-        if !start.is_finite() {
-            return Err(ModelError::InvalidInput(format!(
-                "non-finite initial kinematics {start:?}"
-            )));
-        }
-        let placed = self.place_lines(start);
-        match &placed {
-            Ok(()) => self.diverged = None,
-            Err(e) => self.diverged = Some((0.0, format!("initialisation failed: {e}"))),
-        }
-        self.t = 0.0;
-        placed
+    /// At rest in discrete static equilibrium at `start`; time 0
+    /// ([`LumpedMass::initialize_motion`]).
+    fn initialize(&mut self, start: &VesselMotion) -> Result<(), ModelError> {
+        self.initialize_motion(start)
     }
 
-    /// `R` with the fairlead node at `now`, the other nodes as in the state.
-    fn reaction(&self, now: Surge) -> Result<Reaction, ModelError> {
-        self.check_usable()?;
-        if !now.is_finite() {
-            return Err(ModelError::InvalidInput(format!(
-                "non-finite fairlead kinematics {now:?}"
-            )));
-        }
-        let r = -self
-            .lines
-            .iter()
-            .map(|l| l.fairlead_force_at(now.x, now.v)[0])
-            .sum::<f64>();
-        if !r.is_finite() {
-            return Err(ModelError::Diverged {
-                t: self.t,
-                reason: format!("non-finite reaction {r}"),
-            });
-        }
-        Ok(Reaction(r))
+    /// The loads with the fairleads at `now`, the other nodes as in the state
+    /// ([`LumpedMass::loads_into`]).
+    fn loads(&self, now: &VesselMotion, out: &mut Loads) -> Result<(), ModelError> {
+        self.loads_into(now, out)
     }
 
-    fn advance(&mut self, start: Surge, h: f64) -> Result<(), ModelError> {
-        self.advance_with(h, &|s| start.extrapolate(s))
+    fn advance(&mut self, start: &VesselMotion, h: f64) -> Result<(), ModelError> {
+        self.advance_from(start, h)
     }
 
     /// `[tag, t, number of lines, segments of each line..., then per line the positions
@@ -498,7 +467,7 @@ pub struct Record {
 /// follows `motion` exactly (evaluated at every sub-step).
 ///
 /// At sample `i` the model's state has been advanced to `t_i` and `R_i` is
-/// [`ForceModel::reaction`] with the fairlead at `motion(t_i)`.
+/// `-Fx` of [`ForceModel::loads`] with the fairlead at `motion(t_i)`.
 pub fn simulate(
     cfg: &SystemConfig,
     motion: &dyn Fn(f64) -> Surge,
@@ -537,19 +506,19 @@ pub fn simulate(
     crate::model::host::drive(
         &mut model,
         &t,
-        &|i| motion(t[i]),
+        &|i| motion(t[i]).motion(),
         &mut |m: &mut LumpedMass, i, h| {
             let ti = t[i];
             m.advance_with(h, &|s| motion(ti + s))
         },
-        &mut |m: &LumpedMass, i, now, r| {
+        &mut |_: &LumpedMass, i, now, loads| {
             rec.t.push(t[i]);
-            rec.x.push(now.x);
-            rec.v.push(now.v);
-            rec.a.push(now.a);
-            rec.r.push(r.newtons());
-            for (k, tension) in m.tensions_at(now).into_iter().enumerate() {
-                rec.tensions[k].push(tension);
+            rec.x.push(now.pose.x);
+            rec.v.push(now.rate.vx);
+            rec.a.push(now.accel.ax);
+            rec.r.push(-loads.fx);
+            for (k, tension) in loads.tensions.iter().enumerate() {
+                rec.tensions[k].push(*tension);
             }
         },
         progress,

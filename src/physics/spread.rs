@@ -1,7 +1,8 @@
 //! The lumped-mass model of a spread mooring in three degrees of freedom: start, time step and
 //! loads with every fairlead driven by the vessel's rigid-body motion
-//! ([`crate::physics::kinematics`]; the surge-only [`crate::model::ForceModel`] interface of
-//! [`crate::physics::lumped`] is the special case `y = psi = 0`).
+//! ([`crate::physics::kinematics`]); these are the lumped-mass model's
+//! [`crate::model::ForceModel`] (in [`crate::physics::lumped`]), of which the surge motion is
+//! the special case `y = psi = 0`.
 //!
 //! Loads on the vessel, earth frame (docs/method.md): the force of line `i` on its fairlead
 //! `f_i` [N] is its last segment's tension ([`crate::physics::line`]); `Fx, Fy, Fz = sum f_i`
@@ -11,10 +12,10 @@
 //! `Fx = -R` exactly (the same sum, negated).
 
 use crate::io::number::Num;
+use crate::model::Loads;
 use crate::model::ModelError;
 use crate::physics::kinematics::VesselMotion;
 use crate::physics::lumped::LumpedMass;
-use crate::physics::statics::Loads;
 
 impl LumpedMass {
     /// At rest in discrete static equilibrium with the fairleads at the vessel motion
@@ -37,6 +38,14 @@ impl LumpedMass {
     /// The loads on the vessel (module docs) with the fairleads at `now`, the other nodes as
     /// in the state. Does not change the state.
     pub fn loads_at(&self, now: &VesselMotion) -> Result<Loads, ModelError> {
+        let mut out = Loads::with_lines(self.lines.len());
+        self.loads_into(now, &mut out)?;
+        Ok(out)
+    }
+
+    /// [`LumpedMass::loads_at`] written into `out` (no allocation when `out.tensions` has
+    /// room for every line): the lumped-mass model's [`crate::model::ForceModel::loads`].
+    pub fn loads_into(&self, now: &VesselMotion, out: &mut Loads) -> Result<(), ModelError> {
         if let Some((t, reason)) = &self.diverged {
             return Err(ModelError::Diverged {
                 t: *t,
@@ -49,13 +58,7 @@ impl LumpedMass {
             )));
         }
         let map = now.rigid_map(self.origin);
-        let mut out = Loads {
-            fx: 0.0,
-            fy: 0.0,
-            fz: 0.0,
-            mz: 0.0,
-            tensions: Vec::with_capacity(self.lines.len()),
-        };
+        out.clear();
         for l in &self.lines {
             let (p, v) = l.fairlead_kinematics(&map);
             let f = l.fairlead_force_with(p, v);
@@ -81,7 +84,7 @@ impl LumpedMass {
                 ),
             });
         }
-        Ok(out)
+        Ok(())
     }
 
     /// Advance by `h` [s] from `start`, the vessel following [`VesselMotion::extrapolate`]

@@ -22,7 +22,7 @@
 //! `K_yy` N/m; `K_x psi`, `K_y psi` N/rad; `K_psi x`, `K_psi y` N m/m; `K_psi psi` N m/rad.
 
 use crate::io::config::SystemConfig;
-use crate::model::{check_step, restore_memoryless, ForceModel, ModelError, Reaction, Surge};
+use crate::model::{check_step, restore_memoryless, ForceModel, ModelError};
 use crate::physics::catenary::{Catenary, CatenaryError, LineProps};
 use crate::physics::kinematics::{BodyPoint, Pose, RigidMap, VesselMotion};
 use crate::physics::multisection::{SectionedCatenary, SectionedLine};
@@ -118,20 +118,8 @@ pub struct LineState {
     pub direction: [f64; 2],
 }
 
-/// The quasi-static loads of all lines on the vessel at a pose.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Loads {
-    /// Force along earth x [N].
-    pub fx: f64,
-    /// Force along earth y [N].
-    pub fy: f64,
-    /// Vertical force [N] (negative: the lines pull down).
-    pub fz: f64,
-    /// Moment about the reference point's vertical [N m], counter-clockwise positive.
-    pub mz: f64,
-    /// Fairlead tension of each line [N].
-    pub tensions: Vec<f64>,
-}
+/// The quasi-static loads of all lines on the vessel at a pose (the seam's type).
+pub use crate::model::loads::Loads;
 
 /// The catenary of a line of properties `shape` at `span`, `height`.
 fn solve_shape(shape: &Shape, span: f64, height: f64) -> Result<LineShape, CatenaryError> {
@@ -247,14 +235,16 @@ impl StaticSystem {
 
     /// The loads of all lines on the vessel at `pose` (module docs).
     pub fn loads(&self, pose: Pose) -> Result<Loads, CatenaryError> {
+        let mut out = Loads::with_lines(self.lines.len());
+        self.loads_into(pose, &mut out)?;
+        Ok(out)
+    }
+
+    /// [`StaticSystem::loads`] written into `out` (no allocation when `out.tensions` has room
+    /// for every line).
+    pub fn loads_into(&self, pose: Pose, out: &mut Loads) -> Result<(), CatenaryError> {
         let map = VesselMotion::at_rest(pose).rigid_map(self.origin);
-        let mut out = Loads {
-            fx: 0.0,
-            fy: 0.0,
-            fz: 0.0,
-            mz: 0.0,
-            tensions: Vec::with_capacity(self.lines.len()),
-        };
+        out.clear();
         for i in 0..self.lines.len() {
             let (s, rho) = self.line_state_at(i, &map)?;
             let f = s.force;
@@ -264,7 +254,7 @@ impl StaticSystem {
             out.mz += rho.x * f[1] - rho.y * f[0];
             out.tensions.push(s.catenary.fairlead_tension());
         }
-        Ok(out)
+        Ok(())
     }
 
     /// The 3x3 horizontal stiffness matrix `K = -d(Fx, Fy, Mz)/d(x, y, psi)` at `pose`
@@ -345,28 +335,33 @@ impl StaticSystem {
 }
 
 /// The quasi-static model as a [`ForceModel`] (the FMU's `quasi_static` mode): memoryless,
-/// `R = reaction(x)` at the fairlead offset, `v` and `a` ignored. Bit-identical to
-/// [`StaticSystem::reaction`] (and so to `mooring static`).
+/// the loads [`StaticSystem::loads`] at the pose, rates and accelerations ignored. For a surge
+/// `x` its `Fx` is `-reaction(x)` bit for bit (the same forces summed in the same order, and
+/// the fairlead `p_b + x` of [`crate::physics::kinematics`] is the surge offset's), so it
+/// equals `mooring static` at every pose.
 impl ForceModel for StaticSystem {
-    fn initialize(&mut self, start: Surge) -> Result<(), ModelError> {
-        self.reaction(start.x)
-            .map(|_| ())
-            .map_err(|e| ModelError::OutOfRange(format!("x = {} m: {e}", start.x)))
+    fn initialize(&mut self, start: &VesselMotion) -> Result<(), ModelError> {
+        let mut out = Loads::with_lines(self.lines.len());
+        ForceModel::loads(self, start, &mut out)
     }
 
-    fn reaction(&self, now: Surge) -> Result<Reaction, ModelError> {
-        if !now.x.is_finite() {
+    fn loads(&self, now: &VesselMotion, out: &mut Loads) -> Result<(), ModelError> {
+        let q = now.pose;
+        if !q.is_finite() {
             return Err(ModelError::InvalidInput(format!(
-                "non-finite offset x = {}",
-                now.x
+                "non-finite pose x = {}, y = {}, psi = {}",
+                q.x, q.y, q.psi
             )));
         }
-        StaticSystem::reaction(self, now.x)
-            .map(Reaction)
-            .map_err(|e| ModelError::OutOfRange(format!("x = {} m: {e}", now.x)))
+        self.loads_into(q, out).map_err(|e| {
+            ModelError::OutOfRange(format!(
+                "pose x = {} m, y = {} m, psi = {} rad: {e}",
+                q.x, q.y, q.psi
+            ))
+        })
     }
 
-    fn advance(&mut self, _start: Surge, h: f64) -> Result<(), ModelError> {
+    fn advance(&mut self, _start: &VesselMotion, h: f64) -> Result<(), ModelError> {
         check_step(h)
     }
 

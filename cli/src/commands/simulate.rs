@@ -5,23 +5,18 @@
 //! three-degree-of-freedom file (`t,x,y,psi,...`, [`MotionSeries`]), or any file with
 //! `--spread`, drives every fairlead by rigid-body kinematics and writes
 //! `t,x,y,psi,Fx,Fy,Fz,Mz,T_<line>...` (loads on the vessel, earth frame,
-//! [`mooring_fmu::physics::spread`]), by the same calling pattern with
-//! `initialize_motion(sample 0)`, `loads_at(sample_i)` and `advance_from(sample_i, h)`
-//! (constant-acceleration extrapolation of all three degrees of freedom). For a surge file the
-//! two forms agree to the last bit: `Fx = -R`, same tensions.
-//!
-//! Surge form:
-//! The model starts with `initialize(sample 0)`; then for each sample `i` the row
-//! `t_i, x_i, v_i, a_i, R_i, T_line...` is written, with `R_i = reaction(sample_i)` and the
-//! tensions for the fairlead at sample `i`, and the model is advanced with
-//! `advance(sample_i, t_{i+1} - t_i)` (constant-acceleration extrapolation of sample `i`
-//! inside the interval, [`Surge::extrapolate`]).
+//! [`mooring_fmu::physics::spread`]). Both forms are the one host loop
+//! ([`mooring_fmu::model::host::drive`]): `initialize(sample 0)`, then for each sample `i` the
+//! loads `loads(sample_i)` and `advance(sample_i, t_{i+1} - t_i)` (constant-acceleration
+//! extrapolation of all three degrees of freedom inside the interval,
+//! [`VesselMotion::extrapolate`]). The surge form writes `t_i, x_i, v_i, a_i, R_i, T_line...`
+//! with `R_i = -Fx_i`; for a surge file the two forms agree to the last bit.
 use anyhow::{bail, Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
 use mooring_fmu::io::config::SystemConfig;
 use mooring_fmu::io::motion::MotionSeries;
 use mooring_fmu::model::host::{drive, HostError};
-use mooring_fmu::model::{ForceModel, Surge};
+use mooring_fmu::model::{ForceModel, Loads, VesselMotion};
 use mooring_fmu::physics::lumped::LumpedMass;
 use std::fmt::Write;
 use std::io::IsTerminal;
@@ -124,24 +119,23 @@ pub fn run(a: Args) -> Result<()> {
         ProgressBar::hidden()
     };
 
-    // The host loop records; the CSV is formatted afterwards (so that `--timing` can tell the
-    // model's cost from the formatting's). The stepping is timed from the first sample on
-    // (the initialisation, the static solve, counts as set-up).
-    if a.spread || !motion.is_surge_only() {
-        return run_spread(&a, &cfg, model, &motion, &names, &bar, &t_start);
-    }
+    // The one host loop (mooring_fmu::model::host::drive) records; the CSV is formatted
+    // afterwards (so that `--timing` can tell the model's cost from the formatting's). The
+    // stepping is timed from the first sample on (the initialisation, the static solve,
+    // counts as set-up).
+    let spread = a.spread || !motion.is_surge_only();
     let mut t_loop = None;
-    let mut rows: Vec<(f64, Surge, f64, Vec<f64>)> = Vec::with_capacity(n);
+    let mut rows: Vec<(f64, VesselMotion, Loads)> = Vec::with_capacity(n);
     let driven = drive(
         &mut model,
         &motion.t,
-        &|i| motion.sample(i),
-        &mut |m: &mut LumpedMass, i, h| m.advance(motion.sample(i), h),
-        &mut |m: &LumpedMass, i, now, r| {
+        &|i| motion.motion(i),
+        &mut |m: &mut LumpedMass, i, h| m.advance(&motion.motion(i), h),
+        &mut |_: &LumpedMass, i, now, loads| {
             if i == 0 {
                 t_loop = Some(Stamp::now());
             }
-            rows.push((motion.t[i], now, r.newtons(), m.tensions_at(now)));
+            rows.push((motion.t[i], *now, loads.clone()));
         },
         &|f| bar.set_position((f * n as f64).round() as u64),
     );
@@ -166,14 +160,28 @@ pub fn run(a: Args) -> Result<()> {
     let t_out = Stamp::now();
     let t_loop = t_loop.unwrap_or_else(Stamp::now);
 
-    let mut out = String::from("t,x,v,a,R");
+    let mut out = String::from(if spread {
+        "t,x,y,psi,Fx,Fy,Fz,Mz"
+    } else {
+        "t,x,v,a,R"
+    });
     for name in &names {
         write!(out, ",T_{name}")?;
     }
     out.push('\n');
-    for (t, now, r, tensions) in &rows {
-        write!(out, "{t},{},{},{},{r}", now.x, now.v, now.a)?;
-        for tension in tensions {
+    for (t, now, l) in &rows {
+        let (p, r, acc) = (&now.pose, &now.rate, &now.accel);
+        if spread {
+            write!(
+                out,
+                "{t},{},{},{},{},{},{},{}",
+                p.x, p.y, p.psi, l.fx, l.fy, l.fz, l.mz
+            )?;
+        } else {
+            // R = -Fx (the surge form's reaction, positive restoring).
+            write!(out, "{t},{},{},{},{}", p.x, r.vx, acc.ax, -l.fx)?;
+        }
+        for tension in &l.tensions {
             write!(out, ",{tension}")?;
         }
         out.push('\n');
@@ -199,90 +207,6 @@ pub fn run(a: Args) -> Result<()> {
              cpu [s]: setup {:.4}, stepping {:.4}, output {:.4}; \
              wall [s]: setup {:.4}, stepping {:.4}, output {:.4}",
             cfg.lines.first().map_or(0, |l| l.total_segments()),
-            setup.0,
-            stepping.0,
-            output.0,
-            setup.1,
-            stepping.1,
-            output.1
-        );
-    }
-    Ok(())
-}
-
-/// The three-degree-of-freedom run (module docs), same calling pattern and timing report.
-fn run_spread(
-    a: &Args,
-    cfg: &SystemConfig,
-    mut model: LumpedMass,
-    motion: &MotionSeries,
-    names: &[String],
-    bar: &ProgressBar,
-    t_start: &Stamp,
-) -> Result<()> {
-    let file = a.motion.display();
-    let n = motion.len();
-    model
-        .initialize_motion(&motion.motion(0))
-        .with_context(|| format!("cannot initialise at the first sample of {file}"))?;
-    let t_loop = Stamp::now();
-    let mut rows = Vec::with_capacity(n);
-    let every = (n / 200).max(1);
-    for i in 0..n {
-        let now = motion.motion(i);
-        let loads = model
-            .loads_at(&now)
-            .with_context(|| format!("{file}: at sample {} (t = {} s)", i + 1, motion.t[i]))?;
-        rows.push((motion.t[i], now.pose, loads));
-        if i + 1 < n {
-            model
-                .advance_from(&now, motion.t[i + 1] - motion.t[i])
-                .with_context(|| {
-                    format!(
-                        "{file}: advancing from sample {} (t = {} s) to t = {} s",
-                        i + 1,
-                        motion.t[i],
-                        motion.t[i + 1]
-                    )
-                })?;
-        }
-        if i % every == 0 {
-            bar.set_position(i as u64 + 1);
-        }
-    }
-    bar.finish_and_clear();
-    let t_out = Stamp::now();
-    let mut out = String::from("t,x,y,psi,Fx,Fy,Fz,Mz");
-    for name in names {
-        write!(out, ",T_{name}")?;
-    }
-    out.push('\n');
-    for (t, p, l) in &rows {
-        write!(
-            out,
-            "{t},{},{},{},{},{},{},{}",
-            p.x, p.y, p.psi, l.fx, l.fy, l.fz, l.mz
-        )?;
-        for tension in &l.tensions {
-            write!(out, ",{tension}")?;
-        }
-        out.push('\n');
-    }
-    super::output::write_text(a.output.as_deref(), &out)?;
-    if a.timing {
-        let t_end = Stamp::now();
-        let (setup, stepping, output) = (
-            t_loop.since(t_start),
-            t_out.since(&t_loop),
-            t_end.since(&t_out),
-        );
-        eprintln!(
-            "timing: dt <= {:.6e} s, {} segments (first line), {} s simulated; \
-             cpu [s]: setup {:.4}, stepping {:.4}, output {:.4}; \
-             wall [s]: setup {:.4}, stepping {:.4}, output {:.4}",
-            model.time_step(),
-            cfg.lines.first().map_or(0, |l| l.total_segments()),
-            motion.t[n - 1] - motion.t[0],
             setup.0,
             stepping.0,
             output.0,

@@ -10,7 +10,13 @@
 use crate::identification::memory::filters::FilterBank;
 use crate::identification::memory::quasistatic::QuasiStatic;
 use crate::identification::memory::terms::{check_terms, eval_monomial};
-use crate::model::{check_step, ForceModel, ModelError, Reaction, Surge};
+use crate::model::{
+    check_step, surge_loads, surge_only, ForceModel, Loads, ModelError, Reaction, Surge,
+    VesselMotion,
+};
+
+/// The model's name in refusals.
+const WHAT: &str = "memory model";
 
 /// The memory model.
 #[derive(Clone, Debug)]
@@ -111,14 +117,18 @@ impl MemoryModel {
     }
 }
 
+/// Surge-only ([`surge_only`]: a sway or yaw component is refused): `Fx = -R`,
+/// `Fy = Fz = Mz = 0`, no tensions ([`crate::model::loads`]).
 impl ForceModel for MemoryModel {
-    fn initialize(&mut self, start: Surge) -> Result<(), ModelError> {
+    fn initialize(&mut self, start: &VesselMotion) -> Result<(), ModelError> {
+        let start = surge_only(WHAT, start)?;
         check_surge(start)?;
         self.z.iter_mut().for_each(|z| *z = start.v);
         Ok(())
     }
 
-    fn reaction(&self, now: Surge) -> Result<Reaction, ModelError> {
+    fn loads(&self, now: &VesselMotion, out: &mut Loads) -> Result<(), ModelError> {
+        let now = surge_only(WHAT, now)?;
         check_surge(now)?;
         let qs = match &self.statics {
             Some(q) => q.eval(now.x).map_err(ModelError::OutOfRange)?,
@@ -126,7 +136,8 @@ impl ForceModel for MemoryModel {
         };
         let r = qs + self.remainder(now, &self.z);
         if r.is_finite() {
-            Ok(Reaction(r))
+            surge_loads(Reaction(r), out);
+            Ok(())
         } else {
             Err(ModelError::OutOfRange(format!(
                 "the memory model overflows at x = {}, v = {}, a = {}",
@@ -135,7 +146,8 @@ impl ForceModel for MemoryModel {
         }
     }
 
-    fn advance(&mut self, start: Surge, h: f64) -> Result<(), ModelError> {
+    fn advance(&mut self, start: &VesselMotion, h: f64) -> Result<(), ModelError> {
+        let start = surge_only(WHAT, start)?;
         check_surge(start)?;
         check_step(h)?;
         let mut z = self.z.clone();
