@@ -12,10 +12,15 @@ FMU_BUILD ?= $(CARGO) run --release -p fmu-build --
 INSTALL_BUILD ?= $(CARGO) build --release -p mooring-cli -p fmu-build
 # The same FMU with the memory model (a version-2 coefficient file, issue 12).
 MEMORY_FMU := target/fmu/MooringMemory.fmu
-# The FMU tests (tests/fmu_import.rs, tests/fmu_memory.rs, tests/python) find the FMUs and
-# the CLI here.
+# The FMU of examples/spread8.json in three degrees of freedom (no equivalent model: the
+# system is not surge-only; default model lumped_mass), in its own directory: the OSP model
+# description beside it has the name of the one beside Mooring.fmu.
+SPREAD8_FMU := target/fmu/spread8/Spread8.fmu
+# The FMU tests (tests/fmu_import.rs, tests/fmu_memory.rs, tests/fmu_spread.rs, tests/python)
+# find the FMUs and the CLI here.
 export MOORING_FMU := $(CURDIR)/$(FMU)
 export MOORING_MEMORY_FMU := $(CURDIR)/$(MEMORY_FMU)
+export MOORING_SPREAD8_FMU := $(CURDIR)/$(SPREAD8_FMU)
 export MOORING_BIN := $(CURDIR)/target/release/mooring
 
 .PHONY: setup fmu fmu-package install test lint bench vessel moordyn-compare
@@ -32,7 +37,9 @@ setup:
 fmu-package: setup
 	libs="$$(CARGO=$(CARGO) fmu-build/build-libs.sh)" && \
 		$(FMU_BUILD) --system examples/slack.json -o $(FMU) $$libs && \
-		$(FMU_BUILD) --system examples/slack.json --model memory -o $(MEMORY_FMU) $$libs
+		$(FMU_BUILD) --system examples/slack.json --model memory -o $(MEMORY_FMU) $$libs && \
+		mkdir -p target/fmu/spread8 && \
+		$(FMU_BUILD) --system examples/spread8.json -o $(SPREAD8_FMU) $$libs
 
 ## A standalone installation (docs/fmu.md#installing): PREFIX/bin/mooring, PREFIX/bin/fmu-build
 ## and the FMU's libraries of build-libs.sh under PREFIX/lib/mooring-fmu/binaries/<platform>/;

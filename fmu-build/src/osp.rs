@@ -17,6 +17,14 @@
 //! | output | N | Force | `force` |
 //! | output | N.m | Torque | `torque` |
 //!
+//! A variable of another direction than the group's first joins a group of its own, the name
+//! with the direction's suffix ([`direction_suffix`]): the sway variables `y`, `vy`, `ay`,
+//! `Fy` form `linear_displacement_y`, `linear_velocity_y`, `linear_acceleration_y`,
+//! `force_y`, and `Fz` forms `force_z`; the yaw variables `psi`, `r`, `r_dot`, `Mz` are the
+//! angular groups and `torque`. So a surge vessel's groups of one variable connect to the
+//! surge groups unchanged, and a 3-DOF vessel connects the sway and yaw groups too. The
+//! lines' tensions `T_<line>` are no vessel load: in no group.
+//!
 //! Today's FMU: `x` -> linear_displacement, `v` -> linear_velocity, `a` ->
 //! linear_acceleration, `Fx` -> force. A vessel FMU with groups of the same names and sizes
 //! connects to it by `<VariableGroupConnection>`s (libcosim connects a group's variables
@@ -25,6 +33,16 @@
 use anyhow::{bail, Result};
 use mooring_fmu::fmu::MODEL_IDENTIFIER;
 use std::path::{Path, PathBuf};
+
+/// The group-name suffix of a variable's direction (module docs): `_y` for the sway
+/// variables, `_z` for `Fz`, none otherwise.
+pub fn direction_suffix(name: &str) -> &'static str {
+    match name {
+        "y" | "vy" | "ay" | "Fy" => "_y",
+        "Fz" => "_z",
+        _ => "",
+    }
+}
 
 /// (causality, unit, OSP-IS group type, group name).
 pub const GROUPS: [(&str, &str, &str, &str); 8] = [
@@ -111,18 +129,28 @@ pub fn describe(xml: &str) -> Result<String> {
         let members: Vec<&Variable> = vars
             .iter()
             .filter(|v| v.causality == causality && v.unit == Some(unit))
+            .filter(|v| !v.name.starts_with("T_"))
             .collect();
         if members.is_empty() {
             continue;
         }
-        groups.push_str(&format!("    <{kind} name=\"{name}\">\n"));
-        for v in members {
-            groups.push_str(&format!(
-                "      <Variable ref=\"{}\" unit=\"{unit}\"/>\n",
-                v.name
-            ));
+        for suffix in ["", "_y", "_z"] {
+            let of: Vec<&&Variable> = members
+                .iter()
+                .filter(|v| direction_suffix(v.name) == suffix)
+                .collect();
+            if of.is_empty() {
+                continue;
+            }
+            groups.push_str(&format!("    <{kind} name=\"{name}{suffix}\">\n"));
+            for v in of {
+                groups.push_str(&format!(
+                    "      <Variable ref=\"{}\" unit=\"{unit}\"/>\n",
+                    v.name
+                ));
+            }
+            groups.push_str(&format!("    </{kind}>\n"));
         }
-        groups.push_str(&format!("    </{kind}>\n"));
         units.push(unit);
     }
     if groups.is_empty() {
