@@ -561,7 +561,7 @@ fn render(
     }
     let equivalent = match c {
         Some(ModelFile::Equivalent(c)) => format!(
-            "the identified equivalent-force model (order {}, surge only)",
+            "the identified equivalent-force model (order {}) (surge only)",
             c.order
         ),
         Some(ModelFile::Memory(m)) => format!(

@@ -314,8 +314,18 @@ impl fmi2_slave::Model for Mooring {
         let factory = models::factory(&files)?;
         let want = resources::guid(&files.system, &files.coefficients);
         if args.guid != want {
+            // An FMU packaged without coefficients has the GUID of empty ones: a missing
+            // coefficients.json in an FMU that had one shows here.
+            let missing = if files.coefficients.is_empty() {
+                format!(
+                    " (resources/coefficients.json is missing in {})",
+                    dir.display()
+                )
+            } else {
+                String::new()
+            };
             return Err(format!(
-                "GUID mismatch: the host passed {}, the resources in {} belong to {want}",
+                "GUID mismatch: the host passed {}, the resources in {} belong to {want}{missing}",
                 args.guid,
                 dir.display()
             ));

@@ -110,10 +110,20 @@ def test_osp_model_description_beside_the_fmu(mooring_fmu):
         "linear_velocity": ("LinearVelocity", [("v", "m/s")]),
         "linear_acceleration": ("LinearAcceleration", [("a", "m/s2")]),
         "force": ("Force", [("Fx", "N")]),
+        # The 3-DOF groups (issue 13): sway in *_y groups, Fz in force_z, yaw angular/torque.
+        "linear_displacement_y": ("LinearDisplacement", [("y", "m")]),
+        "linear_velocity_y": ("LinearVelocity", [("vy", "m/s")]),
+        "linear_acceleration_y": ("LinearAcceleration", [("ay", "m/s2")]),
+        "angular_displacement": ("AngularDisplacement", [("psi", "rad")]),
+        "angular_velocity": ("AngularVelocity", [("r", "rad/s")]),
+        "angular_acceleration": ("AngularAcceleration", [("r_dot", "rad/s2")]),
+        "force_y": ("Force", [("Fy", "N")]),
+        "force_z": ("Force", [("Fz", "N")]),
+        "torque": ("Torque", [("Mz", "N.m")]),
     }, groups
     # Every unit of a group is declared with its base units.
     declared = {u.get("name") for u in root.find("o:UnitDefinitions", ns)}
-    assert declared == {"m", "m/s", "m/s2", "N"}
+    assert declared == {"m", "m/s", "m/s2", "N", "rad", "rad/s", "rad/s2", "N.m"}
 
 
 @pytest.mark.parametrize("model", ["equivalent", "lumped_mass"])
