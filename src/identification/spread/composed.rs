@@ -20,9 +20,9 @@ use crate::identification::memory::filters::MAX_FILTERS;
 use crate::identification::spread::line_model::{Decays, LineModel};
 use crate::identification::spread::lines::SpreadLine;
 use crate::io::number::Num;
-use crate::model::{check_step, ModelError};
+use crate::model::{check_step, host, ForceModel, ModelError};
 use crate::physics::kinematics::{BodyPoint, RigidMap, VesselMotion};
-use crate::physics::statics::Loads;
+use crate::model::Loads;
 use crate::physics::vector::Vec3;
 
 /// One line of the composed model.
@@ -116,8 +116,12 @@ impl SpreadEquivalent {
             })
     }
 
+}
+
+/// The seam ([`ForceModel`]): every FMU host and [`crate::model::host`] drive it.
+impl ForceModel for SpreadEquivalent {
     /// Set the states from `start` (module docs).
-    pub fn initialize(&mut self, start: &VesselMotion) -> Result<(), ModelError> {
+    fn initialize(&mut self, start: &VesselMotion) -> Result<(), ModelError> {
         check_motion(start)?;
         let map = start.rigid_map(self.origin);
         let mut z = std::mem::take(&mut self.z);
@@ -132,7 +136,7 @@ impl SpreadEquivalent {
     }
 
     /// The loads on the vessel at `now` (module docs) into `out`. Does not change the state.
-    pub fn loads(&self, now: &VesselMotion, out: &mut Loads) -> Result<(), ModelError> {
+    fn loads(&self, now: &VesselMotion, out: &mut Loads) -> Result<(), ModelError> {
         check_motion(now)?;
         let map = now.rigid_map(self.origin);
         out.fx = 0.0;
@@ -169,7 +173,7 @@ impl SpreadEquivalent {
     }
 
     /// Advance the states by `h` [s] from `start` (module docs).
-    pub fn advance(&mut self, start: &VesselMotion, h: f64) -> Result<(), ModelError> {
+    fn advance(&mut self, start: &VesselMotion, h: f64) -> Result<(), ModelError> {
         check_motion(start)?;
         check_step(h)?;
         let map = start.rigid_map(self.origin);
@@ -200,12 +204,12 @@ impl SpreadEquivalent {
     }
 
     /// The filter states of every line (module docs).
-    pub fn save_state(&self) -> Vec<f64> {
+    fn save_state(&self) -> Vec<f64> {
         self.z.clone()
     }
 
     /// Restore states saved by [`SpreadEquivalent::save_state`].
-    pub fn restore_state(&mut self, state: &[f64]) -> Result<(), ModelError> {
+    fn restore_state(&mut self, state: &[f64]) -> Result<(), ModelError> {
         if state.len() != self.z.len() {
             return Err(ModelError::InvalidInput(format!(
                 "the spread's equivalent model has {} filter states, got {} values",
@@ -225,38 +229,16 @@ impl SpreadEquivalent {
     }
 }
 
-/// The composed model driven through sampled motions as a host does: `initialize(q_0)`, then
-/// for each sample the loads at `q_i` and, but for the last, the advance from `q_i` over
-/// `t_{i+1} - t_i`. (The host loop of [`crate::model::host`] drives surge-only models; this
-/// is its three-degree-of-freedom form for this model until the seam carries a
-/// [`VesselMotion`].)
+/// The loads at every sample of `motion` (times `t` [s]) from the one host loop
+/// ([`crate::model::host::run_motion`]: `initialize(q_0)`, then the loads at `q_i` and the
+/// advance from `q_i` over `t_{i+1} - t_i`).
 pub fn run_motion(
     model: &mut SpreadEquivalent,
     t: &[f64],
     motion: &[VesselMotion],
 ) -> Result<Vec<Loads>, ModelError> {
-    if t.is_empty() || t.len() != motion.len() {
-        return Err(ModelError::InvalidInput(format!(
-            "{} times and {} motions",
-            t.len(),
-            motion.len()
-        )));
-    }
-    model.initialize(&motion[0])?;
     let mut out = Vec::with_capacity(t.len());
-    for i in 0..t.len() {
-        let mut l = Loads {
-            fx: 0.0,
-            fy: 0.0,
-            fz: 0.0,
-            mz: 0.0,
-            tensions: Vec::with_capacity(model.line_count()),
-        };
-        model.loads(&motion[i], &mut l)?;
-        out.push(l);
-        if i + 1 < t.len() {
-            model.advance(&motion[i], t[i + 1] - t[i])?;
-        }
-    }
+    host::run_motion(model, t, motion, &mut |_, l| out.push(l.clone()), &|_| {})
+        .map_err(host::HostError::into_model_error)?;
     Ok(out)
 }
