@@ -303,15 +303,19 @@ macro_rules! export_fmi2 {
         #[allow(non_snake_case, clippy::missing_safety_doc)]
         pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
             c: $crate::ffi::fmi2Component,
-            _unknown: *const $crate::ffi::fmi2ValueReference,
-            _n_unknown: usize,
-            _known: *const $crate::ffi::fmi2ValueReference,
-            _n_known: usize,
-            _dv_known: *const $crate::ffi::fmi2Real,
-            _dv_unknown: *mut $crate::ffi::fmi2Real,
+            unknown: *const $crate::ffi::fmi2ValueReference,
+            n_unknown: usize,
+            known: *const $crate::ffi::fmi2ValueReference,
+            n_known: usize,
+            dv_known: *const $crate::ffi::fmi2Real,
+            dv_unknown: *mut $crate::ffi::fmi2Real,
         ) -> $crate::ffi::fmi2Status {
             // SAFETY: the host keeps the FMI 2.0 pointer contracts (see `fmi2_slave::abi`).
-            unsafe { $crate::abi::get_directional_derivative::<$model>(c) }
+            unsafe {
+                $crate::abi::get_directional_derivative::<$model>(
+                    c, unknown, n_unknown, known, n_known, dv_known, dv_unknown,
+                )
+            }
         }
         $crate::__fmi2_abi_check!(
             fmi2GetDirectionalDerivative,

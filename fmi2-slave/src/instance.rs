@@ -315,6 +315,52 @@ impl<M: Model> Instance<M> {
         self.call(F::fmi2SetBoolean, |i| i.set_boolean_body(vrs, values))
     }
 
+    pub(crate) fn directional_derivative_body(
+        &mut self,
+        unknowns: &[u32],
+        knowns: &[u32],
+        dv_known: &[f64],
+        dv_unknown: &mut [f64],
+    ) -> Result<Status, String> {
+        if dv_known.len() != knowns.len() || dv_unknown.len() != unknowns.len() {
+            return Err(format!(
+                "{} knowns with {} seeds, {} unknowns with room for {} results",
+                knowns.len(),
+                dv_known.len(),
+                unknowns.len(),
+                dv_unknown.len()
+            ));
+        }
+        if let Some(j) = dv_known.iter().position(|d| !d.is_finite()) {
+            return Err(format!(
+                "dvKnown[{j}] = {} (for value reference {}) is not finite",
+                dv_known[j], knowns[j]
+            ));
+        }
+        let (m, cx) = self.parts();
+        m.directional_derivative(&cx, unknowns, knowns, dv_known, dv_unknown)?;
+        if let Some(i) = dv_unknown.iter().position(|d| !d.is_finite()) {
+            return Err(format!(
+                "the derivative of value reference {} is not finite ({})",
+                unknowns[i], dv_unknown[i]
+            ));
+        }
+        Ok(Status::Ok)
+    }
+
+    /// `fmi2GetDirectionalDerivative`: `dv_unknown = d unknowns / d knowns . dv_known`.
+    pub fn directional_derivative(
+        &mut self,
+        unknowns: &[u32],
+        knowns: &[u32],
+        dv_known: &[f64],
+        dv_unknown: &mut [f64],
+    ) -> Status {
+        self.call(F::fmi2GetDirectionalDerivative, |i| {
+            i.directional_derivative_body(unknowns, knowns, dv_known, dv_unknown)
+        })
+    }
+
     pub(crate) fn do_step_body(&mut self, t: f64, h: f64) -> Result<Status, String> {
         if !h.is_finite() || h <= 0.0 {
             return Err(format!(

@@ -69,6 +69,10 @@ pub struct Instantiation<'a> {
     pub logger: &'a Logger,
 }
 
+/// The refusal of [`Model::directional_derivative`]'s default.
+pub const NO_DIRECTIONAL_DERIVATIVE: &str =
+    "not provided by this FMU (providesDirectionalDerivative=\"false\")";
+
 /// The refusal of an unknown value reference: the first one, if any.
 pub fn unknown(kind: &str, vrs: &[u32]) -> Result<(), String> {
     match vrs.first() {
@@ -128,6 +132,27 @@ pub trait Model: Sized + Send + 'static {
     fn set_boolean(&mut self, cx: &Context, vrs: &[u32], values: &[bool]) -> Result<(), String> {
         let _ = (cx, values);
         unknown("Boolean", vrs)
+    }
+
+    /// `fmi2GetDirectionalDerivative`: `dv_unknown = J dv_known` with
+    /// `J[i][j] = d unknowns[i] / d knowns[j]` at the current values (FMI 2.0, section 2.1.9).
+    /// The slave has checked the pointers, the lengths (`dv_known` has `knowns.len()`
+    /// entries, `dv_unknown` `unknowns.len()`), the state and that every seed is finite; it
+    /// refuses a non-finite result. A model refuses a reference that is not an output (as an
+    /// unknown) or an input (as a known) of its `ModelStructure`.
+    ///
+    /// The default refuses the call: a model that provides it declares
+    /// `providesDirectionalDerivative="true"`.
+    fn directional_derivative(
+        &mut self,
+        cx: &Context,
+        unknowns: &[u32],
+        knowns: &[u32],
+        dv_known: &[f64],
+        dv_unknown: &mut [f64],
+    ) -> Result<(), String> {
+        let _ = (cx, unknowns, knowns, dv_known, dv_unknown);
+        Err(NO_DIRECTIONAL_DERIVATIVE.to_string())
     }
 
     /// `fmi2EnterInitializationMode`.

@@ -61,6 +61,28 @@ impl Model for Lin {
         }
         Ok(())
     }
+    /// `d y / d x = k`; the only unknown is `y` (vr 1), the only known `x` (vr 0). A seed of
+    /// 7 gives a non-finite result (to test the slave's check).
+    fn directional_derivative(
+        &mut self,
+        _: &Context,
+        unknowns: &[u32],
+        knowns: &[u32],
+        dv_known: &[f64],
+        dv_unknown: &mut [f64],
+    ) -> Result<(), String> {
+        if let Some(vr) = unknowns.iter().find(|vr| **vr != 1) {
+            return Err(format!("value reference {vr} is not an output"));
+        }
+        if let Some(vr) = knowns.iter().find(|vr| **vr != 0) {
+            return Err(format!("value reference {vr} is not an input"));
+        }
+        let dx: f64 = dv_known.iter().sum();
+        for d in dv_unknown.iter_mut() {
+            *d = if dx == 7.0 { f64::NAN } else { self.run.k * dx };
+        }
+        Ok(())
+    }
     fn exit_initialization_mode(&mut self, _: &Context) -> Result<(), String> {
         Ok(())
     }
@@ -268,4 +290,118 @@ fn wrong_states_unknown_references_and_panics() {
         assert_eq!(fmi2FreeFMUstate(inst, &mut st), OK, "allowed in any state");
         fmi2FreeInstance(inst);
     }
+}
+
+/// A model without directional derivatives (the trait's default).
+struct Plain;
+
+impl Model for Plain {
+    type State = ();
+    fn instantiate(_: &Instantiation) -> Result<Self, String> {
+        Ok(Plain)
+    }
+    fn fingerprint(&self) -> u64 {
+        1
+    }
+    fn reset(&mut self) {}
+    fn exit_initialization_mode(&mut self, _: &Context) -> Result<(), String> {
+        Ok(())
+    }
+    fn do_step(&mut self, _: &Context, _: f64, _: f64) -> Result<(), String> {
+        Ok(())
+    }
+    fn save(&self) {}
+    fn restore(&mut self, _: &Context, _: &()) -> Result<(), String> {
+        Ok(())
+    }
+}
+
+#[test]
+fn directional_derivative_through_the_abi() {
+    // SAFETY: live instances, freed at the end; all arrays have the stated lengths (except
+    // the null pointers under test).
+    unsafe {
+        let inst = started();
+        let (u, k) = ([1u32], [0u32]);
+        let mut du = [0.0];
+        let dd = |c, u: &[u32], k: &[u32], dk: &[f64], du: &mut [f64]| {
+            fmi2GetDirectionalDerivative(
+                c,
+                u.as_ptr(),
+                u.len(),
+                k.as_ptr(),
+                k.len(),
+                dk.as_ptr(),
+                du.as_mut_ptr(),
+            )
+        };
+        assert_eq!(dd(inst, &u, &k, &[0.5], &mut du), OK);
+        assert_eq!(du, [1.0], "k dx = 2 * 0.5");
+        // several unknowns and knowns, and none
+        let mut du2 = [0.0, 0.0];
+        assert_eq!(dd(inst, &[1, 1], &[0, 0], &[1.0, 2.0], &mut du2), OK);
+        assert_eq!(du2, [6.0, 6.0]);
+        assert_eq!(dd(inst, &[], &[], &[], &mut []), OK);
+        for (ptrs, what) in [
+            ((null(), k.as_ptr(), [1.0].as_ptr()), "null vUnknown_ref"),
+            ((u.as_ptr(), null(), [1.0].as_ptr()), "null vKnown_ref"),
+            ((u.as_ptr(), k.as_ptr(), null()), "null dvKnown"),
+        ] {
+            let inst = started();
+            let s =
+                fmi2GetDirectionalDerivative(inst, ptrs.0, 1, ptrs.1, 1, ptrs.2, du.as_mut_ptr());
+            assert_eq!(s, ERROR, "{what}");
+            fmi2FreeInstance(inst);
+        }
+        let s = fmi2GetDirectionalDerivative(
+            inst,
+            u.as_ptr(),
+            1,
+            k.as_ptr(),
+            1,
+            [1.0].as_ptr(),
+            null_mut(),
+        );
+        assert_eq!(s, ERROR, "null dvUnknown");
+        fmi2FreeInstance(inst);
+        for (u, k, dk, what) in [
+            ([0u32], [0u32], 1.0, "an input as unknown"),
+            ([1], [1], 1.0, "an output as known"),
+            ([1], [0], f64::NAN, "a non-finite seed"),
+            ([1], [0], 7.0, "a non-finite result"),
+        ] {
+            let inst = started();
+            assert_eq!(dd(inst, &u, &k, &[dk], &mut du), ERROR, "{what}");
+            assert_eq!(
+                fmi2DoStep(inst, 0.0, 0.1, 1),
+                ERROR,
+                "{what}: the instance is in error"
+            );
+            fmi2FreeInstance(inst);
+        }
+        // wrong state: instantiated (before initialization mode)
+        let inst = started();
+        assert_eq!(fmi2Reset(inst), OK);
+        assert_eq!(dd(inst, &u, &k, &[1.0], &mut du), ERROR, "instantiated");
+        fmi2FreeInstance(inst);
+    }
+}
+
+#[test]
+fn directional_derivative_refused_by_default() {
+    use crate::instance::Instance;
+    use crate::{Logger, Mode, Status};
+    let mut i = Instance::new(Plain, Logger::silent());
+    let mut du = [0.0];
+    let mut dd = |i: &mut Instance<Plain>| i.directional_derivative(&[1], &[0], &[1.0], &mut du);
+    assert_eq!(dd(&mut i), Status::Error, "not allowed in instantiated");
+    assert_eq!(i.mode(), Mode::Error);
+    assert_eq!(i.reset(), Status::Ok);
+    assert_eq!(i.enter_initialization_mode(), Status::Ok);
+    assert_eq!(dd(&mut i), Status::Error, "the default refuses");
+    assert_eq!(i.mode(), Mode::Error);
+    assert_eq!(i.reset(), Status::Ok);
+    assert_eq!(i.enter_initialization_mode(), Status::Ok);
+    assert_eq!(i.exit_initialization_mode(), Status::Ok);
+    assert_eq!(dd(&mut i), Status::Error, "refused in stepComplete too");
 }

@@ -2,8 +2,12 @@
 //! status getters and the functions this slave does not provide.
 #![allow(clippy::missing_safety_doc)]
 
-use super::{get, refuse, set, simple, status, status_getter, string_access, F};
+use super::{
+    get, host_slice, host_slice_mut, null, refuse, set, simple, status, status_getter,
+    string_access, with_instance, F,
+};
 use crate::ffi::*;
+use crate::instance::Instance;
 use crate::Model;
 
 pub unsafe fn enter_initialization_mode<M: Model>(c: fmi2Component) -> fmi2Status {
@@ -227,15 +231,30 @@ pub unsafe fn get_string_status<M: Model>(
     }
 }
 
-pub unsafe fn get_directional_derivative<M: Model>(c: fmi2Component) -> fmi2Status {
+pub unsafe fn get_directional_derivative<M: Model>(
+    c: fmi2Component,
+    unknown: Vr,
+    n_unknown: usize,
+    known: Vr,
+    n_known: usize,
+    dv_known: *const fmi2Real,
+    dv_unknown: *mut fmi2Real,
+) -> fmi2Status {
+    let body = move |i: &mut Instance<M>| {
+        // SAFETY: the host passes `n_unknown` references and room for as many results,
+        // `n_known` references and as many seeds (FMI 2.0, fmi2GetDirectionalDerivative).
+        let (Some(u), Some(k), Some(dk), Some(du)) = (
+            unsafe { host_slice(unknown, n_unknown) },
+            unsafe { host_slice(known, n_known) },
+            unsafe { host_slice(dv_known, n_known) },
+            unsafe { host_slice_mut(dv_unknown, n_unknown) },
+        ) else {
+            return Err(null("vUnknown_ref, vKnown_ref, dvKnown or dvUnknown"));
+        };
+        i.directional_derivative_body(u, k, dk, du)
+    };
     // SAFETY: `c` as the caller promises.
-    unsafe {
-        refuse::<M>(
-            c,
-            F::fmi2GetDirectionalDerivative,
-            "not provided by this FMU (providesDirectionalDerivative=\"false\")",
-        )
-    }
+    unsafe { with_instance::<M>(c, F::fmi2GetDirectionalDerivative, body) }
 }
 
 pub unsafe fn set_real_input_derivatives<M: Model>(c: fmi2Component) -> fmi2Status {
