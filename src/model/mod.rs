@@ -12,6 +12,7 @@
 //! written once, in [`host`].
 
 pub mod host;
+pub mod jacobian;
 
 use crate::io::number::Num;
 use std::fmt;

@@ -252,6 +252,17 @@ impl Catenary {
         j[1][1] / det
     }
 
+    /// `dV/dX` [N/m] at fixed height (from the inverse of `d(X, Z)/d(H, V)`, as
+    /// [`Catenary::horizontal_stiffness`]); 0 for a vertical line.
+    pub fn vertical_stiffness(&self) -> f64 {
+        if self.h <= 0.0 {
+            return 0.0;
+        }
+        let (_, j) = equations(&self.props, self.h, self.v);
+        let det = j[0][0] * j[1][1] - j[0][1] * j[1][0];
+        -j[1][0] / det
+    }
+
     /// Position `(x, z)` [m] of the material point at unstretched arc length `s` [m] from the
     /// anchor, measured from the anchor along the span (x) and upwards (z); and the tension
     /// [N] there.

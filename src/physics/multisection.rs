@@ -230,6 +230,13 @@ impl SectionedCatenary {
         j[1][1] / det
     }
 
+    /// `dV/dX` [N/m] at fixed height.
+    pub fn vertical_stiffness(&self) -> f64 {
+        let (_, j) = self.line.equations(self.h, self.v);
+        let det = j[0][0] * j[1][1] - j[0][1] * j[1][0];
+        -j[1][0] / det
+    }
+
     /// Position `(x, z)` [m] of the material point at unstretched arc length `s` [m] from the
     /// anchor (along the span and upwards from the anchor) and the tension [N] there.
     pub fn point_at(&self, s: f64) -> (f64, f64, f64) {

@@ -152,6 +152,34 @@ impl SegmentLaw {
         d * (self.tension(l, d.dot(&dv)) / l)
     }
 
+    /// The partials of [`SegmentLaw::force`] (the force `F = T d / l` on node `a`) with
+    /// respect to `d` and `dv`: `(dF/dd, dF/ddv)`, `m[r][c] = dF_r / dq_c`. With `u = d / l`,
+    /// while `e > 0` and `T > 0`:
+    /// `dT/dd = (EA/l0) u + (BA/l0) (dv - (u . dv) u) / l`, `dT/ddv = (BA/l0) u`,
+    /// `dF/dd = u dT/dd^T + T (I - u u^T) / l`, `dF/ddv = u dT/ddv^T`; both 0 where the
+    /// segment is slack (`e <= 0`) or the tension clipped at 0 (one-sided there: the force
+    /// is 0 on the slack side).
+    pub fn force_partials(&self, d: Vec3, dv: Vec3) -> ([[f64; 3]; 3], [[f64; 3]; 3]) {
+        let l = d.norm();
+        let t = self.tension(l, d.dot(&dv));
+        let (mut dd, mut ddv) = ([[0.0; 3]; 3], [[0.0; 3]; 3]);
+        if !(t > 0.0) {
+            return (dd, ddv);
+        }
+        let u = d / l;
+        let udv = u.dot(&dv);
+        let dt_dd = u * (self.ea / self.l0) + (dv - u * udv) * (self.ba / self.l0 / l);
+        let dt_ddv = u * (self.ba / self.l0);
+        for r in 0..3 {
+            for c in 0..3 {
+                let eye = if r == c { 1.0 } else { 0.0 };
+                dd[r][c] = u[r] * dt_dd[c] + t * (eye - u[r] * u[c]) / l;
+                ddv[r][c] = u[r] * dt_ddv[c];
+            }
+        }
+        (dd, ddv)
+    }
+
     /// Elastic energy [J] of a segment of stretched length `l` [m]:
     /// `EA / (2 l0) max(0, l - l0)^2` (the potential of the static law).
     #[inline]
@@ -164,6 +192,26 @@ impl SegmentLaw {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn force_partials_match_central_differences() {
+        let law = SegmentLaw::new(10.0, 5e8, 2e7);
+        let d = Vec3::new(6.0, -2.0, 8.1);
+        let dv = Vec3::new(0.3, 0.1, -0.2);
+        let (dd, ddv) = law.force_partials(d, dv);
+        for c in 0..3 {
+            let mut e = Vec3::zeros();
+            e[c] = 1e-6;
+            let fd = (law.force(d + e, dv) - law.force(d - e, dv)) / 2e-6;
+            let fv = (law.force(d, dv + e) - law.force(d, dv - e)) / 2e-6;
+            for r in 0..3 {
+                assert!((fd[r] - dd[r][c]).abs() < 1e-6 * dd[0][0].abs(), "dd {r}{c}");
+                assert!((fv[r] - ddv[r][c]).abs() < 1e-6 * ddv[2][2].abs(), "ddv {r}{c}");
+            }
+        }
+        let slack = law.force_partials(Vec3::new(1.0, 0.0, 0.0), dv);
+        assert_eq!(slack, ([[0.0; 3]; 3], [[0.0; 3]; 3]));
+    }
 
     #[test]
     fn no_compression_and_damping_only_while_stretched() {

@@ -97,6 +97,13 @@ impl LineShape {
             LineShape::Sections(c) => c.horizontal_stiffness(),
         }
     }
+    /// `dV/dX` at fixed height [N/m].
+    pub fn vertical_stiffness(&self) -> f64 {
+        match self {
+            LineShape::Uniform(c) => c.vertical_stiffness(),
+            LineShape::Sections(c) => c.vertical_stiffness(),
+        }
+    }
     /// Position `(x, z)` [m] along the span and above the anchor of the point at unstretched
     /// arc length `s` [m] from the anchor, and the tension [N] there.
     pub fn point_at(&self, s: f64) -> (f64, f64, f64) {
@@ -378,6 +385,9 @@ impl ForceModel for StaticSystem {
         restore_memoryless("quasi-static model", state)
     }
 }
+
+#[path = "statics_jacobian.rs"]
+mod jacobian;
 
 #[cfg(test)]
 mod tests {
