@@ -41,6 +41,17 @@ impl AccelerationEstimator {
         }
     }
 
+    /// `d estimate(t, v) / d v` [1/s]: `1 / (t - t_prev)`, 0 where [`estimate`] is 0 by
+    /// default (no sample, `t` not after it, or a non-finite difference).
+    ///
+    /// [`estimate`]: AccelerationEstimator::estimate
+    pub fn d_estimate_dv(&self, t: f64, v: f64) -> f64 {
+        match self.last {
+            Some((tp, vp)) if t > tp && ((v - vp) / (t - tp)).is_finite() => 1.0 / (t - tp),
+            _ => 0.0,
+        }
+    }
+
     /// Record the sample `(t, v)` of a communication point (called at the start of each step).
     pub fn record(&mut self, t: f64, v: f64) {
         self.last = Some((t, v));

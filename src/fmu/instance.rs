@@ -1,5 +1,6 @@
 //! The Mooring FMU's model on the generic slave ([`fmi2_slave::Model`]): the variables of
-//! [`super::variables`] over a [`ForceModel`] from the factory.
+//! [`super::variables`] over a [`ForceModel`] from the factory (a [`Linearized`] one, for
+//! `fmi2GetDirectionalDerivative`).
 //!
 //! The run state is one value, [`RunState`]: start values at instantiation and `fmi2Reset`,
 //! cloned into every FMU state (with the force model's own state, [`ForceModel::save_state`])
@@ -7,12 +8,18 @@
 //! The force model itself is derived: built from the run state's kind and coefficients (by
 //! [`Mooring::build`], the one place that builds models) at `fmi2ExitInitializationMode`,
 //! rebuilt when a tuned coefficient or a restored state asks for another one.
+//!
+//! [`ForceModel`]: crate::model::ForceModel
+//! [`ForceModel::save_state`]: crate::model::ForceModel::save_state
 
+use super::derivatives::{self, Point};
 use super::estimator::AccelerationEstimator;
 use super::models;
 use super::resources::{self, ModelFactory};
 use super::variables::{ModelKind, RealVar, RANGE_WARNING_RATIO, VR_MODEL, VR_USE_ACCELERATION};
-use crate::model::{ForceModel, Surge};
+use crate::model::jacobian::Linearized;
+use crate::model::Surge;
+use crate::physics::kinematics::VesselMotion;
 use fmi2_slave::{Context, Instantiation};
 use serde::{Deserialize, Serialize};
 
@@ -63,7 +70,7 @@ pub struct Saved {
 struct Built {
     kind: ModelKind,
     coefficients: Vec<f64>,
-    model: Box<dyn ForceModel>,
+    model: Box<dyn Linearized>,
 }
 
 /// The Mooring FMU's model.
@@ -347,6 +354,45 @@ impl fmi2_slave::Model for Mooring {
             self.run.use_acceleration_input = *v;
         }
         Ok(())
+    }
+
+    /// `fmi2GetDirectionalDerivative`: the model's Jacobian at the kinematics the outputs
+    /// are computed from, through [`derivatives`] (the value references, the `a_used` chain).
+    fn directional_derivative(
+        &mut self,
+        cx: &Context,
+        unknowns: &[u32],
+        knowns: &[u32],
+        dv_known: &[f64],
+        dv_unknown: &mut [f64],
+    ) -> Result<(), String> {
+        derivatives::check(unknowns, knowns)?;
+        self.sync_coefficients()?;
+        let now = self.surge(cx.time);
+        let motion = VesselMotion::surge(now.x, now.v, now.a);
+        let jacobian = match &self.built {
+            Some(b) => b.model.jacobian(&motion),
+            None => {
+                // Initialization mode: as `force`, a temporary model at the current inputs.
+                let mut b = self.build(self.run.kind, &self.run.coefficients)?;
+                b.model
+                    .initialize(now)
+                    .and_then(|()| b.model.jacobian(&motion))
+            }
+        }
+        .map_err(|e| e.to_string())?;
+        let a_used_partials = if self.run.use_acceleration_input {
+            [0.0, 1.0]
+        } else {
+            [self.run.estimator.d_estimate_dv(cx.time, now.v), 0.0]
+        };
+        let point = Point {
+            jacobian: &jacobian,
+            now,
+            a_used_partials,
+            bounds: self.factory.identified_bounds(),
+        };
+        derivatives::directional_derivative(&point, unknowns, knowns, dv_known, dv_unknown)
     }
 
     /// Build the model and put it in static equilibrium at the current inputs.

@@ -2,7 +2,7 @@
 
 use super::*;
 use crate::fmu::variables::{VR_A, VR_A_USED, VR_COEFFICIENT0, VR_FX, VR_V, VR_X};
-use crate::model::{ModelError, Reaction};
+use crate::model::{ForceModel, ModelError, Reaction};
 use fmi2_slave::{Logger, Mode, Snapshot, Status};
 
 pub type Instance = fmi2_slave::Instance<Mooring>;
@@ -49,6 +49,13 @@ impl ForceModel for TestModel {
     }
 }
 
+impl Linearized for TestModel {
+    fn jacobian(&self, _: &VesselMotion) -> Result<crate::model::jacobian::Jacobian, ModelError> {
+        let [k, c, m] = self.k;
+        Ok(crate::model::jacobian::Jacobian::surge(0, -k, -c, -m))
+    }
+}
+
 pub struct TestFactory {
     pub names: Vec<String>,
     pub starts: Vec<f64>,
@@ -67,7 +74,7 @@ impl ModelFactory for TestFactory {
     fn fingerprint(&self) -> u64 {
         42
     }
-    fn build(&self, kind: ModelKind, c: &[f64]) -> Result<Box<dyn ForceModel>, String> {
+    fn build(&self, kind: ModelKind, c: &[f64]) -> Result<Box<dyn Linearized>, String> {
         let k = match kind {
             ModelKind::Equivalent => [c[0], c[1], c[2]],
             ModelKind::LumpedMass => [2.0 * c[0], 0.0, 0.0],
@@ -296,4 +303,83 @@ fn range_ratio_and_one_warning_per_excursion() {
     assert_eq!(ratio(&mut q), 2.5);
     assert_eq!(q.do_step(0.0, 0.1), Status::Ok);
     assert!(!warned(&mut q));
+}
+
+/// `fmi2GetDirectionalDerivative` against central differences of the outputs through
+/// `fmi2SetReal`/`fmi2GetReal` (the test model is linear in the inputs, so the differences are
+/// exact up to rounding, 1e-12 relative), with the acceleration input and with the estimator
+/// (`a_used` from `v`: `d Fx / d v` gains `dFx/da_used / (t - t_prev)`).
+#[test]
+fn directional_derivative_matches_differences_of_the_outputs() {
+    use crate::fmu::variables::VR_USE_ACCELERATION;
+    for use_a in [true, false] {
+        let mut i = instance();
+        assert_eq!(i.set_boolean(&[VR_USE_ACCELERATION], &[use_a]), Status::Ok);
+        assert_eq!(i.setup_experiment(0.0, None), Status::Ok);
+        assert_eq!(i.enter_initialization_mode(), Status::Ok);
+        let (u, k) = ([VR_FX, VR_A_USED], [VR_X, VR_V, VR_A]);
+        let mut out = [0.0; 2];
+        assert_eq!(
+            i.directional_derivative(&u, &k, &[1.0, 0.0, 0.0], &mut out),
+            Status::Ok
+        );
+        assert_eq!(out, [-10.0, 0.0], "in initialization mode");
+        assert_eq!(i.exit_initialization_mode(), Status::Ok);
+        let mut t = 0.0;
+        for step in 0..3 {
+            let inputs = [0.3 * step as f64, 1.0 - 0.2 * step as f64, 0.7];
+            assert_eq!(i.set_real(&k, &inputs), Status::Ok);
+            for (c, _) in k.iter().enumerate() {
+                let mut seed = [0.0; 3];
+                seed[c] = 1.0;
+                assert_eq!(
+                    i.directional_derivative(&u, &k, &seed, &mut out),
+                    Status::Ok
+                );
+                let d = 1e-3;
+                let mut probe = |delta: f64| {
+                    let mut x = inputs;
+                    x[c] += delta;
+                    assert_eq!(i.set_real(&k, &x), Status::Ok);
+                    let mut o = [0.0; 2];
+                    assert_eq!(i.get_real(&u, &mut o), Status::Ok);
+                    o
+                };
+                let (p, m) = (probe(d), probe(-d));
+                for r in 0..2 {
+                    let fd = (p[r] - m[r]) / (2.0 * d);
+                    assert!(
+                        (out[r] - fd).abs() <= 1e-9 * fd.abs().max(1.0),
+                        "use_a {use_a} step {step} d{}/d{}: {} vs {fd}",
+                        u[r],
+                        k[c],
+                        out[r]
+                    );
+                }
+                assert_eq!(i.set_real(&k, &inputs), Status::Ok);
+            }
+            if !use_a && step > 0 {
+                let mut o = [0.0; 2];
+                assert_eq!(
+                    i.directional_derivative(&u, &k, &[0.0, 1.0, 0.0], &mut o),
+                    Status::Ok
+                );
+                assert_eq!(o[1], 1.0 / 0.5, "d a_used / d v = 1 / h");
+            }
+            assert_eq!(i.do_step(t, 0.5), Status::Ok);
+            t += 0.5;
+        }
+        // Refusals: an input as unknown, an output as known; the instance moves to error.
+        let mut o = [0.0];
+        assert_eq!(
+            i.directional_derivative(&[VR_X], &[VR_X], &[1.0], &mut o),
+            Status::Error
+        );
+        assert_eq!(i.do_step(t, 0.5), Status::Error, "in error");
+        let mut i = started(1);
+        assert_eq!(
+            i.directional_derivative(&[VR_FX], &[VR_FX], &[1.0], &mut o),
+            Status::Error
+        );
+    }
 }

@@ -8,6 +8,8 @@
 //! * [`variables`]: the value references (stable, documented there);
 //! * [`resources`]: resource files, GUID and fingerprint, and the model factory trait;
 //! * [`models`]: the factory of the shipped models (equivalent and lumped mass);
+//! * [`derivatives`]: `fmi2GetDirectionalDerivative`, the value references on the models'
+//!   Jacobians;
 //! * [`estimator`]: the acceleration estimated from velocity samples;
 //! * [`ffi`]: the C types (the slave's).
 //!
@@ -15,6 +17,7 @@
 //!
 //! [`ForceModel`]: crate::model::ForceModel
 
+pub mod derivatives;
 pub mod estimator;
 pub mod ffi;
 pub mod instance;

@@ -20,7 +20,7 @@ use crate::identification::equivalent::EquivalentModel;
 use crate::identification::memory::file::ModelFile;
 use crate::identification::memory::model::MemoryModel;
 use crate::io::config::SystemConfig;
-use crate::model::ForceModel;
+use crate::model::jacobian::Linearized;
 use crate::physics::lumped::LumpedMass;
 use crate::physics::statics::StaticSystem;
 
@@ -212,7 +212,7 @@ impl ModelFactory for MooringFactory {
         self.fingerprint
     }
 
-    fn build(&self, kind: ModelKind, coefficients: &[f64]) -> Result<Box<dyn ForceModel>, String> {
+    fn build(&self, kind: ModelKind, coefficients: &[f64]) -> Result<Box<dyn Linearized>, String> {
         match kind {
             ModelKind::Equivalent => match &self.equivalent {
                 Equivalent::Polynomial(terms) => {

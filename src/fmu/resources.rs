@@ -3,14 +3,15 @@
 
 use super::variables::ModelKind;
 use crate::io::textfile::{read_bytes, Accept};
-use crate::model::ForceModel;
+use crate::model::jacobian::Linearized;
 use std::path::{Path, PathBuf};
 
 pub use fmi2_slave::resources::resource_dir;
 use fmi2_slave::{fnv1a, FNV_OFFSET};
 
 /// Builds the models of one FMU. An instance holds one factory (shared by nothing else), and
-/// drives the models it builds only through [`ForceModel`].
+/// drives the models it builds only through [`Linearized`] (a `ForceModel` with its
+/// Jacobian).
 pub trait ModelFactory: Send {
     /// Names of the equivalent model's coefficients (`a1`, ...), in file order.
     fn coefficient_names(&self) -> &[String];
@@ -25,7 +26,7 @@ pub trait ModelFactory: Send {
     /// and a state with another fingerprint is refused.
     fn fingerprint(&self) -> u64;
     /// A new model of `kind`; `coefficients` (one per name) are used by the equivalent model.
-    fn build(&self, kind: ModelKind, coefficients: &[f64]) -> Result<Box<dyn ForceModel>, String>;
+    fn build(&self, kind: ModelKind, coefficients: &[f64]) -> Result<Box<dyn Linearized>, String>;
 }
 
 /// Fingerprint of the resource files' bytes (what [`ModelFactory::fingerprint`] returns for

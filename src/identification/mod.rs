@@ -6,6 +6,7 @@
 pub mod basis;
 pub mod coefficients;
 pub mod equivalent;
+pub mod equivalent_jacobian;
 pub mod experiment;
 pub mod fit;
 pub mod memory;

@@ -187,6 +187,8 @@ mod tests {
             let p = c.moved(&m, 0.5);
             assert_ne!(p, m, "{c:?} moves a component");
         }
-        assert!(Jacobian::surge(1, 1.0, f64::NAN, 0.0).check_finite().is_err());
+        assert!(Jacobian::surge(1, 1.0, f64::NAN, 0.0)
+            .check_finite()
+            .is_err());
     }
 }

@@ -11,6 +11,7 @@ pub mod catenary;
 pub mod kinematics;
 pub mod line;
 pub mod lumped;
+pub mod lumped_jacobian;
 pub mod multisection;
 pub mod node;
 pub mod seabed;

@@ -205,8 +205,14 @@ mod tests {
             let fd = (law.force(d + e, dv) - law.force(d - e, dv)) / 2e-6;
             let fv = (law.force(d, dv + e) - law.force(d, dv - e)) / 2e-6;
             for r in 0..3 {
-                assert!((fd[r] - dd[r][c]).abs() < 1e-6 * dd[0][0].abs(), "dd {r}{c}");
-                assert!((fv[r] - ddv[r][c]).abs() < 1e-6 * ddv[2][2].abs(), "ddv {r}{c}");
+                assert!(
+                    (fd[r] - dd[r][c]).abs() < 1e-6 * dd[0][0].abs(),
+                    "dd {r}{c}"
+                );
+                assert!(
+                    (fv[r] - ddv[r][c]).abs() < 1e-6 * ddv[2][2].abs(),
+                    "ddv {r}{c}"
+                );
             }
         }
         let slack = law.force_partials(Vec3::new(1.0, 0.0, 0.0), dv);

@@ -88,16 +88,27 @@ mod tests {
             let s = StaticSystem::new(&cfg);
             for pose in [
                 Pose::default(),
-                Pose { x: 7.5, y: 0.0, psi: 0.0 },
-                Pose { x: -4.0, y: 3.0, psi: 0.02 },
+                Pose {
+                    x: 7.5,
+                    y: 0.0,
+                    psi: 0.0,
+                },
+                Pose {
+                    x: -4.0,
+                    y: 3.0,
+                    psi: 0.02,
+                },
             ] {
                 let now = VesselMotion::at_rest(pose);
                 let j = s.jacobian(&now).unwrap();
                 for (q, d) in Input::POSE.iter().zip([1e-4, 1e-4, 1e-6]) {
                     let plus = outputs(&s.loads(q.moved(&now, d).pose).unwrap());
                     let minus = outputs(&s.loads(q.moved(&now, -d).pose).unwrap());
-                    let fd: Vec<f64> =
-                        plus.iter().zip(&minus).map(|(p, m)| (p - m) / (2.0 * d)).collect();
+                    let fd: Vec<f64> = plus
+                        .iter()
+                        .zip(&minus)
+                        .map(|(p, m)| (p - m) / (2.0 * d))
+                        .collect();
                     let rows: Vec<Output> = [Output::Fx, Output::Fy, Output::Fz, Output::Mz]
                         .into_iter()
                         .chain((0..s.line_count()).map(Output::Tension))

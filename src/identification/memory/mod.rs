@@ -10,6 +10,7 @@
 pub mod file;
 pub mod filters;
 pub mod identify;
+pub mod jacobian;
 pub mod model;
 pub mod quasistatic;
 pub mod terms;

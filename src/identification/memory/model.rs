@@ -109,6 +109,11 @@ impl MemoryModel {
     pub fn coefficients(&self) -> &[f64] {
         &self.coefficients
     }
+
+    /// The filter states `z_1..z_m` [m/s] now.
+    pub fn filter_states(&self) -> &[f64] {
+        &self.z
+    }
 }
 
 impl ForceModel for MemoryModel {

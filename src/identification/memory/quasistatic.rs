@@ -163,6 +163,31 @@ impl QuasiStatic {
         }
     }
 
+    /// `dR_qs/dx` [N/m]: the derivative of the interpolant [`QuasiStatic::eval`] (the
+    /// Hermite cubic's, `(h00' R_i + h10' h m_i + h01' R_i+1 + h11' h m_i+1) / h` with
+    /// `h00' = 6 s^2 - 6 s`, `h10' = 3 s^2 - 4 s + 1`, `h01' = -h00'`, `h11' = 3 s^2 - 2 s`)
+    /// inside the table, the catenary's stiffness beyond it.
+    pub fn slope(&self, x: f64) -> Result<f64, String> {
+        let n = self.x.len();
+        let (lo, hi) = (self.x[0], self.x[n - 1]);
+        if (lo..=hi).contains(&x) {
+            let dx = (hi - lo) / (n - 1) as f64;
+            let i = (((x - lo) / dx) as usize).min(n - 2);
+            let h = self.x[i + 1] - self.x[i];
+            let s = (x - self.x[i]) / h;
+            let d00 = 6.0 * s * s - 6.0 * s;
+            let d10 = 3.0 * s * s - 4.0 * s + 1.0;
+            let d11 = 3.0 * s * s - 2.0 * s;
+            Ok((d00 * (self.r[i] - self.r[i + 1])) / h
+                + d10 * self.slope[i]
+                + d11 * self.slope[i + 1])
+        } else {
+            self.system
+                .stiffness(x)
+                .map_err(|e| format!("the static catenary at x = {x} m: {e}"))
+        }
+    }
+
     /// The exact catenary value (no table) [N].
     pub fn exact(&self, x: f64) -> Result<f64, String> {
         self.system.reaction(x).map_err(|e| e.to_string())

@@ -78,6 +78,23 @@ pub fn eval_monomial(t: &[u8], vars: &[f64]) -> f64 {
     p
 }
 
+/// The partial derivative of monomial `t` at `vars` with respect to variable `k`:
+/// `t_k q_k^(t_k - 1) prod_{l != k} q_l^(t_l)` (0 when `t_k = 0`).
+pub fn monomial_partial(t: &[u8], vars: &[f64], k: usize) -> f64 {
+    let Some(&ek) = t.get(k) else { return 0.0 };
+    if ek == 0 {
+        return 0.0;
+    }
+    let mut p = f64::from(ek);
+    for (l, (&e, &q)) in t.iter().zip(vars).enumerate() {
+        let e = if l == k { e - 1 } else { e };
+        for _ in 0..e {
+            p *= q;
+        }
+    }
+    p
+}
+
 /// The identification's default term set for `m` filters: docs/method.md's order-3 odd terms in
 /// `(x, v, a)` (a1..a13), then for each filter `z_k, z_k x, z_k x^2`, then, when `even`, the
 /// constant and the even monomials of degree 2 in `(x, v, a)` (`x^2, v^2, a^2, x v, x a, v a`).
