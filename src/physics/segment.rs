@@ -161,9 +161,10 @@ impl SegmentLaw {
     /// is 0 on the slack side).
     pub fn force_partials(&self, d: Vec3, dv: Vec3) -> ([[f64; 3]; 3], [[f64; 3]; 3]) {
         let l = d.norm();
+        // Never NaN: `tension` is 0 for a NaN strain and clips at 0.
         let t = self.tension(l, d.dot(&dv));
         let (mut dd, mut ddv) = ([[0.0; 3]; 3], [[0.0; 3]; 3]);
-        if !(t > 0.0) {
+        if t <= 0.0 {
             return (dd, ddv);
         }
         let u = d / l;
