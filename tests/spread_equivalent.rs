@@ -11,6 +11,7 @@ use mooring_fmu::identification::metrics::metrics;
 use mooring_fmu::identification::pipeline::{drift_setup, identify_memory};
 use mooring_fmu::identification::signal::{Component, Multisine, Signal};
 use mooring_fmu::identification::spread::composed::{run_motion, SpreadEquivalent};
+use mooring_fmu::model::ForceModel;
 use mooring_fmu::identification::spread::file::SpreadFile;
 use mooring_fmu::identification::spread::identify::{LineSetup, DEFAULT_DRIFT, DEFAULT_PEAK};
 use mooring_fmu::identification::spread::line_model::transverse_terms;

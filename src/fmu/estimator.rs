@@ -43,6 +43,26 @@ impl AccelerationEstimator {
         }
     }
 
+    /// `d estimate(t, v)_k / d v_k` [1/s] for each degree of freedom: `1 / (t - t_prev)`, 0
+    /// where [`estimate`] is 0 by default (no sample, `t` not after it, or a non-finite
+    /// difference).
+    ///
+    /// [`estimate`]: AccelerationEstimator::estimate
+    pub fn d_estimate_dv(&self, t: f64, v: [f64; 3]) -> [f64; 3] {
+        match self.last {
+            Some((tp, vp)) if t > tp => {
+                let mut d = [0.0; 3];
+                for k in 0..3 {
+                    if ((v[k] - vp[k]) / (t - tp)).is_finite() {
+                        d[k] = 1.0 / (t - tp);
+                    }
+                }
+                d
+            }
+            _ => [0.0; 3],
+        }
+    }
+
     /// Record the sample `(t, v)` of a communication point (called at the start of each step).
     pub fn record(&mut self, t: f64, v: [f64; 3]) {
         self.last = Some((t, v));

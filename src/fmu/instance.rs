@@ -1,5 +1,6 @@
 //! The Mooring FMU's model on the generic slave ([`fmi2_slave::Model`]): the variables of
-//! [`super::variables`] over a [`ForceModel`] from the factory.
+//! [`super::variables`] over a [`ForceModel`] from the factory (a [`Linearized`] one, for
+//! `fmi2GetDirectionalDerivative`).
 //!
 //! The run state is one value, [`RunState`]: start values at instantiation and `fmi2Reset`,
 //! cloned into every FMU state (with the force model's own state, [`ForceModel::save_state`])
@@ -15,14 +16,20 @@
 //! once the mode is fixed (and by the model itself at initialization), and `Fz`, `T_<line>`
 //! are the quasi-static values at the pose, computed only when read (so reading `Fx` alone
 //! costs what it did).
+//!
+//! [`ForceModel`]: crate::model::ForceModel
+//! [`ForceModel::loads`]: crate::model::ForceModel::loads
+//! [`ForceModel::save_state`]: crate::model::ForceModel::save_state
 
+use super::derivatives::{self, Point};
 use super::estimator::AccelerationEstimator;
 use super::models;
 use super::resources::{self, ModelFactory};
 use super::variables::{
     ModelKind, RealVar, MOTION_INPUTS, RANGE_WARNING_RATIO, VR_MODEL, VR_USE_ACCELERATION,
 };
-use crate::model::{ForceModel, Loads, Surge};
+use crate::model::jacobian::{Input, Linearized, Output};
+use crate::model::{Loads, Surge};
 use crate::physics::kinematics::{Pose, PoseAccel, PoseRate, VesselMotion};
 use fmi2_slave::{Context, Instantiation};
 use serde::{Deserialize, Serialize};
@@ -113,7 +120,7 @@ fn surge_of(m: &VesselMotion) -> Surge {
 struct Built {
     kind: ModelKind,
     coefficients: Vec<f64>,
-    model: Box<dyn ForceModel>,
+    model: Box<dyn Linearized>,
 }
 
 /// The Mooring FMU's model.
@@ -125,7 +132,7 @@ pub struct Mooring {
     loads: Loads,
     /// The quasi-static model behind `Fz` and `T_<line>` in the equivalent mode, built on
     /// first use (memoryless, not state).
-    statics: Option<Box<dyn ForceModel>>,
+    statics: Option<Box<dyn Linearized>>,
 }
 
 impl Mooring {
@@ -241,6 +248,15 @@ impl Mooring {
     /// and `T_<line>`).
     fn compute_static(&mut self, t: f64, out: &mut Loads) -> Result<(), String> {
         let now = self.motion(t);
+        self.statics_model()?
+            .loads(&now, out)
+            .map_err(|e| e.to_string())?;
+        self.check_finite(t, out)
+    }
+
+    /// The quasi-static model behind the equivalent mode's `Fz` and `T_<line>`, built on first
+    /// use.
+    fn statics_model(&mut self) -> Result<&dyn Linearized, String> {
         if self.statics.is_none() {
             let m = self
                 .factory
@@ -248,11 +264,10 @@ impl Mooring {
                 .map_err(|e| format!("cannot build the quasi-static model: {e}"))?;
             self.statics = Some(m);
         }
-        let Some(m) = &self.statics else {
-            return Err("no quasi-static model (internal error)".into());
-        };
-        m.loads(&now, out).map_err(|e| e.to_string())?;
-        self.check_finite(t, out)
+        match &self.statics {
+            Some(m) => Ok(m.as_ref()),
+            None => Err("no quasi-static model (internal error)".into()),
+        }
     }
 
     /// Refuse non-finite loads.
@@ -471,6 +486,60 @@ impl fmi2_slave::Model for Mooring {
             self.run.use_acceleration_input = *v;
         }
         Ok(())
+    }
+
+    /// `fmi2GetDirectionalDerivative`: the model's Jacobian at the kinematics the outputs
+    /// are computed from, through [`derivatives`] (the value references, the `a_used` chain).
+    fn directional_derivative(
+        &mut self,
+        cx: &Context,
+        unknowns: &[u32],
+        knowns: &[u32],
+        dv_known: &[f64],
+        dv_unknown: &mut [f64],
+    ) -> Result<(), String> {
+        derivatives::check(unknowns, knowns, self.factory.line_names().len())?;
+        self.sync_coefficients()?;
+        let now = self.motion(cx.time);
+        let mut jacobian = match &self.built {
+            Some(b) => b.model.jacobian(&now),
+            None => {
+                // Initialization mode: as `force`, a temporary model at the current inputs.
+                let mut b = self.build(self.run.kind, &self.run.coefficients)?;
+                b.model
+                    .initialize(&now)
+                    .and_then(|()| b.model.jacobian(&now))
+            }
+        }
+        .map_err(|e| e.to_string())?;
+        if self.run.kind == ModelKind::Equivalent {
+            // `Fz` and `T_<line>` are the quasi-static values there (module docs): their rows
+            // are the quasi-static model's.
+            let statics = self.statics_model()?;
+            let mut full = statics.jacobian(&now).map_err(|e| e.to_string())?;
+            for o in [Output::Fx, Output::Fy, Output::Mz] {
+                for q in Input::ALL {
+                    full.set(o, q, jacobian.get(o, q));
+                }
+            }
+            jacobian = full;
+        }
+        let a_used_partials = if self.run.use_acceleration_input {
+            [[0.0, 1.0]; 3]
+        } else {
+            let r = &now.rate;
+            self.run
+                .estimator
+                .d_estimate_dv(cx.time, [r.vx, r.vy, r.r])
+                .map(|d| [d, 0.0])
+        };
+        let point = Point {
+            jacobian: &jacobian,
+            now,
+            a_used_partials,
+            bounds: self.factory.identified_bounds(),
+        };
+        derivatives::directional_derivative(&point, unknowns, knowns, dv_known, dv_unknown)
     }
 
     /// Build the model and put it in static equilibrium at the current inputs.

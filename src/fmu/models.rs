@@ -27,7 +27,7 @@ use crate::identification::equivalent::EquivalentModel;
 use crate::identification::memory::file::ModelFile;
 use crate::identification::memory::model::MemoryModel;
 use crate::io::config::SystemConfig;
-use crate::model::ForceModel;
+use crate::model::jacobian::Linearized;
 use crate::physics::lumped::LumpedMass;
 use crate::physics::statics::StaticSystem;
 
@@ -294,7 +294,7 @@ impl ModelFactory for MooringFactory {
         }
     }
 
-    fn build(&self, kind: ModelKind, coefficients: &[f64]) -> Result<Box<dyn ForceModel>, String> {
+    fn build(&self, kind: ModelKind, coefficients: &[f64]) -> Result<Box<dyn Linearized>, String> {
         match kind {
             ModelKind::Equivalent if self.refusal.is_some() => {
                 Err(self.refusal.clone().unwrap_or_default())

@@ -20,6 +20,7 @@
 
 pub mod host;
 pub mod loads;
+pub mod jacobian;
 
 use crate::io::number::Num;
 pub use crate::model::loads::Loads;
