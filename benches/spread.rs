@@ -11,6 +11,7 @@ use mooring_fmu::identification::spread::identify::{LineSetup, DEFAULT_DRIFT, DE
 use mooring_fmu::identification::spread::system::identify_spread;
 use mooring_fmu::identification::spread::validate::validation_motion;
 use mooring_fmu::io::config::SystemConfig;
+use mooring_fmu::model::ForceModel;
 use mooring_fmu::physics::statics::Loads;
 
 fn step(c: &mut Criterion) {

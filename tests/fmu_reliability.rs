@@ -40,6 +40,7 @@ const VR_A_USED: u32 = 4;
 const VR_RANGE_RATIO: u32 = 5;
 const VR_MODEL: u32 = 10;
 const VR_USE_ACC: u32 = 11;
+const VR_TENSION0: u32 = 1000;
 const VR_COEF0: u32 = 100;
 
 // ------------------------------------------------------------------------------------------
@@ -111,7 +112,8 @@ fn fmu() -> &'static Fmu {
                 let rest = &md[i + m.len()..];
                 rest[..rest.find('"')?].parse::<u32>().ok()
             })
-            .filter(|vr| *vr >= VR_COEF0)
+            // Coefficients are 100..1000; the line tensions `T_<line>` start at 1000.
+            .filter(|vr| (VR_COEF0..VR_TENSION0).contains(vr))
             .count();
         Fmu {
             root,

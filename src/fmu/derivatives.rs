@@ -26,8 +26,8 @@
 //! of `UNKNOWNS` (its Jacobian row).
 
 use super::variables::{
-    VR_A, VR_AY, VR_AY_USED, VR_A_USED, VR_FX, VR_FY, VR_FZ, VR_MZ, VR_PSI, VR_R,
-    VR_RANGE_RATIO, VR_R_DOT, VR_R_DOT_USED, VR_TENSION0, VR_V, VR_VY, VR_X, VR_Y,
+    VR_A, VR_AY, VR_AY_USED, VR_A_USED, VR_FX, VR_FY, VR_FZ, VR_MZ, VR_PSI, VR_R, VR_RANGE_RATIO,
+    VR_R_DOT, VR_R_DOT_USED, VR_TENSION0, VR_V, VR_VY, VR_X, VR_Y,
 };
 use crate::model::jacobian::{Input, Jacobian, Output};
 use crate::physics::kinematics::VesselMotion;
@@ -126,7 +126,11 @@ fn unknown(vr: u32, lines: usize) -> Result<Unknown, String> {
         .ok_or_else(|| {
             let list: Vec<String> = UNKNOWNS.iter().map(|(v, _)| v.to_string()).collect();
             let tensions = if lines > 0 {
-                format!(" and the tensions {}..={}", VR_TENSION0, VR_TENSION0 + lines as u32 - 1)
+                format!(
+                    " and the tensions {}..={}",
+                    VR_TENSION0,
+                    VR_TENSION0 + lines as u32 - 1
+                )
             } else {
                 String::new()
             };

@@ -100,7 +100,16 @@ pub fn read_resources(dir: &Path) -> Result<ResourceFiles, String> {
     Ok(ResourceFiles {
         system: read("system.json")?,
         coefficients: if dir.join("coefficients.json").exists() {
-            read("coefficients.json")?
+            // Present but empty is a broken file, not an FMU without an equivalent model.
+            let b = read("coefficients.json")?;
+            if b.is_empty() {
+                return Err(format!(
+                    "resource {} is empty (an FMU without an equivalent model has no \
+                     coefficients.json)",
+                    dir.join("coefficients.json").display()
+                ));
+            }
+            b
         } else {
             Vec::new()
         },

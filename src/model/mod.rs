@@ -19,8 +19,8 @@
 //! written once, in [`host`].
 
 pub mod host;
-pub mod loads;
 pub mod jacobian;
+pub mod loads;
 
 use crate::io::number::Num;
 pub use crate::model::loads::Loads;

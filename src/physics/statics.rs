@@ -252,10 +252,15 @@ impl StaticSystem {
     pub fn loads_into(&self, pose: Pose, out: &mut Loads) -> Result<(), CatenaryError> {
         let map = VesselMotion::at_rest(pose).rigid_map(self.origin);
         out.clear();
+        // Fx as `-R` with `R = 0 - f_1x - f_2x ...`, the sum of [`StaticSystem::reaction`]:
+        // the same bits as the surge model's `-R` (a plain sum differs in the sign of a zero
+        // total, at the symmetric position of a symmetric system).
+        let mut r = 0.0;
         for i in 0..self.lines.len() {
             let (s, rho) = self.line_state_at(i, &map)?;
             let f = s.force;
-            out.fx += f[0];
+            r -= f[0];
+            out.fx = -r;
             out.fy += f[1];
             out.fz += f[2];
             out.mz += rho.x * f[1] - rho.y * f[0];

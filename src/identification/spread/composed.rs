@@ -15,14 +15,14 @@
 //! `advance(start, h)` steps every line's filters exactly along `u + a_u s`, `w + a_w s`
 //! from the line frame at `start` (the projections at `start` held through the step).
 
-use crate::identification::spread::frame::LineFrame;
 use crate::identification::memory::filters::MAX_FILTERS;
+use crate::identification::spread::frame::LineFrame;
 use crate::identification::spread::line_model::{Decays, LineModel};
 use crate::identification::spread::lines::SpreadLine;
 use crate::io::number::Num;
+use crate::model::Loads;
 use crate::model::{check_step, host, ForceModel, ModelError};
 use crate::physics::kinematics::{BodyPoint, RigidMap, VesselMotion};
-use crate::model::Loads;
 use crate::physics::vector::Vec3;
 
 /// One line of the composed model.
@@ -115,7 +115,6 @@ impl SpreadEquivalent {
                 ModelError::OutOfRange(format!("the fairlead of line {} is over its anchor", i + 1))
             })
     }
-
 }
 
 /// The seam ([`ForceModel`]): every FMU host and [`crate::model::host`] drive it.
@@ -185,7 +184,12 @@ impl ForceModel for SpreadEquivalent {
         let result = (0..self.lines.len()).try_for_each(|i| {
             let (f, m) = self.frame(&map, i)?;
             let l = &self.lines[i];
-            m.step(&f, &mut next[l.first..l.first + m.states()], h, &self.decays[l.model]);
+            m.step(
+                &f,
+                &mut next[l.first..l.first + m.states()],
+                h,
+                &self.decays[l.model],
+            );
             Ok(())
         });
         if let Err(e) = result {
