@@ -45,3 +45,50 @@ def test_quasi_static_equals_mooring_static_and_refusals(tmp_path):
     with pytest.raises(Exception):
         f.exitInitializationMode()
     f.freeInstance()
+
+
+@pytest.mark.parametrize("model", [3, 2])
+def test_directional_derivatives_in_three_dof(tmp_path, model):
+    """fmi2GetDirectionalDerivative of Fx, Fy, Fz, Mz and every T_<line> with respect to the
+    pose and the rates, against central differences through setReal/getReal (steps 1e-4 m,
+    1e-6 rad, 1e-4 m/s, 1e-6 rad/s; the forces are smooth on the scale of metres and
+    hundredths of a radian, so the truncation error is far below the tolerance
+    1e-5 max(|analytic|, |difference|) + 1e-8 max|output|), in the quasi-static mode and in the
+    lumped-mass mode (nodes held) at a pose off the mean in all three degrees of freedom."""
+    md = read_model_description(FMU)
+    d = extract(FMU, unzipdir=str(tmp_path / "fmu"))
+    f, vr = start(md, d, model)
+    knowns = [vr[n] for n in ["x", "y", "psi", "v", "vy", "r"]]
+    steps = [1e-4, 1e-4, 1e-6, 1e-4, 1e-4, 1e-6]
+    names = ["Fx", "Fy", "Fz", "Mz"] + [v.name for v in md.modelVariables if v.name.startswith("T_")]
+    unknowns = [vr[n] for n in names]
+    now = [2.0, -1.5, 0.01, 0.3, -0.2, 0.002]
+    f.setReal(knowns, now)
+    f.exitInitializationMode()
+    f.doStep(0.0, 0.1)
+    f.setReal(knowns, now)
+    scale = max(abs(v) for v in f.getReal(unknowns))
+    worst = 0.0
+    for c, h in enumerate(steps):
+        seed = [0.0] * len(knowns)
+        seed[c] = 1.0
+        an = f.getDirectionalDerivative(unknowns, knowns, seed)
+
+        def probe(delta):
+            x = list(now)
+            x[c] += delta
+            f.setReal(knowns, x)
+            return f.getReal(unknowns)
+
+        p, m = probe(h), probe(-h)
+        f.setReal(knowns, now)
+        for r, name in enumerate(names):
+            fd = (p[r] - m[r]) / (2.0 * h)
+            tol = 1e-5 * max(abs(an[r]), abs(fd)) + 1e-8 * scale
+            assert abs(an[r] - fd) <= tol, (model, name, c, an[r], fd)
+            worst = max(worst, abs(an[r] - fd) / tol)
+    # Sway and yaw are not decoupled from surge at this pose: Fy depends on x, Mz on y.
+    assert abs(f.getDirectionalDerivative([vr["Fy"]], [vr["x"]], [1.0])[0]) > 0.0
+    print(f"model {model}: worst |analytic - difference| / tolerance {worst:.3e}")
+    f.terminate()
+    f.freeInstance()
