@@ -8,6 +8,7 @@
 //! It is exact for any `h > 0` (two steps of `h/2` along the same path equal one step of `h`
 //! to rounding), so the model's response does not depend on the host's step.
 
+use crate::model::ModelError;
 use serde::{Deserialize, Serialize};
 
 /// Largest number of filters of a bank.
@@ -112,6 +113,28 @@ pub fn filter_record(tau: f64, t: &[f64], v: &[f64], a: &[f64]) -> Vec<f64> {
         out.push(z);
     }
     out
+}
+
+/// Restore the filter states `z` of the model `what` from `state` (written by its
+/// `save_state`, i.e. `z` itself): the same length and every value finite, or an error and `z`
+/// unchanged.
+pub fn restore_states(what: &str, z: &mut [f64], state: &[f64]) -> Result<(), ModelError> {
+    if state.len() != z.len() {
+        return Err(ModelError::InvalidInput(format!(
+            "the {what} has {} filter states, got {} values",
+            z.len(),
+            state.len()
+        )));
+    }
+    if let Some(k) = state.iter().position(|v| !v.is_finite()) {
+        return Err(ModelError::InvalidInput(format!(
+            "filter state z{} is not finite ({})",
+            k + 1,
+            state[k]
+        )));
+    }
+    z.copy_from_slice(state);
+    Ok(())
 }
 
 #[cfg(test)]

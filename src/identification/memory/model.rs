@@ -7,7 +7,7 @@
 //! over `h` along the fairlead path extrapolated at constant acceleration from `start` (as
 //! [`Surge::extrapolate`]); the saved state is the `z`'s.
 
-use crate::identification::memory::filters::FilterBank;
+use crate::identification::memory::filters::{restore_states, FilterBank};
 use crate::identification::memory::quasistatic::QuasiStatic;
 use crate::identification::memory::terms::check_terms;
 use crate::model::{
@@ -197,22 +197,7 @@ impl ForceModel for MemoryModel {
     }
 
     fn restore_state(&mut self, state: &[f64]) -> Result<(), ModelError> {
-        if state.len() != self.z.len() {
-            return Err(ModelError::InvalidInput(format!(
-                "the memory model has {} filter states, got {} values",
-                self.z.len(),
-                state.len()
-            )));
-        }
-        if let Some(k) = state.iter().position(|v| !v.is_finite()) {
-            return Err(ModelError::InvalidInput(format!(
-                "filter state z{} is not finite ({})",
-                k + 1,
-                state[k]
-            )));
-        }
-        self.z.copy_from_slice(state);
-        Ok(())
+        restore_states(WHAT, &mut self.z, state)
     }
 }
 

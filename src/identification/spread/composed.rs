@@ -15,7 +15,7 @@
 //! `advance(start, h)` steps every line's filters exactly along `u + a_u s`, `w + a_w s`
 //! from the line frame at `start` (the projections at `start` held through the step).
 
-use crate::identification::memory::filters::MAX_FILTERS;
+use crate::identification::memory::filters::{restore_states, MAX_FILTERS};
 use crate::identification::spread::frame::LineFrame;
 use crate::identification::spread::line_model::{Decays, LineModel};
 use crate::identification::spread::lines::SpreadLine;
@@ -214,22 +214,7 @@ impl ForceModel for SpreadEquivalent {
 
     /// Restore states saved by [`SpreadEquivalent::save_state`].
     fn restore_state(&mut self, state: &[f64]) -> Result<(), ModelError> {
-        if state.len() != self.z.len() {
-            return Err(ModelError::InvalidInput(format!(
-                "the spread's equivalent model has {} filter states, got {} values",
-                self.z.len(),
-                state.len()
-            )));
-        }
-        if let Some(k) = state.iter().position(|v| !v.is_finite()) {
-            return Err(ModelError::InvalidInput(format!(
-                "filter state {} is not finite ({})",
-                k + 1,
-                state[k]
-            )));
-        }
-        self.z.copy_from_slice(state);
-        Ok(())
+        restore_states("spread's equivalent model", &mut self.z, state)
     }
 }
 
