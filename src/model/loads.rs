@@ -48,6 +48,17 @@ impl Loads {
         self.tensions.clear();
     }
 
+    /// Add line `f`'s force on its fairlead `f` [N] (earth axes), whose offset from the
+    /// reference point is `rho` (earth x, y) [m], and its fairlead tension [N] (module docs).
+    #[inline]
+    pub fn add_line(&mut self, f: [f64; 3], rho: [f64; 2], tension: f64) {
+        self.fx += f[0];
+        self.fy += f[1];
+        self.fz += f[2];
+        self.mz += rho[0] * f[1] - rho[1] * f[0];
+        self.tensions.push(tension);
+    }
+
     /// True when the four sums are finite.
     pub fn is_finite(&self) -> bool {
         [self.fx, self.fy, self.fz, self.mz]

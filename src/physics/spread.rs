@@ -63,16 +63,9 @@ impl LumpedMass {
             let (p, v) = l.fairlead_kinematics(&map);
             let f = l.fairlead_force_with(p, v);
             let rho = map.rotate(l.fairlead_body);
-            out.fx += f.x;
-            out.fy += f.y;
-            out.fz += f.z;
-            out.mz += rho.x * f.y - rho.y * f.x;
-            out.tensions.push(f.norm());
+            out.add_line([f.x, f.y, f.z], [rho.x, rho.y], f.norm());
         }
-        if ![out.fx, out.fy, out.fz, out.mz]
-            .iter()
-            .all(|q| q.is_finite())
-        {
+        if !out.is_finite() {
             return Err(ModelError::Diverged {
                 t: self.t,
                 reason: format!(

@@ -138,11 +138,7 @@ impl ForceModel for SpreadEquivalent {
     fn loads(&self, now: &VesselMotion, out: &mut Loads) -> Result<(), ModelError> {
         check_motion(now)?;
         let map = now.rigid_map(self.origin);
-        out.fx = 0.0;
-        out.fy = 0.0;
-        out.fz = 0.0;
-        out.mz = 0.0;
-        out.tensions.clear();
+        out.clear();
         for (i, l) in self.lines.iter().enumerate() {
             let (frame, m) = self.frame(&map, i)?;
             let (r, t, v) = m
@@ -150,16 +146,9 @@ impl ForceModel for SpreadEquivalent {
                 .map_err(ModelError::OutOfRange)?;
             let f = frame.force(r, t, v);
             let rho = map.rotate(l.body);
-            out.fx += f.x;
-            out.fy += f.y;
-            out.fz += f.z;
-            out.mz += rho.x * f.y - rho.y * f.x;
-            out.tensions.push(f.norm());
+            out.add_line([f.x, f.y, f.z], [rho.x, rho.y], f.norm());
         }
-        if ![out.fx, out.fy, out.fz, out.mz]
-            .iter()
-            .all(|q| q.is_finite())
-        {
+        if !out.is_finite() {
             return Err(ModelError::OutOfRange(format!(
                 "the spread's equivalent model overflows: Fx {}, Fy {}, Fz {}, Mz {}",
                 Num(out.fx),
