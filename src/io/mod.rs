@@ -2,6 +2,7 @@
 //! under it (motions, [`motion`]; kinematics-and-force records, [`dataset`]), bounded
 //! text-file reading and the formatting of numbers in messages.
 pub mod config;
+mod config_check;
 pub mod csv;
 pub mod dataset;
 pub mod moordyn;
