@@ -16,7 +16,7 @@ MEMORY_FMU := target/fmu/MooringMemory.fmu
 # system is not surge-only; default model lumped_mass), in its own directory: the OSP model
 # description beside it has the name of the one beside Mooring.fmu.
 SPREAD8_FMU := target/fmu/spread8/Spread8.fmu
-# The FMU tests (tests/fmu_import.rs, tests/fmu_memory.rs, tests/fmu_spread.rs, tests/python)
+# The FMU tests (tests/integration/fmu_*.rs, tests/python)
 # find the FMUs and the CLI here.
 export MOORING_FMU := $(CURDIR)/$(FMU)
 export MOORING_MEMORY_FMU := $(CURDIR)/$(MEMORY_FMU)

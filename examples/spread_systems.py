@@ -5,7 +5,7 @@ docs/method.md ("Test system spread8", "Test system turret3"), from the numbers 
 Fairleads are in today's config format: the earth frame at the mean pose, which is the body
 frame with the vessel's reference point at the origin. Anchors: a line of azimuth theta
 (counter-clockwise from +x) from fairlead f is anchored at f + R (cos theta, sin theta) on the
-seabed (z = -depth). tests/start.rs checks the written coordinates against this rule.
+seabed (z = -depth). tests/integration/start.rs checks the written coordinates against this rule.
 
 Run from the repository root: python3 examples/spread_systems.py
 """

@@ -1,7 +1,7 @@
 //! The JSON Schema of the system file ([`crate::io::config::SystemConfig`]), generated from
 //! the serde types by `schemars` (doc comments become descriptions) and shipped as
 //! `docs/system.schema.json` (`mooring schema -o docs/system.schema.json`; the test
-//! `tests/schema.rs` fails when the committed file is stale).
+//! `tests/integration/schema.rs` fails when the committed file is stale).
 //!
 //! The schema states every rule of [`SystemConfig::validate`] that JSON Schema can: the
 //! ranges of the numbers (positive ones as `exclusiveMinimum: 0`), the segment bounds,

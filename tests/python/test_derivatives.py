@@ -1,6 +1,6 @@
 """fmi2GetDirectionalDerivative through fmpy's FMU2Slave.getDirectionalDerivative.
 
-The same runs as tests/fmu_derivatives.rs (the `fmi` crate): the surge oscillation
+The same runs as tests/integration/fmu_derivatives.rs (the `fmi` crate): the surge oscillation
 x = 3 + 12 sin(w t) m (period 40 s), h = 0.1 s, the derivatives of Fx, a_used and range_ratio
 with respect to x, v, a at five states of each run, in every mode, against central differences
 through fmpy's setReal/getReal with steps 1e-4; tolerance 1e-6 max(|analytic|, |difference|)

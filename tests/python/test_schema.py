@@ -2,7 +2,7 @@
 validates, and files the reader refuses for a reason JSON Schema can state are refused by the
 schema too (the reader's refusal is checked through `mooring static`).
 
-The schema is generated from the Rust types (`mooring schema`); tests/schema.rs checks that
+The schema is generated from the Rust types (`mooring schema`); tests/integration/schema.rs checks that
 the committed file is current.
 """
 

@@ -167,7 +167,7 @@ def test_loop_criterion_light_vessel(mooring_fmu):
 
 # ------------------------------------------------------------------------------------------
 # Vessel.fmu's FMI layer (the project's fmi2-slave crate, as Mooring.fmu's): the bad calls of
-# tests/fmu_reliability.rs, through fmpy's low-level API (raw status codes from the library).
+# tests/integration/fmu_reliability.rs, through fmpy's low-level API (raw status codes from the library).
 
 OK, WARNING, ERROR = 0, 1, 3
 VR_VESSEL_X, VR_VESSEL_FX, VR_VESSEL_M = 0, 3, 10

@@ -1,5 +1,5 @@
 //! `mooring schema`: the JSON Schema of the system file (`docs/system.schema.json` is this
-//! command's output; `tests/schema.rs` checks that it is current).
+//! command's output; `tests/integration/schema.rs` checks that it is current).
 use anyhow::Result;
 use std::path::PathBuf;
 

@@ -1,6 +1,6 @@
 //! Identification: signals, least squares, coefficient files, spectra.
 #![allow(clippy::needless_range_loop)] // parallel arrays (terms, coefficients, errors) by index
-mod common;
+use crate::common;
 
 use mooring_fmu::identification::basis::{odd_terms, Term};
 use mooring_fmu::identification::coefficients::{CoefficientFile, SignalRecord};

@@ -8,7 +8,7 @@ use mooring_fmu::io::moordyn::import_file;
 use mooring_fmu::physics::statics::StaticSystem;
 use std::path::PathBuf;
 
-mod common;
+use crate::common;
 
 fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))

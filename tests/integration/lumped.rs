@@ -1,7 +1,7 @@
 //! The lumped-mass model against the catenary, itself (segment convergence, energy,
-//! stability, state) and its failure modes. Run with `cargo test --release --test lumped
-//! -- --nocapture` to see the measured numbers.
-mod common;
+//! stability, state) and its failure modes. Run with
+//! `cargo test --release --test integration lumped:: -- --nocapture` to see the measured numbers.
+use crate::common;
 
 use mooring_fmu::io::config::SystemConfig;
 use mooring_fmu::model::{ForceModel, ModelError, Surge, SurgeReaction};
@@ -651,7 +651,7 @@ fn error_against_160_segments() -> Vec<(usize, f64)> {
 
 /// (issue 16) The error against the 160-segment reference at each segment count is not larger
 /// than main's at 5a92d30 (`cargo test --release --test lumped accuracy_is_not_worse --
-/// --nocapture` on that commit's `src/` printed these: the explicit scheme at 0.8 x
+/// --nocapture` on that commit's `src/`, where the file was its own test binary, printed these: the explicit scheme at 0.8 x
 /// `4 / (g + sqrt(g^2 + 4 w^2))`). Allowed: 1% of the value above it. It fails for the seabed
 /// damper taken at the new velocity with the step that allows (docs/performance.md, issue
 /// 16: 2.502 / 1.596 / 0.781%, 2-5% above these).

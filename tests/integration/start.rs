@@ -1,7 +1,7 @@
 //! Starting the lumped-mass model (the static equilibrium of src/physics/static_shape.rs) for
 //! lines partly resting on the seabed (issue 13), and the two spread test systems of
 //! docs/method.md as written in examples/spread8.json and examples/turret3.json. Run with
-//! `cargo test --release --test start -- --nocapture` to see the measured numbers.
+//! `cargo test --release --test integration start:: -- --nocapture` to see the measured numbers.
 
 use mooring_fmu::io::config::SystemConfig;
 use mooring_fmu::model::{ForceModel, Surge};
@@ -35,7 +35,7 @@ fn slack_at_100m() -> SystemConfig {
 
 /// The model starts at surge offset `x` [m] (its static solve converges, which checks the
 /// nodal force imbalance) and, held still for 2 s, stays still: every fairlead force
-/// component moves by less than 1e-6 of the force (the criterion of tests/lumped.rs
+/// component moves by less than 1e-6 of the force (the criterion of tests/integration/lumped.rs
 /// `held_still_matches_catenary`). Returns the model after the 2 s.
 fn starts_at(cfg: &SystemConfig, x: f64, label: &str) -> LumpedMass {
     let mut m = LumpedMass::new(cfg).unwrap_or_else(|e| panic!("{label}: {e}"));
@@ -57,7 +57,7 @@ fn starts_at(cfg: &SystemConfig, x: f64, label: &str) -> LumpedMass {
 }
 
 /// Horizontal (magnitude) and vertical fairlead force of each line against the catenary,
-/// as tests/lumped.rs `held_still_matches_catenary` compares them (the vertical with the
+/// as tests/integration/lumped.rs `held_still_matches_catenary` compares them (the vertical with the
 /// fairlead node's half-segment weight `w l0 / 2` added back); returns the largest relative
 /// differences `(H, V)`.
 fn against_catenary(cfg: &SystemConfig, m: &LumpedMass, label: &str) -> (f64, f64) {

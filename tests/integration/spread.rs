@@ -2,8 +2,8 @@
 //! of spread8 and turret3 (docs/method.md; `examples/spread8.json`, `examples/turret3.json`), a line of sections
 //! against the lumped-mass static shape, the lumped-mass model held still at a pose, and the
 //! three-degree-of-freedom path under a pure surge motion against the surge interface. Run with
-//! `cargo test --release --test spread -- --nocapture` to see the measured numbers.
-mod common;
+//! `cargo test --release --test integration spread:: -- --nocapture` to see the measured numbers.
+use crate::common;
 
 use mooring_fmu::io::config::SystemConfig;
 use mooring_fmu::model::{ForceModel, Surge, SurgeReaction};

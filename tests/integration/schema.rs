@@ -5,7 +5,7 @@
 use mooring_fmu::io::schema::system_schema_text;
 use std::path::Path;
 
-mod common;
+use crate::common;
 
 fn committed() -> String {
     let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/system.schema.json");

@@ -5,7 +5,7 @@
 //! `cargo run --release -p fmu-build -- --system examples/slack.json -o target/fmu/Mooring.fmu`).
 //! A missing FMU is a test failure, not a skip.
 
-mod common;
+use crate::common;
 
 use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};

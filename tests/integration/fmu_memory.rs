@@ -4,11 +4,11 @@
 //! The memory-model FMU is found through `MOORING_MEMORY_FMU` (set by `make test` to
 //! `target/fmu/MooringMemory.fmu`; build it with
 //! `cargo run --release -p fmu-build -- --system examples/slack.json --model memory -o target/fmu/MooringMemory.fmu`),
-//! the default FMU through `MOORING_FMU` (tests/fmu_import.rs). A missing FMU is a test
+//! the default FMU through `MOORING_FMU` (tests/integration/fmu_import.rs). A missing FMU is a test
 //! failure, not a skip. The range warning's log line is checked through fmpy
 //! (tests/python/test_fmu.py), whose logger callback is captured there.
 
-mod common;
+use crate::common;
 
 use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};

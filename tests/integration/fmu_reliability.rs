@@ -1585,9 +1585,14 @@ fn equivalent_far_outside_range() {
 fn run_child(case: &str, timeout: Duration) -> (bool, String, Duration) {
     let exe = std::env::current_exe().unwrap();
     let t = Instant::now();
+    // The test's name as the harness lists it: its module path without the crate's name.
+    let entry = match module_path!().split_once("::") {
+        Some((_, module)) => format!("{module}::child_entry"),
+        None => "child_entry".to_string(),
+    };
     let mut child = std::process::Command::new(exe)
         .args([
-            "child_entry",
+            entry.as_str(),
             "--exact",
             "--ignored",
             "--nocapture",
@@ -2067,7 +2072,8 @@ fn hostile_resources_are_refused() {
                 .clone()
                 .unwrap_or_else(|| format!("RESULT {name}: (none) [{elapsed:?}]"))
         );
-        if !ok {
+        // A child that ran no test (its name not matched) prints no RESULT line.
+        if !ok || result.is_none() {
             let why: Vec<&str> = out
                 .lines()
                 .filter(|l| !l.trim().is_empty())
@@ -2130,7 +2136,7 @@ fn huge_step_lumped_mass_bounded_time() {
             "h = {h:e}: {} ({elapsed:?})",
             result.clone().unwrap_or_default()
         );
-        if !ok {
+        if !ok || result.is_none() {
             failures.push(format!(
                 "h = {h:e} s: {}",
                 out.lines().take(3).collect::<Vec<_>>().join(" | ")

@@ -1,0 +1,8 @@
+//! The integration tests of the packager `fmu-build`, one test binary (one module per file:
+//! its options, its refusals, reproducible archives), so cargo links one executable instead of
+//! one per file. One concern: `cargo test --release -p fmu-build --test integration refuse::`.
+//! A new test file goes here with a `mod` line below.
+
+mod options;
+mod refuse;
+mod reproducible;
