@@ -14,10 +14,22 @@
 //!   files, each in a child process with a 2 GiB address-space limit and a time limit.
 //! * `lumped_mass_beyond_range_*`, `huge_step_*`: the lumped-mass model driven outside its range.
 //!
-//! The FMU: `$MOORING_FMU` (a `.fmu` file or an unzipped FMU directory), else
-//! `target/fmu/Mooring.fmu`, built with `fmu-build` (examples/slack.json) when missing.
-//! Case counts: `PROPTEST_CASES` overrides the defaults below (256 equivalent, 48 lumped mass).
+//! Each runs on both FMUs of `make fmu-package` (the harness is parametrised by [`Fmu`]):
+//! Mooring.fmu (examples/slack.json; equivalent and lumped-mass modes) and Spread8.fmu
+//! (examples/spread8.json, three degrees of freedom, eight lines; lumped-mass and quasi-static
+//! modes). The random sequences draw every Real value reference of the FMU (the surge inputs
+//! 0..2, the outputs 3..5, the sway/yaw inputs and outputs 12..22, the coefficients from 100,
+//! the tensions from 1000) and others; the deterministic scenarios drive Spread8.fmu in surge,
+//! sway and yaw.
+//!
+//! The FMUs: `$MOORING_FMU`, `$MOORING_SPREAD8_FMU` (a `.fmu` file or an unzipped FMU
+//! directory), else the target directory's, packaged when missing (tests/common, [`Which`]).
+//! Case counts: `PROPTEST_CASES` overrides the defaults of each `random_call_sequences_*`.
 #![allow(clippy::missing_safety_doc)]
+
+mod common;
+
+use common::Fmu as Which;
 
 use mooring_fmu::fmu::ffi::*;
 use mooring_fmu_binary::*;
@@ -40,17 +52,47 @@ const VR_A_USED: u32 = 4;
 const VR_RANGE_RATIO: u32 = 5;
 const VR_MODEL: u32 = 10;
 const VR_USE_ACC: u32 = 11;
+const VR_Y: u32 = 12;
+const VR_PSI: u32 = 13;
+const VR_VY: u32 = 14;
+const VR_R: u32 = 15;
+const VR_AY: u32 = 16;
+const VR_R_DOT: u32 = 17;
+const VR_FY: u32 = 18;
+const VR_FZ: u32 = 19;
+const VR_MZ: u32 = 20;
+const VR_AY_USED: u32 = 21;
+const VR_R_DOT_USED: u32 = 22;
 const VR_TENSION0: u32 = 1000;
 const VR_COEF0: u32 = 100;
+/// The motion inputs in the order of [`Tracked::inputs`] (that of
+/// `mooring_fmu::fmu::variables::MOTION_INPUTS`): surge `x, v, a`, then `y, psi, vy, r, ay,
+/// r_dot`.
+const INPUTS: [u32; 9] = [VR_X, VR_V, VR_A, VR_Y, VR_PSI, VR_VY, VR_R, VR_AY, VR_R_DOT];
+/// The outputs computed by the model (everything but `range_ratio` and the tensions).
+const MODEL_OUTPUTS: [u32; 7] = [
+    VR_FX,
+    VR_A_USED,
+    VR_FY,
+    VR_FZ,
+    VR_MZ,
+    VR_AY_USED,
+    VR_R_DOT_USED,
+];
 
 // ------------------------------------------------------------------------------------------
 // The FMU under test
 
-/// An unzipped FMU: its root directory, GUID and the number of coefficient parameters.
+/// An unzipped FMU: its root directory, GUID, the numbers of coefficient parameters and of
+/// lines, and the models it runs.
 struct Fmu {
+    which: Which,
     root: PathBuf,
     guid: String,
     n_coefficients: usize,
+    n_lines: usize,
+    /// Whether the FMU has an equivalent model (`resources/coefficients.json`).
+    has_equivalent: bool,
     _tmp: Option<tempfile::TempDir>,
 }
 
@@ -61,35 +103,60 @@ impl Fmu {
     fn uri(&self) -> String {
         uri_of(&self.resources())
     }
+    /// The two models under test: equivalent and lumped mass, or lumped mass and quasi-static
+    /// for an FMU without an equivalent model.
+    fn models(&self) -> [i32; 2] {
+        if self.has_equivalent {
+            [1, 2]
+        } else {
+            [2, 3]
+        }
+    }
+    /// The memoryless model (equivalent, else quasi-static).
+    fn cheap_model(&self) -> i32 {
+        if self.has_equivalent {
+            1
+        } else {
+            3
+        }
+    }
+    /// Whether the deterministic scenarios drive sway and yaw too (a spread FMU; the surge
+    /// FMU keeps its surge-only scenarios, whose outputs its equivalent mode must give).
+    fn three_dof(&self) -> bool {
+        self.which == Which::Spread8
+    }
+    /// `Fx`, and for a 3-DOF FMU also `Fy, Fz, Mz` and every `T_<line>`: what scenarios record.
+    fn recorded(&self) -> Vec<u32> {
+        let mut v = vec![VR_FX];
+        if self.three_dof() {
+            v.extend([VR_FY, VR_FZ, VR_MZ]);
+            v.extend((0..self.n_lines as u32).map(|i| VR_TENSION0 + i));
+        }
+        v
+    }
+    fn label(&self) -> &'static str {
+        match self.which {
+            Which::Mooring => "Mooring.fmu",
+            Which::Memory => "MooringMemory.fmu",
+            Which::Spread8 => "Spread8.fmu",
+        }
+    }
 }
 
 fn uri_of(dir: &Path) -> String {
     format!("file://{}", dir.display())
 }
 
-fn target_dir() -> PathBuf {
-    // target/<profile>/deps/<test binary>
-    let exe = std::env::current_exe().unwrap();
-    exe.parent()
-        .and_then(Path::parent)
-        .and_then(Path::parent)
-        .unwrap()
-        .to_path_buf()
-}
-
-fn fmu() -> &'static Fmu {
-    static FMU: OnceLock<Fmu> = OnceLock::new();
-    FMU.get_or_init(|| {
-        let path = match std::env::var_os("MOORING_FMU") {
-            Some(p) => PathBuf::from(p),
-            None => {
-                let p = target_dir().join("fmu").join("Mooring.fmu");
-                if !p.exists() {
-                    build_fmu(&p);
-                }
-                p
-            }
-        };
+fn fmu(which: Which) -> &'static Fmu {
+    static MOORING: OnceLock<Fmu> = OnceLock::new();
+    static SPREAD8: OnceLock<Fmu> = OnceLock::new();
+    let cell = match which {
+        Which::Mooring => &MOORING,
+        Which::Spread8 => &SPREAD8,
+        Which::Memory => unreachable!("the reliability tests run Mooring.fmu and Spread8.fmu"),
+    };
+    cell.get_or_init(|| {
+        let path = which.path().to_path_buf();
         let (root, tmp) = if path.is_dir() {
             (path, None)
         } else {
@@ -106,47 +173,30 @@ fn fmu() -> &'static Fmu {
         };
         let md = std::fs::read_to_string(root.join("modelDescription.xml")).unwrap();
         let guid = attribute(&md, "guid").expect("no guid in modelDescription.xml");
-        let n_coefficients = md
+        let vrs: Vec<u32> = md
             .match_indices("valueReference=\"")
             .filter_map(|(i, m)| {
                 let rest = &md[i + m.len()..];
                 rest[..rest.find('"')?].parse::<u32>().ok()
             })
-            // Coefficients are 100..1000; the line tensions `T_<line>` start at 1000.
-            .filter(|vr| (VR_COEF0..VR_TENSION0).contains(vr))
+            .collect();
+        // Coefficients are 100..1000; the line tensions `T_<line>` start at 1000.
+        let n_coefficients = vrs
+            .iter()
+            .filter(|vr| (VR_COEF0..VR_TENSION0).contains(*vr))
             .count();
+        let n_lines = vrs.iter().filter(|vr| **vr >= VR_TENSION0).count();
+        let has_equivalent = root.join("resources/coefficients.json").is_file();
         Fmu {
+            which,
             root,
             guid,
             n_coefficients,
+            n_lines,
+            has_equivalent,
             _tmp: tmp,
         }
     })
-}
-
-fn build_fmu(out: &Path) {
-    let root = env!("CARGO_MANIFEST_DIR");
-    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
-    let st = std::process::Command::new(cargo)
-        .current_dir(root)
-        .args([
-            "run",
-            "--release",
-            "-q",
-            "-p",
-            "fmu-build",
-            "--",
-            "--system",
-            "examples/slack.json",
-            "-o",
-        ])
-        .arg(out)
-        .status()
-        .expect("cannot run cargo");
-    assert!(
-        st.success(),
-        "fmu-build failed; set MOORING_FMU to a built Mooring.fmu"
-    );
 }
 
 fn attribute(xml: &str, name: &str) -> Option<String> {
@@ -238,6 +288,8 @@ fn callbacks(log: &Log) -> fmi2CallbackFunctions {
 struct Inst {
     c: fmi2Component,
     log: Box<Log>,
+    /// The FMU (`None` for resources of no [`Fmu`], e.g. hostile or foreign ones).
+    fmu: Option<&'static Fmu>,
 }
 
 // SAFETY: FMI 2.0 allows an instance to be used from any thread, one call at a time.
@@ -272,19 +324,20 @@ fn instantiate_at(uri: &str, guid: &str, name: &str) -> Result<Inst, Box<Log>> {
     if c.is_null() {
         Err(log)
     } else {
-        Ok(Inst { c, log })
+        Ok(Inst { c, log, fmu: None })
     }
 }
 
-fn instantiate(name: &str) -> Inst {
-    let f = fmu();
-    instantiate_at(&f.uri(), &f.guid, name).unwrap_or_else(|log| {
+fn instantiate(f: &'static Fmu, name: &str) -> Inst {
+    let mut inst = instantiate_at(&f.uri(), &f.guid, name).unwrap_or_else(|log| {
         panic!(
             "fmi2Instantiate refused the FMU {}: {:?}",
             f.root.display(),
             log.all()
         )
-    })
+    });
+    inst.fmu = Some(f);
+    inst
 }
 
 impl Inst {
@@ -378,19 +431,33 @@ impl Inst {
     }
 }
 
-/// A deterministic run: model `model`, `n` steps of 0.05 s under a surge of 2 m amplitude, with
-/// a state saved at step n/3, restored at 2n/3 and the remaining steps run again; the bits of
-/// every `Fx`.
+/// A deterministic run: model `model`, `n` steps of 0.05 s under a surge of 2 m amplitude (for
+/// a 3-DOF FMU also a sway of 1.5 m and a yaw of 0.02 rad), with a state saved at step n/3,
+/// restored at 2n/3 and the remaining steps run again; the bits of every recorded output
+/// ([`Fmu::recorded`]).
 fn scenario(inst: &Inst, model: i32, n: usize) -> Vec<u64> {
+    let f = inst.fmu.expect("an instance of an FMU under test");
     let h = 0.05;
     let w = 2.0 * std::f64::consts::PI / 10.0;
+    let sway_yaw = if f.three_dof() { [1.5, 0.02] } else { [0.0; 2] };
     let kin = |t: f64| {
+        let (s, c) = (w * t).sin_cos();
+        let (s2, c2) = (0.7 * w * t).sin_cos();
+        let w2 = 0.7 * w;
+        let [ay, ap] = sway_yaw;
         [
-            2.0 * (w * t).sin(),
-            2.0 * w * (w * t).cos(),
-            -2.0 * w * w * (w * t).sin(),
+            2.0 * s,
+            2.0 * w * c,
+            -2.0 * w * w * s,
+            ay * s2,
+            ap * s2,
+            ay * w2 * c2,
+            ap * w2 * c2,
+            -ay * w2 * w2 * s2,
+            -ap * w2 * w2 * s2,
         ]
     };
+    let recorded = f.recorded();
     inst.start(model, 0.0);
     let mut out = Vec::new();
     let mut saved: fmi2FMUstate = std::ptr::null_mut();
@@ -399,10 +466,10 @@ fn scenario(inst: &Inst, model: i32, n: usize) -> Vec<u64> {
     let mut restored = false;
     while k < n {
         let t = k as f64 * h;
-        assert_eq!(inst.set_real(&[VR_X, VR_V, VR_A], &kin(t)), OK);
-        let (s, fx) = inst.get_real(&[VR_FX]);
+        assert_eq!(inst.set_real(&INPUTS, &kin(t)), OK, "{:?}", inst.log.all());
+        let (s, v) = inst.get_real(&recorded);
         assert_eq!(s, OK, "{:?}", inst.log.all());
-        out.push(fx[0].to_bits());
+        out.extend(v.iter().map(|q| q.to_bits()));
         if k == n / 3 && saved.is_null() {
             assert_eq!(inst.get_state(&mut saved), OK);
             saved_k = k;
@@ -448,9 +515,12 @@ const STATE: &[Mode] = &[
 
 #[derive(Clone, Debug)]
 enum Call {
+    /// Reset (unless fresh), `model`, setup, initialization at the pose `(x0, y0, psi0)`.
     Lifecycle {
         model: i32,
         x0: f64,
+        y0: f64,
+        psi0: f64,
     },
     Setup {
         start: f64,
@@ -486,8 +556,8 @@ enum Call {
         keep: usize,
     },
     RandomBytes(Vec<u8>),
-    /// Deserialize a state of another instance (model 1 or 2) of this FMU.
-    Donor(i32),
+    /// Deserialize a state of another instance of this FMU, of model `Fmu::models()[i]`.
+    Donor(usize),
     /// Deserialize a state of another FMU (other resources): must be refused.
     ForeignFmu,
     GetStatus,
@@ -500,19 +570,22 @@ struct Tracked {
     mode: Mode,
     time: f64,
     kind: i32,
-    inputs: [f64; 3],
+    /// The motion inputs, in the order of [`INPUTS`].
+    inputs: [f64; 9],
     /// Any input or coefficient set beyond what the models are meant for (|value| > 1e4):
     /// the model may then refuse (fmi2Error), but never return a non-finite value.
     extreme: bool,
 }
 
 impl Tracked {
-    fn fresh() -> Tracked {
+    /// A fresh instance of `f`: its default model is the equivalent one when it has one, else
+    /// lumped mass.
+    fn fresh(f: &Fmu) -> Tracked {
         Tracked {
             mode: Instantiated,
             time: 0.0,
-            kind: 1,
-            inputs: [0.0; 3],
+            kind: if f.has_equivalent { 1 } else { 2 },
+            inputs: [0.0; 9],
             extreme: false,
         }
     }
@@ -520,25 +593,30 @@ impl Tracked {
 
 struct Runner<'a> {
     inst: &'a Inst,
+    fmu: &'static Fmu,
     /// The model the property test started on (for the statistics).
     model: i32,
     t: Tracked,
     states: Vec<(fmi2FMUstate, Tracked)>,
-    n_coef: usize,
     /// Allowed step sizes are bounded for the lumped model (its cost is proportional).
     trace: Vec<String>,
 }
 
-/// Serialized states of donors: (model 1, model 2, another FMU).
+/// Serialized states of donors: one of each model of [`Fmu::models`], and one of another FMU.
 struct Donors {
-    model1: (Vec<u8>, Tracked),
-    model2: (Vec<u8>, Tracked),
+    models: [(Vec<u8>, Tracked); 2],
     foreign: Vec<u8>,
 }
 
-fn donors() -> &'static Donors {
-    static D: OnceLock<Donors> = OnceLock::new();
-    D.get_or_init(|| {
+fn donors(f: &'static Fmu) -> &'static Donors {
+    static MOORING: OnceLock<Donors> = OnceLock::new();
+    static SPREAD8: OnceLock<Donors> = OnceLock::new();
+    let cell = if f.which == Which::Spread8 {
+        &SPREAD8
+    } else {
+        &MOORING
+    };
+    cell.get_or_init(|| {
         let take = |inst: &Inst, model: i32| {
             inst.start(model, 0.5);
             assert_eq!(inst.set_real(&[VR_V], &[0.2]), OK);
@@ -548,43 +626,56 @@ fn donors() -> &'static Donors {
             let (st, bytes) = inst.serialize(s);
             assert_eq!(st, OK);
             inst.free_state(&mut s);
+            let mut inputs = [0.0; 9];
+            inputs[0] = 0.5;
+            inputs[1] = 0.2;
             let t = Tracked {
                 mode: StepComplete,
                 time: 0.1,
                 kind: model,
-                inputs: [0.5, 0.2, 0.0],
+                inputs,
                 extreme: false,
             };
             (bytes, t)
         };
-        let model1 = take(&instantiate("donor1"), 1);
-        let model2 = take(&instantiate("donor2"), 2);
-        let other = other_fmu();
-        let inst = instantiate_at(&uri_of(other.path()), &other_guid(other.path()), "foreign")
+        let [m1, m2] = f.models();
+        let models = [
+            take(&instantiate(f, "donor1"), m1),
+            take(&instantiate(f, "donor2"), m2),
+        ];
+        let other = other_fmu(f);
+        let mut inst = instantiate_at(&uri_of(other.path()), &other_guid(other.path()), "foreign")
             .unwrap_or_else(|l| panic!("the other FMU is refused: {:?}", l.all()));
-        let foreign = take(&inst, 1).0;
-        Donors {
-            model1,
-            model2,
-            foreign,
-        }
+        inst.fmu = Some(f); // the same variables
+        let foreign = take(&inst, m1).0;
+        Donors { models, foreign }
     })
 }
 
 /// Resources of another FMU: the same files with another system description (another
 /// fingerprint).
-fn other_fmu() -> &'static tempfile::TempDir {
-    static D: OnceLock<tempfile::TempDir> = OnceLock::new();
-    D.get_or_init(|| {
+fn other_fmu(f: &'static Fmu) -> &'static tempfile::TempDir {
+    static MOORING: OnceLock<tempfile::TempDir> = OnceLock::new();
+    static SPREAD8: OnceLock<tempfile::TempDir> = OnceLock::new();
+    let cell = if f.which == Which::Spread8 {
+        &SPREAD8
+    } else {
+        &MOORING
+    };
+    cell.get_or_init(|| {
         let d = tempfile::tempdir().unwrap();
-        let src = fmu().resources();
+        let src = f.resources();
         copy_dir(&src, d.path());
-        // The coefficient file embeds the system: change the description in both.
+        // The coefficient file (when there is one) embeds the system: change the description
+        // in both.
         for (file, pointer) in [
             ("system.json", "/description"),
             ("coefficients.json", "/system/description"),
         ] {
             let p = d.path().join(file);
+            if !p.exists() {
+                continue;
+            }
             let mut v: serde_json::Value =
                 serde_json::from_slice(&std::fs::read(&p).unwrap()).unwrap();
             *v.pointer_mut(pointer).unwrap() = serde_json::Value::String("another FMU".into());
@@ -594,9 +685,10 @@ fn other_fmu() -> &'static tempfile::TempDir {
     })
 }
 
+/// The GUID of resources in `dir` (no `coefficients.json`: no equivalent model).
 fn other_guid(dir: &Path) -> String {
     let s = std::fs::read(dir.join("system.json")).unwrap();
-    let c = std::fs::read(dir.join("coefficients.json")).unwrap();
+    let c = std::fs::read(dir.join("coefficients.json")).unwrap_or_default();
     mooring_fmu::fmu::resources::guid(&s, &c)
 }
 
@@ -617,19 +709,40 @@ fn finite_all(v: &[f64]) -> bool {
     v.iter().all(|x| x.is_finite())
 }
 
+/// The index in [`INPUTS`] of a motion input.
+fn input_index(vr: u32) -> Option<usize> {
+    INPUTS.iter().position(|r| *r == vr)
+}
+
+/// Whether `vr` is an output the model computes (it may refuse): the loads, the accelerations
+/// used and the tensions.
+fn model_output(vr: u32) -> bool {
+    MODEL_OUTPUTS.contains(&vr) || vr >= VR_TENSION0
+}
+
 impl<'a> Runner<'a> {
     fn real_settable(&self, vr: u32) -> bool {
-        vr <= VR_A || (vr >= VR_COEF0 && ((vr - VR_COEF0) as usize) < self.n_coef)
+        input_index(vr).is_some()
+            || (vr >= VR_COEF0 && ((vr - VR_COEF0) as usize) < self.fmu.n_coefficients)
     }
     fn real_gettable(&self, vr: u32) -> bool {
-        self.real_settable(vr) || vr == VR_FX || vr == VR_A_USED || vr == VR_RANGE_RATIO
+        self.real_settable(vr)
+            || MODEL_OUTPUTS.contains(&vr)
+            || vr == VR_RANGE_RATIO
+            || (vr >= VR_TENSION0 && ((vr - VR_TENSION0) as usize) < self.fmu.n_lines)
+    }
+    /// The pose may be beyond the reach of the lumped-mass lines (initialization may then be
+    /// refused): more than 20 m of surge or sway or 0.05 rad of yaw.
+    fn far_pose(&self) -> bool {
+        let u = &self.t.inputs;
+        u[0].abs() > 20.0 || u[3].abs() > 20.0 || u[4].abs() > 0.05
     }
 
     /// Check a status against the acceptable ones, the log, and move the oracle on.
     fn check(&mut self, what: &str, got: u32, accept: &[u32], log_before: usize) -> u32 {
         self.trace
             .push(format!("{what} -> {got} (mode {:?})", self.t.mode));
-        record(self.model, what, got);
+        record(self.fmu, self.model, what, got);
         assert_ne!(
             got,
             FATAL,
@@ -672,11 +785,16 @@ impl<'a> Runner<'a> {
         let inst = self.inst;
         let n0 = inst.log.len();
         match call {
-            Call::Lifecycle { model, x0 } => {
+            Call::Lifecycle {
+                model,
+                x0,
+                y0,
+                psi0,
+            } => {
                 if self.t.mode != Instantiated {
                     let s = inst.reset();
                     self.check("fmi2Reset", s, &[OK], n0);
-                    self.t = Tracked::fresh();
+                    self.t = Tracked::fresh(self.fmu);
                 }
                 for c in [
                     Call::SetInteger(vec![(VR_MODEL, *model)]),
@@ -685,7 +803,7 @@ impl<'a> Runner<'a> {
                         stop: None,
                     },
                     Call::EnterInit,
-                    Call::SetReal(vec![(VR_X, *x0)]),
+                    Call::SetReal(vec![(VR_X, *x0), (VR_Y, *y0), (VR_PSI, *psi0)]),
                     Call::ExitInit,
                 ] {
                     self.run(&c);
@@ -716,11 +834,13 @@ impl<'a> Runner<'a> {
             }
             Call::ExitInit => {
                 let s = inst.exit_init();
+                let sway_yaw = self.t.inputs[3..].iter().any(|u| *u != 0.0);
                 let accept: &[u32] = if !self.allowed(&[Init]) {
                     &[ERROR]
-                } else if self.t.extreme
-                    || (self.t.kind >= 2 && self.t.inputs.iter().any(|u| u.abs() > 20.0))
-                {
+                } else if self.t.kind == 1 && (!self.fmu.has_equivalent || sway_yaw) {
+                    // No equivalent model, or sway/yaw for the surge-only one: refused.
+                    &[ERROR]
+                } else if self.t.extreme || (self.t.kind >= 2 && self.far_pose()) {
                     // The lumped-mass lines may not reach: refused with a reason.
                     &[OK, ERROR]
                 } else {
@@ -744,25 +864,33 @@ impl<'a> Runner<'a> {
             Call::Reset => {
                 let s = inst.reset();
                 self.check("fmi2Reset", s, &[OK], n0);
-                self.t = Tracked::fresh();
+                self.t = Tracked::fresh(self.fmu);
             }
             Call::SetReal(pairs) => {
                 let (vr, v): (Vec<u32>, Vec<f64>) = pairs.iter().copied().unzip();
                 let s = inst.set_real(&vr, &v);
                 let valid = vr.iter().all(|r| self.real_settable(*r));
                 let finite = finite_all(&v);
-                let accept: &[u32] = if !self.allowed(SET_INPUT) || !valid {
+                // The surge-only equivalent model refuses sway and yaw once it is fixed.
+                let fixed = !matches!(self.t.mode, Instantiated | Init);
+                let sway_yaw = vr
+                    .iter()
+                    .zip(&v)
+                    .any(|(r, x)| input_index(*r).is_some_and(|k| k >= 3) && *x != 0.0);
+                let accept: &[u32] = if !self.allowed(SET_INPUT)
+                    || !valid
+                    || !finite // bad input: fmi2Error
+                    || (self.t.kind == 1 && fixed && sway_yaw)
+                {
                     &[ERROR]
-                } else if !finite {
-                    &[ERROR, OK] // refusing a NaN input is allowed, accepting it too
                 } else {
                     &[OK]
                 };
                 let what = format!("fmi2SetReal({vr:?}, {v:?})");
                 if self.check(&what, s, accept, n0) == OK {
                     for (r, x) in vr.iter().zip(&v) {
-                        if *r <= VR_A {
-                            self.t.inputs[*r as usize] = *x;
+                        if let Some(k) = input_index(*r) {
+                            self.t.inputs[k] = *x;
                         }
                         if !x.is_finite() || x.abs() > 1e4 {
                             self.t.extreme = true;
@@ -773,10 +901,10 @@ impl<'a> Runner<'a> {
             Call::GetReal(vr) => {
                 let (s, out) = inst.get_real(vr);
                 let valid = vr.iter().all(|r| self.real_gettable(*r));
-                let model_output = vr.iter().any(|r| *r == VR_FX || *r == VR_A_USED);
+                let computed = vr.iter().any(|r| model_output(*r));
                 let accept: &[u32] = if !self.allowed(GET) || !valid {
                     &[ERROR]
-                } else if model_output
+                } else if computed
                     && (self.t.extreme || self.t.mode != StepComplete || self.t.kind >= 2)
                 {
                     // The model may refuse: outside its range, diverged, in error.
@@ -787,15 +915,15 @@ impl<'a> Runner<'a> {
                 let what = format!("fmi2GetReal({vr:?}) = {out:?}");
                 if self.check(&what, s, accept, n0) == OK {
                     for (r, x) in vr.iter().zip(&out) {
-                        if *r == VR_FX || *r == VR_A_USED || *r == VR_RANGE_RATIO {
+                        if model_output(*r) || *r == VR_RANGE_RATIO {
                             assert!(
                                 x.is_finite(),
                                 "{what}: non-finite output with fmi2OK\n{}",
                                 self.dump()
                             );
                         }
-                        if *r <= VR_A {
-                            let want = self.t.inputs[*r as usize];
+                        if let Some(k) = input_index(*r) {
+                            let want = self.t.inputs[k];
                             assert!(
                                 x.to_bits() == want.to_bits() || (x.is_nan() && want.is_nan()),
                                 "{what}: input {r} reads back {x}, was set to {want}\n{}",
@@ -892,10 +1020,13 @@ impl<'a> Runner<'a> {
                 let time_exact = t == self.t.time;
                 let time_close = t.is_finite() && (t - self.t.time).abs() <= 1e-6 * scale;
                 let h_ok = h.is_finite() && *h > 0.0;
-                // Where the step takes the fairlead (constant acceleration).
-                let [x, v, a] = self.t.inputs;
-                let end = [x + h * (v + 0.5 * h * a), v + h * a];
-                let far = end.iter().any(|u| u.is_nan() || u.abs() > 1e4);
+                // Where the step takes the vessel (constant acceleration in each degree of
+                // freedom: x, v, a; y, vy, ay; psi, r, r_dot).
+                let u = &self.t.inputs;
+                let far = [(0, 1, 2), (3, 5, 7), (4, 6, 8)].iter().any(|&(p, v, a)| {
+                    let end = [u[p] + h * (u[v] + 0.5 * h * u[a]), u[v] + h * u[a]];
+                    end.iter().any(|e| e.is_nan() || e.abs() > 1e4)
+                });
                 let accept: &[u32] = if !self.allowed(&[StepComplete]) {
                     &[ERROR]
                 } else if !h_ok || !time_close {
@@ -1034,9 +1165,10 @@ impl<'a> Runner<'a> {
                 );
                 assert!(q.is_null());
             }
-            Call::Donor(model) => {
-                let d = donors();
-                let (bytes, saved) = if *model == 1 { &d.model1 } else { &d.model2 };
+            Call::Donor(i) => {
+                let d = donors(self.fmu);
+                let (bytes, saved) = &d.models[*i];
+                let model = saved.kind;
                 let mut q = std::ptr::null_mut();
                 let s = inst.deserialize(bytes, &mut q);
                 let accept: &[u32] = if self.allowed(STATE) { &[OK] } else { &[ERROR] };
@@ -1052,7 +1184,7 @@ impl<'a> Runner<'a> {
             }
             Call::ForeignFmu => {
                 let mut q = std::ptr::null_mut();
-                let s = inst.deserialize(&donors().foreign, &mut q);
+                let s = inst.deserialize(&donors(self.fmu).foreign, &mut q);
                 self.check("fmi2DeSerializeFMUstate(another FMU)", s, &[ERROR], n0);
                 assert!(q.is_null());
             }
@@ -1104,25 +1236,19 @@ impl<'a> Runner<'a> {
     }
 }
 
-/// The `Fx` bits of a fresh instance of `model` over a short clean run (cached).
-fn reference_run(model: i32) -> &'static Vec<u64> {
-    static R: OnceLock<[Vec<u64>; 2]> = OnceLock::new();
-    &R.get_or_init(|| {
-        [
-            scenario(&instantiate("ref1"), 1, 12),
-            scenario(&instantiate("ref2"), 2, 12),
-        ]
-    })[(model - 1) as usize]
+/// The recorded outputs' bits of a fresh instance of `model` over a short clean run.
+fn reference_run(f: &'static Fmu, model: i32) -> Vec<u64> {
+    scenario(&instantiate(f, "ref"), model, 12)
 }
 
-fn run_sequence(model: i32, calls: &[Call]) {
-    let inst = instantiate("proptest");
+fn run_sequence(f: &'static Fmu, model: i32, calls: &[Call], reference: &[u64]) {
+    let inst = instantiate(f, "proptest");
     let mut r = Runner {
         inst: &inst,
+        fmu: f,
         model,
-        t: Tracked::fresh(),
+        t: Tracked::fresh(f),
         states: vec![],
-        n_coef: fmu().n_coefficients,
         trace: vec![],
     };
     for c in calls {
@@ -1135,8 +1261,8 @@ fn run_sequence(model: i32, calls: &[Call]) {
     r.free_states();
     let again = scenario(&inst, model, 12);
     assert_eq!(
-        &again,
-        reference_run(model),
+        again,
+        reference,
         "after fmi2Reset the outputs differ from a fresh instance\n{}",
         r.dump()
     );
@@ -1162,17 +1288,36 @@ fn real_value() -> impl Strategy<Value = f64> {
     ]
 }
 
-/// Mostly valid Real value references (inputs, outputs, coefficients), sometimes another
-/// type's, one past the coefficients, or any number.
-fn value_reference(n_coef: u32) -> impl Strategy<Value = u32> {
-    prop_oneof![
-        30 => 0u32..=5,
-        10 => VR_COEF0..VR_COEF0 + n_coef,
-        1 => Just(VR_MODEL),
-        1 => Just(VR_USE_ACC),
-        1 => Just(VR_COEF0 + n_coef),
-        1 => any::<u32>(),
-    ]
+/// A value for input `vr`: [`real_value`], scaled down by 100 for the yaw inputs (rad,
+/// rad/s, rad/s2: 5 rad of yaw is far beyond any mooring's reach).
+fn input_value(vr: u32) -> BoxedStrategy<f64> {
+    if [VR_PSI, VR_R, VR_R_DOT].contains(&vr) {
+        real_value().prop_map(|v| v / 100.0).boxed()
+    } else {
+        real_value().boxed()
+    }
+}
+
+/// Mostly valid Real value references (the surge inputs and outputs 0..5, the sway/yaw inputs
+/// and outputs 12..22, coefficients, tensions), sometimes another type's, one past the
+/// coefficients or the tensions, or any number.
+fn value_reference(n_coef: u32, n_lines: u32) -> BoxedStrategy<u32> {
+    let mut choices: Vec<(u32, BoxedStrategy<u32>)> = vec![
+        (30, (0u32..=5).boxed()),
+        (20, (VR_Y..=VR_R_DOT_USED).boxed()),
+        (1, Just(VR_MODEL).boxed()),
+        (1, Just(VR_USE_ACC).boxed()),
+        (1, Just(VR_COEF0 + n_coef).boxed()),
+        (1, Just(VR_TENSION0 + n_lines).boxed()),
+        (1, any::<u32>().boxed()),
+    ];
+    if n_coef > 0 {
+        choices.push((10, (VR_COEF0..VR_COEF0 + n_coef).boxed()));
+    }
+    if n_lines > 0 {
+        choices.push((5, (VR_TENSION0..VR_TENSION0 + n_lines).boxed()));
+    }
+    proptest::strategy::Union::new_weighted(choices).boxed()
 }
 
 fn step_size(model: i32) -> BoxedStrategy<f64> {
@@ -1195,29 +1340,61 @@ fn step_size(model: i32) -> BoxedStrategy<f64> {
     }
 }
 
-fn call(model: i32) -> impl Strategy<Value = Call> {
-    let n = fmu().n_coefficients as u32;
-    let vrs = move || prop::collection::vec(value_reference(n), 0..4);
+/// The initial pose of a lifecycle: `x0` in [-5, 5] m, and for a 3-DOF FMU `y0` in [-5, 5] m
+/// and `psi0` in [-0.02, 0.02] rad (0 for the surge FMU, whose equivalent model is surge-only).
+fn initial_pose(f: &'static Fmu) -> impl Strategy<Value = (f64, f64, f64)> {
+    let (y, p) = if f.three_dof() {
+        (5.0, 0.02)
+    } else {
+        (0.0, 0.0)
+    };
+    (-5.0..5.0f64, -1.0..=1.0f64, -1.0..=1.0f64).prop_map(move |(x, b, c)| (x, y * b, p * c))
+}
+
+fn lifecycle(f: &'static Fmu, model: i32) -> impl Strategy<Value = Call> {
+    let [m1, m2] = f.models();
+    let other = if model == m1 { m2 } else { m1 };
+    (
+        prop_oneof![3 => Just(model), 1 => Just(other)],
+        initial_pose(f),
+    )
+        .prop_map(|(model, (x0, y0, psi0))| Call::Lifecycle {
+            model,
+            x0,
+            y0,
+            psi0,
+        })
+}
+
+fn call(f: &'static Fmu, model: i32) -> impl Strategy<Value = Call> {
+    let (n, l) = (f.n_coefficients as u32, f.n_lines as u32);
+    let vrs = move || prop::collection::vec(value_reference(n, l), 0..4);
+    let set_pair = move || {
+        prop_oneof![20 => 0u32..=2, 10 => VR_Y..=VR_R_DOT, 1 => value_reference(n, l)]
+            .prop_flat_map(|vr| (Just(vr), input_value(vr)))
+    };
+    let mut loads = vec![VR_FX, VR_FY, VR_FZ, VR_MZ];
+    loads.extend((0..l).map(|i| VR_TENSION0 + i));
     prop_oneof![
-        6 => (prop_oneof![3 => Just(model), 1 => Just(3 - model)], -5.0..5.0f64)
-            .prop_map(|(model, x0)| Call::Lifecycle { model, x0 }),
+        6 => lifecycle(f, model),
         1 => (prop_oneof![4 => Just(0.0), 1 => real_value()], prop::option::of(real_value()))
             .prop_map(|(start, stop)| Call::Setup { start, stop }),
         1 => Just(Call::EnterInit),
         1 => Just(Call::ExitInit),
         1 => Just(Call::Terminate),
         1 => Just(Call::Reset),
-        8 => prop::collection::vec((prop_oneof![20 => 0u32..=2, 1 => value_reference(n)], real_value()), 0..4)
-            .prop_map(Call::SetReal),
+        8 => prop::collection::vec(set_pair(), 0..4).prop_map(Call::SetReal),
         6 => vrs().prop_map(Call::GetReal),
         6 => prop_oneof![
             Just(vec![VR_FX]),
             Just(vec![VR_FX, VR_A_USED, VR_X]),
+            Just(loads),
+            Just(vec![VR_AY_USED, VR_R_DOT_USED, VR_Y, VR_PSI, VR_R]),
         ].prop_map(Call::GetReal),
-        1 => prop::collection::vec((prop_oneof![Just(VR_MODEL), value_reference(n)], -1..4i32), 0..3)
+        1 => prop::collection::vec((prop_oneof![Just(VR_MODEL), value_reference(n, l)], -1..4i32), 0..3)
             .prop_map(Call::SetInteger),
         1 => vrs().prop_map(Call::GetInteger),
-        1 => prop::collection::vec((prop_oneof![Just(VR_USE_ACC), value_reference(n)], any::<bool>()), 0..3)
+        1 => prop::collection::vec((prop_oneof![Just(VR_USE_ACC), value_reference(n, l)], any::<bool>()), 0..3)
             .prop_map(Call::SetBoolean),
         1 => vrs().prop_map(Call::GetBoolean),
         1 => any::<u8>().prop_map(Call::NullArray),
@@ -1230,7 +1407,7 @@ fn call(model: i32) -> impl Strategy<Value = Call> {
         1 => (0usize..4, any::<usize>(), 1u8..=255).prop_map(|(idx, pos, xor)| Call::Corrupt { idx, pos, xor }),
         1 => (0usize..4, any::<usize>()).prop_map(|(idx, keep)| Call::Truncate { idx, keep }),
         1 => prop::collection::vec(any::<u8>(), 0..300).prop_map(Call::RandomBytes),
-        1 => prop_oneof![Just(1), Just(2)].prop_map(Call::Donor),
+        1 => (0usize..2).prop_map(Call::Donor),
         1 => Just(Call::ForeignFmu),
         1 => Just(Call::GetStatus),
         1 => Just(Call::GetLastTime),
@@ -1253,16 +1430,17 @@ fn config(n: u32) -> ProptestConfig {
     }
 }
 
-/// Calls made by the property tests, by function and status (OK, Warning, Discard, Error).
-static STATS: Mutex<std::collections::BTreeMap<(i32, String), [u64; 4]>> =
-    Mutex::new(std::collections::BTreeMap::new());
+/// Calls made by the property tests, by FMU, model, function and status (OK, Warning,
+/// Discard, Error).
+type Stats = std::collections::BTreeMap<(&'static str, i32, String), [u64; 4]>;
+static STATS: Mutex<Stats> = Mutex::new(std::collections::BTreeMap::new());
 
-fn record(model: i32, what: &str, status: u32) {
+fn record(f: &Fmu, model: i32, what: &str, status: u32) {
     let name = what.split(['(', ' ']).next().unwrap_or(what).to_string();
     if let Some(c) = STATS
         .lock()
         .unwrap()
-        .entry((model, name))
+        .entry((f.label(), model, name))
         .or_default()
         .get_mut(status as usize)
     {
@@ -1270,25 +1448,32 @@ fn record(model: i32, what: &str, status: u32) {
     }
 }
 
-fn run_proptest(model: i32, default_cases: u32, max_len: usize) {
+fn run_proptest(which: Which, model: i32, default_cases: u32, max_len: usize) {
+    let f = fmu(which);
     let n = cases(default_cases);
     let mut runner = proptest::test_runner::TestRunner::new(config(n));
     let t = Instant::now();
+    let reference = reference_run(f, model);
     // Most sequences start with a clean initialization, so that they go deep.
-    let start = prop_oneof![4 => (-5.0..5.0f64).prop_map(move |x0| Some(Call::Lifecycle { model, x0 })), 1 => Just(None)];
-    let strategy = (start, prop::collection::vec(call(model), 1..max_len));
+    let start = prop_oneof![
+        4 => initial_pose(f).prop_map(move |(x0, y0, psi0)| Some(Call::Lifecycle { model, x0, y0, psi0 })),
+        1 => Just(None)
+    ];
+    let strategy = (start, prop::collection::vec(call(f, model), 1..max_len));
     let r = runner.run(&strategy, |(start, mut calls)| {
         if let Some(c) = start {
             calls.insert(0, c);
         }
-        run_sequence(model, &calls);
+        run_sequence(f, model, &calls, &reference);
         Ok(())
     });
     let stats = STATS.lock().unwrap();
     let mut total = 0;
     let mut lines = vec![];
-    for ((m, name), c) in stats.iter().filter(|((m, _), _)| *m == model) {
-        let _ = m;
+    for ((_, _, name), c) in stats
+        .iter()
+        .filter(|((l, m, _), _)| *l == f.label() && *m == model)
+    {
         total += c.iter().sum::<u64>();
         lines.push(format!(
             "  {name:<40} ok {:>6}  discard {:>5}  error {:>6}",
@@ -1296,7 +1481,8 @@ fn run_proptest(model: i32, default_cases: u32, max_len: usize) {
         ));
     }
     eprintln!(
-        "model {model}: {n} cases, {total} FMI calls checked against the oracle in {:.1} s\n{}",
+        "{} model {model}: {n} cases, {total} FMI calls checked against the oracle in {:.1} s\n{}",
+        f.label(),
         t.elapsed().as_secs_f64(),
         lines.join("\n")
     );
@@ -1306,16 +1492,30 @@ fn run_proptest(model: i32, default_cases: u32, max_len: usize) {
     }
 }
 
-/// 5000 random call sequences of up to 60 calls, mostly on the equivalent model.
+/// 5000 random call sequences of up to 60 calls on Mooring.fmu, mostly on the equivalent model.
 #[test]
 fn random_call_sequences_equivalent() {
-    run_proptest(1, 5000, 60);
+    run_proptest(Which::Mooring, 1, 5000, 60);
 }
 
-/// 1000 random call sequences of up to 60 calls, mostly on the lumped-mass model.
+/// 1000 random call sequences of up to 60 calls on Mooring.fmu, mostly on the lumped-mass
+/// model.
 #[test]
 fn random_call_sequences_lumped_mass() {
-    run_proptest(2, 1000, 60);
+    run_proptest(Which::Mooring, 2, 1000, 60);
+}
+
+/// 500 random call sequences of up to 60 calls on Spread8.fmu, mostly on the lumped-mass model.
+#[test]
+fn random_call_sequences_spread8_lumped_mass() {
+    run_proptest(Which::Spread8, 2, 500, 60);
+}
+
+/// 1000 random call sequences of up to 60 calls on Spread8.fmu, mostly on the quasi-static
+/// model.
+#[test]
+fn random_call_sequences_spread8_quasi_static() {
+    run_proptest(Which::Spread8, 3, 1000, 60);
 }
 
 // ------------------------------------------------------------------------------------------
@@ -1338,7 +1538,11 @@ fn calls_on_null_instance_are_errors() {
 
 #[test]
 fn instantiate_refuses_bad_arguments() {
-    let f = fmu();
+    instantiate_refuses_bad_arguments_of(fmu(Which::Mooring));
+    instantiate_refuses_bad_arguments_of(fmu(Which::Spread8));
+}
+
+fn instantiate_refuses_bad_arguments_of(f: &'static Fmu) {
     let log = Log::default();
     let cb = callbacks(&log);
     let name = CString::new("x").unwrap();
@@ -1411,70 +1615,100 @@ fn instantiate_refuses_bad_arguments() {
 
 #[test]
 fn threads_give_sequential_results() {
+    threads_give_sequential_results_of(fmu(Which::Mooring));
+}
+
+#[test]
+fn threads_give_sequential_results_spread8() {
+    threads_give_sequential_results_of(fmu(Which::Spread8));
+}
+
+fn threads_give_sequential_results_of(f: &'static Fmu) {
     const STEPS: usize = 300;
-    let sequential: Vec<Vec<u64>> = [1, 2]
+    let models = f.models();
+    let sequential: Vec<Vec<u64>> = models
         .iter()
-        .map(|m| scenario(&instantiate("seq"), *m, STEPS))
+        .map(|m| scenario(&instantiate(f, "seq"), *m, STEPS))
         .collect();
     // 6 instances at once: 3 of each model, created, run and freed on their own threads
     // while the others run.
     let handles: Vec<_> = (0..6)
         .map(|k| {
-            let model = 1 + (k % 2);
+            let i = k % 2;
             std::thread::spawn(move || {
                 (
-                    model,
-                    scenario(&instantiate(&format!("thread{k}")), model, STEPS),
+                    i,
+                    scenario(&instantiate(f, &format!("thread{k}")), models[i], STEPS),
                 )
             })
         })
         .collect();
     for h in handles {
-        let (model, out) = h.join().expect("a thread panicked");
+        let (i, out) = h.join().expect("a thread panicked");
         assert_eq!(
             out,
-            sequential[(model - 1) as usize],
-            "model {model}: threaded run differs"
+            sequential[i],
+            "{} model {}: threaded run differs",
+            f.label(),
+            models[i]
         );
     }
-    // And instances created on one thread, run on another (FMI allows it).
-    let inst = instantiate("moved");
+    // And instances created on one thread, run on another (FMI allows it): the lumped mass.
+    let inst = instantiate(f, "moved");
     let out = std::thread::spawn(move || scenario(&inst, 2, STEPS))
         .join()
         .unwrap();
-    assert_eq!(out, sequential[1]);
+    let lumped = models.iter().position(|m| *m == 2).unwrap();
+    assert_eq!(out, sequential[lumped]);
     eprintln!(
-        "threads: 6 concurrent + 1 moved instance, {STEPS} steps each, bit-identical to sequential"
+        "{}: threads: 6 concurrent + 1 moved instance, {STEPS} steps each, bit-identical to sequential",
+        f.label()
     );
+}
+
+/// Poses (surge, sway) the lumped-mass lines cannot reach: surge for every FMU, sway too
+/// for a 3-DOF one.
+fn far_poses(f: &Fmu, offsets: &[f64]) -> Vec<(u32, f64)> {
+    let mut v: Vec<(u32, f64)> = offsets.iter().map(|x| (VR_X, *x)).collect();
+    if f.three_dof() {
+        v.extend(offsets.iter().map(|y| (VR_Y, *y)));
+    }
+    v
 }
 
 /// The lumped-mass model at an offset its lines cannot reach: refused with a reason.
 #[test]
 fn lumped_mass_beyond_range_at_initialization() {
-    for x in [500.0, -500.0, 2000.0, 1e4, 1e6, 1e12] {
-        let inst = instantiate("far");
+    lumped_mass_beyond_range_at_initialization_of(fmu(Which::Mooring));
+    lumped_mass_beyond_range_at_initialization_of(fmu(Which::Spread8));
+}
+
+fn lumped_mass_beyond_range_at_initialization_of(f: &'static Fmu) {
+    for (vr, x) in far_poses(f, &[500.0, -500.0, 2000.0, 1e4, 1e6, 1e12]) {
+        let inst = instantiate(f, "far");
         assert_eq!(inst.set_integer(&[VR_MODEL], &[2]), OK);
         assert_eq!(inst.setup(0.0, None), OK);
         assert_eq!(inst.enter_init(), OK);
-        assert_eq!(inst.set_real(&[VR_X], &[x]), OK);
+        assert_eq!(inst.set_real(&[vr], &[x]), OK);
         let n0 = inst.log.len();
         let t = Instant::now();
         let s = inst.exit_init();
         assert!(
             // A hang detector (the refusal must not loop), not a speed assertion.
             t.elapsed() < Duration::from_secs(60),
-            "x = {x}: initialization took {:?}",
+            "vr {vr} = {x}: initialization took {:?}",
             t.elapsed()
         );
         assert_eq!(
             s,
             ERROR,
-            "x = {x}: the lumped-mass model initialised where its lines cannot reach (Fx then {:?})",
+            "{} vr {vr} = {x}: the lumped-mass model initialised where its lines cannot reach (Fx then {:?})",
+            f.label(),
             inst.get_real(&[VR_FX])
         );
         let why = inst.log.errors_since(n0);
-        assert!(!why.is_empty(), "x = {x}: no reason logged");
-        eprintln!("x = {x}: {}", why.last().unwrap());
+        assert!(!why.is_empty(), "vr {vr} = {x}: no reason logged");
+        eprintln!("{} vr {vr} = {x}: {}", f.label(), why.last().unwrap());
         let (s, fx) = inst.get_real(&[VR_FX]);
         assert!(s != OK || fx[0].is_finite());
         assert_eq!(inst.do_step(0.0, 0.1), ERROR);
@@ -1482,21 +1716,26 @@ fn lumped_mass_beyond_range_at_initialization() {
     }
 }
 
-/// `Fx` read in initialization mode at an offset the lines cannot reach: refused or finite.
+/// The loads read in initialization mode at an offset the lines cannot reach: refused or
+/// finite.
 #[test]
 fn lumped_mass_beyond_range_in_initialization_mode() {
-    for x in [500.0, -500.0, 2000.0, 1e12] {
-        let inst = instantiate("far-init");
-        assert_eq!(inst.set_integer(&[VR_MODEL], &[2]), OK);
-        assert_eq!(inst.enter_init(), OK);
-        assert_eq!(inst.set_real(&[VR_X], &[x]), OK);
-        let n0 = inst.log.len();
-        let (s, fx) = inst.get_real(&[VR_FX]);
-        assert!(
-            s == ERROR || (s == OK && fx[0].is_finite()),
-            "x = {x}: Fx {fx:?} with status {s}"
-        );
-        assert!(s == OK || !inst.log.errors_since(n0).is_empty());
+    for f in [fmu(Which::Mooring), fmu(Which::Spread8)] {
+        let recorded = f.recorded();
+        for (vr, x) in far_poses(f, &[500.0, -500.0, 2000.0, 1e12]) {
+            let inst = instantiate(f, "far-init");
+            assert_eq!(inst.set_integer(&[VR_MODEL], &[2]), OK);
+            assert_eq!(inst.enter_init(), OK);
+            assert_eq!(inst.set_real(&[vr], &[x]), OK);
+            let n0 = inst.log.len();
+            let (s, out) = inst.get_real(&recorded);
+            assert!(
+                s == ERROR || (s == OK && finite_all(&out)),
+                "{} vr {vr} = {x}: {out:?} with status {s}",
+                f.label()
+            );
+            assert!(s == OK || !inst.log.errors_since(n0).is_empty());
+        }
     }
 }
 
@@ -1504,18 +1743,33 @@ fn lumped_mass_beyond_range_in_initialization_mode() {
 /// a reason, never a NaN with fmi2OK, and fmi2SetFMUstate of an earlier state restarts it.
 #[test]
 fn lumped_mass_beyond_range_while_stepping() {
-    for (x, v, a) in [
-        (500.0, 0.0, 0.0),
-        (0.0, 1e3, 0.0),
-        (0.0, 0.0, 1e6),
-        (50.0, 200.0, 0.0),
-        (1e12, 0.0, 0.0),
-    ] {
-        let inst = instantiate("drift");
+    lumped_mass_beyond_range_while_stepping_of(fmu(Which::Mooring));
+    lumped_mass_beyond_range_while_stepping_of(fmu(Which::Spread8));
+}
+
+fn lumped_mass_beyond_range_while_stepping_of(f: &'static Fmu) {
+    let mut cases = vec![
+        ([VR_X, VR_V, VR_A], [500.0, 0.0, 0.0]),
+        ([VR_X, VR_V, VR_A], [0.0, 1e3, 0.0]),
+        ([VR_X, VR_V, VR_A], [0.0, 0.0, 1e6]),
+        ([VR_X, VR_V, VR_A], [50.0, 200.0, 0.0]),
+        ([VR_X, VR_V, VR_A], [1e12, 0.0, 0.0]),
+    ];
+    if f.three_dof() {
+        cases.extend([
+            ([VR_Y, VR_VY, VR_AY], [500.0, 0.0, 0.0]),
+            ([VR_Y, VR_VY, VR_AY], [0.0, 1e3, 0.0]),
+            ([VR_Y, VR_VY, VR_AY], [0.0, 0.0, 1e6]),
+            ([VR_PSI, VR_R, VR_R_DOT], [0.0, 10.0, 0.0]),
+            ([VR_PSI, VR_R, VR_R_DOT], [0.0, 0.0, 1e4]),
+        ]);
+    }
+    for (vrs, [x, v, a]) in cases {
+        let inst = instantiate(f, "drift");
         inst.start(2, 0.0);
         let mut good = std::ptr::null_mut();
         assert_eq!(inst.get_state(&mut good), OK);
-        assert_eq!(inst.set_real(&[VR_X, VR_V, VR_A], &[x, v, a]), OK);
+        assert_eq!(inst.set_real(&vrs, &[x, v, a]), OK);
         let mut t = 0.0;
         let mut refused = None;
         for _ in 0..20 {
@@ -1542,15 +1796,19 @@ fn lumped_mass_beyond_range_while_stepping() {
         }
         let Some(why) = refused else {
             panic!(
-                "({x}, {v}, {a}): 20 steps of 0.1 s accepted; last Fx {:?}",
+                "{} {vrs:?} = ({x}, {v}, {a}): 20 steps of 0.1 s accepted; last Fx {:?}",
+                f.label(),
                 inst.get_real(&[VR_FX])
             );
         };
         assert!(!why.is_empty(), "no reason logged");
-        eprintln!("(x, v, a) = ({x}, {v}, {a}): refused at t = {t}: {why}");
+        eprintln!(
+            "{} {vrs:?} = ({x}, {v}, {a}): refused at t = {t}: {why}",
+            f.label()
+        );
         // Restart from the good state.
         assert_eq!(inst.set_state(good), OK, "{:?}", inst.log.all());
-        assert_eq!(inst.set_real(&[VR_X, VR_V, VR_A], &[0.0, 0.0, 0.0]), OK);
+        assert_eq!(inst.set_real(&vrs, &[0.0, 0.0, 0.0]), OK);
         assert_eq!(inst.do_step(0.0, 0.1), OK, "{:?}", inst.log.all());
         let (s, fx) = inst.get_real(&[VR_FX]);
         assert!(s == OK && fx[0].is_finite());
@@ -1558,21 +1816,40 @@ fn lumped_mass_beyond_range_while_stepping() {
     }
 }
 
-/// The equivalent model far outside its identification range: finite or refused.
+/// The equivalent model far outside its identification range (Mooring.fmu), the quasi-static
+/// model far from the mean pose (Spread8.fmu, in surge, sway and yaw): finite or refused.
 #[test]
 fn equivalent_far_outside_range() {
-    let inst = instantiate("eq-far");
-    inst.start(1, 0.0);
-    for x in [500.0, 1e5, 1e100, 1e300] {
-        assert_eq!(inst.set_real(&[VR_X, VR_V, VR_A], &[x, x, x]), OK);
-        let (s, fx) = inst.get_real(&[VR_FX]);
-        assert!(
-            s == ERROR || (s == OK && fx[0].is_finite()),
-            "x = {x}: Fx {fx:?}, status {s}"
-        );
-        if s == ERROR {
-            assert_eq!(inst.reset(), OK);
-            inst.start(1, 0.0);
+    for f in [fmu(Which::Mooring), fmu(Which::Spread8)] {
+        let model = f.cheap_model();
+        let recorded = f.recorded();
+        let inst = instantiate(f, "eq-far");
+        inst.start(model, 0.0);
+        let dofs: &[[u32; 3]] = if f.three_dof() {
+            &[
+                [VR_X, VR_V, VR_A],
+                [VR_Y, VR_VY, VR_AY],
+                [VR_PSI, VR_R, VR_R_DOT],
+            ]
+        } else {
+            &[[VR_X, VR_V, VR_A]]
+        };
+        for vrs in dofs {
+            for x in [500.0, 1e5, 1e100, 1e300] {
+                assert_eq!(inst.set_real(vrs, &[x, x, x]), OK);
+                let (s, out) = inst.get_real(&recorded);
+                assert!(
+                    s == ERROR || (s == OK && finite_all(&out)),
+                    "{} {vrs:?} = {x}: {out:?}, status {s}",
+                    f.label()
+                );
+                if s == ERROR {
+                    assert_eq!(inst.reset(), OK);
+                    inst.start(model, 0.0);
+                } else {
+                    assert_eq!(inst.set_real(vrs, &[0.0; 3]), OK);
+                }
+            }
         }
     }
 }
@@ -1580,9 +1857,26 @@ fn equivalent_far_outside_range() {
 // ------------------------------------------------------------------------------------------
 // Child processes: time and memory limits
 
+/// The name of an FMU in a child's case (`<case kind>:<fmu>:<argument>`).
+fn fmu_key(f: &Fmu) -> &'static str {
+    match f.which {
+        Which::Spread8 => "spread8",
+        _ => "mooring",
+    }
+}
+
+fn fmu_of_key(key: &str) -> &'static Fmu {
+    fmu(match key {
+        "spread8" => Which::Spread8,
+        "mooring" => Which::Mooring,
+        _ => panic!("unknown FMU {key}"),
+    })
+}
+
 /// Run this test binary's `child_entry` with `RELIAB_CHILD=<case>`, a 2 GiB address-space
-/// limit (set in the child) and `timeout`. Returns (success, stdout+stderr, elapsed).
-fn run_child(case: &str, timeout: Duration) -> (bool, String, Duration) {
+/// limit (set in the child) and `timeout`, the FMU `f` given to it unzipped (its environment
+/// variable naming the directory). Returns (success, stdout+stderr, elapsed).
+fn run_child(f: &Fmu, case: &str, timeout: Duration) -> (bool, String, Duration) {
     let exe = std::env::current_exe().unwrap();
     let t = Instant::now();
     let mut child = std::process::Command::new(exe)
@@ -1595,7 +1889,7 @@ fn run_child(case: &str, timeout: Duration) -> (bool, String, Duration) {
             "-q",
         ])
         .env("RELIAB_CHILD", case)
-        .env("MOORING_FMU", &fmu().root)
+        .env(f.which.var(), &f.root)
         .stdout(std::process::Stdio::piped())
         .stderr(std::process::Stdio::piped())
         .spawn()
@@ -1653,10 +1947,11 @@ fn child_entry() {
         return;
     };
     limit_memory(CHILD_MEMORY);
-    if let Some(name) = case.strip_prefix("hostile:") {
-        hostile_child(name);
-    } else if let Some(h) = case.strip_prefix("hugestep:") {
-        huge_step_child(h.parse().unwrap());
+    let parts: Vec<&str> = case.splitn(3, ':').collect();
+    if let ["hostile", f, name] = parts[..] {
+        hostile_child(fmu_of_key(f), name);
+    } else if let ["hugestep", f, h] = parts[..] {
+        huge_step_child(fmu_of_key(f), h.parse().unwrap());
     } else {
         panic!("unknown child case {case}");
     }
@@ -1963,8 +2258,12 @@ fn hostile_cases() -> Vec<(&'static str, Edit, bool)> {
     ]
 }
 
-fn hostile_child(name: &str) {
-    let f = fmu();
+/// Whether a hostile case applies to `f`: the coefficient-file cases need one.
+fn hostile_applies(f: &Fmu, name: &str) -> bool {
+    f.has_equivalent || !name.contains("coefficients")
+}
+
+fn hostile_child(f: &'static Fmu, name: &str) {
     let (_, edit, must_refuse) = hostile_cases()
         .into_iter()
         .find(|c| c.0 == name)
@@ -1993,6 +2292,7 @@ fn hostile_child(name: &str) {
     };
     let guid = match (read("system.json"), read("coefficients.json")) {
         (Some(s), Some(c)) => mooring_fmu::fmu::resources::guid(&s, &c),
+        (Some(s), None) if !f.has_equivalent => mooring_fmu::fmu::resources::guid(&s, &[]),
         _ => f.guid.clone(),
     };
     let rss0 = max_rss_kb();
@@ -2002,8 +2302,9 @@ fn hostile_child(name: &str) {
     let rss = max_rss_kb();
     let outcome = match &r {
         Ok(inst) => {
-            // Accepted: it must then compute finite outputs or refuse.
-            let s = inst.set_integer(&[VR_MODEL], &[1]);
+            // Accepted: it must then compute finite outputs or refuse (in the memoryless
+            // model: quick even for many lines).
+            let s = inst.set_integer(&[VR_MODEL], &[f.cheap_model()]);
             let mut fin = s == OK && inst.setup(0.0, None) == OK && inst.enter_init() == OK;
             fin = fin && inst.set_real(&[VR_X], &[1.0]) == OK && inst.exit_init() == OK;
             let (s, fx) = inst.get_real(&[VR_FX]);
@@ -2053,10 +2354,25 @@ fn hostile_child(name: &str) {
 
 #[test]
 fn hostile_resources_are_refused() {
-    let _ = fmu();
+    hostile_resources_are_refused_by(fmu(Which::Mooring));
+}
+
+#[test]
+fn hostile_resources_are_refused_spread8() {
+    hostile_resources_are_refused_by(fmu(Which::Spread8));
+}
+
+fn hostile_resources_are_refused_by(f: &'static Fmu) {
     let mut failures = vec![];
     for (name, _, _) in hostile_cases() {
-        let (ok, out, elapsed) = run_child(&format!("hostile:{name}"), Duration::from_secs(30));
+        if !hostile_applies(f, name) {
+            continue;
+        }
+        let (ok, out, elapsed) = run_child(
+            f,
+            &format!("hostile:{}:{name}", fmu_key(f)),
+            Duration::from_secs(30),
+        );
         let result = out
             .lines()
             .find(|l| l.starts_with("RESULT"))
@@ -2086,8 +2402,8 @@ fn hostile_resources_are_refused() {
 
 // ---- huge steps of the lumped-mass model
 
-fn huge_step_child(h: f64) {
-    let inst = instantiate("huge");
+fn huge_step_child(f: &'static Fmu, h: f64) {
+    let inst = instantiate(f, "huge");
     inst.start(2, 0.0);
     let n0 = inst.log.len();
     let t = Instant::now();
@@ -2118,10 +2434,22 @@ fn huge_step_child(h: f64) {
 /// detects a hang, so it is generous: this is not a speed test.
 #[test]
 fn huge_step_lumped_mass_bounded_time() {
-    let _ = fmu();
+    huge_step_lumped_mass_bounded_time_of(fmu(Which::Mooring));
+}
+
+#[test]
+fn huge_step_lumped_mass_bounded_time_spread8() {
+    huge_step_lumped_mass_bounded_time_of(fmu(Which::Spread8));
+}
+
+fn huge_step_lumped_mass_bounded_time_of(f: &'static Fmu) {
     let mut failures = vec![];
     for h in [100.0, 1e4, 1e6, 1e300] {
-        let (ok, out, elapsed) = run_child(&format!("hugestep:{h}"), Duration::from_secs(120));
+        let (ok, out, elapsed) = run_child(
+            f,
+            &format!("hugestep:{}:{h}", fmu_key(f)),
+            Duration::from_secs(120),
+        );
         let result = out
             .lines()
             .find(|l| l.starts_with("RESULT"))
@@ -2145,29 +2473,60 @@ fn huge_step_lumped_mass_bounded_time() {
 /// 25 m in steps of 0.025 m.
 #[test]
 fn lumped_mass_initializes_across_its_range() {
-    let inst = instantiate("range");
+    // A grid, plus offsets found refused by the property test.
+    let grid = (-1000..=1000).map(|k| (VR_X, k as f64 * 0.025));
+    let poses: Vec<Vec<(u32, f64)>> = grid
+        .chain([(VR_X, 1.3080378942167952)])
+        .map(|p| vec![p])
+        .collect();
+    lumped_mass_initializes_at(fmu(Which::Mooring), &poses);
+}
+
+/// Spread8.fmu's lumped-mass model initialises over its working range in three degrees of
+/// freedom: surge and sway from -25 m to 25 m in steps of 0.25 m, yaw from -0.05 rad to
+/// 0.05 rad in steps of 0.001 rad, and the corners of that box.
+#[test]
+fn lumped_mass_initializes_across_its_range_spread8() {
+    let mut poses: Vec<Vec<(u32, f64)>> = vec![];
+    for vr in [VR_X, VR_Y] {
+        poses.extend((-100..=100).map(|k| vec![(vr, k as f64 * 0.25)]));
+    }
+    poses.extend((-50..=50).map(|k| vec![(VR_PSI, k as f64 * 0.001)]));
+    for (x, y, p) in [
+        (1.0, 1.0, 1.0),
+        (-1.0, 1.0, -1.0),
+        (1.0, -1.0, -1.0),
+        (-1.0, -1.0, 1.0),
+    ] {
+        poses.push(vec![(VR_X, 25.0 * x), (VR_Y, 25.0 * y), (VR_PSI, 0.05 * p)]);
+    }
+    lumped_mass_initializes_at(fmu(Which::Spread8), &poses);
+}
+
+fn lumped_mass_initializes_at(f: &'static Fmu, poses: &[Vec<(u32, f64)>]) {
+    let inst = instantiate(f, "range");
     let mut failed = vec![];
     let mut n = 0;
-    // A grid, plus offsets found refused by the property test.
-    let grid = (-1000..=1000).map(|k| k as f64 * 0.025);
-    for x0 in grid.chain([1.3080378942167952]) {
+    for pose in poses {
+        let (vrs, values): (Vec<u32>, Vec<f64>) = pose.iter().copied().unzip();
         assert_eq!(inst.reset(), OK);
         assert_eq!(inst.set_integer(&[VR_MODEL], &[2]), OK);
         assert_eq!(inst.enter_init(), OK);
-        assert_eq!(inst.set_real(&[VR_X], &[x0]), OK);
+        assert_eq!(inst.set_real(&vrs, &values), OK);
         let n0 = inst.log.len();
         n += 1;
         if inst.exit_init() != OK {
             failed.push(format!(
-                "x0 = {x0}: {}",
+                "{pose:?}: {}",
                 inst.log.errors_since(n0).join("; ")
             ));
         }
     }
-    eprintln!("{} of {n} offsets refused", failed.len());
+    eprintln!("{}: {} of {n} poses refused", f.label(), failed.len());
     assert!(
         failed.is_empty(),
-        "the lumped-mass model refuses {} of {n} offsets in [-25, 25] m:\n{}",
+        "{}: the lumped-mass model refuses {} of {n} poses in its working range:\n{}",
+        f.label(),
         failed.len(),
         failed[..failed.len().min(20)].join("\n")
     );
@@ -2178,20 +2537,48 @@ fn lumped_mass_initializes_across_its_range() {
 /// estimate into an infinite `a_used` or `Fx` returned with fmi2OK.
 #[test]
 fn estimated_acceleration_after_tiny_step_is_finite_or_refused() {
-    for (model, h) in [(1, 5e-324), (1, 1e-300), (2, 5e-324), (1, 1e-12)] {
-        let inst = instantiate("estimator");
+    let mooring = fmu(Which::Mooring);
+    let spread8 = fmu(Which::Spread8);
+    for (f, model, h) in [
+        (mooring, 1, 5e-324),
+        (mooring, 1, 1e-300),
+        (mooring, 2, 5e-324),
+        (mooring, 1, 1e-12),
+        (spread8, 3, 5e-324),
+        (spread8, 3, 1e-300),
+        (spread8, 2, 5e-324),
+        (spread8, 3, 1e-12),
+    ] {
+        // The velocities of every degree of freedom the FMU is driven in.
+        let vels: &[u32] = if f.three_dof() {
+            &[VR_V, VR_VY, VR_R]
+        } else {
+            &[VR_V]
+        };
+        let inst = instantiate(f, "estimator");
         assert_eq!(inst.set_integer(&[VR_MODEL], &[model]), OK);
         assert_eq!(inst.set_boolean(&[VR_USE_ACC], &[0]), OK);
         assert_eq!(inst.enter_init(), OK);
-        assert_eq!(inst.set_real(&[VR_V], &[0.0]), OK);
+        assert_eq!(inst.set_real(vels, &vec![0.0; vels.len()]), OK);
         assert_eq!(inst.exit_init(), OK, "{:?}", inst.log.all());
         assert_eq!(inst.do_step(0.0, h), OK, "{:?}", inst.log.all());
-        assert_eq!(inst.set_real(&[VR_V], &[1.0]), OK);
-        for vr in [VR_A_USED, VR_FX] {
+        // 1 m/s, and 0.01 rad/s of yaw rate.
+        let now: Vec<f64> = vels
+            .iter()
+            .map(|vr| if *vr == VR_R { 0.01 } else { 1.0 })
+            .collect();
+        assert_eq!(inst.set_real(vels, &now), OK);
+        let mut read = vec![VR_A_USED];
+        if f.three_dof() {
+            read.extend([VR_AY_USED, VR_R_DOT_USED]);
+        }
+        read.extend(f.recorded());
+        for vr in read {
             let (s, v) = inst.get_real(&[vr]);
             assert!(
                 s != OK || v[0].is_finite(),
-                "model {model}, step {h:e} s, then v = 1 m/s: value reference {vr} = {} returned with fmi2OK",
+                "{} model {model}, step {h:e} s, then v = 1 m/s: value reference {vr} = {} returned with fmi2OK",
+                f.label(),
                 v[0]
             );
         }
@@ -2203,10 +2590,20 @@ fn estimated_acceleration_after_tiny_step_is_finite_or_refused() {
 /// (a state that fmi2SerializeFMUstate writes must be one that fmi2DeSerializeFMUstate reads).
 #[test]
 fn long_step_state_round_trips() {
-    for (v, a, h) in [(0.0, -1.49, 1e300), (3.65, 0.0, 1e300), (0.0, 1.0, 1e160)] {
-        let inst = instantiate("long-step");
-        inst.start(1, 0.0);
-        assert_eq!(inst.set_real(&[VR_V, VR_A], &[v, a]), OK);
+    let mut cases = vec![];
+    for f in [fmu(Which::Mooring), fmu(Which::Spread8)] {
+        for (v, a, h) in [(0.0, -1.49, 1e300), (3.65, 0.0, 1e300), (0.0, 1.0, 1e160)] {
+            cases.push((f, [VR_V, VR_A], v, a, h));
+            if f.three_dof() {
+                cases.push((f, [VR_VY, VR_AY], v, a, h));
+                cases.push((f, [VR_R, VR_R_DOT], v / 100.0, a / 100.0, h));
+            }
+        }
+    }
+    for (f, vrs, v, a, h) in cases {
+        let inst = instantiate(f, "long-step");
+        inst.start(f.cheap_model(), 0.0);
+        assert_eq!(inst.set_real(&vrs, &[v, a]), OK);
         let s = inst.do_step(0.0, h);
         assert_ne!(s, FATAL);
         if s != OK {
@@ -2220,7 +2617,8 @@ fn long_step_state_round_trips() {
         assert_eq!(
             inst.deserialize(&bytes, &mut back),
             OK,
-            "v = {v}, a = {a}, step {h:e} s accepted, its state serialized, but refused when read back: {:?}",
+            "{} {vrs:?} = ({v}, {a}), step {h:e} s accepted, its state serialized, but refused when read back: {:?}",
+            f.label(),
             inst.log.all().last()
         );
         inst.free_state(&mut back);
@@ -2233,9 +2631,15 @@ fn long_step_state_round_trips() {
 /// serialized/deserialized, or fmi2GetFMUstate must refuse it.
 #[test]
 fn state_saved_after_divergence_round_trips() {
-    let inst = instantiate("diverged");
+    state_saved_after_divergence_round_trips_of(fmu(Which::Mooring), VR_X);
+    state_saved_after_divergence_round_trips_of(fmu(Which::Spread8), VR_X);
+    state_saved_after_divergence_round_trips_of(fmu(Which::Spread8), VR_Y);
+}
+
+fn state_saved_after_divergence_round_trips_of(f: &'static Fmu, vr: u32) {
+    let inst = instantiate(f, "diverged");
     inst.start(2, 0.0);
-    assert_eq!(inst.set_real(&[VR_X], &[1e300]), OK);
+    assert_eq!(inst.set_real(&[vr], &[1e300]), OK);
     assert_eq!(inst.do_step(0.0, 0.001), ERROR);
     let mut st = std::ptr::null_mut();
     if inst.get_state(&mut st) != OK {
