@@ -10,28 +10,16 @@
 //! `f''' d^2 / 6` is below 1e-8 of an entry; the rounding error is `eps |Fx| / d`, about
 //! 2e-12 |Fx| per unit input. Tolerance: `1e-6 max(|analytic|, |difference|) + 1e-9 |Fx|`.
 
+mod common;
+
 use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
 use mooring_fmu::fmu::variables::{
     VR_A, VR_A_USED, VR_FX, VR_MODEL, VR_RANGE_RATIO, VR_USE_ACCELERATION, VR_V, VR_X,
 };
-use std::path::PathBuf;
 
-fn import(var: &str) -> Fmi2Import {
-    let p = std::env::var_os(var).map(PathBuf::from).unwrap_or_else(|| {
-        panic!("{var} is not set: it must name the packaged FMU (make test sets it)")
-    });
-    let p = if p.is_absolute() {
-        p
-    } else {
-        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(p)
-    };
-    assert!(
-        p.is_file(),
-        "{var} = {} does not exist (make fmu-package)",
-        p.display()
-    );
-    fmi::import::from_path::<Fmi2Import>(p).expect("the FMU imports")
+fn import(which: common::Fmu) -> Fmi2Import {
+    fmi::import::from_path::<Fmi2Import>(which.path()).expect("the FMU imports")
 }
 
 fn start(imp: &Fmi2Import, kind: i32, use_a: bool) -> InstanceCS {
@@ -118,7 +106,7 @@ fn check_run(imp: &Fmi2Import, kind: i32, use_a: bool) -> f64 {
 
 #[test]
 fn matches_central_differences_in_every_mode() {
-    let (v1, v2) = (import("MOORING_FMU"), import("MOORING_MEMORY_FMU"));
+    let (v1, v2) = (import(common::Fmu::Mooring), import(common::Fmu::Memory));
     for (name, imp, kind, use_a) in [
         ("equivalent v1", &v1, 1, true),
         ("equivalent v1, estimator", &v1, 1, false),
@@ -135,7 +123,7 @@ fn matches_central_differences_in_every_mode() {
 
 #[test]
 fn bad_calls_are_errors() {
-    let imp = import("MOORING_FMU");
+    let imp = import(common::Fmu::Mooring);
     let mut d = [0.0];
     // Before initialization mode.
     let inst = imp.instantiate_cs("instantiated", false, true).unwrap();

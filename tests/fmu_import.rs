@@ -1,9 +1,8 @@
 //! The packaged FMU, loaded with the `fmi` crate's importer (a real FMI 2.0 host).
 //!
-//! The FMU is found through the environment variable `MOORING_FMU` (set by `make test` to
-//! `target/fmu/Mooring.fmu`; build it with `make fmu` or
-//! `cargo run --release -p fmu-build -- --system examples/slack.json -o target/fmu/Mooring.fmu`).
-//! A missing FMU is a test failure, not a skip.
+//! The FMU is `$MOORING_FMU` (set by `make test` to `target/fmu/Mooring.fmu`), else
+//! `target/fmu/Mooring.fmu`, packaged when missing (tests/common, `Fmu`). A missing FMU is
+//! never a skip.
 
 mod common;
 
@@ -18,33 +17,9 @@ use mooring_fmu::identification::coefficients::CoefficientFile;
 use mooring_fmu::identification::signal::{Multisine, Signal};
 use mooring_fmu::io::motion::MotionSeries;
 use mooring_fmu::model::Surge;
-use std::path::PathBuf;
-
-fn fmu_path() -> PathBuf {
-    let p = std::env::var_os("MOORING_FMU")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| {
-            panic!(
-                "MOORING_FMU is not set: it must name the packaged FMU (make test sets it to \
-             target/fmu/Mooring.fmu)"
-            )
-        });
-    let p = if p.is_absolute() {
-        p
-    } else {
-        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(p)
-    };
-    assert!(
-        p.is_file(),
-        "MOORING_FMU = {} does not exist: build it with `make fmu` or \
-         `cargo run --release -p fmu-build -- --system examples/slack.json -o target/fmu/Mooring.fmu`",
-        p.display()
-    );
-    p
-}
 
 fn import() -> Fmi2Import {
-    fmi::import::from_path::<Fmi2Import>(fmu_path()).expect("the FMU imports")
+    fmi::import::from_path::<Fmi2Import>(common::Fmu::Mooring.path()).expect("the FMU imports")
 }
 
 /// The coefficient file baked into the FMU.

@@ -1,11 +1,9 @@
 //! The FMU with a version-2 coefficient file (the memory model, issue 12) and the
 //! `quasi_static` mode, loaded with the `fmi` crate's importer.
 //!
-//! The memory-model FMU is found through `MOORING_MEMORY_FMU` (set by `make test` to
-//! `target/fmu/MooringMemory.fmu`; build it with
-//! `cargo run --release -p fmu-build -- --system examples/slack.json --model memory -o target/fmu/MooringMemory.fmu`),
-//! the default FMU through `MOORING_FMU` (tests/fmu_import.rs). A missing FMU is a test
-//! failure, not a skip. The range warning's log line is checked through fmpy
+//! The memory-model FMU is `$MOORING_MEMORY_FMU` (set by `make test` to
+//! `target/fmu/MooringMemory.fmu`), the default FMU `$MOORING_FMU`; without them the target
+//! directory's, packaged when missing (tests/common, `Fmu`). A missing FMU is never a skip. The range warning's log line is checked through fmpy
 //! (tests/python/test_fmu.py), whose logger callback is captured there.
 
 mod common;
@@ -18,40 +16,13 @@ use mooring_fmu::identification::memory::file::{MemoryFile, ModelFile};
 use mooring_fmu::identification::signal::{Multisine, Signal};
 use mooring_fmu::model::host::run_samples;
 use mooring_fmu::model::Surge;
-use std::path::PathBuf;
-
-fn fmu_from(var: &str, build: &str) -> PathBuf {
-    let p = std::env::var_os(var).map(PathBuf::from).unwrap_or_else(|| {
-        panic!("{var} is not set: it must name the packaged FMU (make test sets it); build it with {build}")
-    });
-    let p = if p.is_absolute() {
-        p
-    } else {
-        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(p)
-    };
-    assert!(
-        p.is_file(),
-        "{var} = {} does not exist: build it with {build}",
-        p.display()
-    );
-    p
-}
 
 fn memory_fmu() -> Fmi2Import {
-    let p = fmu_from(
-        "MOORING_MEMORY_FMU",
-        "`cargo run --release -p fmu-build -- --system examples/slack.json --model memory \
-         -o target/fmu/MooringMemory.fmu`",
-    );
-    fmi::import::from_path::<Fmi2Import>(p).expect("the FMU imports")
+    fmi::import::from_path::<Fmi2Import>(common::Fmu::Memory.path()).expect("the FMU imports")
 }
 
 fn default_fmu() -> Fmi2Import {
-    let p = fmu_from(
-        "MOORING_FMU",
-        "`cargo run --release -p fmu-build -- --system examples/slack.json -o target/fmu/Mooring.fmu`",
-    );
-    fmi::import::from_path::<Fmi2Import>(p).expect("the FMU imports")
+    fmi::import::from_path::<Fmi2Import>(common::Fmu::Mooring.path()).expect("the FMU imports")
 }
 
 /// The version-2 file baked into the FMU.
