@@ -1666,6 +1666,107 @@ fn threads_give_sequential_results_of(f: &'static Fmu) {
     );
 }
 
+/// The value references of the modelDescription's Real variables of `causality`, in
+/// document order.
+fn variables_of(f: &Fmu, causality: &str) -> Vec<u32> {
+    let md = std::fs::read_to_string(f.root.join("modelDescription.xml")).unwrap();
+    md.split("<ScalarVariable ")
+        .skip(1)
+        .filter(|v| v.contains(&format!(" causality=\"{causality}\"")) && v.contains("<Real"))
+        .map(|v| {
+            attribute(&format!(" {v}"), "valueReference")
+                .unwrap()
+                .parse()
+                .unwrap()
+        })
+        .collect()
+}
+
+/// Every input of the modelDescription refuses NaN, +inf and -inf with fmi2Error and a
+/// logged reason naming it, in initialization mode and after steps, in each model of the
+/// FMU; every Real input and output then reads back unchanged, a step is refused (the error
+/// state), and fmi2SetFMUstate of the state before continues bit for bit like an instance
+/// that never saw the value.
+#[test]
+fn every_input_refuses_non_finite_values() {
+    for f in [fmu(Which::Mooring), fmu(Which::Spread8)] {
+        let inputs = variables_of(f, "input");
+        assert_eq!(
+            inputs,
+            INPUTS,
+            "{}: the modelDescription's inputs",
+            f.label()
+        );
+        let mut reals = inputs.clone();
+        reals.extend(variables_of(f, "output"));
+        for model in f.models() {
+            let inst = instantiate(f, "non-finite");
+            for vr in &inputs {
+                for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+                    assert_eq!(inst.reset(), OK);
+                    assert_eq!(inst.set_integer(&[VR_MODEL], &[model]), OK);
+                    assert_eq!(inst.enter_init(), OK);
+                    let (_, before) = inst.get_real(&[*vr]);
+                    let n0 = inst.log.len();
+                    assert_eq!(inst.set_real(&[*vr], &[bad]), ERROR, "{vr} = {bad}");
+                    let why = inst.log.errors_since(n0);
+                    assert!(
+                        why.iter()
+                            .any(|m| m.contains(&format!("value reference {vr}"))),
+                        "{} vr {vr} = {bad}: {why:?}",
+                        f.label()
+                    );
+                    assert_eq!(inst.get_real(&[*vr]).1[0].to_bits(), before[0].to_bits());
+                }
+            }
+            assert_eq!(inst.reset(), OK);
+            inst.start(model, 0.5);
+            // Surge (and for a 3-DOF FMU sway and yaw) in motion.
+            let now = if f.three_dof() {
+                [0.5, 0.1, 0.01, -1.0, 0.005, -0.1, 0.001, 0.01, 0.0001]
+            } else {
+                [0.5, 0.1, 0.01, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
+            };
+            assert_eq!(inst.set_real(&INPUTS, &now), OK);
+            assert_eq!(inst.do_step(0.0, 0.1), OK, "{:?}", inst.log.all());
+            let mut saved = std::ptr::null_mut();
+            assert_eq!(inst.get_state(&mut saved), OK);
+            assert_eq!(inst.do_step(0.1, 0.1), OK);
+            let (s, reference) = inst.get_real(&reals);
+            assert_eq!(s, OK, "{:?}", inst.log.all());
+            for vr in &inputs {
+                for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+                    assert_eq!(inst.set_state(saved), OK);
+                    let (s, values) = inst.get_real(&reals);
+                    assert_eq!(s, OK);
+                    let n0 = inst.log.len();
+                    assert_eq!(inst.set_real(&[*vr], &[bad]), ERROR, "{vr} = {bad}");
+                    assert!(inst
+                        .log
+                        .errors_since(n0)
+                        .iter()
+                        .any(|m| m.contains(&format!("value reference {vr}"))));
+                    let (s, after) = inst.get_real(&reals);
+                    assert_eq!(s, OK, "{:?}", inst.log.all());
+                    let bits = |v: &[f64]| v.iter().map(|q| q.to_bits()).collect::<Vec<_>>();
+                    assert_eq!(bits(&after), bits(&values), "{} vr {vr} = {bad}", f.label());
+                    assert_eq!(inst.do_step(0.1, 0.1), ERROR, "the error state");
+                    assert_eq!(inst.set_state(saved), OK);
+                    assert_eq!(inst.do_step(0.1, 0.1), OK);
+                    let (_, again) = inst.get_real(&reals);
+                    assert_eq!(
+                        bits(&again),
+                        bits(&reference),
+                        "{} vr {vr} = {bad}",
+                        f.label()
+                    );
+                }
+            }
+            assert_eq!(inst.free_state(&mut saved), OK);
+        }
+    }
+}
+
 /// Poses (surge, sway) the lumped-mass lines cannot reach: surge for every FMU, sway too
 /// for a 3-DOF one.
 fn far_poses(f: &Fmu, offsets: &[f64]) -> Vec<(u32, f64)> {
