@@ -211,7 +211,7 @@ fn assert_bits(what: &str, got: &[Vec<f64>], want: &[Vec<f64>], names: &[String]
             if a.to_bits() != b.to_bits() {
                 unequal += 1;
                 let r = (a - b).abs() / b.abs().max(1.0);
-                if !(r <= worst.0) {
+                if r.is_nan() || r > worst.0 {
                     worst = (r, i, k);
                 }
             }
