@@ -731,11 +731,12 @@ impl<'a> Runner<'a> {
             || vr == VR_RANGE_RATIO
             || (vr >= VR_TENSION0 && ((vr - VR_TENSION0) as usize) < self.fmu.n_lines)
     }
-    /// The pose may be beyond the reach of the lumped-mass lines (initialization may then be
-    /// refused): more than 20 m of surge or sway or 0.05 rad of yaw.
+    /// The motion may be beyond the reach of the lumped-mass lines (initialization may then
+    /// be refused): any input above 20 in magnitude (m, m/s, m/s2, rad/s, rad/s2), or more
+    /// than 0.05 rad of yaw.
     fn far_pose(&self) -> bool {
         let u = &self.t.inputs;
-        u[0].abs() > 20.0 || u[3].abs() > 20.0 || u[4].abs() > 0.05
+        u.iter().any(|q| q.abs() > 20.0) || u[4].abs() > 0.05
     }
 
     /// Check a status against the acceptable ones, the log, and move the oracle on.
@@ -902,10 +903,16 @@ impl<'a> Runner<'a> {
                 let (s, out) = inst.get_real(vr);
                 let valid = vr.iter().all(|r| self.real_gettable(*r));
                 let computed = vr.iter().any(|r| model_output(*r));
+                // In the equivalent mode `Fz` and the tensions are the quasi-static values at
+                // the pose, refused where the catenary cannot reach it.
+                let quasi_static = vr.iter().any(|r| *r == VR_FZ || *r >= VR_TENSION0);
                 let accept: &[u32] = if !self.allowed(GET) || !valid {
                     &[ERROR]
                 } else if computed
-                    && (self.t.extreme || self.t.mode != StepComplete || self.t.kind >= 2)
+                    && (self.t.extreme
+                        || self.t.mode != StepComplete
+                        || self.t.kind >= 2
+                        || (quasi_static && self.far_pose()))
                 {
                     // The model may refuse: outside its range, diverged, in error.
                     &[OK, ERROR]
