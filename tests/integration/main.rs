@@ -13,6 +13,7 @@ mod fmu_derivatives;
 mod fmu_import;
 mod fmu_memory;
 mod fmu_reliability;
+mod fmu_spread3dof;
 mod identify;
 mod lumped;
 mod memory;
