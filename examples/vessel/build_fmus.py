@@ -25,7 +25,30 @@ ROOT = HERE.parent.parent
 sys.path.insert(0, str(HERE))
 import vessel_case as vc  # noqa: E402
 
-UNITS = ["m", "m/s", "m/s2", "N", "kg", "N.s/m", "N/m", "N/m3", "N.s3/m3", "s", "1"]
+UNITS = ["m", "m/s", "m/s2", "rad", "rad/s", "rad/s2", "N", "N.m", "kg", "kg.m2", "N.s/m", "N.m.s/rad", "1"]
+VARIABLES_TXT = HERE / "fmu" / "variables.txt"
+
+
+def variables(case: vc.Case) -> list[dict]:
+    """Vessel.fmu's variables from fmu/variables.txt (the one declaration; the FMU's build.rs
+    reads the same file), the case's parameter values as the parameters' start values (they
+    are the resources/vessel.csv rows the FMU starts from)."""
+    out = []
+    for line in VARIABLES_TXT.read_text().splitlines():
+        line = line.strip()
+        if not line or line.startswith("#"):
+            continue
+        vr, name, causality, unit, default, description = (f.strip() for f in line.split("|"))
+        v = dict(name=name, vr=int(vr), type="Real", causality=causality, unit=unit, description=description)
+        if causality == "output":
+            v["initial"] = "calculated"
+        elif causality == "parameter":
+            v.update(variability="fixed", initial="exact",
+                     start=float(getattr(case, name)) if name in vc.PARAMETERS else float(default))
+        else:
+            v["start"] = float(default)
+        out.append(v)
+    return out
 
 
 def cargo_build() -> Path:
@@ -105,21 +128,8 @@ def build_vessel(lib: Path, out: Path, case: vc.Case) -> Path:
     comp = vc.components(case)
     csv = vc.resource_rows(case, comp)
     guid = "vessel-" + hashlib.sha256(csv.encode() + lib.read_bytes()).hexdigest()[:32]
-    var = [
-        dict(name="x", vr=0, type="Real", causality="output", unit="m", initial="calculated", description="surge offset of the vessel (fairlead) from its mean static position"),
-        dict(name="v", vr=1, type="Real", causality="output", unit="m/s", initial="calculated", description="surge velocity"),
-        dict(name="a", vr=2, type="Real", causality="output", unit="m/s2", initial="calculated", description="surge acceleration at the communication point (with the Fx held over the last step)"),
-        dict(name="Fx", vr=3, type="Real", causality="input", unit="N", start=0.0, description="horizontal mooring force on the vessel (Mooring.fmu's Fx)"),
-        dict(name="F_exc", vr=4, type="Real", causality="output", unit="N", initial="calculated", description="wave excitation force (wave-frequency + slow drift)"),
-        dict(name="M", vr=10, type="Real", causality="parameter", variability="fixed", initial="exact", unit="kg", start=case.M, description="vessel mass"),
-        dict(name="A11", vr=11, type="Real", causality="parameter", variability="fixed", initial="exact", unit="kg", start=case.A11, description="surge added mass"),
-        dict(name="B", vr=12, type="Real", causality="parameter", variability="fixed", initial="exact", unit="N.s/m", start=case.B, description="linear surge damping"),
-        dict(name="m_extra", vr=13, type="Real", causality="parameter", variability="fixed", initial="exact", unit="kg", start=0.0, description="extra mass: the mooring's inertia a4 when moved into the vessel"),
-        dict(name="x0", vr=14, type="Real", causality="parameter", variability="fixed", initial="exact", unit="m", start=0.0, description="initial offset"),
-        dict(name="v0", vr=15, type="Real", causality="parameter", variability="fixed", initial="exact", unit="m/s", start=0.0, description="initial velocity"),
-        dict(name="excitation_scale", vr=16, type="Real", causality="parameter", variability="fixed", initial="exact", unit="1", start=1.0, description="factor on the excitation force"),
-    ]
-    xml = model_description("Vessel", "vessel", guid, var, "Surge of a moored vessel, RK4 with the mooring force held over each step")
+    var = variables(case)
+    xml = model_description("Vessel", "vessel", guid, var, "Surge, sway and yaw of a moored vessel (linear manoeuvring model), RK4 with the mooring loads held over each step")
     path = out / "Vessel.fmu"
     pack(path, "vessel", lib, xml, {"vessel.csv": csv})
     (out / "Vessel_OspModelDescription.xml").write_text(osp_model_description(var))
@@ -127,30 +137,64 @@ def build_vessel(lib: Path, out: Path, case: vc.Case) -> Path:
 
 
 # The vessel's side of the OSP-IS groups of Mooring_OspModelDescription.xml (fmu-build/src/osp.rs):
-# the same group names, mirrored causality (the vessel outputs the motion and takes the force).
+# the same group names, mirrored causality (the vessel outputs the motion and takes the loads),
+# a variable of another direction in a group of its own, named with the direction's suffix.
 OSP_GROUPS = [("output", "m", "LinearDisplacement", "linear_displacement"),
               ("output", "m/s", "LinearVelocity", "linear_velocity"),
               ("output", "m/s2", "LinearAcceleration", "linear_acceleration"),
-              ("input", "N", "Force", "force")]
-OSP_BASE_UNITS = {"m": 'm="1"', "m/s": 'm="1" s="-1"', "m/s2": 'm="1" s="-2"', "N": 'kg="1" m="1" s="-2"'}
+              ("output", "rad", "AngularDisplacement", "angular_displacement"),
+              ("output", "rad/s", "AngularVelocity", "angular_velocity"),
+              ("output", "rad/s2", "AngularAcceleration", "angular_acceleration"),
+              ("input", "N", "Force", "force"),
+              ("input", "N.m", "Torque", "torque")]
+OSP_BASE_UNITS = {"m": 'm="1"', "m/s": 'm="1" s="-1"', "m/s2": 'm="1" s="-2"', "rad": 'rad="1"',
+                  "rad/s": 's="-1" rad="1"', "rad/s2": 's="-2" rad="1"', "N": 'kg="1" m="1" s="-2"',
+                  "N.m": 'kg="1" m="2" s="-2"'}
+
+
+def direction_suffix(name: str) -> str:
+    """fmu-build/src/osp.rs's `direction_suffix`."""
+    return "_y" if name in ("y", "vy", "ay", "Fy") else "_z" if name == "Fz" else ""
 
 
 def osp_model_description(variables) -> str:
     """`Vessel_OspModelDescription.xml`: the variable groups, generated from the variable table
-    (every output x, v, a and input Fx by causality and unit; F_exc is an output in N, not a
-    group member)."""
+    (every output of a kinematic unit and every input of a force unit, by causality and unit;
+    F_exc is an output in N, not a group member)."""
     groups, units = [], []
     for causality, unit, kind, name in OSP_GROUPS:
-        members = [v["name"] for v in variables
-                   if v["causality"] == causality and v.get("unit") == unit and v["name"] != "F_exc"]
+        members = [v["name"] for v in variables if v["causality"] == causality and v.get("unit") == unit]
+        for suffix in dict.fromkeys(direction_suffix(m) for m in members):
+            refs = "".join(f'\n      <Variable ref="{m}" unit="{unit}"/>' for m in members if direction_suffix(m) == suffix)
+            groups.append(f'    <{kind} name="{name}{suffix}">{refs}\n    </{kind}>')
         if members:
-            refs = "".join(f'\n      <Variable ref="{m}" unit="{unit}"/>' for m in members)
-            groups.append(f'    <{kind} name="{name}">{refs}\n    </{kind}>')
             units.append(f'    <Unit name="{unit}"><BaseUnit {OSP_BASE_UNITS[unit]}/></Unit>')
     return ('<?xml version="1.0" encoding="UTF-8"?>\n'
             '<OspModelDescription xmlns="https://open-simulation-platform.com/OspModelDescription/1.0.0" version="1.0">\n'
             "  <UnitDefinitions>\n" + "\n".join(units) + "\n  </UnitDefinitions>\n"
             "  <VariableGroups>\n" + "\n".join(groups) + "\n  </VariableGroups>\n</OspModelDescription>\n")
+
+
+def mooring_fmu(system: str, out: Path | None = None) -> Path:
+    """The Mooring FMU of `examples/<system>.json` for the systems `make fmu-package` does not
+    package (turret3): built here, as fmu-package builds Spread8.fmu (fmu-build with the host
+    build of the FMU library; no equivalent model for a system that is not surge-only), into
+    target/fmu/<system>/<System>.fmu beside its Mooring_OspModelDescription.xml. Rebuilt when
+    the configuration or a binary is newer than the FMU."""
+    target = Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target"))
+    target = target if target.is_absolute() else ROOT / target
+    path = out or target / "fmu" / system / f"{system.capitalize()}.fmu"
+    cfg = ROOT / "examples" / f"{system}.json"
+    subprocess.run(["cargo", "build", "--release", "--quiet", "-p", "mooring-fmu-binary", "-p", "fmu-build"],
+                   cwd=ROOT, check=True)
+    lib = target / "release" / "libmooring_fmu_binary.so"
+    tool = target / "release" / "fmu-build"
+    newest = max(p.stat().st_mtime for p in (cfg, lib, tool))
+    if not path.is_file() or path.stat().st_mtime < newest:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        subprocess.run([str(tool), "--system", str(cfg), "-o", str(path), "--library", f"linux64={lib}"],
+                       cwd=ROOT, check=True, capture_output=True, text=True)
+    return path
 
 
 def main(argv=None):

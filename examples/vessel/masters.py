@@ -1,30 +1,34 @@
 """The two co-simulation masters of the moored-vessel example.
 
 Both use the same coupling (Jacobi, fixed communication step h): over [t_n, t_n + h] the vessel
-is integrated with the mooring force Fx(t_n) held, while Mooring.fmu advances from the fairlead
-motion x(t_n), v(t_n), a(t_n); then Fx(t_n + h) is exchanged.
+is integrated with the mooring loads Fx, Fy, Mz (t_n) held, while Mooring.fmu advances from
+the vessel's motion at t_n (pose x, y, psi, earth-frame velocities vx, vy, r and accelerations
+ax, ay, r_dot); then the loads at t_n + h are exchanged.
 
-* `run_python`: fmpy's low-level FMU2Slave for Mooring.fmu, the vessel's surge equation in
-  Python (vessel_case.VesselRK4). `read="fresh"` (default): Fx(t_n + h) is read after the
-  vessel's new motion has been set as the FMU's inputs (Fx is a feedthrough output: a function of
-  the inputs and the state). `read="stale"`: read right after doStep, as libcosim does.
+* `run_python`: fmpy's low-level FMU2Slave for Mooring.fmu, the vessel's equations in Python
+  (vessel_case.VesselRK4). `read="fresh"` (default): the loads at t_n + h are read after the
+  vessel's new motion has been set as the FMU's inputs (they are feedthrough outputs: functions
+  of the inputs and the state). `read="stale"`: read right after doStep, as libcosim does.
 * `run_cosim`: libcosim (libcosimpy), two FMUs, Vessel.fmu (build_fmus.py) and Mooring.fmu,
   loaded from an OspSystemStructure.xml (`osp_system_structure`) that connects them by their
-  OSP-IS variable groups: x, v (, a) -> Mooring.fmu, Fx -> Vessel.fmu. libcosim reads outputs right after
-  fmi2DoStep, before the next inputs are set (the same as `read="stale"`).
+  OSP-IS variable groups: the motion -> Mooring.fmu, Fx, Fy, Mz -> Vessel.fmu. libcosim reads
+  outputs right after fmi2DoStep, before the next inputs are set (the same as `read="stale"`).
 
 Loop handling (`loop`, see README.md):
-* `delayed` (default): a(t_n) fed to Mooring.fmu is the vessel's acceleration at the
-  communication point, evaluated with the Fx held over the previous step; no iteration.
+* `delayed` (default): the accelerations fed to Mooring.fmu at t_n are the vessel's at the
+  communication point, evaluated with the loads held over the previous step; no iteration.
 * `mass`: the inertia coefficient a4 (read from Mooring.fmu's parameters) is moved into the
-  vessel's mass and a = 0 is fed (equivalent model only; the lumped-mass model has no a4).
-* `estimate`: use_acceleration_input = false, Mooring.fmu estimates a from successive v.
+  vessel's surge mass and zero accelerations are fed (equivalent model only; the lumped-mass
+  model has no a4).
+* `estimate`: use_acceleration_input = false, Mooring.fmu estimates the accelerations from
+  successive velocities.
 """
 
 from __future__ import annotations
 
 import math
 import os
+import re
 import shutil
 import tempfile
 import time
@@ -36,7 +40,10 @@ import numpy as np
 
 import vessel_case as vc
 
-MODELS = {"equivalent": 1, "lumped_mass": 2}
+MODELS = {"equivalent": 1, "lumped_mass": 2, "quasi_static": 3}
+# Mooring.fmu's motion inputs (earth frame) and the vessel's outputs that feed them, in order.
+MOTION = ("x", "v", "a", "y", "psi", "vy", "r", "ay", "r_dot")
+LOADS = ("Fx", "Fy", "Mz")
 LOOPS = ("delayed", "mass", "estimate")
 
 
@@ -48,6 +55,7 @@ class MooringInfo:
     vr: dict  # name -> value reference
     start: dict  # name -> start value (parameters)
     coefficients: list = field(default_factory=list)
+    tensions: list = field(default_factory=list)  # the T_<line> outputs
 
 
 def mooring_info(path: str) -> MooringInfo:
@@ -56,11 +64,12 @@ def mooring_info(path: str) -> MooringInfo:
     md = read_model_description(path)
     vr = {v.name: v.valueReference for v in md.modelVariables}
     start = {v.name: v.start for v in md.modelVariables if v.start is not None}
-    for n in ("x", "v", "a", "Fx", "model", "use_acceleration_input"):
+    for n in MOTION + LOADS + ("model", "use_acceleration_input"):
         if n not in vr:
             raise ValueError(f"{path}: no variable `{n}`: not Mooring.fmu's interface")
     coefs = [v.name for v in md.modelVariables if v.causality == "parameter" and v.valueReference >= 100]
-    return MooringInfo(path, md.guid, md.coSimulation.modelIdentifier, vr, start, coefs)
+    tensions = [v.name for v in md.modelVariables if v.causality == "output" and v.name.startswith("T_")]
+    return MooringInfo(path, md.guid, md.coSimulation.modelIdentifier, vr, start, coefs, tensions)
 
 
 def inertia_a4(info: MooringInfo) -> float:
@@ -80,7 +89,7 @@ def _check_loop(model: str, loop: str):
 
 def run_python(mooring_fmu: str, model: str = "equivalent", loop: str = "delayed", h: float = 0.1,
                duration: float = 1800.0, case: vc.Case | None = None, coefficients: dict | None = None,
-               hold: str = "zoh", read: str = "fresh") -> dict:
+               read: str = "fresh") -> dict:
     """Python master: fmpy FMU2Slave for the mooring, the vessel integrated here."""
     from fmpy import extract
     from fmpy.fmi2 import FMU2Slave
@@ -93,14 +102,21 @@ def run_python(mooring_fmu: str, model: str = "equivalent", loop: str = "delayed
     info = mooring_info(mooring_fmu)
     n = int(round(duration / h))
     # excitation at t_n and t_n + h/2 (the vessel FMU evaluates the same formula)
-    fe = vc.excitation(comp, 0.5 * h * np.arange(2 * n + 1))
+    fe = case.excitation_scale * vc.excitation(comp, 0.5 * h * np.arange(2 * n + 1))
     m_extra = inertia_a4(info) if loop == "mass" else 0.0
     vessel = vc.VesselRK4(case, comp, m_extra=m_extra)
+    delayed = loop == "delayed"
+
+    def motion():
+        w = vessel
+        acc = (w.ax, w.ay, w.r_dot) if delayed else (0.0, 0.0, 0.0)
+        return [w.x, w.vx, acc[0], w.y, w.psi, w.vy, w.r, acc[1], acc[2]]
 
     unzip = extract(mooring_fmu)
     try:
         fmu = FMU2Slave(guid=info.guid, unzipDirectory=unzip, modelIdentifier=info.model_identifier, instanceName="mooring")
-        vx, vv, va, vf = (info.vr[k] for k in ("x", "v", "a", "Fx"))
+        vin = [info.vr[k] for k in MOTION]
+        vout = [info.vr[k] for k in LOADS + tuple(info.tensions)]
         t_wall = time.perf_counter()
         fmu.instantiate()
         fmu.setupExperiment(startTime=0.0, stopTime=n * h)
@@ -109,42 +125,47 @@ def run_python(mooring_fmu: str, model: str = "equivalent", loop: str = "delayed
         if coefficients:
             fmu.setReal([info.vr[k] for k in coefficients], [float(v) for v in coefficients.values()])
         fmu.enterInitializationMode()
-        fmu.setReal([vx, vv, va], [vessel.x, vessel.v, 0.0])
+        fmu.setReal(vin, motion())
         fmu.exitInitializationMode()
-        fx = fmu.getReal([vf])[0]
-        fx_prev = fx
-        a = vessel.accel(vessel.v, fx, fe[0])
-        out = np.empty((n + 1, 5))
-        out[0] = (vessel.x, vessel.v, a, fx, fe[0])
+        loads = fmu.getReal(vout)
+        vessel.set_state(vessel.s, *loads[:3], fe[0])
+        out = np.empty((n + 1, len(COLUMNS) + len(info.tensions)))
+        out[0] = _row(vessel, loads, fe[0])
         t_step = 0.0
         clock = time.perf_counter
         for k in range(n):
             t = k * h
-            a_in = a if loop == "delayed" else 0.0
-            fmu.setReal([vx, vv, va], [vessel.x, vessel.v, a_in])
+            fmu.setReal(vin, motion())
             c0 = clock()
             fmu.doStep(currentCommunicationPoint=t, communicationStepSize=h)
             t_step += clock() - c0
-            dfx = fx - fx_prev if (hold == "foh" and k > 0) else 0.0
-            a = vessel.step(h, fx, fe[2 * k], fe[2 * k + 1], fe[2 * k + 2], dfx)
-            fx_prev = fx
+            vessel.step(h, loads[:3], fe[2 * k], fe[2 * k + 1], fe[2 * k + 2])
             if read == "fresh":
-                # Fx is a feedthrough output (a function of the inputs and the state): give the
-                # FMU the motion at the new communication point before reading it
-                fmu.setReal([vx, vv, va], [vessel.x, vessel.v, a if loop == "delayed" else 0.0])
-            fx = fmu.getReal([vf])[0]
-            out[k + 1] = (vessel.x, vessel.v, a, fx, fe[2 * k + 2])
-            if not (abs(vessel.x) < 1e3 and abs(a) < 1e2):
-                raise RuntimeError(f"python master: the coupled run diverged at t = {t + h:g} s (x = {vessel.x:.3g} m, a = {a:.3g} m/s2)")
+                # the loads are feedthrough outputs (functions of the inputs and the state): give
+                # the FMU the motion at the new communication point before reading them
+                fmu.setReal(vin, motion())
+            loads = fmu.getReal(vout)
+            out[k + 1] = _row(vessel, loads, fe[2 * k + 2])
+            if not (math.hypot(vessel.x, vessel.y) < 1e3 and abs(vessel.ax) < 1e2 and abs(vessel.ay) < 1e2):
+                raise RuntimeError(f"python master: the coupled run diverged at t = {t + h:g} s "
+                                   f"(x = {vessel.x:.3g} m, y = {vessel.y:.3g} m, ax = {vessel.ax:.3g} m/s2)")
         fmu.terminate()
         wall = time.perf_counter() - t_wall
         fmu.freeInstance()
     finally:
         shutil.rmtree(unzip, ignore_errors=True)
-    r = _result("python", model, loop, h, n, out, wall, m_extra)
+    r = _result("python", model, loop, h, n, out, wall, m_extra, info.tensions)
     r["wall_dostep"] = t_step
     r["read"] = read
     return r
+
+
+# The columns of a run's time series (after t), then one per line tension T_<line>.
+COLUMNS = ("x", "y", "psi", "vx", "vy", "r", "ax", "ay", "r_dot", "Fx", "Fy", "Mz", "F_exc")
+
+
+def _row(w: vc.VesselRK4, loads, fe):
+    return (w.x, w.y, w.psi, w.vx, w.vy, w.r, w.ax, w.ay, w.r_dot, *loads[:3], fe, *loads[3:])
 
 
 def run_cosim(mooring_fmu: str, vessel_fmu: str, model: str = "equivalent", loop: str = "delayed", h: float = 0.1,
@@ -179,7 +200,9 @@ def run_cosim(mooring_fmu: str, vessel_fmu: str, model: str = "equivalent", loop
         raise RuntimeError(f"libcosim did not load both FMUs (vessel index {iv}, mooring index {im})")
     obs = CosimObserver.create_time_series(buffer_size=n + 16)
     ex.add_observer(obs)
-    series = [(iv, vinfo["x"]), (iv, vinfo["v"]), (iv, vinfo["a"]), (im, info.vr["Fx"]), (iv, vinfo["F_exc"])]
+    vessel_names = dict(zip(COLUMNS, ("x", "y", "psi", "v", "vy", "r", "a", "ay", "r_dot")), F_exc="F_exc")
+    series = [(iv, vinfo[vessel_names[c]]) if c in vessel_names else (im, info.vr[c]) for c in COLUMNS]
+    series += [(im, info.vr[c]) for c in info.tensions]
     for s, r in series:
         obs.start_time_series(s, r, CosimVariableType.REAL)
     t_sim = time.perf_counter()
@@ -187,7 +210,7 @@ def run_cosim(mooring_fmu: str, vessel_fmu: str, model: str = "equivalent", loop
         raise RuntimeError("libcosim: simulate_until failed (see the FMUs' messages above)")
     wall = time.perf_counter() - t_wall
     wall_sim = time.perf_counter() - t_sim
-    out = np.full((n + 1, 5), np.nan)
+    out = np.full((n + 1, len(series)), np.nan)
     for j, (s, r) in enumerate(series):
         # libcosimpy trims the returned samples by counting zero step numbers, which also counts
         # a real step 0: read from step 0 (loses the last sample) and from step 1, and merge.
@@ -200,7 +223,7 @@ def run_cosim(mooring_fmu: str, vessel_fmu: str, model: str = "equivalent", loop
     missing = np.isnan(out).any(axis=1)
     if missing.any():
         raise RuntimeError(f"libcosim: {int(missing.sum())} samples missing from the time-series observer")
-    r = _result("libcosim", model, loop, h, n, out, wall, m_extra)
+    r = _result("libcosim", model, loop, h, n, out, wall, m_extra, info.tensions)
     r["wall_simulate"] = wall_sim  # simulate_until alone (initialization and all steps), no FMU loading
     return r
 
@@ -211,14 +234,19 @@ def osp_system_structure(mooring_fmu: str, vessel_fmu: str, model: str, loop: st
     OSP-IS variable groups (`<Name>_OspModelDescription.xml` beside each FMU: fmu-build writes
     Mooring's, build_fmus.py Vessel's), `linear_acceleration` only with loop = delayed, and
     the parameters set by name: `model` (an Integer) by its value, `use_acceleration_input`,
-    the vessel's `m_extra`, coefficients."""
+    the vessel's `m_extra`, coefficients. Every group of the vessel's description that the
+    mooring's has too is connected (a surge-only vessel: the surge groups)."""
     for fmu, name in ((mooring_fmu, "Mooring"), (vessel_fmu, "Vessel")):
         osp = Path(fmu).resolve().parent / f"{name}_OspModelDescription.xml"
         if not osp.is_file():
             raise FileNotFoundError(f"{osp} is missing (fmu-build writes Mooring's, build_fmus.py Vessel's)")
-    groups = ["linear_displacement", "linear_velocity", "force"]
-    if loop == "delayed":
-        groups.insert(2, "linear_acceleration")
+    have = [set(re.findall(r'<\w+ name="(\w+)">', (Path(f).resolve().parent / f"{n}_OspModelDescription.xml").read_text()))
+            for f, n in ((mooring_fmu, "Mooring"), (vessel_fmu, "Vessel"))]
+    groups = [g for g in ("linear_displacement", "linear_displacement_y", "angular_displacement",
+                          "linear_velocity", "linear_velocity_y", "angular_velocity",
+                          "linear_acceleration", "linear_acceleration_y", "angular_acceleration",
+                          "force", "force_y", "torque")
+              if g in have[0] and g in have[1] and (loop == "delayed" or "acceleration" not in g)]
     mooring_values = [f'<InitialValue variable="model"><Integer value="{MODELS[model]}"/></InitialValue>',
                       '<InitialValue variable="use_acceleration_input">'
                       f'<Boolean value="{str(loop != "estimate").lower()}"/></InitialValue>']
@@ -251,10 +279,15 @@ def mooring_vessel_vrs(vessel_fmu: str) -> dict:
     return {v.name: v.valueReference for v in md.modelVariables}
 
 
-def _result(master, model, loop, h, n, out, wall, m_extra):
+def _result(master, model, loop, h, n, out, wall, m_extra, tensions):
     t = h * np.arange(n + 1)
-    return dict(master=master, model=model, loop=loop, h=h, t=t, x=out[:, 0], v=out[:, 1], a=out[:, 2],
-                Fx=out[:, 3], F_exc=out[:, 4], wall=wall, m_extra=m_extra)
+    r = dict(master=master, model=model, loop=loop, h=h, t=t, wall=wall, m_extra=m_extra, tensions=list(tensions))
+    for j, c in enumerate(COLUMNS):
+        r[c] = out[:, j]
+    r["T"] = out[:, len(COLUMNS):]
+    # the surge names of the surge-only example
+    r["v"], r["a"] = r["vx"], r["ax"]
+    return r
 
 
 def compare(r1: dict, r2: dict, key: str = "x", t_from: float = 0.0) -> dict:

@@ -1,12 +1,21 @@
-"""The moored-vessel case: vessel parameters, the excitation, the vessel's surge equation.
+"""The moored-vessel case: vessel parameters, the excitation, the vessel's equations.
 
-Surge only, SI units. The vessel's equation of motion, with `Fx` the horizontal force of the
-mooring on the vessel (Mooring.fmu's output, `Fx = -R`):
+Surge, sway and yaw, SI units; a linear manoeuvring model at zero forward speed in the body
+frame (velocities u, v_b along the vessel's x forward / y to port, yaw rate r), with the pose
+x, y, psi (earth frame, the reference point's offset from its mean position, psi
+counter-clockwise seen from above):
 
-    (M + A11 + m_extra) a = F_exc(t) - B v + Fx
+    (M + A11 + m_extra) du/dt   = X_exc - B11 u   + X_moor
+    (M + A22)           dv_b/dt = Y_exc - B22 v_b + Y_moor
+    (Iz + A66)          dr/dt   = N_exc - B66 r   + Mz
+    dx/dt = cos(psi) u - sin(psi) v_b,   dy/dt = sin(psi) u + cos(psi) v_b,   dpsi/dt = r
 
-`m_extra` is the mooring's inertia coefficient a4 when it is moved into the vessel's mass (loop
-handling `mass`, see README.md), else 0.
+`(X, Y)_moor = Rz(psi)^T (Fx, Fy)`, with Fx, Fy, Mz Mooring.fmu's outputs (the earth-frame
+force of the lines on the vessel, and their moment about the reference point). `m_extra` is
+the mooring's inertia coefficient a4 when it is moved into the vessel's mass (loop handling
+`mass`, see README.md), else 0. For a surge-only case (heading 0, a mooring without sway force
+or yaw moment at y = psi = 0) this is the surge equation `(M + A11 + m_extra) a = F_exc(t) - B
+v + Fx` of the surge example, with the same arithmetic.
 
 The excitation (one realisation, fixed seed), from a JONSWAP wave spectrum:
 
@@ -14,9 +23,13 @@ The excitation (one realisation, fixed seed), from a JONSWAP wave spectrum:
     F_wf(t)   = sum_k (M + A11) w_k^2 r_wf z_k cos(w_k t + p_k + pi)
                                                             wave-frequency force, surge RAO r_wf
     F_sd(t)   = D |sum_k z_k exp(i (w_k t + p_k))|^2        slow drift (Newman, constant D)
-    F_exc(t)  = ramp(t) (F_wf + F_sd),  ramp = (1 - cos(pi t / T_ramp)) / 2 for t < T_ramp
+    F_exc(t)  = scale ramp(t) (F_wf + F_sd),  ramp = (1 - cos(pi t / T_ramp)) / 2 for t < T_ramp
 
-The same formula is evaluated by the vessel FMU (fmu/src/lib.rs), from the components this
+acting toward the earth-frame angle `heading` at the body point (x_exc, 0):
+`(X, Y)_exc = Rz(psi)^T F_exc (cos heading, sin heading)`, `N_exc = x_exc F_exc sin(heading - psi)`
+(computed as `x_exc (cos(psi) F_exc,y - sin(psi) F_exc,x)`).
+
+The same formulas are evaluated by the vessel FMU (fmu/src/lib.rs), from the components this
 module writes to the FMU's resources/vessel.csv.
 """
 
@@ -30,10 +43,18 @@ import numpy as np
 
 @dataclass
 class Case:
-    # vessel (a ~100 000 t tanker-shaped FPSO; surge)
+    # vessel (a ~100 000 t tanker-shaped FPSO, L 240 m, B 42 m, T 14 m; README.md, "The vessel")
     M: float = 1.0e8  # displaced mass [kg]
     A11: float = 5.0e6  # surge added mass [kg] (5 % of M)
-    B: float = 1.0e5  # linear hydrodynamic surge damping [N s/m]
+    B: float = 1.0e5  # linear hydrodynamic surge damping B11 [N s/m]
+    A22: float = 7.5e7  # sway added mass [kg] (strip theory: rho pi T^2 / 2 L)
+    Iz: float = 3.6e11  # yaw inertia about the reference point [kg m2] (M (L / 4)^2)
+    A66: float = 3.6e11  # yaw added inertia [kg m2] (A22 L^2 / 12)
+    B22: float = 2.0e5  # linear sway damping [N s/m]
+    B66: float = 1.5e9  # linear yaw damping [N m s/rad]
+    heading: float = 0.0  # direction the excitation acts toward [rad], earth frame
+    x_exc: float = 0.0  # body x of the excitation's point of application [m]
+    excitation_scale: float = 1.0  # factor on the excitation [-]
     # sea state
     Hs: float = 6.0  # significant wave height [m]
     Tp: float = 11.0  # peak period [s]
@@ -108,10 +129,15 @@ def excitation(comp: Components, t) -> np.ndarray:
     return out
 
 
+# The case's parameters written to the FMU's resources (rows `param,<name>,<value>`; the
+# names are those of fmu/variables.txt).
+PARAMETERS = ("M", "A11", "B", "A22", "Iz", "A66", "B22", "B66", "heading", "x_exc", "excitation_scale")
+
+
 def resource_rows(case: Case, comp: Components) -> str:
     """The vessel FMU's resources/vessel.csv."""
     lines = ["# vessel.csv: written by examples/vessel/build_fmus.py; see vessel_case.py"]
-    for name in ("M", "A11", "B"):
+    for name in PARAMETERS:
         lines.append(f"param,{name},{float(getattr(case, name))!r}")
     lines.append(f"ramp,{float(comp.ramp)!r}")
     for w, a, p in comp.wf:
@@ -122,34 +148,67 @@ def resource_rows(case: Case, comp: Components) -> str:
 
 
 class VesselRK4:
-    """The vessel's surge equation, RK4 over a communication step with Fx held: the same
-    arithmetic as the vessel FMU, so both masters integrate the same discrete system."""
+    """The vessel's equations, RK4 over a communication step with the mooring loads held in
+    the earth frame: the same arithmetic, in the same order, as the vessel FMU, so both
+    masters integrate the same discrete system. State: pose x, y, psi and body-frame
+    velocities u, vb, r; `vx, vy` and `ax, ay, r_dot` are the earth-frame outputs."""
 
     def __init__(self, case: Case, comp: Components, m_extra: float = 0.0, x0: float = 0.0, v0: float = 0.0):
         self.c = case
         self.comp = comp
-        self.mass = case.M + case.A11 + m_extra
-        self.x, self.v = x0, v0
+        self.m = (case.M + case.A11 + m_extra, case.M + case.A22, case.Iz + case.A66)
+        self.cb, self.sb = math.cos(case.heading), math.sin(case.heading)
+        self.s = (x0, 0.0, 0.0, v0, 0.0, 0.0)
+        self.vx, self.vy, self.r = v0, 0.0, 0.0
+        self.ax = self.ay = self.r_dot = 0.0
 
-    def accel(self, v, fx, fe):
-        return (fe - self.c.B * v + fx) / self.mass
+    @property
+    def x(self):
+        return self.s[0]
 
-    def step(self, h, fx, f0, fm, f1, dfx=0.0):
-        """Advance by h with excitation f0, fm, f1 at t, t + h/2, t + h and the mooring force
-        fx + dfx s / h (s the time into the step: dfx = 0 holds fx, dfx = fx - fx_previous
-        extrapolates it linearly); returns the end-of-step acceleration."""
-        x, v = self.x, self.v
-        fxm, fx1 = fx + 0.5 * dfx, fx + dfx
-        k1x, k1v = v, self.accel(v, fx, f0)
-        k2x = v + 0.5 * h * k1v
-        k2v = self.accel(k2x, fxm, fm)
-        k3x = v + 0.5 * h * k2v
-        k3v = self.accel(k3x, fxm, fm)
-        k4x = v + h * k3v
-        k4v = self.accel(k4x, fx1, f1)
-        self.x = x + h / 6.0 * (k1x + 2 * k2x + 2 * k3x + k4x)
-        self.v = v + h / 6.0 * (k1v + 2 * k2v + 2 * k3v + k4v)
-        return self.accel(self.v, fx1, f1)
+    @property
+    def y(self):
+        return self.s[1]
+
+    @property
+    def psi(self):
+        return self.s[2]
+
+    def rates(self, s, fx, fy, mz, fe):
+        _x, _y, psi, u, vb, r = s
+        sn, c = math.sin(psi), math.cos(psi)
+        fex, fey = fe * self.cb, fe * self.sb
+        xe = c * fex + sn * fey
+        ye = -sn * fex + c * fey
+        ne = self.c.x_exc * (c * fey - sn * fex)
+        xm = c * fx + sn * fy
+        ym = -sn * fx + c * fy
+        return (c * u - sn * vb, sn * u + c * vb, r,
+                (xe - self.c.B * u + xm) / self.m[0],
+                (ye - self.c.B22 * vb + ym) / self.m[1],
+                (ne - self.c.B66 * r + mz) / self.m[2])
+
+    def set_state(self, s, fx, fy, mz, fe):
+        """Store s and the earth-frame outputs at it (the FMU's set_state)."""
+        d = self.rates(s, fx, fy, mz, fe)
+        sn, c = math.sin(s[2]), math.cos(s[2])
+        self.s = s
+        self.vx, self.vy, self.r = d[0], d[1], s[5]
+        self.ax = c * d[3] - sn * d[4] - s[5] * d[1]
+        self.ay = sn * d[3] + c * d[4] + s[5] * d[0]
+        self.r_dot = d[5]
+
+    def step(self, h, loads, f0, fm, f1):
+        """Advance by h with the excitation f0, fm, f1 at t, t + h/2, t + h and the mooring
+        loads `(Fx, Fy, Mz)` held."""
+        s = self.s
+        fx, fy, mz = loads
+        k1 = self.rates(s, fx, fy, mz, f0)
+        k2 = self.rates(tuple(a + 0.5 * h * b for a, b in zip(s, k1)), fx, fy, mz, fm)
+        k3 = self.rates(tuple(a + 0.5 * h * b for a, b in zip(s, k2)), fx, fy, mz, fm)
+        k4 = self.rates(tuple(a + h * b for a, b in zip(s, k3)), fx, fy, mz, f1)
+        e = tuple(a + h / 6.0 * (p + 2.0 * q + 2.0 * w + z) for a, p, q, w, z in zip(s, k1, k2, k3, k4))
+        self.set_state(e, fx, fy, mz, f1)
 
 
 def stats(case: Case, comp: Components, duration: float = 1800.0) -> dict:

@@ -2,10 +2,29 @@
 //! the same C ABI safeguards (null checks, `catch_unwind`, the state machine, FMU states) as
 //! Mooring.fmu.
 //!
-//! The surge equation of a moored vessel, `(M + A11 + m_extra) a = F_exc(t) - B v + Fx`,
-//! integrated by RK4 over each communication step with the mooring force `Fx` (input) held
-//! constant. The excitation `F_exc(t)` is read from `resources/vessel.csv` (written by
-//! `build_fmus.py`, the same components the Python master uses).
+//! A moored vessel in surge, sway and yaw: a linear manoeuvring model at zero forward speed in
+//! the body frame (`u`, `v_b` [m/s] along the vessel's x forward and y to port, `r` [rad/s]),
+//!
+//! ```text
+//! (M + A11 + m_extra) du/dt  = X_exc - B11 u   + X_moor      [N]
+//! (M + A22)           dv_b/dt = Y_exc - B22 v_b + Y_moor      [N]
+//! (Iz + A66)          dr/dt  = N_exc - B66 r   + Mz          [N m]
+//! dx/dt = cos(psi) u - sin(psi) v_b,  dy/dt = sin(psi) u + cos(psi) v_b,  dpsi/dt = r
+//! ```
+//!
+//! (no coupling terms: the reference point is midship, the hull symmetric port-starboard and,
+//! for the added masses, fore-aft; the Coriolis-centripetal terms, second order in the
+//! velocities, are dropped with the forward speed zero). `(X, Y)_moor = Rz(psi)^T (Fx, Fy)`:
+//! the mooring's earth-frame force (inputs `Fx`, `Fy`) in the body axes, `Mz` its moment
+//! about the reference point. The excitation `F_exc(t)` acts toward the earth-frame angle
+//! `heading` at the body point `(x_exc, 0)`: `(X, Y)_exc = F_exc (cos, sin)(heading - psi)`
+//! as a rotation of `F_exc (cos heading, sin heading)`, `N_exc = x_exc F_exc sin(heading -
+//! psi)`. RK4 over each communication step with the mooring loads held constant in the
+//! earth frame. The outputs are earth-frame: the pose `x, y, psi`, `vx = v, vy, r` and
+//! `ax = a, ay, r_dot` (the time derivatives of `x, y, psi`: Mooring.fmu's inputs). The
+//! excitation is read from `resources/vessel.csv` (written by `build_fmus.py`, the same
+//! components the Python master uses). The variables are declared once, in variables.txt
+//! (build.rs).
 
 use fmi2_slave::{fnv1a, Context, Instantiation, Model, FNV_OFFSET};
 use serde::{Deserialize, Serialize};
@@ -78,46 +97,48 @@ impl Excitation {
     }
 }
 
-/// Value references.
-mod vr {
-    pub const X: u32 = 0;
-    pub const V: u32 = 1;
-    pub const A: u32 = 2;
-    pub const FX: u32 = 3;
-    pub const F_EXC: u32 = 4;
-    pub const M: u32 = 10;
-    pub const A11: u32 = 11;
-    pub const B: u32 = 12;
-    pub const M_EXTRA: u32 = 13;
-    pub const X0: u32 = 14;
-    pub const V0: u32 = 15;
-    pub const SCALE: u32 = 16;
+/// The causality of a variable (variables.txt).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Causality {
+    /// Computed by the vessel; read-only.
+    Output,
+    /// Set by the master at any time (continuous).
+    Input,
+    /// Fixed: set only before `fmi2ExitInitializationMode`.
+    Parameter,
 }
 
-/// The run state: parameters, the surge state and the outputs.
+/// One variable of variables.txt.
+#[derive(Clone, Copy, Debug)]
+pub struct Variable {
+    pub vr: u32,
+    pub name: &'static str,
+    pub causality: Causality,
+    /// The start value (inputs, parameters) or the value before the first computation.
+    pub start: f64,
+}
+
+include!(concat!(env!("OUT_DIR"), "/variables.rs"));
+
+/// The slot of a value reference in [`VARIABLES`].
+fn slot(vr: u32) -> Result<usize, String> {
+    VARIABLES
+        .iter()
+        .position(|v| v.vr == vr)
+        .ok_or_else(|| format!("unknown Real value reference {vr}"))
+}
+
+/// The run state: every variable's value by slot and the body-frame velocities.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Run {
-    /// Vessel mass [kg].
-    m: f64,
-    /// Surge added mass [kg].
-    a11: f64,
-    /// Linear surge damping [N s/m].
-    b: f64,
-    /// Extra mass [kg] (the mooring's inertia a4 moved into the vessel).
-    m_extra: f64,
-    /// Initial offset [m] and velocity [m/s].
-    x0: f64,
-    v0: f64,
-    /// Factor on the excitation force.
-    scale: f64,
-    x: f64,
-    v: f64,
-    /// Input `Fx` [N].
-    fx_in: f64,
-    /// Outputs `a` [m/s2] and `F_exc` [N].
-    a_out: f64,
-    f_out: f64,
+    /// Values of [`VARIABLES`], by slot.
+    vals: Vec<f64>,
+    /// Body-frame velocities `u`, `v_b` [m/s] and `r` [rad/s]: the integrated velocities.
+    nu: [f64; 3],
 }
+
+/// The integrated state `x, y, psi, u, v_b, r`.
+type S6 = [f64; 6];
 
 /// The vessel model.
 pub struct Vessel {
@@ -130,7 +151,7 @@ pub struct Vessel {
 impl Vessel {
     fn from_csv(text: &str) -> Result<Vessel, String> {
         let mut exc = Excitation::default();
-        let mut d = [1e8, 5e6, 1e5, 0.0, 0.0, 0.0, 1.0];
+        let mut vals: Vec<f64> = VARIABLES.iter().map(|v| v.start).collect();
         for row in rows(text) {
             match row[0].as_str() {
                 "wf" => exc.wf.push((num(&row, 1)?, num(&row, 2)?, num(&row, 3)?)),
@@ -140,28 +161,18 @@ impl Vessel {
                 "ramp" => exc.ramp = num(&row, 1)?,
                 "param" => {
                     let name = row.get(1).map_or("", String::as_str);
-                    let i = ["M", "A11", "B", "m_extra", "x0", "v0", "excitation_scale"]
+                    let i = VARIABLES
                         .iter()
-                        .position(|n| *n == name)
+                        .position(|v| v.name == name && v.causality == Causality::Parameter)
                         .ok_or(format!("vessel.csv: unknown parameter `{name}`"))?;
-                    d[i] = num(&row, 2)?;
+                    vals[i] = num(&row, 2)?;
                 }
                 k => return Err(format!("vessel.csv: unknown row kind `{k}`")),
             }
         }
         let start = Run {
-            m: d[0],
-            a11: d[1],
-            b: d[2],
-            m_extra: d[3],
-            x0: d[4],
-            v0: d[5],
-            scale: d[6],
-            x: d[4],
-            v: d[5],
-            fx_in: 0.0,
-            a_out: 0.0,
-            f_out: 0.0,
+            vals,
+            nu: [0.0; 3],
         };
         Ok(Vessel {
             exc,
@@ -171,17 +182,76 @@ impl Vessel {
         })
     }
 
-    fn mass(&self) -> f64 {
-        self.run.m + self.run.a11 + self.run.m_extra
+    fn p(&self, slot: usize) -> f64 {
+        self.run.vals[slot]
     }
 
-    fn accel(&self, v: f64, fx: f64, fe: f64) -> f64 {
-        (fe - self.run.b * v + fx) / self.mass()
+    /// The masses of surge, sway [kg] and yaw [kg m2].
+    fn masses(&self) -> [f64; 3] {
+        [
+            self.p(var::M) + self.p(var::A11) + self.p(var::M_EXTRA),
+            self.p(var::M) + self.p(var::A22),
+            self.p(var::IZ) + self.p(var::A66),
+        ]
     }
 
     fn exc(&self, t: f64) -> f64 {
-        self.run.scale * self.exc.force(t)
+        self.p(var::EXCITATION_SCALE) * self.exc.force(t)
     }
+
+    /// `d/dt (x, y, psi, u, v_b, r)` with the mooring loads `moor = (Fx, Fy, Mz)` (earth
+    /// frame) and the excitation `fe` [N] (module docs).
+    fn rates(&self, s: &S6, moor: [f64; 3], fe: f64) -> S6 {
+        let [_, _, psi, u, vb, r] = *s;
+        let (sn, c) = psi.sin_cos();
+        let beta = self.p(var::HEADING);
+        let (fex, fey) = (fe * beta.cos(), fe * beta.sin());
+        let [m11, m22, m66] = self.masses();
+        let xe = c * fex + sn * fey;
+        let ye = -sn * fex + c * fey;
+        let ne = self.p(var::X_EXC) * (c * fey - sn * fex);
+        let xm = c * moor[0] + sn * moor[1];
+        let ym = -sn * moor[0] + c * moor[1];
+        [
+            c * u - sn * vb,
+            sn * u + c * vb,
+            r,
+            (xe - self.p(var::B) * u + xm) / m11,
+            (ye - self.p(var::B22) * vb + ym) / m22,
+            (ne - self.p(var::B66) * r + moor[2]) / m66,
+        ]
+    }
+
+    fn state(&self) -> S6 {
+        let v = &self.run.vals;
+        let nu = self.run.nu;
+        [v[var::X], v[var::Y], v[var::PSI], nu[0], nu[1], nu[2]]
+    }
+
+    fn moor(&self) -> [f64; 3] {
+        let v = &self.run.vals;
+        [v[var::FX], v[var::FY], v[var::MZ]]
+    }
+
+    /// Store the state `s` and the outputs at it: earth-frame velocities and accelerations
+    /// (`ax = cos(psi) du/dt - sin(psi) dv_b/dt - r vy`, `ay = sin(psi) du/dt + cos(psi)
+    /// dv_b/dt + r vx`), with the loads held and the excitation `fe`.
+    fn set_state(&mut self, s: &S6, fe: f64) {
+        let d = self.rates(s, self.moor(), fe);
+        let (sn, c) = s[2].sin_cos();
+        let v = &mut self.run.vals;
+        (v[var::X], v[var::Y], v[var::PSI]) = (s[0], s[1], s[2]);
+        (v[var::V], v[var::VY], v[var::R]) = (d[0], d[1], s[5]);
+        v[var::A] = c * d[3] - sn * d[4] - s[5] * d[1];
+        v[var::AY] = sn * d[3] + c * d[4] + s[5] * d[0];
+        v[var::R_DOT] = d[5];
+        v[var::F_EXC] = fe;
+        self.run.nu = [s[3], s[4], s[5]];
+    }
+}
+
+fn axpy(s: &S6, h: f64, k: &S6) -> S6 {
+    std::array::from_fn(|i| s[i] + h * k[i])
 }
 
 impl Model for Vessel {
@@ -204,104 +274,70 @@ impl Model for Vessel {
     }
 
     fn get_real(&mut self, _: &Context, vrs: &[u32], out: &mut [f64]) -> Result<(), String> {
-        let r = &self.run;
         for (vr, o) in vrs.iter().zip(out.iter_mut()) {
-            *o = match *vr {
-                vr::X => r.x,
-                vr::V => r.v,
-                vr::A => r.a_out,
-                vr::FX => r.fx_in,
-                vr::F_EXC => r.f_out,
-                vr::M => r.m,
-                vr::A11 => r.a11,
-                vr::B => r.b,
-                vr::M_EXTRA => r.m_extra,
-                vr::X0 => r.x0,
-                vr::V0 => r.v0,
-                vr::SCALE => r.scale,
-                _ => return Err(format!("unknown Real value reference {vr}")),
-            };
+            *o = self.run.vals[slot(*vr)?];
         }
         Ok(())
     }
 
-    /// The input `Fx`, and the parameters (fixed: before initialization ends); non-finite
-    /// values are refused, and a refused call changes nothing.
+    /// The inputs `Fx`, `Fy`, `Mz`, and the parameters (fixed: before initialization ends);
+    /// non-finite values are refused, and a refused call changes nothing.
     fn set_real(&mut self, cx: &Context, vrs: &[u32], values: &[f64]) -> Result<(), String> {
         for (vr, v) in vrs.iter().zip(values) {
-            match *vr {
-                vr::X | vr::V | vr::A | vr::F_EXC => {
+            match VARIABLES[slot(*vr)?].causality {
+                Causality::Output => {
                     return Err(format!(
                         "value reference {vr} is an output and cannot be set"
                     ))
                 }
-                vr::FX => {}
-                vr::M..=vr::SCALE if !cx.before_initialization_end() => {
+                Causality::Parameter if !cx.before_initialization_end() => {
                     return Err(format!(
                         "value reference {vr} is a fixed parameter: it can be set only before \
                          fmi2ExitInitializationMode"
                     ))
                 }
-                vr::M..=vr::SCALE => {}
-                _ => return Err(format!("unknown Real value reference {vr}")),
+                _ => {}
             }
             if !v.is_finite() {
                 return Err(format!("non-finite value {v} for value reference {vr}"));
             }
         }
-        let r = &mut self.run;
         for (vr, v) in vrs.iter().zip(values) {
-            let v = *v;
-            match *vr {
-                vr::FX => r.fx_in = v,
-                vr::M => r.m = v,
-                vr::A11 => r.a11 = v,
-                vr::B => r.b = v,
-                vr::M_EXTRA => r.m_extra = v,
-                vr::X0 => (r.x0, r.x) = (v, v),
-                vr::V0 => (r.v0, r.v) = (v, v),
-                vr::SCALE => r.scale = v,
-                _ => unreachable!("validated above"),
-            }
+            let i = slot(*vr)?;
+            self.run.vals[i] = *v;
         }
         Ok(())
     }
 
     fn exit_initialization_mode(&mut self, cx: &Context) -> Result<(), String> {
-        if self.mass().is_nan() || self.mass() <= 0.0 {
-            return Err(format!("total mass must be positive, got {}", self.mass()));
+        for (m, what) in self.masses().iter().zip(["surge", "sway", "yaw"]) {
+            if m.is_nan() || *m <= 0.0 {
+                return Err(format!("the {what} mass must be positive, got {m}"));
+            }
         }
-        self.run.x = self.run.x0;
-        self.run.v = self.run.v0;
-        self.run.f_out = self.exc(cx.time);
-        self.run.a_out = self.accel(self.run.v, self.run.fx_in, self.run.f_out);
+        let (x0, v0) = (self.p(var::X0), self.p(var::V0));
+        let fe = self.exc(cx.time);
+        self.set_state(&[x0, 0.0, 0.0, v0, 0.0, 0.0], fe);
         Ok(())
     }
 
     fn do_step(&mut self, _: &Context, t: f64, h: f64) -> Result<(), String> {
-        let fx = self.run.fx_in;
-        let (x, v) = (self.run.x, self.run.v);
+        let moor = self.moor();
+        let s = self.state();
         let f0 = self.exc(t);
         let fm = self.exc(t + 0.5 * h);
         let f1 = self.exc(t + h);
-        let k1x = v;
-        let k1v = self.accel(v, fx, f0);
-        let k2x = v + 0.5 * h * k1v;
-        let k2v = self.accel(k2x, fx, fm);
-        let k3x = v + 0.5 * h * k2v;
-        let k3v = self.accel(k3x, fx, fm);
-        let k4x = v + h * k3v;
-        let k4v = self.accel(k4x, fx, f1);
-        let xe = x + h / 6.0 * (k1x + 2.0 * k2x + 2.0 * k3x + k4x);
-        let ve = v + h / 6.0 * (k1v + 2.0 * k2v + 2.0 * k3v + k4v);
-        if !(xe.is_finite() && ve.is_finite()) {
+        let k1 = self.rates(&s, moor, f0);
+        let k2 = self.rates(&axpy(&s, 0.5 * h, &k1), moor, fm);
+        let k3 = self.rates(&axpy(&s, 0.5 * h, &k2), moor, fm);
+        let k4 = self.rates(&axpy(&s, h, &k3), moor, f1);
+        let e: S6 =
+            std::array::from_fn(|i| s[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]));
+        if !e.iter().all(|v| v.is_finite()) {
             return Err(format!("non-finite state at t = {}", t + h));
         }
-        self.run.x = xe;
-        self.run.v = ve;
-        self.run.f_out = f1;
-        // end-of-step acceleration, with the force held over the step
-        self.run.a_out = self.accel(ve, fx, f1);
+        // end-of-step velocities and accelerations, with the loads held over the step
+        self.set_state(&e, f1);
         Ok(())
     }
 
@@ -310,6 +346,13 @@ impl Model for Vessel {
     }
 
     fn restore(&mut self, _: &Context, state: &Run) -> Result<(), String> {
+        if state.vals.len() != VARIABLES.len() {
+            return Err(format!(
+                "a state of {} variables, this FMU has {}",
+                state.vals.len(),
+                VARIABLES.len()
+            ));
+        }
         self.run = state.clone();
         Ok(())
     }
