@@ -1,6 +1,10 @@
-"""A moored vessel in co-simulation with Mooring.fmu: both masters, both models.
+"""A moored vessel in co-simulation with Mooring.fmu: both masters, both models, three systems.
 
-    examples/vessel/run.sh [--duration S] [--dt H] [--fmu PATH] [--out DIR] [--repeat N]
+    examples/vessel/run.sh [--system slack|spread8|turret3|all] [--duration S] [--dt H] [--fmu PATH]
+                           [--out DIR] [--repeat N]
+
+slack (the surge example, below) and the spread systems spread8 and turret3 in surge, sway
+and yaw (`run_spread`: lumped_mass and quasi_static through both masters, DIR/<system>/).
 
 Builds Vessel.fmu (build_fmus.py), then runs the same case with model = equivalent and
 model = lumped_mass through
@@ -44,6 +48,122 @@ def summary(r: dict) -> dict:
 def write_csv(path: Path, r: dict):
     np.savetxt(path, np.c_[r["t"], r["x"], r["v"], r["a"], r["Fx"], r["F_exc"]], delimiter=",",
                header="t_s,x_m,v_m_s,a_m_s2,Fx_N,F_exc_N", comments="", fmt="%.10g")
+
+
+SPREAD_UNITS = dict(x="m", y="m", psi="rad", vx="m_s", vy="m_s", r="rad_s", ax="m_s2", ay="m_s2",
+                    r_dot="rad_s2", Fx="N", Fy="N", Mz="N_m", F_exc="N")
+
+
+def write_csv3(path: Path, r: dict):
+    """A 3-DOF run: t, the pose, velocities, accelerations, Fx, Fy, Mz, F_exc, T_<line>."""
+    cols = list(masters.COLUMNS)
+    header = ["t_s"] + [f"{c}_{SPREAD_UNITS[c]}" for c in cols] + [f"{t}_N" for t in r["tensions"]]
+    np.savetxt(path, np.c_[r["t"], np.column_stack([r[c] for c in cols]), r["T"]], delimiter=",",
+               header=",".join(header), comments="", fmt="%.10g")
+
+
+def spread_fmu(system: str) -> Path:
+    """spread8: `make fmu-package`'s Spread8.fmu ($MOORING_SPREAD8_FMU, else
+    target/fmu/spread8/Spread8.fmu); turret3 (not packaged by make): built by build_fmus."""
+    if system == "spread8":
+        p = Path(os.environ.get("MOORING_SPREAD8_FMU", ROOT / "target" / "fmu" / "spread8" / "Spread8.fmu"))
+        if not p.is_file():
+            raise SystemExit(f"run: {p} not found: build it (make fmu-package) or set MOORING_SPREAD8_FMU")
+        return p
+    return build_fmus.mooring_fmu(system)
+
+
+def plot3(path: Path, runs: dict, models, title: str):
+    """x, y, psi and the mooring loads Fx, Fy, Mz and the largest line tension of a 3-DOF
+    system: both models through the Python master, libcosim dotted on top."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    rows = [("x", 1.0, "surge x [m]"), ("y", 1.0, "sway y [m]"), ("psi", 180 / np.pi, "yaw psi [deg]"),
+            ("Fx", 1e-3, "Fx [kN]"), ("Fy", 1e-3, "Fy [kN]"), ("Mz", 1e-6, "Mz [MN m]")]
+    fig, ax = plt.subplots(7, 1, figsize=(11, 15), sharex=True)
+    for i, (k, f, label) in enumerate(rows):
+        for j, m in enumerate(models):
+            r = runs["python", m]
+            ax[i].plot(r["t"], f * r[k], lw=1.0, color=f"C{j}", label=f"{m} (Python master)")
+            c = runs["libcosim", m]
+            ax[i].plot(c["t"], f * c[k], lw=1.0, ls=":", color="k" if j == 0 else "C3", label=f"{m} (libcosim)")
+        ax[i].set_ylabel(label)
+    for j, m in enumerate(models):
+        r = runs["python", m]
+        ax[6].plot(r["t"], r["T"].max(axis=1) / 1e3, lw=1.0, color=f"C{j}", label=m)
+    ax[6].set_ylabel("largest fairlead\ntension [kN]")
+    ax[6].set_xlabel("time t [s]")
+    for x in ax:
+        x.legend(loc="upper left", fontsize=7, ncol=2)
+        x.grid(alpha=0.3)
+    fig.suptitle(title, fontsize=10)
+    fig.tight_layout()
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+
+
+def run_spread(system: str, lib: Path, out: Path, dt: float, duration: float, repeat: int = 1) -> dict:
+    """One spread system: its case and models (vessel_case.SYSTEMS) through the Python master
+    (fresh and stale reads) and libcosim; the masters' and the models' differences in x, y,
+    psi; dt/2 for the lumped-mass model; the work of the mooring; DIR/<system>/ gets the plot,
+    results.json and the time series."""
+    case, models = vc.SYSTEMS[system]
+    fmu = spread_fmu(system)
+    out.mkdir(parents=True, exist_ok=True)
+    vessel_fmu = build_fmus.build_vessel(lib, out, case)
+    print(f"\n== {system}: {fmu}; excitation toward {np.degrees(case.heading):g} deg at x_exc = {case.x_exc:g} m; "
+          f"dt = {dt} s, duration = {duration} s")
+    runs = {}
+    for rep in range(repeat):
+        for model in models:
+            for key, fn in ((("python", model), lambda: masters.run_python(str(fmu), model, "delayed", dt, duration, case)),
+                            (("libcosim", model), lambda: masters.run_cosim(str(fmu), str(vessel_fmu), model, "delayed", dt, duration))):
+                r = fn()
+                if key in runs:
+                    for k in ("wall", "wall_dostep", "wall_simulate"):
+                        if k in r:
+                            runs[key][k] = min(runs[key][k], r[k])
+                else:
+                    runs[key] = r
+    for model in models:
+        runs["python-stale", model] = masters.run_python(str(fmu), model, "delayed", dt, duration, case, read="stale")
+    res = dict(system=system, fmu=str(fmu), case=case.as_dict(), dt=dt, duration=duration, runs={}, masters={}, models={})
+    for key, r in runs.items():
+        w = work(r)
+        res["runs"]["/".join(key)] = dict(wall_s=r["wall"], work_J=w, **{
+            f"{k}_{s}": float(getattr(np, s)(r[k])) for k in ("x", "y", "psi", "Fx", "Fy", "Mz") for s in ("min", "max")},
+            T_max_N=float(r["T"].max()))
+        print(f"  {key[0]:12s} {key[1]:12s} wall {r['wall']:6.2f} s  x [{r['x'].min():6.2f}, {r['x'].max():6.2f}] m  "
+              f"y [{r['y'].min():6.2f}, {r['y'].max():6.2f}] m  psi [{np.degrees(r['psi'].min()):6.3f}, "
+              f"{np.degrees(r['psi'].max()):6.3f}] deg  T_max {r['T'].max() / 1e3:6.0f} kN  work {w / 1e6:7.3f} MJ")
+        write_csv3(out / f"{key[0]}-{key[1]}.csv", r)
+    for model in models:
+        d = {}
+        for k in ("x", "y", "psi"):
+            d[k] = dict(libcosim_vs_python_stale=masters.compare(runs["python-stale", model], runs["libcosim", model], k)["peak_diff"],
+                        libcosim_vs_python=masters.compare(runs["python", model], runs["libcosim", model], k)["peak_diff"])
+        res["masters"][model] = d
+        print(f"  masters, {model}: libcosim vs Python master reading as libcosim: x {d['x']['libcosim_vs_python_stale']:.2g} m, "
+              f"y {d['y']['libcosim_vs_python_stale']:.2g} m, psi {d['psi']['libcosim_vs_python_stale']:.2g} rad; "
+              f"vs the fresh-reading Python master: x {d['x']['libcosim_vs_python']:.2g} m, y {d['y']['libcosim_vs_python']:.2g} m, "
+              f"psi {d['psi']['libcosim_vs_python']:.2g} rad")
+    a, b = models
+    for k in ("x", "y", "psi", "Fx", "Fy", "Mz"):
+        c = masters.compare(runs["python", a], runs["python", b], k)
+        res["models"][k] = c
+        print(f"  {b} - {a}, {k}: RMS diff {c['rms_diff']:.4g}, peak diff {c['peak_diff']:.4g} (peak |{k}| {c['peak1']:.4g})")
+    half = masters.run_python(str(fmu), "lumped_mass", "delayed", dt / 2, duration, case)
+    res["step_halved"] = {k: masters.compare(runs["python", "lumped_mass"], half, k)["peak_diff"] for k in ("x", "y", "psi")}
+    print("  lumped_mass, dt/2: peak diff " + ", ".join(f"{k} {v:.3g}" for k, v in res["step_halved"].items()))
+    title = (f"{system}: moored vessel (M = {case.M:.3g} kg, Hs = {case.Hs} m, Tp = {case.Tp} s, excitation toward "
+             f"{np.degrees(case.heading):g} deg), {fmu.name}, dt = {dt} s")
+    plot3(out / f"vessel-{system}.png", runs, models, title)
+    (out / "results.json").write_text(json.dumps(res, indent=2))
+    print(f"  wrote {out / f'vessel-{system}.png'}, {out / 'results.json'} and the time series {out}/*.csv")
+    return res
 
 
 def plot(path: Path, runs: dict, title: str):
@@ -118,13 +238,17 @@ def light_case(a4: float, gain: float) -> vc.Case:
 
 
 def work(r: dict) -> float:
-    """Work of the mooring force on the vessel over the run [J] (trapezoid in x). A passive
-    mooring can only take energy: negative, unless the coupling itself injects energy."""
-    return float(np.sum(0.5 * (r["Fx"][1:] + r["Fx"][:-1]) * np.diff(r["x"])))
+    """Work of the mooring loads on the vessel over the run [J]: the integral of Fx dx + Fy dy +
+    Mz dpsi (trapezoids). A passive mooring can only take energy: negative, unless the coupling
+    itself injects energy."""
+    return float(sum(np.sum(0.5 * (r[f][1:] + r[f][:-1]) * np.diff(r[q]))
+                     for f, q in (("Fx", "x"), ("Fy", "y"), ("Mz", "psi"))))
 
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--system", choices=("slack", "spread8", "turret3", "all"), default="all",
+                    help="the surge example (slack), a spread system in 3 DOF, or all three (default)")
     ap.add_argument("--duration", type=float, default=1800.0, help="simulated time [s] (default 1800)")
     ap.add_argument("--dt", type=float, default=0.1, help="communication step [s] (default 0.1)")
     ap.add_argument("--fmu", help="Mooring.fmu (default: env MOORING_FMU, else target/fmu/Mooring.fmu)")
@@ -138,6 +262,17 @@ def main(argv=None):
     out = Path(a.out)
     out.mkdir(parents=True, exist_ok=True)
     lib = build_fmus.cargo_build()
+    res = {}
+    if a.system in ("slack", "all"):
+        res["slack"] = run_slack(a, lib, out)
+    for system in ("spread8", "turret3"):
+        if a.system in (system, "all"):
+            res[system] = run_spread(system, lib, out / system, a.dt, a.duration, a.repeat)
+    return res
+
+
+def run_slack(a, lib: Path, out: Path) -> dict:
+    """The surge example: slack.json's Mooring.fmu, equivalent and lumped_mass, stability."""
     case = vc.Case()
     vessel_fmu = build_fmus.build_vessel(lib, out, case)
     fmu = Path(a.fmu) if a.fmu else default_fmu()

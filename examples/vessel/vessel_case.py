@@ -224,3 +224,15 @@ def stats(case: Case, comp: Components, duration: float = 1800.0) -> dict:
         "F_wf_max_N": float(np.abs(fw).max()),
         "Hs_check_m": float(4 * math.sqrt((comp.drift[:, 1] ** 2).sum() / case.D / 2)),
     }
+
+
+# The example's systems: the case (heading, lever of the excitation) and the two models run
+# (README.md, "The systems"). slack: the surge example (heading 0: no sway, no yaw);
+# spread8: the excitation toward 30 deg (from 210 deg), acting 20 m ahead of midship, so the
+# vessel moves in surge, sway and yaw; turret3: toward 200 deg (waves from 20 deg off the bow),
+# at midship, 80 m aft of the turret: the vessel weathervanes about the turret.
+SYSTEMS = {
+    "slack": (Case(), ("equivalent", "lumped_mass")),
+    "spread8": (Case(heading=math.radians(30.0), x_exc=20.0), ("lumped_mass", "quasi_static")),
+    "turret3": (Case(heading=math.radians(200.0)), ("lumped_mass", "quasi_static")),
+}

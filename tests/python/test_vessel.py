@@ -1,6 +1,9 @@
-"""The moored-vessel co-simulation example (examples/vessel): both masters, both models.
+"""The moored-vessel co-simulation example (examples/vessel): both masters, both models, the
+surge example (slack) and the spread systems spread8 and turret3 in surge, sway and yaw.
 
-Mooring.fmu: env MOORING_FMU, default target/fmu/Mooring.fmu (build it with `make fmu`).
+Mooring.fmu: env MOORING_FMU, default target/fmu/Mooring.fmu (build it with `make fmu`);
+Spread8.fmu: env MOORING_SPREAD8_FMU, default target/fmu/spread8/Spread8.fmu (`make
+fmu-package`); Turret3.fmu is built by build_fmus.mooring_fmu (target/fmu/turret3/).
 A short case (DURATION s simulated, communication step 0.1 s); the whole file takes well under
 2 minutes. The tolerances are the differences measured on this case with margin (README.md,
 "Measured"), so a change of the models or of the coupling that moves the response fails here.
@@ -41,6 +44,26 @@ TOL_STEP = 0.05  # m
 TOL_LIBCOSIM = 1e-3  # m
 
 
+# The spread systems (SPREAD_DURATION s at DT; examples/vessel/README.md, "Measured", spread
+# systems). lumped_mass - quasi_static (Python master), measured RMS / peak:
+#   spread8: x 0.306 / 0.612 m, y 0.117 / 0.259 m, psi 2.75e-4 / 5.15e-4 rad
+#   turret3: x 0.079 / 0.228 m, y 0.0089 / 0.0245 m, psi 1.81e-4 / 4.99e-4 rad
+# Tolerances = measured x 1.5; the quasi-static run with the excitation's heading turned by 10
+# deg is rejected (y RMS 0.82 m for spread8, 1.00 m for turret3).
+SPREAD_DURATION = 300.0
+TOL_SPREAD_MODELS = {
+    "spread8": dict(x=(0.46, 0.92), y=(0.18, 0.39), psi=(4.1e-4, 7.7e-4)),
+    "turret3": dict(x=(0.12, 0.34), y=(0.013, 0.037), psi=(2.7e-4, 7.5e-4)),
+}
+# The mean offset's direction (after 100 s) against the excitation's heading: spread8's
+# stiffness is isotropic at the mean pose (Kxx = Kyy = 2.25e4 N/m, `mooring stiffness`), so
+# the offset follows the force: measured 27.9 deg for 30 deg; turret3 (three lines, isotropic
+# only at small offset): 193.2 deg for 200 deg.
+TOL_SPREAD_DIRECTION = {"spread8": 4.0, "turret3": 10.0}  # deg
+# libcosim vs the fresh-reading Python master (measured <= 2.3e-5 m, 4.3e-7 rad over 200 s).
+TOL_LIBCOSIM_PSI = 1e-5  # rad
+
+
 @pytest.fixture(scope="module")
 def mooring_fmu() -> str:
     p = Path(os.environ.get("MOORING_FMU", ROOT / "target" / "fmu" / "Mooring.fmu"))
@@ -64,6 +87,140 @@ def runs(mooring_fmu, vessel_fmu) -> dict:
         out["libcosim", model] = masters.run_cosim(mooring_fmu, vessel_fmu, model, "delayed", DT, DURATION)
         out["python-stale", model] = masters.run_python(mooring_fmu, model, "delayed", DT, DURATION, read="stale")
     return out
+
+
+@pytest.fixture(scope="module")
+def spread_runs(tmp_path_factory) -> dict:
+    """Both models x (Python master, the same reading as libcosim, libcosim) for both spread
+    systems, and the quasi-static run with the heading turned by 10 deg."""
+    import dataclasses
+    import math
+
+    import run
+
+    lib = build_fmus.cargo_build()
+    out = {}
+    for system in ("spread8", "turret3"):
+        case, models = vc.SYSTEMS[system]
+        try:
+            fmu = str(run.spread_fmu(system))
+        except SystemExit as e:
+            pytest.fail(str(e), pytrace=False)
+        vessel = str(build_fmus.build_vessel(lib, tmp_path_factory.mktemp(system), case))
+        for model in models:
+            out[system, "python", model] = masters.run_python(fmu, model, "delayed", DT, SPREAD_DURATION, case)
+            out[system, "python-stale", model] = masters.run_python(fmu, model, "delayed", DT, SPREAD_DURATION, case,
+                                                                    read="stale")
+            out[system, "libcosim", model] = masters.run_cosim(fmu, vessel, model, "delayed", DT, SPREAD_DURATION)
+        turned = dataclasses.replace(case, heading=case.heading + math.radians(10.0))
+        out[system, "turned", models[1]] = masters.run_python(fmu, models[1], "delayed", DT, SPREAD_DURATION, turned)
+    return out
+
+
+SPREAD = [(s, m) for s in ("spread8", "turret3") for m in vc.SYSTEMS[s][1]]
+
+
+@pytest.mark.parametrize("master", ["python", "libcosim"])
+@pytest.mark.parametrize("system,model", SPREAD)
+def test_spread_run_moves_in_three_dof(spread_runs, system, model, master):
+    r = spread_runs[system, master, model]
+    for k in ("x", "y", "psi", "Fx", "Fy", "Mz", "T"):
+        assert np.all(np.isfinite(r[k])), f"{system}/{model}/{master}: non-finite {k}"
+    # the excitation at a heading moves the vessel in sway and yaw too, within the envelope
+    assert np.ptp(r["x"]) > 1.0 and np.ptp(r["y"]) > 1.0 and np.ptp(r["psi"]) > 2e-3
+    assert np.max(np.hypot(r["x"], r["y"])) < 40.0
+    # the mooring restores in x and y
+    assert np.corrcoef(r["x"], r["Fx"])[0, 1] < -0.8
+    assert np.corrcoef(r["y"], r["Fy"])[0, 1] < -0.8
+    assert r["T"].shape[1] == len(r["tensions"]) > 0 and np.all(r["T"] > 0)
+
+
+@pytest.mark.parametrize("system,model", SPREAD)
+def test_spread_libcosim_reproduces_the_python_master(spread_runs, system, model):
+    """The two masters integrate the same 3-DOF discrete system (the Python master reading the
+    loads as libcosim does): round-off only, in x, y and psi."""
+    for k, tol in (("x", TOL_MASTERS), ("y", TOL_MASTERS), ("psi", TOL_MASTERS * 1e-2)):
+        c = masters.compare(spread_runs[system, "python-stale", model], spread_runs[system, "libcosim", model], k)
+        assert c["peak_diff"] < tol, f"{system}/{model}: {k} differs by {c['peak_diff']:.3g}"
+
+
+@pytest.mark.parametrize("system,model", SPREAD)
+def test_spread_libcosim_close_to_python(spread_runs, system, model):
+    for k, tol in (("x", TOL_LIBCOSIM), ("y", TOL_LIBCOSIM), ("psi", TOL_LIBCOSIM_PSI)):
+        c = masters.compare(spread_runs[system, "python", model], spread_runs[system, "libcosim", model], k)
+        assert c["peak_diff"] < tol, f"{system}/{model}: {k} differs by {c['peak_diff']:.3g}"
+
+
+@pytest.mark.parametrize("system", ["spread8", "turret3"])
+def test_spread_models_agree(spread_runs, system):
+    """lumped_mass and quasi_static give the same 3-DOF response within the measured
+    differences x 1.5; the heading turned by 10 deg is rejected (the check can fail)."""
+    a, b = vc.SYSTEMS[system][1]
+    rejected = False
+    for k, (rms, peak) in TOL_SPREAD_MODELS[system].items():
+        c = masters.compare(spread_runs[system, "python", a], spread_runs[system, "python", b], k)
+        assert c["rms_diff"] < rms and c["peak_diff"] < peak, f"{system} {k}: {c}"
+        t = masters.compare(spread_runs[system, "python", a], spread_runs[system, "turned", b], k)
+        rejected |= t["rms_diff"] > rms or t["peak_diff"] > peak
+    assert rejected, f"{system}: a 10 deg turned heading passes the models' tolerances"
+
+
+@pytest.mark.parametrize("system", ["spread8", "turret3"])
+def test_spread_offset_follows_the_heading(spread_runs, system):
+    import math
+
+    case, models = vc.SYSTEMS[system]
+    for model in models:
+        r = spread_runs[system, "python", model]
+        sel = r["t"] >= 100.0
+        angle = math.degrees(math.atan2(r["y"][sel].mean(), r["x"][sel].mean()))
+        off = (angle - math.degrees(case.heading) + 180.0) % 360.0 - 180.0
+        assert abs(off) < TOL_SPREAD_DIRECTION[system], f"{system}/{model}: offset toward {angle:.1f} deg"
+
+
+@pytest.mark.parametrize("master", ["python", "libcosim"])
+@pytest.mark.parametrize("system", ["spread8", "turret3"])
+def test_spread_lumped_mooring_dissipates(spread_runs, system, master):
+    """The work of Fx, Fy, Mz on the vessel (the lines' drag takes energy)."""
+    import run
+
+    assert run.work(spread_runs[system, master, "lumped_mass"]) < 0.0
+
+
+def test_vessel_fmu_equals_the_python_vessel(vessel_fmu, tmp_path):
+    """Vessel.fmu alone with constant Fx, Fy, Mz and a heading and lever: the same 3-DOF
+    trajectory as vessel_case.VesselRK4 (the Python master's vessel), to round-off."""
+    import math
+
+    from fmpy import extract, read_model_description
+    from fmpy.fmi2 import FMU2Slave
+
+    case = vc.Case(heading=math.radians(30.0), x_exc=20.0)
+    vessel = str(build_fmus.build_vessel(build_fmus.cargo_build(), tmp_path / "v", case))
+    md = read_model_description(vessel)
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    f = FMU2Slave(guid=md.guid, unzipDirectory=extract(vessel, str(tmp_path / "x")), modelIdentifier="vessel",
+                  instanceName="v")
+    f.instantiate()
+    f.setupExperiment(startTime=0.0)
+    f.enterInitializationMode()
+    f.exitInitializationMode()
+    loads = (-2.0e5, 1.5e5, 3.0e7)
+    py = vc.VesselRK4(case, vc.components(case))
+    h, n = 0.1, 600
+    fe = vc.excitation(vc.components(case), 0.5 * h * np.arange(2 * n + 1))
+    names = ("x", "y", "psi", "v", "vy", "r", "a", "ay", "r_dot")
+    for k in range(n):
+        f.setReal([vr["Fx"], vr["Fy"], vr["Mz"]], list(loads))
+        f.doStep(k * h, h)
+        py.step(h, loads, fe[2 * k], fe[2 * k + 1], fe[2 * k + 2])
+    got = f.getReal([vr[k] for k in names])
+    want = (py.x, py.y, py.psi, py.vx, py.vy, py.r, py.ax, py.ay, py.r_dot)
+    f.terminate()
+    f.freeInstance()
+    assert abs(py.psi) > 1e-3 and abs(py.y) > 0.1, "the loads must move the vessel in sway and yaw"
+    for name, g, w in zip(names, got, want):
+        assert abs(g - w) <= 1e-12 * max(1.0, abs(w)), f"{name}: FMU {g!r}, Python {w!r}"
 
 
 def test_mooring_fmu_interface(mooring_fmu):
@@ -171,6 +328,7 @@ def test_loop_criterion_light_vessel(mooring_fmu):
 
 OK, WARNING, ERROR = 0, 1, 3
 VR_VESSEL_X, VR_VESSEL_FX, VR_VESSEL_M = 0, 3, 10
+VR_VESSEL_FY, VR_VESSEL_MZ = 26, 27
 
 
 def _vessel_slave(vessel_fmu, tmp_path, messages):
@@ -252,6 +410,10 @@ def test_vessel_fmu_refuses_bad_calls(vessel_fmu, tmp_path):
     assert "non-finite" in messages[-1], messages
     assert dll.fmi2GetReal(c, fx, 1, out) == OK and out[0] == -2.0e5
     assert dll.fmi2DoStep(c, 0.0, 0.1, 1) == ERROR, "only getters, reset and states in error"
+    for vr in (VR_VESSEL_FY, VR_VESSEL_MZ):
+        _start(f)
+        assert dll.fmi2SetReal(c, (Vr * 1)(vr), 1, (Real * 1)(float("inf"))) == ERROR
+        assert "non-finite" in messages[-1], messages
 
     # a fixed parameter after initialization; a step of NaN size; an output
     _start(f)
