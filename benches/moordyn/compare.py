@@ -64,7 +64,9 @@ class System:
     lines: list = field(default_factory=list)  # (name, anchor xyz, fairlead xyz, length, segments)
 
     @staticmethod
-    def from_json(path: Path) -> "System":
+    def from_json(path: Path, single_fairlead: bool = True) -> "System":
+        """The system of a configuration file: one line type; every line at one fairlead
+        unless `single_fairlead` is false (a spread: benches/moordyn/spread.py)."""
         cfg = json.loads(Path(path).read_text())
         types = cfg["line_types"]
         if len({ln["line_type"] for ln in cfg["lines"]}) != 1:
@@ -80,7 +82,7 @@ class System:
         lines = [(ln["name"], ln["anchor"], ln["fairlead"], ln["length"], ln["segments"])
                  for ln in cfg["lines"]]
         fair = {tuple(ln[2]) for ln in lines}
-        if len(fair) != 1:
+        if single_fairlead and len(fair) != 1:
             raise SystemExit("compare.py expects every line to share one fairlead position")
         return System(env["water_depth"], env["water_density"], env["gravity"],
                       cfg["seabed"]["stiffness"], cfg["seabed"]["damping"], d, dv, lt["mass_per_length"],
@@ -491,19 +493,21 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--mooring", type=Path, default=Path("target/release/mooring"),
                     help="the Rust CLI (`simulate` runs our model; `signal` makes the motion)")
-    ap.add_argument("--system", type=Path, default=Path("examples/slack.json"))
+    ap.add_argument("--system", default="slack",
+                    help="slack (examples/slack.json, surge: the default), spread8 (examples/spread8.json in "
+                         "surge, sway and yaw: spread.py), or a configuration file (surge)")
     ap.add_argument("--out", type=Path, default=Path("target/moordyn"))
     ap.add_argument("--motion", type=Path, default=None,
                     help="motion CSV t,x,v,a; default: made by `mooring signal`")
     ap.add_argument("--drift-period", type=float, default=100.0)
     ap.add_argument("--drift-amplitude", type=float, default=20.0)
     ap.add_argument("--multisine-peak", type=float, default=3.0)
-    ap.add_argument("--duration", type=float, default=840.0)
+    ap.add_argument("--duration", type=float, default=None, help="[s] (default 840; spread8: 400)")
     ap.add_argument("--ramp", type=float, default=40.0, help="ramp-in [s]; metrics skip it")
     ap.add_argument("--comm-dt", type=float, default=0.05, help="coupling (communication) step [s]")
     ap.add_argument("--segments", type=int, default=20, help="segments per line of the headline comparison")
-    ap.add_argument("--sweep", default="10,20,40,80", help="segment counts of the cost/accuracy sweep")
-    ap.add_argument("--ref-segments", type=int, default=160, help="segments of the converged references")
+    ap.add_argument("--sweep", default=None, help="segment counts of the cost/accuracy sweep (default 10,20,40,80; spread8: 20,40)")
+    ap.add_argument("--ref-segments", type=int, default=None, help="segments of the converged references (default 160; spread8: 80)")
     ap.add_argument("--ref-dt-factor", type=float, default=1.0,
                     help="reference step = this x each code's used step at --ref-segments")
     ap.add_argument("--dt-fraction", type=float, default=0.5,
@@ -537,6 +541,23 @@ def main(argv=None) -> int:
     ap.add_argument("--replot", type=Path, default=None,
                     help="only redraw DIR/cost.png from DIR/summary.json (no runs)")
     args = ap.parse_args(argv)
+    spread = args.system == "spread8"
+    if args.system in ("slack", "spread8"):
+        args.system = Path(f"examples/{args.system}.json")
+    args.system = Path(args.system)
+    if args.duration is None:
+        args.duration = 400.0 if spread else 840.0
+    if args.sweep is None:
+        args.sweep = "20,40" if spread else "10,20,40,80"
+    if args.ref_segments is None:
+        args.ref_segments = 80 if spread else 160
+    if spread:
+        import spread as sp  # noqa: PLC0415
+
+        sp.compare_spread(args.mooring, args.system, args.out, [int(v) for v in args.sweep.split(",") if v.strip()],
+                          args.ref_segments, args.duration, args.ramp, args.comm_dt, args.repeat, args.dt_fraction,
+                          plots=not args.no_plots)
+        return 0
     if args.replot is not None:
         summary = json.loads((args.replot / "summary.json").read_text())
         res = summary["results"]

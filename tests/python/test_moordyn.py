@@ -1,4 +1,4 @@
-"""MoorDyn's own static solve against ours on examples/moordyn/*.dat.
+"""MoorDyn against ours: the static solve on examples/moordyn/*.dat, and spread8 in motion.
 
 Each MoorDyn v2 input file (the paper's three systems and spread8) is converted with
 `mooring import-moordyn`; our catenary (`mooring static --lines`) and MoorDyn (the `moordyn`
@@ -8,6 +8,10 @@ They must agree within 0.5% of that force. MoorDyn's is its top-segment tension
 (`GetLineNodeTen(line, N)`), whose horizontal part equals the fairlead's in statics (no
 horizontal load along a line at rest); its vertical part misses the top half-segment's
 weight, so only the horizontal components are compared.
+
+`test_spread8_in_motion_matches_moordyn`: both codes under the same 150 s surge-sway-yaw motion
+of spread8 (benches/moordyn/spread.py), Fx, Fy, Mz within 1.5 % of their standard deviations
+(about 25 s).
 """
 
 import csv
@@ -105,3 +109,58 @@ def test_static_fairlead_forces_match_moordyn(name, mooring, tmp_path):
                 f"{name} line {i + 1} at x = {x} m: ours ({ox:.1f}, {oy:.1f}) N, "
                 f"MoorDyn ({mx:.1f}, {my:.1f}) N: {100 * d:.3f}% apart")
     print(f"{name}: largest horizontal fairlead-force difference {100 * worst:.3f}%")
+
+
+# ------------------------------------------------------------------------------------------
+# spread8 in motion: MoorDyn and our lumped-mass model under the same surge-sway-yaw motion
+# (benches/moordyn/spread.py, the short version of `make moordyn-compare ARGS="--system
+# spread8"`): 150 s at 20 segments, MoorDyn through one coupled point per hull corner.
+#
+# Measured (benches/moordyn/README.md, "spread8"): ours vs MoorDyn at 20 segments 0.51 / 0.72
+# / 0.74 % of std(Fx) / std(Fy) / std(Mz) over [40, 150] s, while each code is 2.0-2.6 % from
+# its own 40-segment result: the codes agree well inside their discretisation error. The
+# tolerance, 1.5 %, is twice the measured difference and still below that discretisation
+# error; MoorDyn driven without the yaw (psi = 0) is rejected by it (measured: Fx 23 %, Fy
+# 34 %, Mz 101 % apart).
+SPREAD_TOLERANCE = 0.015
+SPREAD_SEGMENTS = 20
+
+
+def _spread_module():
+    import sys
+
+    sys.path.insert(0, str(ROOT / "benches" / "moordyn"))
+    import spread
+
+    return spread
+
+
+def test_spread8_in_motion_matches_moordyn(mooring, tmp_path):
+    import numpy as np
+
+    sp = _spread_module()
+    system = ROOT / "examples/spread8.json"
+    sysm, corners = sp.load_system(system)
+    assert len(corners) == 4 and len(sysm.lines) == 8
+    mapping = sp.c.moordyn_mapping(sysm, sysm.d_drag)
+    ramp, comm = 40.0, 0.05
+    motion = sp.motion3(150.0, comm, ramp)
+    csv_path = tmp_path / "motion3.csv"
+    sp.c.write_csv(csv_path, ["t", "x", "y", "psi", "vx", "vy", "r", "ax", "ay", "r_dot"], motion)
+    dtm = sp.c.used_dt(sp.c.KNOWN_STABLE[SPREAD_SEGMENTS][0], 0.5, comm)
+    md = sp.run_moordyn(sysm, mapping, corners, motion, SPREAD_SEGMENTS, dtm, tmp_path / "md")
+    ours = sp.run_ours(mooring, system, csv_path, tmp_path / "ours.csv", SPREAD_SEGMENTS)
+    t = motion[:, 0]
+    win = t >= ramp
+    std = [float(np.std(md["F"][win, k])) for k in range(3)]
+    assert min(std[:2]) > 1e5 and std[2] > 1e6, f"the motion must load the spread in x, y and yaw: {std}"
+    err = sp.errors(ours, md, t, win, std)
+    for k, e in err.items():
+        assert e < SPREAD_TOLERANCE, f"{k}: ours and MoorDyn {100 * e:.2f} % of std apart ({err})"
+    no_yaw = motion.copy()
+    no_yaw[:, [3, 6, 9]] = 0.0
+    md0 = sp.run_moordyn(sysm, mapping, corners, no_yaw, SPREAD_SEGMENTS, dtm, tmp_path / "md0")
+    wrong = sp.errors(ours, md0, t, win, std)
+    assert max(wrong.values()) > SPREAD_TOLERANCE, f"MoorDyn without the yaw passes: {wrong}"
+    print(f"spread8, {SPREAD_SEGMENTS} segments: ours vs MoorDyn " + ", ".join(f"{k} {100 * v:.2f} %" for k, v in err.items())
+          + "; without the yaw " + ", ".join(f"{k} {100 * v:.1f} %" for k, v in wrong.items()))
