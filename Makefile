@@ -82,13 +82,15 @@ bench:
 	$(CARGO) bench -p mooring-fmu-binary --bench fmi_cycle
 
 ## Side by side with MoorDyn (benches/moordyn/README.md): installs moordyn into .venv, about
-## 8 minutes; options through ARGS, e.g. make moordyn-compare ARGS="--sweep 10,20 --repeat 1".
+## 8 minutes; options through ARGS, e.g. make moordyn-compare ARGS="--sweep 10,20 --repeat 1";
+## spread8 in surge, sway and yaw: make moordyn-compare ARGS="--system spread8" (about 4 minutes).
 moordyn-compare: setup
 	$(PY) -m pip install -q --disable-pip-version-check -r benches/moordyn/requirements.txt
 	$(CARGO) build --release -p mooring-cli --bin mooring
 	MPLBACKEND=Agg $(PY) benches/moordyn/compare.py --mooring target/release/mooring \
 		--out target/moordyn $(ARGS)
 
-## The moored-vessel co-simulation example (examples/vessel/README.md).
+## The moored-vessel co-simulation example (examples/vessel/README.md): slack in surge, spread8
+## and turret3 in surge, sway and yaw (Turret3.fmu built by examples/vessel/build_fmus.py).
 vessel: fmu-package
 	examples/vessel/run.sh
