@@ -170,10 +170,7 @@ impl Vessel {
                 k => return Err(format!("vessel.csv: unknown row kind `{k}`")),
             }
         }
-        let start = Run {
-            vals,
-            nu: [0.0; 3],
-        };
+        let start = Run { vals, nu: [0.0; 3] };
         Ok(Vessel {
             exc,
             run: start.clone(),
