@@ -181,6 +181,10 @@ def run_ours(mooring: Path, system: Path, motion_csv: Path, out_csv: Path, segme
     header, data = c.read_csv(out_csv)
     col = {h: i for i, h in enumerate(header)}
     timing = c.parse_timing(r.stderr)
+    import re  # noqa: PLC0415
+
+    m = re.search(r"dt = ([0-9.eE+-]+) s", r.stderr)
+    timing["dt"] = float(m.group(1)) if m else None
     return {"t": data[:, col["t"]], "F": data[:, [col["Fx"], col["Fy"], col["Mz"]]],
             "T": data[:, [i for h, i in col.items() if h.startswith("T_")]], "wall": wall,
             "cpu": timing.get("cpu", {}).get("stepping", float("nan")), "timing": timing, "segments": segments,
@@ -247,15 +251,16 @@ def compare_spread(mooring: Path, system: Path, out: Path, sweep, nref: int, dur
 
 
 def markdown(res: dict) -> str:
-    rows = ["| N | MoorDyn dtM [s] | MoorDyn Step CPU [s] | ours stepping CPU [s] | CPU MoorDyn/ours | "
+    rows = ["| N | MoorDyn dtM [s] | MoorDyn Step CPU [s] | ours dt [s] | ours stepping CPU [s] | CPU MoorDyn/ours | "
             "MoorDyn err Fx / Fy / Mz | ours err Fx / Fy / Mz | ours vs MoorDyn Fx / Fy / Mz |",
-            "|---|---|---|---|---|---|---|---|"]
+            "|---|---|---|---|---|---|---|---|---|"]
 
     def pct(d):
         return " / ".join(f"{100 * d[k]:.2f} %" for k in ("Fx", "Fy", "Mz"))
 
     for n, r in res["per_segments"].items():
-        rows.append(f"| {n} | {r['moordyn_dtM_s']:.4g} | {r['moordyn_step_cpu_s']:.2f} | {r['ours_step_cpu_s']:.3f} | "
+        dt = f"{r['ours_dt_s']:.4g}" if r["ours_dt_s"] else "-"
+        rows.append(f"| {n} | {r['moordyn_dtM_s']:.4g} | {r['moordyn_step_cpu_s']:.2f} | {dt} | {r['ours_step_cpu_s']:.3f} | "
                     f"{r['cpu_ratio_moordyn_over_ours']:.1f} | {pct(r['moordyn_err'])} | {pct(r['ours_err'])} | "
                     f"{pct(r['ours_vs_moordyn'])} |")
     rows.append(f"\nreferences ({res['reference_segments']} segments) apart: {pct(res['refs_apart'])}; std of the MoorDyn "
