@@ -60,7 +60,8 @@ TOL_SPREAD_MODELS = {
 # the offset follows the force: measured 27.9 deg for 30 deg; turret3 (three lines, isotropic
 # only at small offset): 193.2 deg for 200 deg.
 TOL_SPREAD_DIRECTION = {"spread8": 4.0, "turret3": 10.0}  # deg
-# libcosim vs the fresh-reading Python master (measured <= 2.3e-5 m, 4.3e-7 rad over 200 s).
+# libcosim vs the fresh-reading Python master, 300 s: measured <= 2.8e-4 m (x, y) and 1.2e-6 rad
+# (turret3 lumped_mass; the surge tolerance TOL_LIBCOSIM for x, y).
 TOL_LIBCOSIM_PSI = 1e-5  # rad
 
 
