@@ -131,7 +131,16 @@ def test_osp_system_structure_loads_and_runs(mooring_fmu, tmp_path, model):
     vessel = build_fmus.build_vessel(build_fmus.cargo_build(), tmp_path, vc.Case())
     assert (tmp_path / "Vessel_OspModelDescription.xml").is_file()
     xml = masters.osp_system_structure(mooring_fmu, str(vessel), model, "delayed", H)
-    assert xml.count("<VariableGroupConnection>") == 4
+    # the 3-DOF vessel (issue 13) connects every group both FMUs have: the motion in surge, sway
+    # and yaw (displacement, velocity, acceleration) and the loads Fx, Fy, Mz; not force_z
+    import re
+
+    connected = re.findall(r'<VariableGroup simulator="vessel" name="(\w+)"/>', xml)
+    assert connected == ["linear_displacement", "linear_displacement_y", "angular_displacement",
+                         "linear_velocity", "linear_velocity_y", "angular_velocity",
+                         "linear_acceleration", "linear_acceleration_y", "angular_acceleration",
+                         "force", "force_y", "torque"], connected
+    assert xml.count("<VariableGroupConnection>") == 12
     assert f'<InitialValue variable="model"><Integer value="{masters.MODELS[model]}"/>' in xml
     cosim = masters.run_cosim(mooring_fmu, str(vessel), model, "delayed", H, 60.0)
     stale = masters.run_python(mooring_fmu, model, "delayed", H, 60.0, read="stale")
