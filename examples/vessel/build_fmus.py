@@ -4,8 +4,10 @@
 
 `Vessel.fmu`: the library in examples/vessel/fmu (Rust, on the project's generic FMI slave
 crate fmi2-slave; `cargo build --release -p vessel-fmu` in the workspace), a modelDescription.xml
-written here, and resources/vessel.csv: the vessel's parameters and the excitation components of
-`vessel_case.Case()` (fixed seed). The mooring is the project's Mooring.fmu (`make fmu`).
+written here from fmu/variables.txt (the variables' one declaration, which the library's build.rs
+reads too), and resources/vessel.csv: the vessel's parameters and the excitation components of
+the case (fixed seed). The moorings are the project's Mooring.fmu (`make fmu`), Spread8.fmu
+(`make fmu-package`) and Turret3.fmu (`mooring_fmu("turret3")`, built here).
 """
 
 from __future__ import annotations
