@@ -12,9 +12,10 @@ FMU_BUILD ?= $(CARGO) run --release -p fmu-build --
 INSTALL_BUILD ?= $(CARGO) build --release -p mooring-cli -p fmu-build
 # The same FMU with the memory model (a version-2 coefficient file, issue 12).
 MEMORY_FMU := target/fmu/MooringMemory.fmu
-# The FMU of examples/spread8.json in three degrees of freedom (no equivalent model: the
-# system is not surge-only; default model lumped_mass), in its own directory: the OSP model
-# description beside it has the name of the one beside Mooring.fmu.
+# The FMU of examples/spread8.json in three degrees of freedom with its equivalent model (the
+# spread identified line by line by fmu-build, a version-3 coefficient file; default model
+# equivalent), in its own directory: the OSP model description beside it has the name of the
+# one beside Mooring.fmu.
 SPREAD8_FMU := target/fmu/spread8/Spread8.fmu
 # The FMU tests (tests/fmu_import.rs, tests/fmu_memory.rs, tests/fmu_spread.rs, tests/python)
 # find the FMUs and the CLI here.

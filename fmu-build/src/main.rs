@@ -30,22 +30,23 @@
 
 use anyhow::{bail, Context, Result};
 use clap::Parser;
-use mooring_fmu::fmu::models::{fmu_variable_name, surge_only_refusal};
+use mooring_fmu::fmu::models::surge_only_refusal;
 use mooring_fmu::fmu::resources::guid;
 use mooring_fmu::fmu::variables::{ModelKind, VR_COEFFICIENT0, VR_TENSION0};
 use mooring_fmu::fmu::MODEL_IDENTIFIER;
-use mooring_fmu::identification::basis::{coefficient_unit, degree, monomial, Term};
-use mooring_fmu::identification::fit::FitReport;
+use mooring_fmu::identification::basis::coefficient_unit;
 use mooring_fmu::identification::memory::file::ModelFile;
-use mooring_fmu::identification::memory::identify::MemoryOptions;
 use mooring_fmu::identification::pipeline::{
-    self, DEFAULT_DRIFT_AMPLITUDE, DEFAULT_DRIFT_PERIOD, DEFAULT_MULTISINE_PEAK, DEFAULT_ORDER,
+    DEFAULT_DRIFT_AMPLITUDE, DEFAULT_DRIFT_PERIOD, DEFAULT_MULTISINE_PEAK, DEFAULT_ORDER,
 };
+use mooring_fmu::identification::spread::file::AnyModelFile;
 use mooring_fmu::io::config::SystemConfig;
 use std::path::PathBuf;
 
 mod archive;
+mod coefficients;
 mod library;
+use coefficients::{unit_exponents, Entry};
 mod osp;
 use library::LibrarySpec;
 
@@ -66,10 +67,10 @@ const TEMPLATE: &str = include_str!("../../modelDescription/modelDescription.xml
     version,
     about = "Package the Mooring FMI 2.0 Co-Simulation FMU"
 )]
-struct Args {
+pub struct Args {
     /// System configuration (JSON).
     #[arg(long)]
-    system: PathBuf,
+    pub system: PathBuf,
     /// Coefficient file (JSON, from `mooring identify`); identified here when absent.
     #[arg(long)]
     coefficients: Option<PathBuf>,
@@ -78,25 +79,25 @@ struct Args {
     output: PathBuf,
     /// Slow-drift period of the identification signal [s] (without --coefficients).
     #[arg(long, default_value_t = DEFAULT_DRIFT_PERIOD)]
-    drift_period: f64,
+    pub drift_period: f64,
     /// Slow-drift amplitude of the identification signal [m] (without --coefficients).
     #[arg(long, default_value_t = DEFAULT_DRIFT_AMPLITUDE)]
-    drift_amplitude: f64,
+    pub drift_amplitude: f64,
     /// The model identified without --coefficients: `polynomial` (order --order, a
     /// version-1 file) or `memory` (the memory model, a version-2 file).
     #[arg(long, value_enum, default_value_t = Identified::Polynomial)]
-    model: Identified,
+    pub model: Identified,
     /// Polynomial order of the identification (without --coefficients, `--model polynomial`):
     /// 3 or 5.
     #[arg(long, default_value_t = DEFAULT_ORDER)]
-    order: u8,
+    pub order: u8,
     /// Peak of the identification's Schroeder multisine [m] (without --coefficients).
     #[arg(long, default_value_t = DEFAULT_MULTISINE_PEAK)]
-    multisine_peak: f64,
+    pub multisine_peak: f64,
     /// Prune terms by backward elimination while the NRMSE stays within (1 + TOL) times the
     /// full model's (without --coefficients), as `mooring identify --prune`.
     #[arg(long, value_name = "TOL")]
-    prune: Option<f64>,
+    pub prune: Option<f64>,
     /// Segments per line (overrides the system file; the packaged system.json records it).
     #[arg(long)]
     segments: Option<usize>,
@@ -117,11 +118,15 @@ struct Args {
     /// `cargo build --release`, as linux64.
     #[arg(long, value_name = "PLATFORM=PATH")]
     library: Vec<LibrarySpec>,
+    /// Package no equivalent model (no resources/coefficients.json; `model = equivalent` is
+    /// refused, the default model is lumped_mass): skips the identification.
+    #[arg(long)]
+    no_equivalent: bool,
 }
 
 /// What `fmu-build` identifies without `--coefficients`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
-enum Identified {
+pub enum Identified {
     /// The odd polynomial in x, v, a (version-1 file).
     Polynomial,
     /// The memory model (version-2 file).
@@ -136,81 +141,6 @@ fn main() -> std::process::ExitCode {
             std::process::ExitCode::FAILURE
         }
     }
-}
-
-/// The coefficients identified by the one pipeline of `mooring identify`
-/// ([`pipeline::identify`], [`pipeline::identify_memory`]): the slow drift and multisine
-/// peak of the options, the default ramp, one multisine period fitted
-/// ([`pipeline::drift_setup_with_peak`]); the polynomial pruned with `--prune` when given.
-fn identify(system: &SystemConfig, a: &Args) -> Result<ModelFile> {
-    if a.model == Identified::Polynomial {
-        pipeline::terms(a.order).map_err(anyhow::Error::msg)?;
-    }
-    if !(a.multisine_peak.is_finite() && a.multisine_peak > 0.0) {
-        bail!(
-            "--multisine-peak must be a positive number of metres, got {}",
-            a.multisine_peak
-        );
-    }
-    if let Some(tol) = a.prune {
-        if !(tol.is_finite() && tol >= 0.0) {
-            bail!("--prune must be a non-negative tolerance, got {tol}");
-        }
-        if a.model == Identified::Memory {
-            bail!("--prune applies to --model polynomial (the memory model is not pruned)");
-        }
-    }
-    let setup =
-        pipeline::drift_setup_with_peak(a.drift_period, a.drift_amplitude, a.multisine_peak);
-    setup.signal.validate().map_err(anyhow::Error::msg)?;
-    let what = match a.model {
-        Identified::Polynomial => format!("order-{} coefficients", a.order),
-        Identified::Memory => "the memory model".to_string(),
-    };
-    eprintln!(
-        "fmu-build: identifying {what} of `{}` under {} (fit on [{}, {}) s)",
-        system.name,
-        setup.signal.describe(),
-        setup.fit_start,
-        setup.fit_end
-    );
-    let id = |e: mooring_fmu::identification::IdentifyError| anyhow::anyhow!("identification: {e}");
-    Ok(match a.model {
-        Identified::Polynomial => ModelFile::Equivalent(Box::new(
-            pipeline::identify(system, &setup, a.order, a.prune, &|_| {})
-                .map_err(id)?
-                .file,
-        )),
-        Identified::Memory => ModelFile::Memory(Box::new(
-            pipeline::identify_memory(system, &setup, &MemoryOptions::default(), &|_| {})
-                .map_err(id)?
-                .file,
-        )),
-    })
-}
-
-/// The fit report of a file of either version.
-fn fit_report(f: &ModelFile) -> &FitReport {
-    match f {
-        ModelFile::Equivalent(c) => &c.fit,
-        ModelFile::Memory(m) => &m.fit,
-    }
-}
-
-/// `--max-nrmse`: refuse a file whose recorded fit NRMSE exceeds `max` % or is not finite.
-fn check_quality(f: &ModelFile, max: Option<f64>, origin: &str) -> Result<()> {
-    let Some(max) = max else { return Ok(()) };
-    if !(max.is_finite() && max >= 0.0) {
-        bail!("--max-nrmse must be a non-negative percentage, got {max}");
-    }
-    let nrmse = 100.0 * fit_report(f).metrics.nrmse;
-    if !nrmse.is_finite() || nrmse > max {
-        bail!(
-            "{origin}: the recorded fit NRMSE {nrmse:.2} % exceeds --max-nrmse {max} %; \
-             no FMU written"
-        );
-    }
-    Ok(())
 }
 
 fn run(a: Args) -> Result<()> {
@@ -243,14 +173,13 @@ fn run(a: Args) -> Result<()> {
             a.step_size
         );
     }
+    if a.no_equivalent && a.coefficients.is_some() {
+        bail!("--no-equivalent and --coefficients exclude each other");
+    }
     let coefficients = match &a.coefficients {
         Some(p) => {
-            let c = ModelFile::from_file(p)?;
-            let recorded = match &c {
-                ModelFile::Equivalent(f) => &f.system,
-                ModelFile::Memory(f) => &f.system,
-            };
-            match recorded {
+            let c = AnyModelFile::from_file(p)?;
+            match c.system() {
                 Some(identified) if *identified != system => bail!(
                     "{} was identified for the system `{}`, which differs from {} (`{}`)",
                     p.display(),
@@ -268,18 +197,14 @@ fn run(a: Args) -> Result<()> {
             }
             Some(c)
         }
-        None => match surge_only_refusal(&system) {
-            // The equivalent models are surge-only: none is identified for a system they
-            // cannot stand for, and the FMU refuses its equivalent mode.
-            Some(reason) => {
-                eprintln!(
-                    "fmu-build: note: no equivalent model identified ({reason}); the FMU \
-                     runs lumped_mass (the default) and quasi_static"
-                );
-                None
-            }
-            None => Some(identify(&system, &a)?),
-        },
+        None if a.no_equivalent => {
+            eprintln!(
+                "fmu-build: note: --no-equivalent: no equivalent model packaged; the FMU runs \
+                 lumped_mass (the default) and quasi_static"
+            );
+            None
+        }
+        None => Some(coefficients::identify(&system, &a)?),
     };
     let coefficients = match coefficients {
         Some(c) => c,
@@ -289,8 +214,8 @@ fn run(a: Args) -> Result<()> {
         Some(p) => p.display().to_string(),
         None => "the identified coefficients".to_string(),
     };
-    check_quality(&coefficients, a.max_nrmse, &origin)?;
-    let parameters = coefficient_entries(&coefficients);
+    coefficients::check_quality(&coefficients, a.max_nrmse, &origin)?;
+    let parameters = coefficients::coefficient_entries(&coefficients);
     check_names(
         &parameters
             .iter()
@@ -299,8 +224,7 @@ fn run(a: Args) -> Result<()> {
     )?;
     let coefficient_bytes = match (&a.coefficients, &coefficients) {
         (Some(p), _) => std::fs::read(p)?,
-        (None, ModelFile::Equivalent(c)) => c.to_json_string().into_bytes(),
-        (None, ModelFile::Memory(m)) => m.to_json_string().into_bytes(),
+        (None, c) => coefficients::to_json_string(c).into_bytes(),
     };
     package(
         &a,
@@ -318,7 +242,7 @@ fn package(
     a: &Args,
     system: &SystemConfig,
     system_bytes: &[u8],
-    c: Option<&ModelFile>,
+    c: Option<&AnyModelFile>,
     parameters: &[Entry],
     coefficient_bytes: &[u8],
 ) -> Result<()> {
@@ -429,64 +353,11 @@ fn xml_escape(s: &str) -> String {
         .replace('\'', "&apos;")
 }
 
-/// Base-unit exponents `(kg, m, s)` of the coefficient of `x^i v^j a^k`:
-/// `N / (m^(i+j+k) s^-(j+2k))`.
-fn unit_exponents(t: Term) -> (i32, i32, i32) {
-    let m = 1 - i32::from(degree(t));
-    let s = -2 + i32::from(t[1]) + 2 * i32::from(t[2]);
-    (1, m, s)
-}
-
-/// One coefficient as an FMU parameter.
-struct Entry {
-    /// The FMU variable name.
-    name: String,
-    /// The monomial it multiplies.
-    monomial: String,
-    /// Its unit's `x^i v^j a^k` exponents (a filtered velocity `z_k` counts as `v`).
-    units_of: Term,
-    /// The start value.
-    value: f64,
-}
-
-/// The coefficients of a file of either version as FMU parameters: version 1 under its
-/// names, version 2 under the first word of its names (`c3 (z1 x)` is `c3`,
-/// [`fmu_variable_name`]).
-fn coefficient_entries(f: &ModelFile) -> Vec<Entry> {
-    match f {
-        ModelFile::Equivalent(c) => c
-            .names
-            .iter()
-            .zip(c.terms.iter().zip(&c.coefficients))
-            .map(|(n, (&t, &value))| Entry {
-                name: n.clone(),
-                monomial: monomial(t),
-                units_of: t,
-                value,
-            })
-            .collect(),
-        ModelFile::Memory(m) => m
-            .names
-            .iter()
-            .zip(m.terms.iter().zip(&m.coefficients))
-            .map(|(n, (t, &value))| {
-                let z: u8 = t[3..].iter().sum();
-                Entry {
-                    name: fmu_variable_name(n),
-                    monomial: mooring_fmu::identification::memory::terms::monomial(t),
-                    units_of: [t[0], t[1] + z, t[2]],
-                    value,
-                }
-            })
-            .collect(),
-    }
-}
-
 fn render(
     template: &str,
     guid: &str,
     system: &SystemConfig,
-    c: Option<&ModelFile>,
+    c: Option<&AnyModelFile>,
     entries: &[Entry],
     a: &Args,
     date: Option<&str>,
@@ -503,6 +374,10 @@ fn render(
         "N.m".into(),
     ];
     let lines = system.lines.len();
+    let tension_note = match c {
+        Some(AnyModelFile::Spread(_)) => "in the equivalent mode the composed model's estimate",
+        _ => "in the equivalent mode the quasi-static value at the pose",
+    };
     let all_inputs = format!(
         "dependencies=\"{}\" dependenciesKind=\"{}\"",
         INPUT_INDICES.map(|i| i.to_string()).join(" "),
@@ -515,7 +390,7 @@ fn render(
         tensions.push_str(&format!(
             "    <!-- index {index} -->\n    <ScalarVariable name=\"T_{}\" valueReference=\"{}\" \
              causality=\"output\" variability=\"continuous\" initial=\"calculated\"\n      \
-             description=\"Fairlead tension of line {} (in the equivalent mode the quasi-static value at the pose)\">\n      \
+             description=\"Fairlead tension of line {} ({tension_note})\">\n      \
              <Real unit=\"N\"/>\n    </ScalarVariable>\n",
             xml_escape(&l.name),
             VR_TENSION0 as usize + i,
@@ -560,15 +435,21 @@ fn render(
         ));
     }
     let equivalent = match c {
-        Some(ModelFile::Equivalent(c)) => format!(
+        Some(AnyModelFile::Surge(ModelFile::Equivalent(c))) => format!(
             "the identified equivalent-force model (order {}) (surge only)",
             c.order
         ),
-        Some(ModelFile::Memory(m)) => format!(
+        Some(AnyModelFile::Surge(ModelFile::Memory(m))) => format!(
             "the identified equivalent-force memory model (surge only; exact quasi-static \
              part, {} filtered velocities with time constants {:?} s)",
             m.filters.time_constants.len(),
             m.filters.time_constants
+        ),
+        Some(AnyModelFile::Spread(f)) => format!(
+            "the identified equivalent model of the spread (three degrees of freedom; {} line \
+             model(s), each an exact quasi-static part and identified in-line and transverse \
+             remainders with filter states)",
+            f.models.len()
         ),
         None => "no equivalent model (model = equivalent is refused)".to_string(),
     };
@@ -582,7 +463,7 @@ fn render(
     );
     // The FMU's default model (its factory's `default_kind`): equivalent when there is one.
     let start_kind = match (c, surge_only_refusal(system)) {
-        (Some(_), None) => ModelKind::Equivalent,
+        (Some(AnyModelFile::Spread(_)), _) | (Some(_), None) => ModelKind::Equivalent,
         _ => ModelKind::LumpedMass,
     };
     // Without a date (no SOURCE_DATE_EPOCH) the optional attribute is left out.
@@ -675,14 +556,6 @@ mod tests {
             "<fmi\n  a=\"1\"\n  b=\"2\">"
         );
         assert_eq!(drop_attribute(t, "other"), t);
-    }
-
-    #[test]
-    fn units_of_terms() {
-        assert_eq!(unit_exponents([1, 0, 0]), (1, 0, -2)); // N/m = kg s-2
-        assert_eq!(unit_exponents([0, 1, 0]), (1, 0, -1)); // N s/m = kg/s
-        assert_eq!(unit_exponents([0, 0, 1]), (1, 0, 0)); // kg
-        assert_eq!(unit_exponents([3, 0, 0]), (1, -2, -2)); // N/m3
     }
 
     #[test]

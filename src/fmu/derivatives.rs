@@ -17,9 +17,8 @@
 //! and yaw (`r`, `r_dot`). So, per degree of freedom,
 //! `dF = dF/dq dq + dF/dv dv + dF/da_used (d a_used/dv dv + d a_used/da da)`.
 //!
-//! `range_ratio = max_u |u| / b_u` over `u = x, v, a_used`: its derivative is that of the
-//! largest term, `sign(u) / b_u du` (the first of equal largest terms; 0 where the ratio is 0
-//! or no bounds are known). It is not differentiable where two terms tie or `u = 0`.
+//! `range_ratio`'s derivative is its gradient with respect to the nine motion columns
+//! ([`super::range`]) applied to the seed's change of the motion.
 //!
 //! The tables [`KNOWNS`] and [`UNKNOWNS`] (and the tension outputs from [`VR_TENSION0`]) are
 //! the whole mapping: a new input is a row of `KNOWNS` (its motion column), a new output a row
@@ -96,8 +95,9 @@ pub struct Point<'a> {
     pub now: VesselMotion,
     /// Per degree of freedom, `d a_used / d v` [1/s] and `d a_used / d a` [-] (module docs).
     pub a_used_partials: [[f64; 2]; 3],
-    /// The identified bounds of `range_ratio` (`None`: unknown, the ratio is 0).
-    pub bounds: Option<[f64; 3]>,
+    /// The gradient of `range_ratio` with respect to the nine motion columns
+    /// ([`Input::ALL`] order, [`super::range`]).
+    pub range_gradient: [f64; 9],
 }
 
 fn known(vr: u32) -> Result<Known, String> {
@@ -175,13 +175,6 @@ pub fn directional_derivative(
             Known::Acceleration(k) => dm[DOF[k].1.index()] += p.a_used_partials[k][1] * d,
         }
     }
-    let n = &p.now;
-    let u = [n.pose.x, n.rate.vx, n.accel.ax];
-    let du = [
-        dm[Input::X.index()],
-        dm[Input::Vx.index()],
-        dm[Input::Ax.index()],
-    ];
     for (vr, out) in unknowns.iter().zip(dv_unknown.iter_mut()) {
         *out = match unknown(*vr, lines)? {
             Unknown::Load(o) => Input::ALL
@@ -189,28 +182,10 @@ pub fn directional_derivative(
                 .map(|q| p.jacobian.get(o, *q) * dm[q.index()])
                 .sum(),
             Unknown::AccelerationUsed(k) => dm[DOF[k].1.index()],
-            Unknown::RangeRatio => range_ratio_derivative(u, du, p.bounds),
+            Unknown::RangeRatio => p.range_gradient.iter().zip(&dm).map(|(g, d)| g * d).sum(),
         };
     }
     Ok(())
-}
-
-/// The derivative of `max_k |u_k| / b_k` (zero bounds skipped) along `du` (module docs).
-fn range_ratio_derivative(u: [f64; 3], du: [f64; 3], bounds: Option<[f64; 3]>) -> f64 {
-    let Some(b) = bounds else { return 0.0 };
-    let mut best: Option<(f64, usize)> = None;
-    for k in 0..3 {
-        if b[k] > 0.0 {
-            let r = u[k].abs() / b[k];
-            if best.is_none_or(|(m, _)| r > m) {
-                best = Some((r, k));
-            }
-        }
-    }
-    match best {
-        Some((r, k)) if r > 0.0 => u[k].signum() / b[k] * du[k],
-        _ => 0.0,
-    }
 }
 
 #[cfg(test)]
@@ -224,7 +199,10 @@ mod tests {
             jacobian: &j,
             now: VesselMotion::surge(1.0, -3.0, 0.5),
             a_used_partials: [[4.0, 0.0], [4.0, 0.0], [4.0, 0.0]],
-            bounds: Some([2.0, 1.0, 10.0]),
+            range_gradient: crate::fmu::range::surge_gradient(
+                Some([2.0, 1.0, 10.0]),
+                &VesselMotion::surge(1.0, -3.0, 0.5),
+            ),
         };
         let mut out = [0.0; 3];
         let (u, k) = ([VR_FX, VR_A_USED, VR_RANGE_RATIO], [VR_X, VR_V, VR_A]);
@@ -271,7 +249,7 @@ mod tests {
             jacobian: &j,
             now: VesselMotion::default(),
             a_used_partials: [[0.0, 1.0]; 3],
-            bounds: None,
+            range_gradient: [0.0; 9],
         };
         let knowns: Vec<u32> = KNOWNS.iter().map(|(v, _)| *v).collect();
         let mut out = [0.0];

@@ -26,11 +26,12 @@ use super::estimator::AccelerationEstimator;
 use super::models;
 use super::resources::{self, ModelFactory};
 use super::variables::{
-    ModelKind, RealVar, MOTION_INPUTS, RANGE_WARNING_RATIO, VR_MODEL, VR_USE_ACCELERATION,
+    array_of, motion_of, surge_of, ModelKind, RealVar, MOTION_INPUTS, RANGE_WARNING_RATIO,
+    VR_MODEL, VR_USE_ACCELERATION,
 };
 use crate::model::jacobian::{Input, Linearized, Output};
-use crate::model::{Loads, Surge};
-use crate::physics::kinematics::{Pose, PoseAccel, PoseRate, VesselMotion};
+use crate::model::Loads;
+use crate::physics::kinematics::{PoseAccel, VesselMotion};
 use fmi2_slave::{Context, Instantiation};
 use serde::{Deserialize, Serialize};
 
@@ -78,42 +79,6 @@ impl RunState {
 pub struct Saved {
     pub run: RunState,
     pub model: Option<Vec<f64>>,
-}
-
-/// The motion of the inputs' layout ([`MOTION_INPUTS`]).
-fn motion_of(u: &[f64; 9]) -> VesselMotion {
-    VesselMotion {
-        pose: Pose {
-            x: u[0],
-            y: u[3],
-            psi: u[4],
-        },
-        rate: PoseRate {
-            vx: u[1],
-            vy: u[5],
-            r: u[6],
-        },
-        accel: PoseAccel {
-            ax: u[2],
-            ay: u[7],
-            r_dot: u[8],
-        },
-    }
-}
-
-/// The inputs' layout of a motion (inverse of [`motion_of`]).
-fn array_of(m: &VesselMotion) -> [f64; 9] {
-    let (p, r, a) = (&m.pose, &m.rate, &m.accel);
-    [p.x, r.vx, a.ax, p.y, p.psi, r.vy, r.r, a.ay, a.r_dot]
-}
-
-/// The surge part of a motion.
-fn surge_of(m: &VesselMotion) -> Surge {
-    Surge {
-        x: m.pose.x,
-        v: m.rate.vx,
-        a: m.accel.ax,
-    }
 }
 
 /// A force model and what it was built from.
@@ -185,44 +150,35 @@ impl Mooring {
         m
     }
 
-    /// The `range_ratio` output for the kinematics `s`: the largest `|u| / bound_u` over
-    /// `u = x, v, a` (bounds from [`ModelFactory::identified_bounds`]; a zero bound is
-    /// skipped), 0 when the bounds are unknown; finite (an overflow reads `f64::MAX`).
-    fn range_ratio(&self, s: Surge) -> f64 {
-        let Some(bounds) = self.factory.identified_bounds() else {
-            return 0.0;
-        };
-        [s.x, s.v, s.a]
-            .iter()
-            .zip(bounds)
-            .filter(|(_, b)| b > &0.0)
-            .fold(0.0f64, |r, (u, b)| r.max(u.abs() / b))
-            .min(f64::MAX)
+    /// True when the equivalent mode runs a surge-only model
+    /// ([`ModelFactory::equivalent_surge_only`]).
+    fn surge_only_equivalent(&self) -> bool {
+        self.run.kind == ModelKind::Equivalent && self.factory.equivalent_surge_only()
     }
 
-    /// The range watch at the start of a step from `s` (equivalent mode only: the other
-    /// models are valid at any offset): one warning per excursion above
-    /// [`RANGE_WARNING_RATIO`], re-armed when the ratio is back at or below 1.
-    fn watch_range(&mut self, cx: &Context, s: Surge) {
+    /// The range watch at the start of a step from `start` (equivalent mode only: the other
+    /// models are valid at any offset): one warning per excursion of `range_ratio`
+    /// ([`super::range`]) above [`RANGE_WARNING_RATIO`], re-armed when the ratio is back at
+    /// or below 1.
+    fn watch_range(&mut self, cx: &Context, start: &VesselMotion) -> Result<(), String> {
         if self.run.kind != ModelKind::Equivalent {
-            return;
+            return Ok(());
         }
-        let ratio = self.range_ratio(s);
+        let ratio = self.factory.range_ratio(start)?;
         if self.run.range_warned {
             if ratio <= 1.0 {
                 self.run.range_warned = false;
             }
         } else if ratio > RANGE_WARNING_RATIO {
             self.run.range_warned = true;
-            let bounds = self.factory.identified_bounds().unwrap_or_default();
             cx.logger.warning(&format!(
-                "t = {} s: the inputs x = {} m, v = {} m/s, a = {} m/s2 are outside the range \
-                 the equivalent model was identified on (|x| <= {}, |v| <= {}, |a| <= {}) by a \
-                 factor {ratio:.3} (range_ratio); its force is extrapolated (warned once until \
-                 the inputs are back inside)",
-                cx.time, s.x, s.v, s.a, bounds[0], bounds[1], bounds[2]
+                "t = {} s: {} by a factor {ratio:.3} (range_ratio); its force is extrapolated \
+                 (warned once until the inputs are back inside)",
+                cx.time,
+                self.factory.range_excursion(start)
             ));
         }
+        Ok(())
     }
 
     /// The loads at time `t` into `self.loads`, refusing non-finite ones.
@@ -361,7 +317,7 @@ impl fmi2_slave::Model for Mooring {
 
     fn get_real(&mut self, cx: &Context, vrs: &[u32], out: &mut [f64]) -> Result<(), String> {
         let (n, lines) = (self.run.coefficients.len(), self.factory.line_names().len());
-        let equivalent = self.run.kind == ModelKind::Equivalent;
+        let equivalent = self.surge_only_equivalent();
         let (mut have, mut statics) = (false, None::<Loads>);
         for (vr, o) in vrs.iter().zip(out.iter_mut()) {
             let var = RealVar::from_vr(*vr, n, lines)
@@ -372,7 +328,7 @@ impl fmi2_slave::Model for Mooring {
                     let a = self.motion(cx.time).accel;
                     [a.ax, a.ay, a.r_dot][k]
                 }
-                RealVar::RangeRatio => self.range_ratio(surge_of(&self.motion(cx.time))),
+                RealVar::RangeRatio => self.factory.range_ratio(&self.motion(cx.time))?,
                 RealVar::Coefficient(i) => self.run.coefficients[i],
                 RealVar::Fz | RealVar::Tension(_) if equivalent => {
                     if statics.is_none() {
@@ -399,7 +355,7 @@ impl fmi2_slave::Model for Mooring {
     /// nonzero sway or yaw input once the equivalent (surge-only) mode is fixed.
     fn set_real(&mut self, cx: &Context, vrs: &[u32], values: &[f64]) -> Result<(), String> {
         let (n, lines) = (self.run.coefficients.len(), self.factory.line_names().len());
-        let surge_only = self.run.kind == ModelKind::Equivalent && !cx.before_initialization_end();
+        let surge_only = self.surge_only_equivalent() && !cx.before_initialization_end();
         // Validate everything first, so a refused call changes nothing.
         for (vr, v) in vrs.iter().zip(values) {
             match RealVar::from_vr(*vr, n, lines) {
@@ -512,7 +468,7 @@ impl fmi2_slave::Model for Mooring {
             }
         }
         .map_err(|e| e.to_string())?;
-        if self.run.kind == ModelKind::Equivalent {
+        if self.surge_only_equivalent() {
             // `Fz` and `T_<line>` are the quasi-static values there (module docs): their rows
             // are the quasi-static model's.
             let statics = self.statics_model()?;
@@ -537,7 +493,7 @@ impl fmi2_slave::Model for Mooring {
             jacobian: &jacobian,
             now,
             a_used_partials,
-            bounds: self.factory.identified_bounds(),
+            range_gradient: self.factory.range_gradient(&now)?,
         };
         derivatives::directional_derivative(&point, unknowns, knowns, dv_known, dv_unknown)
     }
@@ -580,7 +536,7 @@ impl fmi2_slave::Model for Mooring {
             return Err("no model (internal error)".into());
         };
         built.model.advance(&start, h).map_err(|e| e.to_string())?;
-        self.watch_range(cx, surge_of(&start));
+        self.watch_range(cx, &start)?;
         let r = start.rate;
         self.run.estimator.record(t, [r.vx, r.vy, r.r]);
         self.run.held = Some(array_of(&end));

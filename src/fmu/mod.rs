@@ -8,6 +8,7 @@
 //! * [`variables`]: the value references (stable, documented there);
 //! * [`resources`]: resource files, GUID and fingerprint, and the model factory trait;
 //! * [`models`]: the factory of the shipped models (equivalent and lumped mass);
+//! * [`range`]: the equivalent mode's `range_ratio`, its gradient and the range warning;
 //! * [`derivatives`]: `fmi2GetDirectionalDerivative`, the value references on the models'
 //!   Jacobians;
 //! * [`estimator`]: the acceleration estimated from velocity samples;
@@ -22,6 +23,7 @@ pub mod estimator;
 pub mod ffi;
 pub mod instance;
 pub mod models;
+pub mod range;
 pub mod resources;
 pub mod variables;
 

@@ -19,6 +19,7 @@
 //! sampled at `output_dt` over the fit window `[fit_start, fit_end)`, i.e. the samples the fit
 //! used; version 1 fitted to a data file: none, `range_ratio` is 0 and never warns).
 
+use super::range::{surge_excursion, surge_gradient, surge_ratio, SpreadRange};
 use super::resources::{fingerprint, ModelFactory, ResourceFiles};
 use super::variables::ModelKind;
 use crate::identification::basis::Term;
@@ -26,8 +27,10 @@ use crate::identification::coefficients::{CoefficientFile, SignalRecord};
 use crate::identification::equivalent::EquivalentModel;
 use crate::identification::memory::file::ModelFile;
 use crate::identification::memory::model::MemoryModel;
+use crate::identification::spread::file::{AnyModelFile, SpreadFile};
 use crate::io::config::SystemConfig;
 use crate::model::jacobian::Linearized;
+use crate::physics::kinematics::VesselMotion;
 use crate::physics::lumped::LumpedMass;
 use crate::physics::statics::StaticSystem;
 
@@ -37,13 +40,15 @@ enum Equivalent {
     Polynomial(Vec<Term>),
     /// Version 2: the memory model as read (static part, filters, terms).
     Memory(Box<MemoryModel>),
+    /// Version 3: the spread's composed model as read, and its range watch.
+    Spread(Box<SpreadRange>),
 }
 
 /// The models of one FMU.
 pub struct MooringFactory {
     system: SystemConfig,
     /// The coefficient file; `None` for an FMU packaged without one (no equivalent model).
-    file: Option<ModelFile>,
+    file: Option<AnyModelFile>,
     equivalent: Option<Equivalent>,
     names: Vec<String>,
     starts: Vec<f64>,
@@ -62,6 +67,22 @@ pub struct MooringFactory {
 /// (`c3 (z1 x)` is `c3`; `a13` stays `a13`).
 pub fn fmu_variable_name(label: &str) -> String {
     label.split_whitespace().next().unwrap_or("").to_string()
+}
+
+/// The FMU variable names of a spread file's coefficients, in the order of
+/// [`crate::identification::spread::composed::SpreadEquivalent::coefficients`]: line model
+/// `k` (1-based) `m<k>_inline_<name>` then `m<k>_transverse_<name>`, `<name>` the first word of
+/// the file's name (`m1_inline_c3`, `m1_transverse_c2`).
+pub fn spread_coefficient_names(f: &SpreadFile) -> Vec<String> {
+    let mut out = Vec::new();
+    for (k, m) in f.models.iter().enumerate() {
+        for (part, file) in [("inline", &m.inline), ("transverse", &m.transverse)] {
+            for n in &file.names {
+                out.push(format!("m{}_{part}_{}", k + 1, fmu_variable_name(n)));
+            }
+        }
+    }
+    out
 }
 
 /// Why the surge-only equivalent model cannot stand for `system` (module docs), `None` for a
@@ -194,29 +215,52 @@ impl MooringFactory {
         }
         let coeff_text = std::str::from_utf8(coefficients_json)
             .map_err(|e| format!("resources/coefficients.json is not UTF-8: {e}"))?;
-        let file = ModelFile::from_json_str(
+        let file = AnyModelFile::from_json_str(
             coeff_text,
             Some(std::path::Path::new("resources/coefficients.json")),
         )
         .map_err(|e| e.to_string())?;
-        let (identified, equivalent, names, starts, bounds) = match &file {
-            ModelFile::Equivalent(c) => (
-                c.system.as_ref(),
+        let (equivalent, names, starts, bounds) = match &file {
+            AnyModelFile::Surge(ModelFile::Equivalent(c)) => (
                 Equivalent::Polynomial(c.terms.clone()),
                 c.names.clone(),
                 c.coefficients.clone(),
                 v1_bounds_cached(c, coefficients_json),
             ),
-            ModelFile::Memory(f) => {
+            AnyModelFile::Surge(ModelFile::Memory(f)) => {
                 let r = &f.identified_range;
                 (
-                    f.system.as_ref(),
                     Equivalent::Memory(Box::new(f.model()?)),
                     f.names.iter().map(|n| fmu_variable_name(n)).collect(),
                     f.coefficients.clone(),
                     Some(bounds_of(&r.minimum[..3], &r.maximum[..3])),
                 )
             }
+            AnyModelFile::Spread(f) => {
+                let model = f.model()?;
+                (
+                    Equivalent::Spread(Box::new(SpreadRange {
+                        starts: model.coefficients(),
+                        model,
+                        bounds: f.line_bounds(),
+                        names: lines.clone(),
+                    })),
+                    spread_coefficient_names(f),
+                    Vec::new(),
+                    None,
+                )
+            }
+        };
+        let starts = match &equivalent {
+            Equivalent::Spread(r) => r.starts.clone(),
+            _ => starts,
+        };
+        let identified = file.system();
+        // A composed model stands for its own spread in three degrees of freedom: the
+        // surge-only refusal does not apply to it.
+        let refusal = match &equivalent {
+            Equivalent::Spread(_) => None,
+            _ => refusal,
         };
         // A file fitted to a record of unknown origin carries no system; one that does must
         // describe the packaged system.
@@ -259,8 +303,16 @@ impl MooringFactory {
     }
 
     /// The coefficient file as read (`None`: packaged without one).
-    pub fn file(&self) -> Option<&ModelFile> {
+    pub fn file(&self) -> Option<&AnyModelFile> {
         self.file.as_ref()
+    }
+
+    /// The spread's range watch, when the equivalent model is a composed one.
+    fn spread(&self) -> Option<&SpreadRange> {
+        match &self.equivalent {
+            Some(Equivalent::Spread(r)) => Some(r),
+            _ => None,
+        }
     }
 }
 
@@ -283,6 +335,31 @@ impl ModelFactory for MooringFactory {
 
     fn line_names(&self) -> &[String] {
         &self.lines
+    }
+
+    fn equivalent_surge_only(&self) -> bool {
+        self.spread().is_none()
+    }
+
+    fn range_ratio(&self, now: &VesselMotion) -> Result<f64, String> {
+        match self.spread() {
+            Some(r) => r.ratio(now),
+            None => Ok(surge_ratio(self.bounds, now)),
+        }
+    }
+
+    fn range_gradient(&self, now: &VesselMotion) -> Result<[f64; 9], String> {
+        match self.spread() {
+            Some(r) => r.gradient(now),
+            None => Ok(surge_gradient(self.bounds, now)),
+        }
+    }
+
+    fn range_excursion(&self, now: &VesselMotion) -> String {
+        match self.spread() {
+            Some(r) => r.excursion(now),
+            None => surge_excursion(self.bounds, now),
+        }
     }
 
     /// `equivalent` when the FMU has a usable equivalent model, else `lumped_mass`.
@@ -308,6 +385,7 @@ impl ModelFactory for MooringFactory {
                 Equivalent::Memory(proto) => {
                     Ok(Box::new(proto.with_coefficients(coefficients.to_vec())?))
                 }
+                Equivalent::Spread(r) => Ok(Box::new(r.model.with_coefficients(coefficients)?)),
             },
             ModelKind::LumpedMass => {
                 let proto = self

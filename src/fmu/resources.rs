@@ -1,9 +1,11 @@
 //! The FMU's resources (`resources/system.json`, `resources/coefficients.json`), the GUID
 //! derived from them, and the factory that builds the models an instance runs.
 
+use super::range;
 use super::variables::ModelKind;
 use crate::io::textfile::{read_bytes, Accept};
 use crate::model::jacobian::Linearized;
+use crate::physics::kinematics::VesselMotion;
 use std::path::{Path, PathBuf};
 
 pub use fmi2_slave::resources::resource_dir;
@@ -32,6 +34,25 @@ pub trait ModelFactory: Send {
     /// The `model` parameter's start value.
     fn default_kind(&self) -> ModelKind {
         ModelKind::Equivalent
+    }
+    /// True when the equivalent model is surge-only (coefficient files version 1 and 2: a
+    /// sway or yaw input is refused in that mode, `Fz` and `T_<line>` are the quasi-static
+    /// values); false for a spread's composed model (version 3), which gives every load in
+    /// three degrees of freedom.
+    fn equivalent_surge_only(&self) -> bool {
+        true
+    }
+    /// The `range_ratio` output at the motion `now` ([`super::range`]).
+    fn range_ratio(&self, now: &VesselMotion) -> Result<f64, String> {
+        Ok(range::surge_ratio(self.identified_bounds(), now))
+    }
+    /// The gradient of [`ModelFactory::range_ratio`] with respect to the nine motion columns.
+    fn range_gradient(&self, now: &VesselMotion) -> Result<[f64; 9], String> {
+        Ok(range::surge_gradient(self.identified_bounds(), now))
+    }
+    /// The range warning's description of the excursion at `now`.
+    fn range_excursion(&self, now: &VesselMotion) -> String {
+        range::surge_excursion(self.identified_bounds(), now)
     }
     /// A new model of `kind`; `coefficients` (one per name) are used by the equivalent model.
     fn build(&self, kind: ModelKind, coefficients: &[f64]) -> Result<Box<dyn Linearized>, String>;

@@ -34,6 +34,9 @@
 //! Value references are unique across all types, so a reference of the wrong type is refused
 //! as unknown.
 
+use crate::model::Surge;
+use crate::physics::kinematics::{Pose, PoseAccel, PoseRate, VesselMotion};
+
 /// Offset input `x` [m].
 pub const VR_X: u32 = 0;
 /// Velocity input `v` [m/s].
@@ -228,5 +231,41 @@ mod tests {
             assert_eq!(k.to_int(), i as i32 + 1);
             assert_eq!(ModelKind::from_int(k.to_int()), Some(*k));
         }
+    }
+}
+
+/// The motion of the inputs' layout ([`MOTION_INPUTS`]).
+pub fn motion_of(u: &[f64; 9]) -> VesselMotion {
+    VesselMotion {
+        pose: Pose {
+            x: u[0],
+            y: u[3],
+            psi: u[4],
+        },
+        rate: PoseRate {
+            vx: u[1],
+            vy: u[5],
+            r: u[6],
+        },
+        accel: PoseAccel {
+            ax: u[2],
+            ay: u[7],
+            r_dot: u[8],
+        },
+    }
+}
+
+/// The inputs' layout of a motion (inverse of [`motion_of`]).
+pub fn array_of(m: &VesselMotion) -> [f64; 9] {
+    let (p, r, a) = (&m.pose, &m.rate, &m.accel);
+    [p.x, r.vx, a.ax, p.y, p.psi, r.vy, r.r, a.ay, a.r_dot]
+}
+
+/// The surge part of a motion.
+pub fn surge_of(m: &VesselMotion) -> Surge {
+    Surge {
+        x: m.pose.x,
+        v: m.rate.vx,
+        a: m.accel.ax,
     }
 }

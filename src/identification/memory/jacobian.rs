@@ -12,10 +12,24 @@
 use super::model::MemoryModel;
 use super::terms::monomial_partial;
 use crate::model::jacobian::{Jacobian, Linearized};
-use crate::model::ModelError;
+use crate::model::{ModelError, Surge};
 use crate::physics::kinematics::VesselMotion;
 
 impl MemoryModel {
+    /// `d/dx`, `d/dv`, `d/da` of the remainder `sum_n c_n phi_n` at `s` with the filter
+    /// states `z` held [N/m, N s/m, N s2/m].
+    pub fn remainder_partials(&self, s: Surge, z: &[f64]) -> [f64; 3] {
+        let mut vars = vec![s.x, s.v, s.a];
+        vars.extend_from_slice(z);
+        let mut d = [0.0; 3];
+        for (t, c) in self.terms().iter().zip(self.coefficients()) {
+            for (k, dk) in d.iter_mut().enumerate() {
+                *dk += c * monomial_partial(t, &vars, k);
+            }
+        }
+        d
+    }
+
     /// The Jacobian at `now` (its `x`, `vx`, `ax`) with the current filter states (module
     /// docs).
     pub fn jacobian(&self, now: &VesselMotion) -> Result<Jacobian, ModelError> {
@@ -25,15 +39,7 @@ impl MemoryModel {
                 "non-finite fairlead kinematics x = {x}, v = {v}, a = {a}"
             )));
         }
-        let z = self.filter_states();
-        let mut vars = vec![x, v, a];
-        vars.extend_from_slice(z);
-        let mut d = [0.0; 3];
-        for (t, c) in self.terms().iter().zip(self.coefficients()) {
-            for (k, dk) in d.iter_mut().enumerate() {
-                *dk += c * monomial_partial(t, &vars, k);
-            }
-        }
+        let mut d = self.remainder_partials(Surge { x, v, a }, self.filter_states());
         if let Some(q) = self.statics() {
             d[0] += q.slope(x).map_err(ModelError::OutOfRange)?;
         }
@@ -57,7 +63,7 @@ mod tests {
     use crate::identification::memory::terms::default_terms;
     use crate::io::config::SystemConfig;
     use crate::model::jacobian::{Input, Output};
-    use crate::model::{ForceModel, Surge, SurgeReaction};
+    use crate::model::{ForceModel, SurgeReaction};
 
     /// Against central differences of [`ForceModel::reaction`] (the filter states held, as
     /// `reaction` holds them) at several states of a run: steps `d = 1e-5` in `x`, `v`, `a`.

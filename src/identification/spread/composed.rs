@@ -15,6 +15,9 @@
 //! `advance(start, h)` steps every line's filters exactly along `u + a_u s`, `w + a_w s`
 //! from the line frame at `start` (the projections at `start` held through the step).
 
+mod jacobian;
+pub mod range;
+
 use crate::identification::memory::filters::{restore_states, MAX_FILTERS};
 use crate::identification::spread::frame::LineFrame;
 use crate::identification::spread::line_model::{Decays, LineModel};
@@ -102,6 +105,55 @@ impl SpreadEquivalent {
     /// Number of lines.
     pub fn line_count(&self) -> usize {
         self.lines.len()
+    }
+
+    /// The model of line `i`'s index in [`SpreadEquivalent::models`].
+    pub fn model_of(&self, i: usize) -> usize {
+        self.lines[i].model
+    }
+
+    /// The same spread with other line-model coefficients, at rest (`z = 0`): `coefficients`
+    /// holds, model after model, its in-line coefficients then its transverse ones (the
+    /// FMU's tunable parameters, in the order of [`SpreadEquivalent::coefficients`]).
+    pub fn with_coefficients(&self, coefficients: &[f64]) -> Result<SpreadEquivalent, String> {
+        let want: usize = self
+            .models
+            .iter()
+            .map(|m| m.inline.coefficients().len() + m.transverse.coefficients().len())
+            .sum();
+        if coefficients.len() != want {
+            return Err(format!(
+                "{} coefficients for line models with {want}",
+                coefficients.len()
+            ));
+        }
+        let mut rest = coefficients;
+        let mut models = Vec::with_capacity(self.models.len());
+        for m in &self.models {
+            let (ci, tail) = rest.split_at(m.inline.coefficients().len());
+            let (ct, tail) = tail.split_at(m.transverse.coefficients().len());
+            rest = tail;
+            models.push(m.with_coefficients(ci, ct)?);
+        }
+        let mut out = self.clone();
+        out.models = models;
+        out.z.iter_mut().for_each(|z| *z = 0.0);
+        Ok(out)
+    }
+
+    /// Every line model's coefficients, model after model, in-line then transverse (the
+    /// order of [`SpreadEquivalent::with_coefficients`]).
+    pub fn coefficients(&self) -> Vec<f64> {
+        self.models
+            .iter()
+            .flat_map(|m| {
+                m.inline
+                    .coefficients()
+                    .iter()
+                    .chain(m.transverse.coefficients())
+                    .copied()
+            })
+            .collect()
     }
 
     #[inline]

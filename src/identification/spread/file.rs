@@ -20,9 +20,10 @@
 //! (serde_json `float_roundtrip`), and so do predictions.
 
 use crate::identification::coefficients::{CoefficientError, SignalRecord, FORMAT};
-use crate::identification::memory::file::{MemoryFile, StaticPart};
+use crate::identification::memory::file::{MemoryFile, ModelFile, StaticPart};
 use crate::identification::memory::quasistatic::{Quantity, QuasiStatic};
 use crate::identification::metrics::Metrics;
+use crate::identification::spread::composed::range::LineBounds;
 use crate::identification::spread::composed::SpreadEquivalent;
 use crate::identification::spread::identify::LineSetup;
 use crate::identification::spread::line_model::LineModel;
@@ -306,5 +307,66 @@ impl SpreadFile {
             models.push(LineModel::new(m.span, inline, transverse, vertical).map_err(at)?);
         }
         SpreadEquivalent::new(models, &grouped.lines, self.system.reference_point())
+    }
+}
+
+/// A coefficient file of any version: the surge-only models (versions 1 and 2,
+/// [`ModelFile`]) or a spread's composed model (version 3, [`SpreadFile`]). What the FMU's
+/// factory and `fmu-build` read.
+#[derive(Clone, Debug, PartialEq)]
+pub enum AnyModelFile {
+    /// Version 1 or 2.
+    Surge(ModelFile),
+    /// Version 3.
+    Spread(Box<SpreadFile>),
+}
+
+impl AnyModelFile {
+    /// Parse JSON text of any version (the version field decides); `origin` names the file
+    /// in errors.
+    pub fn from_json_str(text: &str, origin: Option<&Path>) -> Result<Self, CoefficientError> {
+        if SpreadFile::is_version3(text) {
+            SpreadFile::from_json_str(text, origin).map(|f| AnyModelFile::Spread(Box::new(f)))
+        } else {
+            ModelFile::from_json_str(text, origin).map(AnyModelFile::Surge)
+        }
+    }
+
+    /// Read a file of any version.
+    pub fn from_file(path: impl AsRef<Path>) -> Result<Self, CoefficientError> {
+        let path = path.as_ref();
+        let text = crate::io::textfile::read(path).map_err(|e| CoefficientError {
+            file: Some(path.to_path_buf()),
+            message: format!("cannot read the file: {e}"),
+        })?;
+        Self::from_json_str(&text, Some(path))
+    }
+
+    /// The system the file was identified for (`None`: fitted to a record of unknown
+    /// origin).
+    pub fn system(&self) -> Option<&SystemConfig> {
+        match self {
+            AnyModelFile::Surge(ModelFile::Equivalent(f)) => f.system.as_ref(),
+            AnyModelFile::Surge(ModelFile::Memory(f)) => f.system.as_ref(),
+            AnyModelFile::Spread(f) => Some(&f.system),
+        }
+    }
+}
+
+impl SpreadFile {
+    /// Each line model's identified bounds ([`LineBounds`]): `max(|min|, |max|)` of `x`, `v`,
+    /// `a` of the in-line model's identified range (`x`, `u`, `a_u`) and of `v`, `a` of the
+    /// transverse model's (`w`, `a_w`).
+    pub fn line_bounds(&self) -> Vec<LineBounds> {
+        let b = |r: &crate::identification::memory::file::IdentifiedRange, k: usize| {
+            r.minimum[k].abs().max(r.maximum[k].abs())
+        };
+        self.models
+            .iter()
+            .map(|m| {
+                let (i, t) = (&m.inline.identified_range, &m.transverse.identified_range);
+                [b(i, 0), b(i, 1), b(i, 2), b(t, 1), b(t, 2)]
+            })
+            .collect()
     }
 }

@@ -15,8 +15,29 @@
 //! restoring force `T = -f . n` and the vertical force `V = -f_z` (positive downwards); the
 //! inverse is `f = -R e - T n - V e_z`.
 
-use crate::physics::kinematics::PointKinematics;
+use crate::model::jacobian::Input;
+use crate::physics::kinematics::{PointKinematics, VesselMotion};
 use crate::physics::vector::Vec3;
+
+/// The partials of a [`LineFrame`]'s kinematics with respect to the nine motion columns
+/// ([`Input::ALL`] order), the line's anchor fixed (module docs of
+/// [`LineFrame::partials`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FramePartials {
+    /// `dx/dq` [m per column unit].
+    pub x: [f64; 9],
+    /// `du/dq`.
+    pub u: [f64; 9],
+    /// `da_u/dq`.
+    pub au: [f64; 9],
+    /// `dw/dq`.
+    pub w: [f64; 9],
+    /// `da_w/dq`.
+    pub aw: [f64; 9],
+    /// The turn of the line's direction `(n . dp/dq) / X` [rad per column unit]:
+    /// `de/dq = n turn`, `dn/dq = -e turn`.
+    pub turn: [f64; 9],
+}
 
 /// Line-frame kinematics (module docs).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -55,6 +76,70 @@ impl LineFrame {
             w: -v.x * e[1] + v.y * e[0],
             aw: -a.x * e[1] + a.y * e[0],
         })
+    }
+
+    /// The partials of this frame (of the fairlead kinematics `k`, offset `rho` [m] from the
+    /// vessel's reference point, under the vessel motion `m`; anchor at `anchor`).
+    ///
+    /// The fairlead's horizontal position, velocity and acceleration move with the columns
+    /// ([`crate::physics::kinematics::RigidMap::point`], `e_psi = (-rho_y, rho_x)` the
+    /// derivative of `rho` with respect to `psi`): `dp/dx = e_x`, `dp/dy = e_y`,
+    /// `dp/dpsi = e_psi`; `dv_p/dvx = e_x`, `dv_p/dvy = e_y`, `dv_p/dr = e_psi`,
+    /// `dv_p/dpsi = -r rho`; `da_p/dax = e_x`, `da_p/day = e_y`, `da_p/dr_dot = e_psi`,
+    /// `da_p/dr = -2 r rho`, `da_p/dpsi = -r_dot rho - r^2 e_psi`. With `turn = n . dp / X`
+    /// (`de = n turn`, `dn = -e turn`): `dx = e . dp`, `du = e . dv_p + w turn`,
+    /// `da_u = e . da_p + a_w turn`, `dw = n . dv_p - u turn`, `da_w = n . da_p - a_u turn`.
+    pub fn partials(
+        &self,
+        anchor: [f64; 3],
+        k: &PointKinematics,
+        rho: Vec3,
+        m: &VesselMotion,
+    ) -> FramePartials {
+        let e = self.e;
+        let n = [-e[1], e[0]];
+        let span = (k.position.x - anchor[0]).hypot(k.position.y - anchor[1]);
+        let (r, r_dot) = (m.rate.r, m.accel.r_dot);
+        let e_psi = [-rho.y, rho.x];
+        let zero = [0.0; 2];
+        let mut out = FramePartials {
+            x: [0.0; 9],
+            u: [0.0; 9],
+            au: [0.0; 9],
+            w: [0.0; 9],
+            aw: [0.0; 9],
+            turn: [0.0; 9],
+        };
+        let dot = |a: [f64; 2], b: [f64; 2]| a[0] * b[0] + a[1] * b[1];
+        for q in Input::ALL {
+            let (dp, dv, da) = match q {
+                Input::X => ([1.0, 0.0], zero, zero),
+                Input::Y => ([0.0, 1.0], zero, zero),
+                Input::Psi => (
+                    e_psi,
+                    [-r * rho.x, -r * rho.y],
+                    [
+                        -r_dot * rho.x - r * r * e_psi[0],
+                        -r_dot * rho.y - r * r * e_psi[1],
+                    ],
+                ),
+                Input::Vx => (zero, [1.0, 0.0], zero),
+                Input::Vy => (zero, [0.0, 1.0], zero),
+                Input::R => (zero, e_psi, [-2.0 * r * rho.x, -2.0 * r * rho.y]),
+                Input::Ax => (zero, zero, [1.0, 0.0]),
+                Input::Ay => (zero, zero, [0.0, 1.0]),
+                Input::RDot => (zero, zero, e_psi),
+            };
+            let c = q.index();
+            let turn = dot(n, dp) / span;
+            out.turn[c] = turn;
+            out.x[c] = dot(e, dp);
+            out.u[c] = dot(e, dv) + self.w * turn;
+            out.au[c] = dot(e, da) + self.aw * turn;
+            out.w[c] = dot(n, dv) - self.u * turn;
+            out.aw[c] = dot(n, da) - self.au * turn;
+        }
+        out
     }
 
     /// `(R, T, V)` of the force `f` (module docs).

@@ -127,6 +127,51 @@ impl LineModel {
         Ok((r, t, self.vertical.eval(f.x)?))
     }
 
+    /// The partials of [`LineModel::forces`] in the frame `f` with states `z` held:
+    /// `[dR/dx, dR/du, dR/da_u]` (the static part's slope [`QuasiStatic::slope`] plus the
+    /// remainder's), `[dT/dx, dT/dw, dT/da_w]` and `dV/dx` [N/m, N s/m, N s2/m].
+    pub fn force_partials(
+        &self,
+        f: &LineFrame,
+        z: &[f64],
+    ) -> Result<([f64; 3], [f64; 3], f64), String> {
+        let (zi, zt) = z.split_at(self.inline_states());
+        let statics = self.inline.statics().expect("checked in LineModel::new");
+        let mut dr = self.inline.remainder_partials(
+            Surge {
+                x: f.x,
+                v: f.u,
+                a: f.au,
+            },
+            zi,
+        );
+        dr[0] += statics.slope(f.x)?;
+        let dt = self.transverse.remainder_partials(
+            Surge {
+                x: f.x,
+                v: f.w,
+                a: f.aw,
+            },
+            zt,
+        );
+        Ok((dr, dt, self.vertical.slope(f.x)?))
+    }
+
+    /// The same model with the in-line coefficients `inline` and the transverse ones
+    /// `transverse` (the FMU's tunable coefficients).
+    pub fn with_coefficients(
+        &self,
+        inline: &[f64],
+        transverse: &[f64],
+    ) -> Result<LineModel, String> {
+        LineModel::new(
+            self.span,
+            self.inline.with_coefficients(inline.to_vec())?,
+            self.transverse.with_coefficients(transverse.to_vec())?,
+            self.vertical.clone(),
+        )
+    }
+
     /// The states at rest-consistent start: `z_k = u`, `y_k = w`.
     pub fn start(&self, f: &LineFrame, z: &mut [f64]) {
         let (zi, zt) = z.split_at_mut(self.inline_states());
