@@ -195,11 +195,18 @@ impl MooringFactory {
         let refusal = surge_only_refusal(&system);
         if coefficients_json.is_empty() {
             // Packaged without an equivalent model.
-            let refusal = refusal.unwrap_or_else(|| {
-                "this FMU was packaged without an equivalent model (no \
-                 resources/coefficients.json); use model = lumped_mass (2) or quasi_static (3)"
-                    .into()
-            });
+            let refusal = match refusal {
+                Some(_) => format!(
+                    "this FMU was packaged without an equivalent model (no \
+                     resources/coefficients.json; fmu-build identifies the spread `{}` line by \
+                     line unless given --no-equivalent); use model = lumped_mass (2) or \
+                     quasi_static (3)",
+                    system.name
+                ),
+                None => "this FMU was packaged without an equivalent model (no \
+                     resources/coefficients.json); use model = lumped_mass (2) or quasi_static (3)"
+                    .into(),
+            };
             return Ok(MooringFactory {
                 lines,
                 refusal: Some(refusal),

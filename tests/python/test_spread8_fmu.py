@@ -1,6 +1,6 @@
 """Spread8.fmu (examples/spread8.json, 3 DOF) through fmpy: the quasi-static mode equals
-`mooring static --pose` bit for bit, a NaN sway input is refused, the equivalent mode is
-refused. The FMU is MOORING_SPREAD8_FMU (make fmu-package writes
+`mooring static --pose` bit for bit, a NaN sway input is refused (the equivalent mode:
+test_spread8_equivalent.py). The FMU is MOORING_SPREAD8_FMU (make fmu-package writes
 target/fmu/spread8/Spread8.fmu); the CLI MOORING_BIN."""
 import os
 import subprocess
@@ -41,10 +41,8 @@ def test_quasi_static_equals_mooring_static_and_refusals(tmp_path):
     with pytest.raises(Exception):
         f.setReal([vr["y"]], [float("nan")])
     f.freeInstance()
-    f, vr = start(md, d, 1)
-    with pytest.raises(Exception):
-        f.exitInitializationMode()
-    f.freeInstance()
+    # (The refusal of model 1 without an equivalent model moved to
+    # test_spread8_equivalent.py: this FMU now has one, and defaults to it.)
 
 
 @pytest.mark.parametrize("model", [3, 2])

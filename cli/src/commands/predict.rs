@@ -30,7 +30,8 @@ pub struct Args {
     system: Option<PathBuf>,
     /// Fairlead motion (CSV `t,x,v[,a]`, e.g. from `mooring signal`); required for version 1
     /// and 2 files. A version-3 (spread) file runs under the built-in three-degree-of-freedom
-    /// validation motion instead.
+    /// validation motion instead, or with this (any motion file of `mooring simulate`) only
+    /// its composed model, written to --output as `t,x,y,psi,Fx,Fy,Fz,Mz,T_<line>...`.
     #[arg(long)]
     motion: Option<PathBuf>,
     /// For a version-3 file: write the trace and spectrum plots (PNG) into this directory.
@@ -52,6 +53,14 @@ pub fn run(a: Args) -> Result<()> {
     let text = mooring_fmu::io::textfile::read(&a.coefficients)
         .with_context(|| format!("cannot read {}", a.coefficients.display()))?;
     if SpreadFile::is_version3(&text) {
+        if let (Some(motion), None, None) = (&a.motion, &a.system, &a.psd) {
+            return super::spread::predict_motion(
+                &a.coefficients,
+                &text,
+                motion,
+                a.output.as_deref(),
+            );
+        }
         if a.motion.is_some() || a.system.is_some() || a.psd.is_some() {
             bail!(
                 "{}: a spread (version-3) file is validated under the built-in 3-DOF motion                  against its own system; --motion, --system and --psd do not apply",

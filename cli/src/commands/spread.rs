@@ -234,6 +234,44 @@ fn plots(dir: &Path, v: &Validation, name: &str) -> Result<()> {
 }
 
 /// `mooring predict` of a version-3 file (module docs).
+/// `mooring predict --coefficients F --motion M` for a version-3 file: the composed model
+/// alone, driven through the samples of `M` by the one host loop
+/// ([`mooring_fmu::identification::spread::composed::run_motion`]), written as
+/// `t,x,y,psi,Fx,Fy,Fz,Mz,T_<line>...` (s, m, m, rad, N, N m; every number with Rust's
+/// shortest round-trip format) to `output` or standard output.
+pub fn predict_motion(
+    coefficients: &Path,
+    text: &str,
+    motion: &Path,
+    output: Option<&Path>,
+) -> Result<()> {
+    let file = SpreadFile::from_json_str(text, Some(coefficients))?;
+    let mut model = file.model().map_err(anyhow::Error::msg)?;
+    let series = mooring_fmu::io::motion::MotionSeries::from_csv_file(motion)?;
+    let samples: Vec<_> = (0..series.len()).map(|i| series.motion(i)).collect();
+    let loads =
+        mooring_fmu::identification::spread::composed::run_motion(&mut model, &series.t, &samples)
+            .with_context(|| format!("{} under {}", coefficients.display(), motion.display()))?;
+    let mut out = String::from("t,x,y,psi,Fx,Fy,Fz,Mz");
+    for l in &file.system.lines {
+        let _ = write!(out, ",T_{}", l.name);
+    }
+    out.push('\n');
+    for ((t, m), l) in series.t.iter().zip(&samples).zip(&loads) {
+        let p = &m.pose;
+        let _ = write!(
+            out,
+            "{t:?},{:?},{:?},{:?},{:?},{:?},{:?},{:?}",
+            p.x, p.y, p.psi, l.fx, l.fy, l.fz, l.mz
+        );
+        for q in &l.tensions {
+            let _ = write!(out, ",{q:?}");
+        }
+        out.push('\n');
+    }
+    super::output::write_text(output, &out)
+}
+
 pub fn predict(
     coefficients: &Path,
     text: &str,
