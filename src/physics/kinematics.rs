@@ -233,9 +233,22 @@ impl RigidMap {
 
     /// Position, velocity and acceleration of `p`; the acceleration is
     /// `(ax, ay, 0) + r_dot e_z x rho - r^2 (rho_x, rho_y, 0)`.
+    #[inline]
     pub fn point(&self, p: BodyPoint) -> PointKinematics {
-        let rho = self.rotate(p);
-        let (position, velocity) = self.position_velocity(p);
+        self.point_at(self.rotate(p))
+    }
+
+    /// [`RigidMap::point`] of the point whose offset is `rho = self.rotate(p)` [m] (one
+    /// rotation for a caller that also needs `rho`; bit-identical).
+    #[inline(always)]
+    pub fn point_at(&self, rho: Vec3) -> PointKinematics {
+        let (q, v) = (&self.motion.pose, &self.motion.rate);
+        let position = Vec3::new(
+            self.origin.x + q.x + rho.x,
+            self.origin.y + q.y + rho.y,
+            self.origin.z + rho.z,
+        );
+        let velocity = Vec3::new(v.vx - v.r * rho.y, v.vy + v.r * rho.x, 0.0);
         let (r, a) = (self.motion.rate.r, &self.motion.accel);
         let acceleration = Vec3::new(
             a.ax - a.r_dot * rho.y - r * r * rho.x,

@@ -158,11 +158,22 @@ impl SpreadEquivalent {
 
     #[inline]
     fn frame(&self, map: &RigidMap, i: usize) -> Result<(LineFrame, &LineModel), ModelError> {
+        self.frame_rho(map, i).map(|(f, m, _)| (f, m))
+    }
+
+    /// [`SpreadEquivalent::frame`] and the fairlead's offset `rho` from the reference point.
+    #[inline]
+    fn frame_rho(
+        &self,
+        map: &RigidMap,
+        i: usize,
+    ) -> Result<(LineFrame, &LineModel, Vec3), ModelError> {
         let l = &self.lines[i];
         let m = &self.models[l.model];
-        let k = map.point(l.body);
+        let rho = map.rotate(l.body);
+        let k = map.point_at(rho);
         LineFrame::new(l.anchor, m.span, &k)
-            .map(|f| (f, m))
+            .map(|f| (f, m, rho))
             .ok_or_else(|| {
                 ModelError::OutOfRange(format!("the fairlead of line {} is over its anchor", i + 1))
             })
@@ -192,12 +203,11 @@ impl ForceModel for SpreadEquivalent {
         let map = now.rigid_map(self.origin);
         out.clear();
         for (i, l) in self.lines.iter().enumerate() {
-            let (frame, m) = self.frame(&map, i)?;
+            let (frame, m, rho) = self.frame_rho(&map, i)?;
             let (r, t, v) = m
                 .forces(&frame, &self.z[l.first..l.first + m.states()])
                 .map_err(ModelError::OutOfRange)?;
             let f = frame.force(r, t, v);
-            let rho = map.rotate(l.body);
             out.add_line([f.x, f.y, f.z], [rho.x, rho.y], f.norm());
         }
         if !out.is_finite() {

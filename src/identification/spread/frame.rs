@@ -62,7 +62,9 @@ impl LineFrame {
     #[inline]
     pub fn new(anchor: [f64; 3], span0: f64, k: &PointKinematics) -> Option<LineFrame> {
         let (dx, dy) = (k.position.x - anchor[0], k.position.y - anchor[1]);
-        let span = dx.hypot(dy);
+        // sqrt of the sum of squares, not `hypot` (a libm call, 10 % of an FMU cycle; the
+        // spans are O(1e3) m, far from overflow or underflow; they differ by at most an ulp).
+        let span = (dx * dx + dy * dy).sqrt();
         if span.is_nan() || span <= 0.0 {
             return None;
         }
@@ -98,7 +100,8 @@ impl LineFrame {
     ) -> FramePartials {
         let e = self.e;
         let n = [-e[1], e[0]];
-        let span = (k.position.x - anchor[0]).hypot(k.position.y - anchor[1]);
+        let (dx, dy) = (k.position.x - anchor[0], k.position.y - anchor[1]);
+        let span = (dx * dx + dy * dy).sqrt();
         let (r, r_dot) = (m.rate.r, m.accel.r_dot);
         let e_psi = [-rho.y, rho.x];
         let zero = [0.0; 2];
