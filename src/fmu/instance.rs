@@ -26,7 +26,7 @@ use super::estimator::AccelerationEstimator;
 use super::models;
 use super::resources::{self, ModelFactory};
 use super::variables::{
-    array_of, motion_of, surge_of, ModelKind, RealVar, MOTION_INPUTS, RANGE_WARNING_RATIO,
+    array_of, motion_of, pick, surge_of, ModelKind, RealVar, MOTION_INPUTS, RANGE_WARNING_RATIO,
     VR_MODEL, VR_USE_ACCELERATION,
 };
 use crate::model::jacobian::{Input, Linearized, Output};
@@ -575,24 +575,6 @@ impl fmi2_slave::Model for Mooring {
         self.run = s.run.clone();
         Ok(())
     }
-}
-
-/// Output `var` of the loads `l`.
-fn pick(var: RealVar, l: &Loads) -> Result<f64, String> {
-    Ok(match var {
-        RealVar::Fx => l.fx,
-        RealVar::Fy => l.fy,
-        RealVar::Fz => l.fz,
-        RealVar::Mz => l.mz,
-        RealVar::Tension(i) => *l.tensions.get(i).ok_or_else(|| {
-            format!(
-                "the model gave {} tensions, line {} has none (internal error)",
-                l.tensions.len(),
-                i + 1
-            )
-        })?,
-        _ => return Err(format!("{var:?} is not a load (internal error)")),
-    })
 }
 
 #[cfg(test)]

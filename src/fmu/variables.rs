@@ -219,21 +219,6 @@ impl RealVar {
     }
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn all_kinds_listed_in_value_order() {
-        let from_ints: Vec<ModelKind> = (-10..1000).filter_map(ModelKind::from_int).collect();
-        assert_eq!(from_ints, ModelKind::ALL.to_vec());
-        for (i, k) in ModelKind::ALL.iter().enumerate() {
-            assert_eq!(k.to_int(), i as i32 + 1);
-            assert_eq!(ModelKind::from_int(k.to_int()), Some(*k));
-        }
-    }
-}
-
 /// The motion of the inputs' layout ([`MOTION_INPUTS`]).
 pub fn motion_of(u: &[f64; 9]) -> VesselMotion {
     VesselMotion {
@@ -267,5 +252,38 @@ pub fn surge_of(m: &VesselMotion) -> Surge {
         x: m.pose.x,
         v: m.rate.vx,
         a: m.accel.ax,
+    }
+}
+
+/// Output `var` of the loads `l`.
+pub fn pick(var: RealVar, l: &crate::model::Loads) -> Result<f64, String> {
+    Ok(match var {
+        RealVar::Fx => l.fx,
+        RealVar::Fy => l.fy,
+        RealVar::Fz => l.fz,
+        RealVar::Mz => l.mz,
+        RealVar::Tension(i) => *l.tensions.get(i).ok_or_else(|| {
+            format!(
+                "the model gave {} tensions, line {} has none (internal error)",
+                l.tensions.len(),
+                i + 1
+            )
+        })?,
+        _ => return Err(format!("{var:?} is not a load (internal error)")),
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn all_kinds_listed_in_value_order() {
+        let from_ints: Vec<ModelKind> = (-10..1000).filter_map(ModelKind::from_int).collect();
+        assert_eq!(from_ints, ModelKind::ALL.to_vec());
+        for (i, k) in ModelKind::ALL.iter().enumerate() {
+            assert_eq!(k.to_int(), i as i32 + 1);
+            assert_eq!(ModelKind::from_int(k.to_int()), Some(*k));
+        }
     }
 }
