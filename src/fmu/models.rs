@@ -1,12 +1,19 @@
 //! The factory of the shipped models, built from the FMU's resources: the equivalent model
-//! from `coefficients.json` (version 1: the polynomial; version 2: the memory model), the
-//! lumped-mass and the quasi-static model from `system.json`.
+//! from `coefficients.json` (version 1: the polynomial; version 2: the memory model; version 3:
+//! the spread's composed model, read through the one reader of every version,
+//! [`AnyModelFile`]), the lumped-mass and the quasi-static model from `system.json`.
+//!
+//! Version 3 ([`crate::identification::spread::composed::SpreadEquivalent`]) stands for its own
+//! spread in three degrees of freedom: its identified system must equal `system.json`, the
+//! surge-only refusal below does not apply, its coefficients (every line model's, in-line then
+//! transverse) are the tunable parameters under [`spread_coefficient_names`], and its
+//! `range_ratio` is per line ([`super::range`]).
 //!
 //! The equivalent model's coefficients are the FMU's tunable parameters. Their variable names
 //! are the file's names (`a1`, ...) for version 1; for version 2, whose names carry the
 //! monomial (`c3 (z1 x)`), the name's first word (`c3`), see [`fmu_variable_name`].
 //!
-//! The equivalent model is surge-only: it is built only for a *surge-only system*
+//! The equivalent models of versions 1 and 2 are surge-only: built only for a *surge-only system*
 //! ([`surge_only_refusal`]), every anchor and every fairlead (at the mean pose) in the vertical
 //! plane `y = y_ref` through the vessel's reference point, as the paper's systems are. Such a
 //! system under a pure surge motion has `Fy = Mz = 0` exactly (every line force lies in that
