@@ -179,7 +179,8 @@ impl CoefficientFile {
             Some(v) if v == VERSION as u64 => {}
             _ => {
                 return Err(err(format!(
-                    "version {} is not supported (this program reads version {VERSION})",
+                    "version {} is not supported (coefficient files are version {VERSION}, the \
+                     polynomial; 2, the memory model; or 3, a spread's model)",
                     value
                         .get("version")
                         .map_or("(missing)".into(), |v| v.to_string())

@@ -838,7 +838,9 @@ impl<'a> Runner<'a> {
                 let sway_yaw = self.t.inputs[3..].iter().any(|u| *u != 0.0);
                 let accept: &[u32] = if !self.allowed(&[Init]) {
                     &[ERROR]
-                } else if self.t.kind == 1 && (!self.fmu.has_equivalent || sway_yaw) {
+                } else if self.t.kind == 1
+                    && (!self.fmu.has_equivalent || (sway_yaw && !self.fmu.three_dof()))
+                {
                     // No equivalent model, or sway/yaw for the surge-only one: refused.
                     &[ERROR]
                 } else if self.t.extreme || (self.t.kind >= 2 && self.far_pose()) {
@@ -872,7 +874,8 @@ impl<'a> Runner<'a> {
                 let s = inst.set_real(&vr, &v);
                 let valid = vr.iter().all(|r| self.real_settable(*r));
                 let finite = finite_all(&v);
-                // The surge-only equivalent model refuses sway and yaw once it is fixed.
+                // The surge-only equivalent model refuses sway and yaw once it is fixed (the
+                // spread's equivalent model of a 3-DOF FMU takes them).
                 let fixed = !matches!(self.t.mode, Instantiated | Init);
                 let sway_yaw = vr
                     .iter()
@@ -881,7 +884,7 @@ impl<'a> Runner<'a> {
                 let accept: &[u32] = if !self.allowed(SET_INPUT)
                     || !valid
                     || !finite // bad input: fmi2Error
-                    || (self.t.kind == 1 && fixed && sway_yaw)
+                    || (self.t.kind == 1 && fixed && sway_yaw && !self.fmu.three_dof())
                 {
                     &[ERROR]
                 } else {
@@ -2092,6 +2095,16 @@ fn json_edit(pointer: &'static str, value: serde_json::Value) -> Rewrite {
     })
 }
 
+/// The model a coefficient file's structural cases edit: the file itself (versions 1 and 2), or
+/// the first line model's in-line part of a spread file (version 3, `kind: "spread"`).
+fn model_of(v: &mut serde_json::Value) -> &mut serde_json::Value {
+    if v["kind"] == "spread" {
+        &mut v["models"][0]["inline"]
+    } else {
+        v
+    }
+}
+
 fn json_map(f: fn(&mut serde_json::Value)) -> Rewrite {
     Box::new(move |b| {
         let mut v: serde_json::Value = serde_json::from_slice(b).unwrap();
@@ -2181,7 +2194,7 @@ fn hostile_cases() -> Vec<(&'static str, Edit, bool)> {
             "coefficients_1e999",
             e_coef(|b| {
                 let mut v: serde_json::Value = serde_json::from_slice(b).unwrap();
-                v["coefficients"][0] = json!(1.0);
+                model_of(&mut v)["coefficients"][0] = json!(1.0);
                 String::from_utf8(serde_json::to_vec(&v).unwrap())
                     .unwrap()
                     .replacen("\"coefficients\":[1.0", "\"coefficients\":[1e999", 1)
@@ -2192,37 +2205,38 @@ fn hostile_cases() -> Vec<(&'static str, Edit, bool)> {
         (
             "coefficients_length_mismatch",
             Edit::Coefficients(json_map(|v| {
-                v["coefficients"].as_array_mut().unwrap().pop();
+                model_of(v)["coefficients"].as_array_mut().unwrap().pop();
             })),
             true,
         ),
         (
             "coefficients_even_term",
             Edit::Coefficients(json_map(|v| {
-                v["terms"][0] = json!([2, 0, 0]);
+                model_of(v)["terms"][0] = json!([2, 0, 0]);
             })),
             true,
         ),
         (
             "coefficients_huge_exponent",
             Edit::Coefficients(json_map(|v| {
-                v["terms"][0] = json!([4_000_000_001u64, 0, 0]);
+                model_of(v)["terms"][0] = json!([4_000_000_001u64, 0, 0]);
             })),
             true,
         ),
         (
             "coefficients_empty",
             Edit::Coefficients(json_map(|v| {
-                v["terms"] = json!([]);
-                v["names"] = json!([]);
-                v["coefficients"] = json!([]);
+                let m = model_of(v);
+                m["terms"] = json!([]);
+                m["names"] = json!([]);
+                m["coefficients"] = json!([]);
             })),
             false,
         ),
         (
             "coefficients_1e300",
             Edit::Coefficients(json_map(|v| {
-                for c in v["coefficients"].as_array_mut().unwrap() {
+                for c in model_of(v)["coefficients"].as_array_mut().unwrap() {
                     *c = json!(1e300);
                 }
             })),
@@ -2371,9 +2385,14 @@ fn hostile_cases() -> Vec<(&'static str, Edit, bool)> {
     ]
 }
 
-/// Whether a hostile case applies to `f`: the coefficient-file cases need one.
+/// Whether a hostile case applies to `f`: the coefficient-file cases need one; an even term is
+/// refused only in a polynomial for a symmetric system (version 1), the memory models of a
+/// spread file have them.
 fn hostile_applies(f: &Fmu, name: &str) -> bool {
-    f.has_equivalent || !name.contains("coefficients")
+    if !name.contains("coefficients") {
+        return true;
+    }
+    f.has_equivalent && !(f.three_dof() && name == "coefficients_even_term")
 }
 
 fn hostile_child(f: &'static Fmu, name: &str) {

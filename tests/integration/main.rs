@@ -14,6 +14,7 @@ mod fmu_import;
 mod fmu_memory;
 mod fmu_reliability;
 mod fmu_spread3dof;
+mod fmu_spread_equivalent;
 mod identify;
 mod lumped;
 mod memory;

@@ -1,7 +1,7 @@
 """Spread8.fmu (examples/spread8.json, 3 DOF) through fmpy: the quasi-static mode equals
 `mooring static --pose` bit for bit, every input refuses NaN and infinities with a logged
-reason and leaves the instance unchanged, the equivalent mode is refused; a surge + sway + yaw
-motion equals `mooring simulate` (lumped mass) and `mooring static --pose` (quasi-static) bit
+reason and leaves the instance unchanged (the equivalent mode: test_spread8_equivalent.py); a
+surge + sway + yaw motion equals `mooring simulate` (lumped mass) and `mooring static --pose` (quasi-static) bit
 for bit; FMU states continue bit for bit; fmpy's validate_fmu reports nothing. The FMU is
 MOORING_SPREAD8_FMU (make fmu-package writes target/fmu/spread8/Spread8.fmu); the CLI
 MOORING_BIN."""
@@ -47,10 +47,8 @@ def test_quasi_static_equals_mooring_static_and_refusals(tmp_path):
         want = [float(x) for x in out[1].split(",")[3:]]
         assert got == want, (pose, got, want)
     f.freeInstance()
-    f, vr = start(md, d, 1)
-    with pytest.raises(Exception):
-        f.exitInitializationMode()
-    f.freeInstance()
+    # (The refusal of model 1 without an equivalent model moved to
+    # test_spread8_equivalent.py: this FMU now has one, and defaults to it.)
 
 
 @pytest.mark.parametrize("model", [3, 2])

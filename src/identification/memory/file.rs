@@ -296,7 +296,9 @@ impl ModelFile {
         } else if version == Some(crate::identification::spread::file::VERSION3 as u64) {
             Err(CoefficientError {
                 file: origin.map(Path::to_path_buf),
-                message: "a version-3 file is the equivalent model of a whole spread (three                           degrees of freedom); this surge-only reader takes versions 1 and 2                           (read it with `SpreadFile`, e.g. `mooring predict`)"
+                message: "a version-3 file is the equivalent model of a whole spread (three \
+                          degrees of freedom); this surge-only reader takes versions 1 and 2 \
+                          (read it with `SpreadFile`, e.g. `mooring predict`)"
                     .into(),
             })
         } else {
