@@ -240,6 +240,13 @@ pub fn ramp_window(t: f64, ramp: f64) -> [f64; 3] {
     [w, dw, ddw]
 }
 
+/// A frequency [Hz] for a description: at most six decimals, trailing zeros dropped
+/// (`0.05125`, not `0.051250000000000004`).
+fn hz(f: f64) -> String {
+    let s = format!("{f:.6}");
+    s.trim_end_matches('0').trim_end_matches('.').to_string()
+}
+
 impl Signal {
     /// docs/method.md's identification signal: slow drift `A_sd sin(2 pi t / T_sd)` plus the
     /// Schroeder multisine `multisine` (when given), ramped in over `ramp` s.
@@ -323,8 +330,8 @@ impl Signal {
                     "multisine {} x {:.4} m ({}-{} Hz, RMS {:.3} m)",
                     m.harmonics,
                     m.amplitude,
-                    m.f0,
-                    m.frequency(m.harmonics),
+                    hz(m.f0),
+                    hz(m.frequency(m.harmonics)),
                     m.rms()
                 ),
             })
