@@ -738,6 +738,11 @@ impl<'a> Runner<'a> {
         let u = &self.t.inputs;
         u.iter().any(|q| q.abs() > 20.0) || u[4].abs() > 0.05
     }
+    /// The spread's equivalent model (a 3-DOF FMU, model 1) at a far pose: its line models'
+    /// static tables cover the identified offsets, so it may refuse any load with a reason.
+    fn spread_far(&self) -> bool {
+        self.t.kind == 1 && self.fmu.three_dof() && self.far_pose()
+    }
 
     /// Check a status against the acceptable ones, the log, and move the oracle on.
     fn check(&mut self, what: &str, got: u32, accept: &[u32], log_before: usize) -> u32 {
@@ -843,7 +848,10 @@ impl<'a> Runner<'a> {
                 {
                     // No equivalent model, or sway/yaw for the surge-only one: refused.
                     &[ERROR]
-                } else if self.t.extreme || (self.t.kind >= 2 && self.far_pose()) {
+                } else if self.t.extreme
+                    || (self.t.kind >= 2 && self.far_pose())
+                    || self.spread_far()
+                {
                     // The lumped-mass lines may not reach: refused with a reason.
                     &[OK, ERROR]
                 } else {
@@ -915,7 +923,8 @@ impl<'a> Runner<'a> {
                     && (self.t.extreme
                         || self.t.mode != StepComplete
                         || self.t.kind >= 2
-                        || (quasi_static && self.far_pose()))
+                        || (quasi_static && self.far_pose())
+                        || self.spread_far())
                 {
                     // The model may refuse: outside its range, diverged, in error.
                     &[OK, ERROR]
@@ -1041,7 +1050,12 @@ impl<'a> Runner<'a> {
                     &[ERROR]
                 } else if !h_ok || !time_close {
                     &[ERROR, DISCARD]
-                } else if !time_exact || self.t.kind >= 2 || self.t.extreme || far {
+                } else if !time_exact
+                    || self.t.kind >= 2
+                    || self.t.extreme
+                    || far
+                    || self.spread_far()
+                {
                     // A rounding difference of the time may be tolerated; a divergence of the
                     // cable model, or a step far out of range, is refused.
                     &[OK, ERROR, DISCARD]
