@@ -69,8 +69,8 @@ pub enum Fmu {
     Mooring,
     /// `target/fmu/MooringMemory.fmu`: the same system with the memory model.
     Memory,
-    /// `target/fmu/spread8/Spread8.fmu`: examples/spread8.json in three degrees of freedom
-    /// (packaged without an equivalent model today).
+    /// `target/fmu/spread8/Spread8.fmu`: examples/spread8.json in three degrees of freedom,
+    /// with its spread equivalent model (a version-3 coefficient file; the default model).
     Spread8,
 }
 

@@ -4,9 +4,8 @@
 //! for bit, its directional derivatives match central differences, and bad input is an
 //! error.
 //!
-//! The FMU is `MOORING_SPREAD8_FMU` (set by `make test` to `target/fmu/spread8/Spread8.fmu`;
-//! build it with `cargo run --release -p fmu-build -- --system examples/spread8.json -o
-//! target/fmu/spread8/Spread8.fmu`). A missing FMU is a test failure, not a skip.
+//! The FMU is `$MOORING_SPREAD8_FMU` (set by `make test` to `target/fmu/spread8/Spread8.fmu`),
+//! else the target directory's, packaged when missing (tests/common, `Fmu`).
 
 use crate::common;
 
@@ -32,31 +31,8 @@ fn inputs(m: &VesselMotion) -> [f64; 9] {
     [p.x, p.y, p.psi, r.vx, r.vy, r.r, a.ax, a.ay, a.r_dot]
 }
 
-fn fmu_path() -> PathBuf {
-    let build = "`cargo run --release -p fmu-build -- --system examples/spread8.json -o \
-                 target/fmu/spread8/Spread8.fmu`";
-    let p = std::env::var_os("MOORING_SPREAD8_FMU")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| {
-            panic!(
-                "MOORING_SPREAD8_FMU is not set: it must name Spread8.fmu; build it with {build}"
-            )
-        });
-    let p = if p.is_absolute() {
-        p
-    } else {
-        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(p)
-    };
-    assert!(
-        p.is_file(),
-        "{} does not exist: build it with {build}",
-        p.display()
-    );
-    p
-}
-
 fn import() -> Fmi2Import {
-    fmi::import::from_path::<Fmi2Import>(fmu_path()).expect("the FMU imports")
+    fmi::import::from_path::<Fmi2Import>(common::Fmu::Spread8.path()).expect("the FMU imports")
 }
 
 /// The version-3 file baked into the FMU.
