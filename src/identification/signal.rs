@@ -8,6 +8,15 @@
 //!   `w`, `w'` and `w''` are continuous and vanish at `t = 0`, so the fairlead starts at rest at
 //!   its mean position with zero acceleration; `w = 1` from `t = ramp` on).
 //!
+//! A multisine `sum_k A cos(theta_k)`, `theta_k = 2 pi f_k t + phi_k`, is evaluated without one
+//! `sin_cos` per harmonic: its phase is quadratic in `k` (`f_k` linear, `phi_k` the Schroeder
+//! phase `-pi k (k-1) / N`), so `theta_{k+1} - theta_k = 2 pi (df t - k / N)` and the second
+//! difference is the constant `-2 pi / N`. The phasor `z_k = e^{i theta_k}` then follows by two
+//! complex products per harmonic, `z_{k+1} = z_k r_k`, `r_{k+1} = r_k e^{-2 pi i / N}`, restarted
+//! from exact `sin_cos` every [`PHASOR_BLOCK`] harmonics so that the rounding stays below that
+//! of the phases `theta_k` themselves (the time-stepping models evaluate the motion at every sub-step, and
+//! one `sin_cos` per harmonic was half the cost of an identification).
+//!
 //! Lengths in m, times in s, frequencies in Hz. The type is serde-serialisable so that it can be
 //! recorded in a coefficient file.
 
@@ -147,19 +156,38 @@ impl Multisine {
             .fold(0.0, f64::max)
     }
 
-    /// `[x, x', x'']` at `t` [s].
+    /// `[x, x', x'']` at `t` [s], by the phasor recurrence of the module docs: exact
+    /// `sin_cos` at the first harmonic of every block of [`PHASOR_BLOCK`], rotations between.
     pub fn eval(&self, t: f64) -> [f64; 3] {
+        // e^{i Delta^2 theta} = e^{-2 pi i / N}, the same for every t.
+        let (qs, qc) = (-2.0 * PI / self.harmonics as f64).sin_cos();
         let mut out = [0.0; 3];
-        for k in 1..=self.harmonics {
-            let w = 2.0 * PI * self.frequency(k);
-            let (s, c) = (w * t + self.phase(k)).sin_cos();
-            out[0] += c;
-            out[1] -= w * s;
-            out[2] -= w * w * c;
+        let mut k0 = 1;
+        while k0 <= self.harmonics {
+            let end = (k0 + PHASOR_BLOCK - 1).min(self.harmonics);
+            // z = e^{i theta_k0}, r = e^{i (theta_{k0+1} - theta_k0)}.
+            let (mut zs, mut zc) = (2.0 * PI * self.frequency(k0) * t + self.phase(k0)).sin_cos();
+            let (mut rs, mut rc) =
+                (2.0 * PI * (self.df * t - k0 as f64 / self.harmonics as f64)).sin_cos();
+            for k in k0..=end {
+                let w = 2.0 * PI * self.frequency(k);
+                out[0] += zc;
+                out[1] -= w * zs;
+                out[2] -= w * w * zc;
+                (zc, zs) = (zc * rc - zs * rs, zc * rs + zs * rc);
+                (rc, rs) = (rc * qc - rs * qs, rc * qs + rs * qc);
+            }
+            k0 = end + 1;
         }
         out.map(|q| q * self.amplitude)
     }
 }
+
+/// Harmonics per exact `sin_cos` in [`Multisine::eval`]. The recurrence's rounding grows with
+/// the block length; at 32 (and at 64) the result differs from the direct sum by less than the
+/// direct sum's own rounding of its phases, `eps |theta|` (the test
+/// `phasor_recurrence_matches_direct_sum`: at most 0.42 of it over 1460 s).
+pub const PHASOR_BLOCK: usize = 32;
 
 impl Component {
     /// `[y, y', y'']` at `t` [s].
@@ -357,6 +385,59 @@ mod tests {
             assert!((fdd - ddw).abs() < 1e-6, "{t}");
         }
         assert_eq!(ramp_window(40.0, r), [1.0, 0.0, 0.0]);
+    }
+
+    /// The direct sum `sum_k A cos(w_k t + phi_k)` and its derivatives, one `sin_cos` per
+    /// harmonic.
+    fn direct(m: &Multisine, t: f64) -> [f64; 3] {
+        let mut out = [0.0; 3];
+        for k in 1..=m.harmonics {
+            let w = 2.0 * PI * m.frequency(k);
+            let (s, c) = (w * t + m.phase(k)).sin_cos();
+            out[0] += c;
+            out[1] -= w * s;
+            out[2] -= w * w * c;
+        }
+        out.map(|q| q * m.amplitude)
+    }
+
+    #[test]
+    fn phasor_recurrence_matches_direct_sum() {
+        // The identification multisines (161 harmonics, and the disjoint sets of a spread's
+        // in-line / transverse signals), over a long record and at odd times.
+        let cases = [
+            Multisine::with_peak(3.0),
+            Multisine {
+                harmonics: 80,
+                f0: 0.05125,
+                df: 0.0025,
+                amplitude: 0.4,
+            },
+            Multisine {
+                harmonics: 7,
+                f0: 0.3,
+                df: 0.01,
+                amplitude: 2.0,
+            },
+        ];
+        for m in &cases {
+            let mut worst = [0.0f64; 3];
+            for i in 0..20_000 {
+                let t = i as f64 * 0.0731 + 1e-3 * (i % 7) as f64;
+                let (a, b) = (m.eval(t), direct(m, t));
+                // Scale: the rounding of the largest phase itself, `eps |theta|max` [rad], on
+                // the sum of the harmonics' amplitudes of x, x', x''; the direct sum is no
+                // more exact than that.
+                let wmax = 2.0 * PI * m.frequency(m.harmonics);
+                let theta = wmax * t + PI * m.harmonics as f64;
+                let unit = m.amplitude.abs() * m.harmonics as f64 * f64::EPSILON * theta;
+                let scale = [unit, unit * wmax, unit * wmax * wmax];
+                for q in 0..3 {
+                    worst[q] = worst[q].max((a[q] - b[q]).abs() / scale[q]);
+                }
+            }
+            assert!(worst.iter().all(|&e| e < 1.0), "{m:?}: {worst:?}");
+        }
     }
 
     #[test]
