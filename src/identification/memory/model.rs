@@ -9,7 +9,7 @@
 
 use crate::identification::memory::filters::{restore_states, FilterBank};
 use crate::identification::memory::quasistatic::QuasiStatic;
-use crate::identification::memory::terms::check_terms;
+use crate::identification::memory::terms::{check_terms, Monomials, MONOMIAL_VARIABLES};
 use crate::model::{
     check_step, surge_loads, surge_only, ForceModel, Loads, ModelError, Reaction, Surge,
     VesselMotion,
@@ -25,13 +25,9 @@ pub struct MemoryModel {
     filters: FilterBank,
     terms: Vec<Vec<u8>>,
     coefficients: Vec<f64>,
-    /// Each term's variable indices, each repeated by its exponent, in variable order, all
-    /// terms one after another: the multiplications of
-    /// [`crate::identification::memory::terms::eval_monomial`] in its order, so the
-    /// remainder is bit-identical to it without visiting the zero exponents.
-    factors: Vec<u8>,
-    /// `factors[ends[n-1]..ends[n]]` are term `n`'s.
-    ends: Vec<usize>,
+    /// The terms compiled for evaluation ([`Monomials`]: bit-identical to
+    /// [`crate::identification::memory::terms::eval_monomial`]'s products and their sum).
+    program: Monomials,
     z: Vec<f64>,
 }
 
@@ -67,21 +63,13 @@ impl MemoryModel {
             return Err(format!("coefficient {} is not finite", n + 1));
         }
         let m = filters.len();
-        let mut factors = Vec::new();
-        let mut ends = Vec::with_capacity(terms.len());
-        for t in &terms {
-            for (i, &e) in t.iter().enumerate() {
-                factors.extend(std::iter::repeat_n(i as u8, e as usize));
-            }
-            ends.push(factors.len());
-        }
+        let program = Monomials::new(&terms)?;
         Ok(MemoryModel {
             statics,
             filters,
             terms,
             coefficients,
-            factors,
-            ends,
+            program,
             z: vec![0.0; m],
         })
     }
@@ -99,26 +87,13 @@ impl MemoryModel {
 
     /// The remainder `sum_n c_n phi_n` [N] at `s` with filter states `z`.
     pub fn remainder(&self, s: Surge, z: &[f64]) -> f64 {
-        let mut vars = [0.0f64; 16];
-        let m = z.len().min(13);
+        let mut vars = [0.0f64; MONOMIAL_VARIABLES];
+        let m = z.len().min(MONOMIAL_VARIABLES - 3);
         vars[0] = s.x;
         vars[1] = s.v;
         vars[2] = s.a;
         vars[3..3 + m].copy_from_slice(&z[..m]);
-        let mut start = 0;
-        self.ends
-            .iter()
-            .zip(&self.coefficients)
-            .map(|(&end, c)| {
-                // eval_monomial's products, in its order (see `factors`).
-                let mut p = 1.0;
-                for &i in &self.factors[start..end] {
-                    p *= vars[i as usize];
-                }
-                start = end;
-                c * p
-            })
-            .sum()
+        self.program.eval(&vars, &self.coefficients)
     }
 
     /// The static part, when the model has one.

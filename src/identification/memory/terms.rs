@@ -78,6 +78,73 @@ pub fn eval_monomial(t: &[u8], vars: &[f64]) -> f64 {
     p
 }
 
+/// Variables a [`Monomials`] program evaluates over.
+pub const MONOMIAL_VARIABLES: usize = 16;
+
+/// A term list compiled for evaluation: `sum_n c_n phi_n(vars)`, bit-identical to
+/// `sum c_n eval_monomial(t_n, vars)` (the same products in the same order, the same sum).
+///
+/// A term's factor list is its variables in order, each repeated by its exponent
+/// (`x^2 z1` = `x, x, z1`), the order of [`eval_monomial`]'s products `((1 x) x) z1`; the
+/// product is written out for each degree (`1 x` is `x` exactly), so that no loop runs per
+/// factor and the terms, independent of each other, overlap in the pipeline.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Monomials {
+    /// Each term's degree and factor list (the first `degree` entries).
+    terms: Vec<(u8, [u8; MAX_DEGREE as usize])>,
+}
+
+impl Monomials {
+    /// The program of `terms` ([`check_terms`]'s: each of degree at most [`MAX_DEGREE`], over
+    /// at most [`MONOMIAL_VARIABLES`] variables; a memory model has at most 3 + 8).
+    pub fn new(terms: &[Vec<u8>]) -> Result<Monomials, String> {
+        if let Some(t) = terms.iter().find(|t| t.len() > MONOMIAL_VARIABLES) {
+            return Err(format!(
+                "a term over {} variables; at most {MONOMIAL_VARIABLES} are supported",
+                t.len()
+            ));
+        }
+        let terms = terms
+            .iter()
+            .map(|t| {
+                let mut f = [0u8; MAX_DEGREE as usize];
+                let mut d = 0;
+                for (i, &e) in t.iter().enumerate() {
+                    for _ in 0..e {
+                        f[d] = i as u8;
+                        d += 1;
+                    }
+                }
+                (d as u8, f)
+            })
+            .collect();
+        Ok(Monomials { terms })
+    }
+
+    /// `sum_n coefficients[n] phi_n(vars)` (the variables in order, zero beyond the terms').
+    #[inline]
+    pub fn eval(&self, vars: &[f64; MONOMIAL_VARIABLES], coefficients: &[f64]) -> f64 {
+        self.terms
+            .iter()
+            .zip(coefficients)
+            .map(|(&(d, f), c)| {
+                // The mask keeps the index inside `vars` (no bounds check; `new` refuses more
+                // variables).
+                let q = |k: usize| vars[f[k] as usize % MONOMIAL_VARIABLES];
+                let p = match d {
+                    0 => 1.0,
+                    1 => q(0),
+                    2 => q(0) * q(1),
+                    3 => q(0) * q(1) * q(2),
+                    4 => q(0) * q(1) * q(2) * q(3),
+                    _ => q(0) * q(1) * q(2) * q(3) * q(4),
+                };
+                c * p
+            })
+            .sum()
+    }
+}
+
 /// The partial derivative of monomial `t` at `vars` with respect to variable `k`:
 /// `t_k q_k^(t_k - 1) prod_{l != k} q_l^(t_l)` (0 when `t_k = 0`).
 pub fn monomial_partial(t: &[u8], vars: &[f64], k: usize) -> f64 {
@@ -128,9 +195,83 @@ pub fn default_terms(m: usize, even: bool) -> Vec<Vec<u8>> {
     terms
 }
 
+/// The products of each filter state with the motion, for `m` filters: `z_k^3`, `z_k^2`,
+/// `z_k v`, `z_k v^2`, `z_k^2 v`, `z_k a` (a line of a spread: the in-line remainder's
+/// dependence on the filtered velocity is not linear; docs/validation.md, "Where spread8's
+/// error comes from").
+pub fn filter_product_terms(m: usize) -> Vec<Vec<u8>> {
+    let mut terms = Vec::with_capacity(6 * m);
+    for k in 0..m {
+        for (z, v, a) in [
+            (3, 0, 0),
+            (2, 0, 0),
+            (1, 1, 0),
+            (1, 2, 0),
+            (2, 1, 0),
+            (1, 0, 1),
+        ] {
+            let mut t = vec![0u8; 3 + m];
+            t[1] = v;
+            t[2] = a;
+            t[3 + k] = z;
+            terms.push(t);
+        }
+    }
+    terms
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Every monomial of degree 1 to 3 in 8 variables (164 terms) and the degree-5 ones of
+    /// 3 variables, in an order that mixes degrees: the same bits as the direct sum.
+    #[test]
+    fn monomial_program_is_bit_identical() {
+        let mut terms = Vec::new();
+        for a in 0..8 {
+            for b in a..=8 {
+                for c in b..=8 {
+                    let mut t = vec![0u8; 8];
+                    for i in [a, b, c] {
+                        if i < 8 {
+                            t[i] += 1;
+                        }
+                    }
+                    if t.iter().any(|&e| e > 0) && !terms.contains(&t) {
+                        terms.push(t);
+                    }
+                }
+            }
+        }
+        for t in [[5, 0, 0], [0, 3, 2], [1, 2, 2], [2, 0, 3], [0, 0, 5]] {
+            let mut t = t.to_vec();
+            t.resize(8, 0);
+            terms.push(t);
+        }
+        terms.reverse();
+        check_terms(&terms, 5).unwrap();
+        let p = Monomials::new(&terms).unwrap();
+        let c: Vec<f64> = (0..terms.len())
+            .map(|n| (n as f64 * 0.71).sin() * 1e3)
+            .collect();
+        for k in 0..100 {
+            let mut vars = [0.0; MONOMIAL_VARIABLES];
+            for (i, v) in vars.iter_mut().take(8).enumerate() {
+                *v = ((k * 8 + i) as f64 * 0.37).cos() * 3.0;
+            }
+            let direct: f64 = terms
+                .iter()
+                .zip(&c)
+                .map(|(t, c)| c * eval_monomial(t, &vars[..8]))
+                .sum();
+            assert_eq!(p.eval(&vars, &c).to_bits(), direct.to_bits());
+        }
+        // The constant term.
+        let one = Monomials::new(&[vec![0, 0, 0]]).unwrap();
+        assert_eq!(one.eval(&[2.0; MONOMIAL_VARIABLES], &[5.0]), 5.0);
+        assert!(Monomials::new(&[vec![0; MONOMIAL_VARIABLES + 1]]).is_err());
+    }
 
     #[test]
     fn default_set_and_names() {
