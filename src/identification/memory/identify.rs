@@ -15,7 +15,9 @@ use crate::identification::fit::{fit_columns, FitReport};
 use crate::identification::memory::filters::{filter_record, FilterBank};
 use crate::identification::memory::model::MemoryModel;
 use crate::identification::memory::quasistatic::QuasiStatic;
-use crate::identification::memory::terms::{check_terms, default_terms, eval_monomial, monomial};
+use crate::identification::memory::terms::{
+    check_terms, default_terms, eval_monomial, filter_product_terms, monomial,
+};
 use crate::identification::metrics::metrics;
 use crate::identification::IdentifyError;
 use crate::io::config::SystemConfig;
@@ -48,6 +50,8 @@ pub struct MemoryOptions {
     /// The terms (exponent tuples over `x, v, a, z_1..z_m`, `m = filters`), when not the
     /// default ([`default_terms`]).
     pub terms: Option<Vec<Vec<u8>>>,
+    /// Add the filter products ([`filter_product_terms`]) to the default terms.
+    pub products: bool,
 }
 
 impl Default for MemoryOptions {
@@ -60,6 +64,7 @@ impl Default for MemoryOptions {
             holdout: DEFAULT_HOLDOUT,
             prune: None,
             terms: None,
+            products: false,
         }
     }
 }
@@ -193,6 +198,11 @@ pub fn identify_memory_record(
         Some(t) => {
             check_terms(t, m).map_err(|e| IdentifyError(format!("terms: {e}")))?;
             t.clone()
+        }
+        None if opts.products => {
+            let mut t = default_terms(m, even);
+            t.extend(filter_product_terms(m));
+            t
         }
         None => default_terms(m, even),
     };

@@ -200,6 +200,7 @@ pub fn fit_line(
     let cfg = &class.canonical;
     let inline_opts = MemoryOptions {
         statics: true,
+        products: true,
         ..options.clone()
     };
     let inline = identify_memory_record(Some(cfg), &rec.inline, fit_start, fit_end, &inline_opts)
