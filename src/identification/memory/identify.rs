@@ -24,6 +24,7 @@ use crate::io::config::SystemConfig;
 use crate::io::dataset::Dataset;
 use crate::model::host::run_samples;
 use nalgebra::DMatrix;
+use rayon::prelude::*;
 
 /// The default grid of time constants [s].
 pub const DEFAULT_TAU_GRID: [f64; 8] = [0.3, 0.6, 1.0, 1.5, 2.5, 4.0, 6.0, 10.0];
@@ -222,30 +223,39 @@ pub fn identify_memory_record(
     let split = rows.len() - (opts.holdout * rows.len() as f64).round() as usize;
     let (train, test) = rows.split_at(split);
     let held_r: Vec<f64> = test.iter().map(|&k| record.r[k]).collect();
-    let mut candidates = Vec::new();
+    // The candidates are independent fits: scored in parallel, chosen in their order.
+    let scored = combinations(opts.tau_grid.len(), m)
+        .into_par_iter()
+        .map(|combo| {
+            let z: Vec<&Vec<f64>> = combo.iter().map(|&i| &zcols[i]).collect();
+            let a_train = matrix(&terms, record, &z, train);
+            let b: Vec<f64> = train.iter().map(|&k| target[k]).collect();
+            let score = match fit_columns(a_train, &b, &labels, None) {
+                Ok(f) => {
+                    let a_test = matrix(&terms, record, &z, test);
+                    let pred: Vec<f64> = (0..test.len())
+                        .map(|r| {
+                            qs[test[r]]
+                                + f.kept
+                                    .iter()
+                                    .zip(&f.coefficients)
+                                    .map(|(&c, w)| a_test[(r, c)] * w)
+                                    .sum::<f64>()
+                        })
+                        .collect();
+                    metrics(&held_r, &pred)?.nrmse
+                }
+                Err(_) => f64::INFINITY,
+            };
+            Ok((combo, score))
+        })
+        .collect::<Result<Vec<_>, IdentifyError>>()?;
+    let candidates: Vec<(Vec<f64>, f64)> = scored
+        .iter()
+        .map(|(combo, score)| (combo.iter().map(|&i| opts.tau_grid[i]).collect(), *score))
+        .collect();
     let mut best: Option<(Vec<usize>, f64)> = None;
-    for combo in combinations(opts.tau_grid.len(), m) {
-        let z: Vec<&Vec<f64>> = combo.iter().map(|&i| &zcols[i]).collect();
-        let a_train = matrix(&terms, record, &z, train);
-        let b: Vec<f64> = train.iter().map(|&k| target[k]).collect();
-        let score = match fit_columns(a_train, &b, &labels, None) {
-            Ok(f) => {
-                let a_test = matrix(&terms, record, &z, test);
-                let pred: Vec<f64> = (0..test.len())
-                    .map(|r| {
-                        qs[test[r]]
-                            + f.kept
-                                .iter()
-                                .zip(&f.coefficients)
-                                .map(|(&c, w)| a_test[(r, c)] * w)
-                                .sum::<f64>()
-                    })
-                    .collect();
-                metrics(&held_r, &pred)?.nrmse
-            }
-            Err(_) => f64::INFINITY,
-        };
-        candidates.push((combo.iter().map(|&i| opts.tau_grid[i]).collect(), score));
+    for (combo, score) in scored {
         if best.as_ref().is_none_or(|(_, s)| score < *s) {
             best = Some((combo, score));
         }
