@@ -8,7 +8,8 @@
 //! 2. the in-line record `(x, u, a_u, R)` fitted by the memory model's identification
 //!    ([`identify_memory_record`]: exact quasi-static part tabulated over the identified
 //!    offsets plus margin, time constants chosen on the held-out end of the window, linear
-//!    least squares);
+//!    least squares), with the default terms and the filter products
+//!    ([`crate::identification::memory::terms::filter_product_terms`]);
 //! 3. the transverse record `(x, w, a_w, T)` fitted by the same identification without static
 //!    part, with the odd terms of [`transverse_terms`];
 //! 4. the vertical force tabulated over the same offsets ([`Quantity::Vertical`]) and
