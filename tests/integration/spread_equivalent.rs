@@ -14,6 +14,7 @@ use mooring_fmu::identification::spread::composed::{run_motion, SpreadEquivalent
 use mooring_fmu::identification::spread::file::SpreadFile;
 use mooring_fmu::identification::spread::identify::{LineSetup, DEFAULT_DRIFT, DEFAULT_PEAK};
 use mooring_fmu::identification::spread::line_model::transverse_terms;
+use mooring_fmu::identification::spread::lines::SpreadLine;
 use mooring_fmu::identification::spread::record::PlanarSignal;
 use mooring_fmu::identification::spread::system::{identify_spread, SpreadFit};
 use mooring_fmu::identification::spread::validate::validation_motion;
@@ -244,6 +245,74 @@ fn synthetic_recovery_of_a_transverse_model() {
                 "coefficient {k}: {got} vs {want}"
             );
         }
+    }
+}
+
+/// The loads evaluate the lines of one model together, in runs of eight lines: on twelve
+/// lines of two models, interleaved, they are bit for bit the sums, in line order, of the
+/// twelve one-line models' loads (the same states: the same motion history).
+#[test]
+fn lines_evaluated_together_equal_one_by_one() {
+    let fit = short_fit("turret3");
+    let whole = fit.model();
+    let m0 = whole.models()[0].clone();
+    let scale = |c: &[f64], f: f64| -> Vec<f64> { c.iter().map(|c| c * f).collect() };
+    let m1 = m0
+        .with_coefficients(
+            &scale(m0.inline.coefficients(), 0.7),
+            &scale(m0.transverse.coefficients(), 1.3),
+        )
+        .unwrap();
+    let span = m0.span;
+    let lines: Vec<SpreadLine> = (0..12)
+        .map(|i| {
+            let a = 2.0 * std::f64::consts::PI * i as f64 / 12.0;
+            let (s, c) = a.sin_cos();
+            let fair = [20.0 * c, 20.0 * s, -10.0];
+            let reach = span + 20.0 + 3.0 * (i % 5) as f64;
+            SpreadLine {
+                name: format!("l{i}"),
+                model: usize::from(matches!(i % 5, 1 | 3)),
+                anchor: [reach * c, reach * s, -135.0],
+                fairlead: fair,
+            }
+        })
+        .collect();
+    let origin = [0.0, 0.0, 0.0];
+    let models = vec![m0, m1];
+    let mut together = SpreadEquivalent::new(models.clone(), &lines, origin).unwrap();
+    let mut alone: Vec<SpreadEquivalent> = lines
+        .iter()
+        .map(|l| SpreadEquivalent::new(models.clone(), std::slice::from_ref(l), origin).unwrap())
+        .collect();
+    let (t, m) = samples(&validation_motion(), 100.0);
+    together.initialize(&m[0]).unwrap();
+    alone.iter_mut().for_each(|a| a.initialize(&m[0]).unwrap());
+    let empty = || Loads {
+        fx: 0.0,
+        fy: 0.0,
+        fz: 0.0,
+        mz: 0.0,
+        tensions: Vec::new(),
+    };
+    for i in 0..t.len() - 1 {
+        let mut got = empty();
+        together.loads(&m[i], &mut got).unwrap();
+        let mut want = empty();
+        for a in &alone {
+            let mut one = empty();
+            a.loads(&m[i], &mut one).unwrap();
+            want.fx += one.fx;
+            want.fy += one.fy;
+            want.fz += one.fz;
+            want.mz += one.mz;
+            want.tensions.extend(one.tensions);
+        }
+        assert_eq!(bits(&[got]), bits(&[want]), "sample {i}");
+        together.advance(&m[i], t[i + 1] - t[i]).unwrap();
+        alone
+            .iter_mut()
+            .for_each(|a| a.advance(&m[i], t[i + 1] - t[i]).unwrap());
     }
 }
 

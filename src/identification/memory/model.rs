@@ -87,12 +87,22 @@ impl MemoryModel {
 
     /// The remainder `sum_n c_n phi_n` [N] at `s` with filter states `z`.
     pub fn remainder(&self, s: Surge, z: &[f64]) -> f64 {
-        let mut vars = [0.0f64; MONOMIAL_VARIABLES];
-        let m = z.len().min(MONOMIAL_VARIABLES - 3);
-        vars[0] = s.x;
-        vars[1] = s.v;
-        vars[2] = s.a;
-        vars[3..3 + m].copy_from_slice(&z[..m]);
+        self.remainder_lanes(&[s], &[z])[0]
+    }
+
+    /// [`MemoryModel::remainder`] at `N` points at once (`s[l]` with the states `z[l]`), each
+    /// bit-identical to its own evaluation ([`Monomials::eval`]).
+    #[inline]
+    pub fn remainder_lanes<const N: usize>(&self, s: &[Surge; N], z: &[&[f64]; N]) -> [f64; N] {
+        let mut vars = [[0.0f64; N]; MONOMIAL_VARIABLES];
+        for l in 0..N {
+            vars[0][l] = s[l].x;
+            vars[1][l] = s[l].v;
+            vars[2][l] = s[l].a;
+            for (k, &zk) in z[l].iter().take(MONOMIAL_VARIABLES - 3).enumerate() {
+                vars[3 + k][l] = zk;
+            }
+        }
         self.program.eval(&vars, &self.coefficients)
     }
 

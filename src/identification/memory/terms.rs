@@ -121,27 +121,36 @@ impl Monomials {
         Ok(Monomials { terms })
     }
 
-    /// `sum_n coefficients[n] phi_n(vars)` (the variables in order, zero beyond the terms').
+    /// `sum_n coefficients[n] phi_n(vars)` for `N` points at once: `vars[i][l]` is variable
+    /// `i` at point `l` (the variables in order, zero beyond the terms'). Each point's result
+    /// is bit-identical to evaluating it alone (`N = 1`): the same products and sum per lane,
+    /// which the compiler runs in vector registers for `N > 1`.
     #[inline]
-    pub fn eval(&self, vars: &[f64; MONOMIAL_VARIABLES], coefficients: &[f64]) -> f64 {
-        self.terms
-            .iter()
-            .zip(coefficients)
-            .map(|(&(d, f), c)| {
-                // The mask keeps the index inside `vars` (no bounds check; `new` refuses more
-                // variables).
-                let q = |k: usize| vars[f[k] as usize % MONOMIAL_VARIABLES];
-                let p = match d {
-                    0 => 1.0,
-                    1 => q(0),
-                    2 => q(0) * q(1),
-                    3 => q(0) * q(1) * q(2),
-                    4 => q(0) * q(1) * q(2) * q(3),
-                    _ => q(0) * q(1) * q(2) * q(3) * q(4),
-                };
-                c * p
-            })
-            .sum()
+    pub fn eval<const N: usize>(
+        &self,
+        vars: &[[f64; N]; MONOMIAL_VARIABLES],
+        coefficients: &[f64],
+    ) -> [f64; N] {
+        let mul = |a: [f64; N], b: &[f64; N]| -> [f64; N] { std::array::from_fn(|l| a[l] * b[l]) };
+        // `Iterator::sum`'s fold (from -0.0), so that one lane is the sum of its products.
+        let mut sum = [-0.0; N];
+        for (&(d, f), c) in self.terms.iter().zip(coefficients) {
+            // The mask keeps the index inside `vars` (no bounds check; `new` refuses more
+            // variables).
+            let q = |k: usize| &vars[f[k] as usize % MONOMIAL_VARIABLES];
+            let p = match d {
+                0 => [1.0; N],
+                1 => *q(0),
+                2 => mul(*q(0), q(1)),
+                3 => mul(mul(*q(0), q(1)), q(2)),
+                4 => mul(mul(mul(*q(0), q(1)), q(2)), q(3)),
+                _ => mul(mul(mul(mul(*q(0), q(1)), q(2)), q(3)), q(4)),
+            };
+            for l in 0..N {
+                sum[l] += c * p[l];
+            }
+        }
+        sum
     }
 }
 
@@ -256,20 +265,25 @@ mod tests {
             .map(|n| (n as f64 * 0.71).sin() * 1e3)
             .collect();
         for k in 0..100 {
-            let mut vars = [0.0; MONOMIAL_VARIABLES];
+            // Three points side by side, each against its direct sum.
+            let mut vars = [[0.0; 3]; MONOMIAL_VARIABLES];
             for (i, v) in vars.iter_mut().take(8).enumerate() {
-                *v = ((k * 8 + i) as f64 * 0.37).cos() * 3.0;
+                *v = std::array::from_fn(|l| ((k * 8 + i + 31 * l) as f64 * 0.37).cos() * 3.0);
             }
-            let direct: f64 = terms
-                .iter()
-                .zip(&c)
-                .map(|(t, c)| c * eval_monomial(t, &vars[..8]))
-                .sum();
-            assert_eq!(p.eval(&vars, &c).to_bits(), direct.to_bits());
+            let got = p.eval(&vars, &c);
+            for (l, got) in got.iter().enumerate() {
+                let point: Vec<f64> = vars[..8].iter().map(|v| v[l]).collect();
+                let direct: f64 = terms
+                    .iter()
+                    .zip(&c)
+                    .map(|(t, c)| c * eval_monomial(t, &point))
+                    .sum();
+                assert_eq!(got.to_bits(), direct.to_bits());
+            }
         }
         // The constant term.
         let one = Monomials::new(&[vec![0, 0, 0]]).unwrap();
-        assert_eq!(one.eval(&[2.0; MONOMIAL_VARIABLES], &[5.0]), 5.0);
+        assert_eq!(one.eval(&[[2.0]; MONOMIAL_VARIABLES], &[5.0]), [5.0]);
         assert!(Monomials::new(&[vec![0; MONOMIAL_VARIABLES + 1]]).is_err());
     }
 

@@ -28,6 +28,9 @@ use crate::model::{check_step, host, ForceModel, ModelError};
 use crate::physics::kinematics::{BodyPoint, RigidMap, VesselMotion};
 use crate::physics::vector::Vec3;
 
+/// Lines of one model evaluated together in [`SpreadEquivalent`]'s loads.
+const LANES: usize = 8;
+
 /// One line of the composed model.
 #[derive(Clone, Debug)]
 struct Placed {
@@ -202,13 +205,48 @@ impl ForceModel for SpreadEquivalent {
         check_motion(now)?;
         let map = now.rigid_map(self.origin);
         out.clear();
-        for (i, l) in self.lines.iter().enumerate() {
-            let (frame, m, rho) = self.frame_rho(&map, i)?;
-            let (r, t, v) = m
-                .forces(&frame, &self.z[l.first..l.first + m.states()])
-                .map_err(ModelError::OutOfRange)?;
-            let f = frame.force(r, t, v);
-            out.add_line([f.x, f.y, f.z], [rho.x, rho.y], f.norm());
+        // The lines in runs of LANES, each run's lines of one model evaluated together
+        // (bit-identical to one by one), then summed in line order.
+        for run in (0..self.lines.len()).step_by(LANES) {
+            let n = LANES.min(self.lines.len() - run);
+            let mut frames = [LineFrame::AT_REST; LANES];
+            let mut rhos = [Vec3::zeros(); LANES];
+            for j in 0..n {
+                (frames[j], _, rhos[j]) = self.frame_rho(&map, run + j)?;
+            }
+            let mut forces = [(0.0, 0.0, 0.0); LANES];
+            let mut done = [false; LANES];
+            for j in 0..n {
+                if done[j] {
+                    continue;
+                }
+                let model = self.lines[run + j].model;
+                // The run's lines of this model; the unused lanes repeat the first.
+                let mut lanes = [j; LANES];
+                let mut used = 0;
+                for (jj, d) in done.iter_mut().enumerate().take(n).skip(j) {
+                    if self.lines[run + jj].model == model {
+                        lanes[used] = jj;
+                        used += 1;
+                        *d = true;
+                    }
+                }
+                let m = &self.models[model];
+                let f: [LineFrame; LANES] = std::array::from_fn(|q| frames[lanes[q]]);
+                let z: [&[f64]; LANES] = std::array::from_fn(|q| {
+                    let first = self.lines[run + lanes[q]].first;
+                    &self.z[first..first + m.states()]
+                });
+                let r = m.forces_lanes(&f, &z).map_err(ModelError::OutOfRange)?;
+                for q in 0..used {
+                    forces[lanes[q]] = r[q];
+                }
+            }
+            for j in 0..n {
+                let (r, t, v) = forces[j];
+                let f = frames[j].force(r, t, v);
+                out.add_line([f.x, f.y, f.z], [rhos[j].x, rhos[j].y], f.norm());
+            }
         }
         if !out.is_finite() {
             return Err(ModelError::OutOfRange(format!(

@@ -57,6 +57,16 @@ pub struct LineFrame {
 }
 
 impl LineFrame {
+    /// A frame at rest at the mean span (`e = x`, every kinematic quantity 0): a placeholder.
+    pub const AT_REST: LineFrame = LineFrame {
+        e: [1.0, 0.0],
+        x: 0.0,
+        u: 0.0,
+        au: 0.0,
+        w: 0.0,
+        aw: 0.0,
+    };
+
     /// The frame of a line anchored at `anchor` with mean-pose span `span0` [m] whose
     /// fairlead has the kinematics `k`. `None` when the fairlead is above the anchor.
     #[inline]

@@ -105,26 +105,45 @@ impl LineModel {
     /// `(R, T, V)` [N] in the frame `f` with states `z` (in-line, then transverse).
     #[inline]
     pub fn forces(&self, f: &LineFrame, z: &[f64]) -> Result<(f64, f64, f64), String> {
-        let (zi, zt) = z.split_at(self.inline_states());
+        self.forces_lanes(&[*f], &[z]).map(|[r]| r)
+    }
+
+    /// [`LineModel::forces`] of `N` lines of this model at once (frames `f[l]`, states
+    /// `z[l]`), each bit-identical to its own evaluation: the remainders' terms are decoded
+    /// once for all the lines ([`MemoryModel::remainder_lanes`]).
+    #[inline]
+    pub fn forces_lanes<const N: usize>(
+        &self,
+        f: &[LineFrame; N],
+        z: &[&[f64]; N],
+    ) -> Result<[(f64, f64, f64); N], String> {
+        let k = self.inline_states();
         let statics = self.inline.statics().expect("checked in LineModel::new");
-        let r = statics.eval(f.x)?
-            + self.inline.remainder(
-                Surge {
-                    x: f.x,
-                    v: f.u,
-                    a: f.au,
-                },
-                zi,
+        let inline: [Surge; N] = std::array::from_fn(|l| Surge {
+            x: f[l].x,
+            v: f[l].u,
+            a: f[l].au,
+        });
+        let transverse: [Surge; N] = std::array::from_fn(|l| Surge {
+            x: f[l].x,
+            v: f[l].w,
+            a: f[l].aw,
+        });
+        let r = self
+            .inline
+            .remainder_lanes(&inline, &std::array::from_fn(|l| &z[l][..k]));
+        let t = self
+            .transverse
+            .remainder_lanes(&transverse, &std::array::from_fn(|l| &z[l][k..]));
+        let mut out = [(0.0, 0.0, 0.0); N];
+        for l in 0..N {
+            out[l] = (
+                statics.eval(f[l].x)? + r[l],
+                t[l],
+                self.vertical.eval(f[l].x)?,
             );
-        let t = self.transverse.remainder(
-            Surge {
-                x: f.x,
-                v: f.w,
-                a: f.aw,
-            },
-            zt,
-        );
-        Ok((r, t, self.vertical.eval(f.x)?))
+        }
+        Ok(out)
     }
 
     /// The partials of [`LineModel::forces`] in the frame `f` with states `z` held:
