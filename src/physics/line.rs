@@ -42,7 +42,9 @@
 
 use crate::io::config::{LineType, SystemConfig};
 use crate::physics::kinematics::{BodyPoint, RigidMap};
+use crate::physics::line_step::{self, accelerations, nan_max, Isa, Scratch};
 use crate::physics::node::NodeLaw;
+use crate::physics::nodes::Nodes;
 use crate::physics::seabed::SeabedContact;
 use crate::physics::sections::{LineLaws, SectionLaws, UniformLaws};
 use crate::physics::segment::SegmentLaw;
@@ -158,16 +160,6 @@ pub struct StepHealth {
     pub max_speed: f64,
 }
 
-/// NaN-propagating maximum (a NaN, once in, stays).
-#[inline]
-fn nan_max(acc: f64, x: f64) -> f64 {
-    if x > acc || x.is_nan() {
-        x
-    } else {
-        acc
-    }
-}
-
 /// One line: constants and state (node positions and velocities).
 #[derive(Clone, Debug)]
 pub struct LumpedLine {
@@ -186,60 +178,13 @@ pub struct LumpedLine {
     /// Per-segment and per-node constants of a line of sections (`None`: uniform, `params`).
     pub sections: Option<Box<SectionLaws>>,
     /// Node positions [m], `N + 1`, node 0 at the anchor, node `N` at the fairlead.
-    pub(crate) pos: Vec<Vec3>,
+    pub(crate) pos: Nodes,
     /// Node velocities [m/s].
-    pub(crate) vel: Vec<Vec3>,
-    // Scratch of `step`, reused every step (no allocation in the time loop): the segment
-    // vectors and the forces of the segments on their first nodes.
-    seg_d: Vec<Vec3>,
-    seg_f: Vec<Vec3>,
-    acc: Vec<Vec3>,
-}
-
-/// The nodal accelerations of the free nodes (into `acc[1..N]`) for the state `pos`, `vel`
-/// (`N + 1` nodes), with the segment vectors and the forces of the segments on their first
-/// nodes into `seg_d`, `seg_f` (length `N`): the segments by `law`
-/// ([`crate::physics::segment`]), then the nodes by `node` ([`crate::physics::node`]).
-/// Returns whether every segment strain is at most `strain_limit` (false for a NaN).
-///
-/// The force evaluation of [`LumpedLine::step_within`] (passes 1 and 2 there) and of the
-/// accelerations [`LumpedLine::energy`] reads: written once.
-#[inline(always)]
-#[allow(clippy::too_many_arguments)]
-fn accelerations<L: LineLaws>(
-    laws: &L,
-    pos: &[Vec3],
-    vel: &[Vec3],
-    seg_d: &mut [Vec3],
-    seg_f: &mut [Vec3],
-    acc: &mut [Vec3],
-    strain_limit: f64,
-) -> bool {
-    let n = seg_d.len();
-    let (pos, vel, seg_f, acc) = (&pos[..=n], &vel[..=n], &mut seg_f[..n], &mut acc[..=n]);
-    // Pass 1: segments (independent iterations: the square roots and divisions of
-    // consecutive segments overlap in the pipeline).
-    let mut healthy = true;
-    for j in 0..n {
-        let s = laws
-            .seg(j)
-            .evaluate(pos[j], pos[j + 1], vel[j + 1] - vel[j]);
-        healthy &= s.strain <= strain_limit; // false for NaN
-        seg_d[j] = s.d;
-        seg_f[j] = s.force; // force of segment j on node j (towards node j+1)
-    }
-    // Pass 2: accelerations of the free nodes.
-    for i in 1..n {
-        acc[i] = laws.node(i).acceleration(
-            seg_f[i],
-            seg_f[i - 1],
-            seg_d[i],
-            seg_d[i - 1],
-            vel[i],
-            pos[i].z,
-        );
-    }
-    healthy
+    pub(crate) vel: Nodes,
+    /// The scratch of the step.
+    scratch: Scratch,
+    /// The compiled version of the step this line runs ([`Isa::detect`] when built).
+    pub isa: Isa,
 }
 
 impl LumpedLine {
@@ -258,11 +203,10 @@ impl LumpedLine {
             fairlead_body: BodyPoint(Vec3::from(l.fairlead)),
             length: l.total_length(),
             sections: SectionLaws::new(cfg, i).map(Box::new),
-            pos: vec![anchor; n + 1],
-            vel: vec![Vec3::zeros(); n + 1],
-            seg_d: vec![Vec3::zeros(); n],
-            seg_f: vec![Vec3::zeros(); n],
-            acc: vec![Vec3::zeros(); n + 1],
+            pos: Nodes::filled(n + 1, anchor),
+            vel: Nodes::filled(n + 1, Vec3::zeros()),
+            scratch: Scratch::new(n),
+            isa: Isa::detect(),
         }
     }
 
@@ -275,17 +219,18 @@ impl LumpedLine {
     }
 
     /// Node positions [m] (node 0 the anchor, the last the fairlead).
-    pub fn positions(&self) -> &[Vec3] {
-        &self.pos
+    pub fn positions(&self) -> Vec<Vec3> {
+        self.pos.to_vec()
     }
 
     /// The largest segment strain of the current shape [-] (NaN-propagating).
     pub fn max_strain(&self) -> f64 {
         let law = self.params.segment_law();
-        self.pos
-            .windows(2)
-            .enumerate()
-            .map(|(j, w)| self.law_of(j, &law).strain((w[1] - w[0]).norm()))
+        (0..self.params.segments)
+            .map(|j| {
+                let d = self.pos.get(j + 1) - self.pos.get(j);
+                self.law_of(j, &law).strain(d.norm())
+            })
             .fold(f64::NEG_INFINITY, nan_max)
     }
 
@@ -334,21 +279,21 @@ impl LumpedLine {
     #[inline]
     pub fn set_fairlead_state(&mut self, pos: Vec3, vel: Vec3) {
         let n = self.params.segments;
-        self.pos[n] = pos;
-        self.vel[n] = vel;
+        self.pos.set(n, pos);
+        self.vel.set(n, vel);
     }
 
     /// Node velocities [m/s].
-    pub fn velocities(&self) -> &[Vec3] {
-        &self.vel
+    pub fn velocities(&self) -> Vec<Vec3> {
+        self.vel.to_vec()
     }
 
     /// Set the fairlead node's position and velocity for surge `x` [m], `v` [m/s].
     #[inline]
     pub fn set_fairlead(&mut self, x: f64, v: f64) {
         let n = self.params.segments;
-        self.pos[n] = self.fairlead_at(x);
-        self.vel[n] = Vec3::new(v, 0.0, 0.0);
+        self.pos.set(n, self.fairlead_at(x));
+        self.vel.set(n, Vec3::new(v, 0.0, 0.0));
     }
 
     /// One explicit step of `dt` [s] (symplectic Euler: `v += dt a(x, v)`, then
@@ -426,6 +371,7 @@ impl LumpedLine {
         }
     }
 
+    /// [`line_step::step`] on this line's state and scratch.
     #[inline(always)]
     fn step_with<L: LineLaws>(
         &mut self,
@@ -434,35 +380,16 @@ impl LumpedLine {
         strain_limit: f64,
         speed2_limit: f64,
     ) -> Option<StepHealth> {
-        let n = self.params.segments;
-        let pos = &mut self.pos[..=n];
-        let vel = &mut self.vel[..=n];
-        let seg_d = &mut self.seg_d[..n];
-        let acc = &mut self.acc[..=n];
-        let mut healthy = accelerations(laws, pos, vel, seg_d, &mut self.seg_f, acc, strain_limit);
-        // Pass 3: symplectic Euler update.
-        for i in 1..n {
-            let v = &mut vel[i];
-            *v += acc[i] * dt;
-            healthy &= v.dot(v) <= speed2_limit; // false for NaN
-            pos[i] += *v * dt;
-        }
-        let health = if healthy {
-            None
-        } else {
-            // The exact values, as pass 1 and pass 3 computed them.
-            let max_strain = seg_d
-                .iter()
-                .enumerate()
-                .map(|(j, d)| laws.seg(j).strain(d.norm()))
-                .fold(f64::NEG_INFINITY, nan_max);
-            let max_v2 = vel[1..n].iter().map(|v| v.dot(v)).fold(0.0, nan_max);
-            Some(StepHealth {
-                max_strain,
-                max_speed: max_v2.sqrt(),
-            })
-        };
-        health
+        line_step::step(
+            self.isa,
+            laws,
+            &mut self.pos,
+            &mut self.vel,
+            &mut self.scratch,
+            dt,
+            strain_limit,
+            speed2_limit,
+        )
     }
 
     /// Force of the line on the fairlead [N] (global frame) with the fairlead node at
@@ -481,7 +408,7 @@ impl LumpedLine {
     /// Force of the line on the fairlead [N] in the current state (fairlead node as stored).
     pub fn fairlead_force(&self) -> Vec3 {
         let n = self.params.segments;
-        self.last_segment_force(self.pos[n], self.vel[n])
+        self.last_segment_force(self.pos.get(n), self.vel.get(n))
     }
 
     /// Force of the last segment on a fairlead node at `fair` [m] moving at `vf` [m/s]: the
@@ -491,16 +418,13 @@ impl LumpedLine {
         let law = self.params.segment_law();
         -self
             .law_of(n - 1, &law)
-            .force(fair - self.pos[n - 1], vf - self.vel[n - 1])
+            .force(fair - self.pos.get(n - 1), vf - self.vel.get(n - 1))
     }
 
     /// The accelerations of all nodes [m/s2] (anchor and fairlead entries 0) and the segment
     /// vectors [m] of the current state, by the force evaluation of the step.
     pub(crate) fn node_accelerations(&self) -> (Vec<Vec3>, Vec<Vec3>) {
-        let n = self.params.segments;
-        let mut seg_d = vec![Vec3::zeros(); n];
-        let mut seg_f = vec![Vec3::zeros(); n];
-        let mut acc = vec![Vec3::zeros(); n + 1];
+        let mut s = Scratch::new(self.params.segments);
         match &self.sections {
             None => accelerations(
                 &UniformLaws {
@@ -509,22 +433,12 @@ impl LumpedLine {
                 },
                 &self.pos,
                 &self.vel,
-                &mut seg_d,
-                &mut seg_f,
-                &mut acc,
+                &mut s,
                 f64::INFINITY,
             ),
-            Some(s) => accelerations(
-                &**s,
-                &self.pos,
-                &self.vel,
-                &mut seg_d,
-                &mut seg_f,
-                &mut acc,
-                f64::INFINITY,
-            ),
+            Some(l) => accelerations(&**l, &self.pos, &self.vel, &mut s, f64::INFINITY),
         };
-        (acc, seg_d)
+        (s.acc.to_vec(), s.seg_d.to_vec())
     }
 
     /// Energies of the line [J]: `(kinetic, gravitational, elastic, seabed)`.
@@ -550,7 +464,7 @@ impl LumpedLine {
         let (mut kin, mut grav, mut ela, mut bed) = (0.0, 0.0, 0.0, 0.0);
         for i in 1..n {
             let p = self.node_params(i);
-            let v = self.vel[i];
+            let v = self.vel.get(i);
             let w = v + acc[i] * dt;
             let q0 = seg_d[i] + seg_d[i - 1];
             let ql = q0.norm();
@@ -562,8 +476,8 @@ impl LumpedLine {
             kin += 0.5
                 * ((p.mass + p.added_normal) * (v.dot(&w) - vt * wt)
                     + (p.mass + p.added_tangential) * vt * wt);
-            grav += p.weight * self.pos[i].z;
-            bed += p.seabed.energy(self.pos[i].z, p.contact_area);
+            grav += p.weight * self.pos.z[i];
+            bed += p.seabed.energy(self.pos.z[i], p.contact_area);
         }
         for (j, d) in seg_d.iter().enumerate() {
             ela += self.law_of(j, &law).elastic_energy(d.norm());

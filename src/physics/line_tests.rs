@@ -14,12 +14,14 @@ pub(crate) fn slack() -> SystemConfig {
 fn reference_step(line: &mut LumpedLine, dt: f64, x_next: f64, v_next: f64) {
     let n = line.params.segments;
     let (acc, _) = line.node_accelerations();
-    let free = line.pos[1..n].iter_mut().zip(&mut line.vel[1..n]);
-    for ((r, v), a) in free.zip(&acc[1..n]) {
+    for (i, a) in acc.iter().enumerate().take(n).skip(1) {
+        let (mut r, mut v) = (line.pos.get(i), line.vel.get(i));
         for c in 0..3 {
             v[c] += dt * a[c];
             r[c] += dt * v[c];
         }
+        line.pos.set(i, r);
+        line.vel.set(i, v);
     }
     line.set_fairlead(x_next, v_next);
 }
@@ -67,12 +69,13 @@ fn mass_matrix_inverse_is_exact() {
     let dir = [0.6, 0.0, 0.8];
     for k in 0..=n {
         let s = k as f64 * p.l0 * 0.9;
-        line.pos[k] = Vec3::new(s * dir[0], 0.0, -300.0 + s * dir[2] * 0.01);
+        line.pos
+            .set(k, Vec3::new(s * dir[0], 0.0, -300.0 + s * dir[2] * 0.01));
     }
     // With EA = 0 there is no force: set a force via a pseudo weight and check a.
     line.params.weight = 1000.0;
     let (acc, _) = line.node_accelerations();
-    let q = (line.pos[3] - line.pos[1]).normalize();
+    let q = (line.pos.get(3) - line.pos.get(1)).normalize();
     let a = acc[2];
     // M a should equal (0, 0, -1000).
     let at = a.dot(&q);
@@ -84,4 +87,39 @@ fn mass_matrix_inverse_is_exact() {
         ma[0].abs() < 1e-9 && ma[1].abs() < 1e-9 && (ma[2] + 1000.0).abs() < 1e-9,
         "{ma:?}"
     );
+}
+
+/// The two compiled versions of the step ([`Isa`]) give the same bits: 20 s of a 10 m / 8 s
+/// surge (seabed contact, slack and taut segments) on a line forced to the portable path and
+/// one on the detected path (the same where the CPU has no AVX2: then the test compares the
+/// portable path with itself). Tolerance zero: every SIMD lane does the scalar code's IEEE
+/// operations in its order and no fused multiply-add is formed (see `line_step`).
+#[test]
+fn portable_and_dispatched_steps_agree_to_the_bit() {
+    let cfg = slack();
+    let mut a = LumpedLine::new(&cfg, 0);
+    a.place_at_rest(0.0, 0.0).unwrap();
+    assert_eq!(a.isa, Isa::detect());
+    let mut b = a.clone();
+    b.isa = Isa::Portable;
+    println!("detected path: {:?}", a.isa);
+    let dt = 0.8 * a.params.critical_time_step();
+    let w = 2.0 * std::f64::consts::PI / 8.0;
+    let mut bed = 0usize;
+    for k in 1..=(20.0 / dt) as usize {
+        let t = k as f64 * dt;
+        let (x, v) = (10.0 * (w * t).sin(), 10.0 * w * (w * t).cos());
+        let (ha, hb) = (a.step(dt, x, v), b.step(dt, x, v));
+        assert_eq!(ha.max_strain.to_bits(), hb.max_strain.to_bits());
+        assert_eq!(ha.max_speed.to_bits(), hb.max_speed.to_bits());
+        bed += a
+            .pos
+            .z
+            .iter()
+            .filter(|z| **z < -a.params.seabed.depth)
+            .count();
+    }
+    assert_eq!(a.pos, b.pos);
+    assert_eq!(a.vel, b.vel);
+    assert!(bed > 0, "the run never touched the seabed");
 }

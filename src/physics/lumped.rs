@@ -250,8 +250,8 @@ impl LumpedMass {
     fn save_checkpoint(&mut self) {
         self.checkpoint.clear();
         for l in &self.lines {
-            self.checkpoint.extend_from_slice(&l.pos);
-            self.checkpoint.extend_from_slice(&l.vel);
+            self.checkpoint.extend(l.pos.iter());
+            self.checkpoint.extend(l.vel.iter());
         }
     }
 
@@ -259,8 +259,8 @@ impl LumpedMass {
         let mut k = 0;
         for l in &mut self.lines {
             let n = l.pos.len();
-            l.pos.copy_from_slice(&self.checkpoint[k..k + n]);
-            l.vel.copy_from_slice(&self.checkpoint[k + n..k + 2 * n]);
+            l.pos.assign(&self.checkpoint[k..k + n]);
+            l.vel.assign(&self.checkpoint[k + n..k + 2 * n]);
             k += 2 * n;
         }
     }
@@ -384,8 +384,8 @@ impl ForceModel for LumpedMass {
         let mut s = vec![STATE_TAG, self.t, self.lines.len() as f64];
         s.extend(self.lines.iter().map(|l| l.params.segments as f64));
         for l in &self.lines {
-            s.extend(l.pos.iter().flat_map(|r| r.iter().copied()));
-            s.extend(l.vel.iter().flat_map(|v| v.iter().copied()));
+            s.extend(l.pos.iter().flat_map(|r| [r.x, r.y, r.z]));
+            s.extend(l.vel.iter().flat_map(|v| [v.x, v.y, v.z]));
         }
         s
     }
@@ -426,12 +426,14 @@ impl ForceModel for LumpedMass {
         }
         let mut k = header;
         for l in &mut self.lines {
-            for p in l.pos.iter_mut() {
-                p.copy_from_slice(&state[k..k + 3]);
+            for i in 0..l.pos.len() {
+                l.pos
+                    .set(i, Vec3::new(state[k], state[k + 1], state[k + 2]));
                 k += 3;
             }
-            for v in l.vel.iter_mut() {
-                v.copy_from_slice(&state[k..k + 3]);
+            for i in 0..l.vel.len() {
+                l.vel
+                    .set(i, Vec3::new(state[k], state[k + 1], state[k + 2]));
                 k += 3;
             }
         }

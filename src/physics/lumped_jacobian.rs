@@ -45,7 +45,7 @@ impl LumpedMass {
             let law = l.params.segment_law();
             let (f_d, f_dv) = l
                 .law_of(n - 1, &law)
-                .force_partials(p - l.pos[n - 1], vp - l.vel[n - 1]);
+                .force_partials(p - l.pos.get(n - 1), vp - l.vel.get(n - 1));
             let f = l.fairlead_force_with(p, vp);
             let rho = map.rotate(l.fairlead_body);
             let e_psi = Vec3::new(-rho.y, rho.x, 0.0);

@@ -4,16 +4,19 @@
 //! ([`statics`]), the seabed contact law ([`seabed`]) and the lumped-mass cable dynamics: the
 //! vector type ([`vector`]), the segment tension law ([`segment`]), the nodal force assembly
 //! ([`node`]), the per-segment constants of a line of sections ([`sections`]), one line's state
-//! and time step ([`line`]), its static equilibrium ([`static_shape`], with the
+//! and time step ([`line`]; the step's loops [`line_step`] over the structure-of-arrays
+//! node state [`nodes`]), its static equilibrium ([`static_shape`], with the
 //! block-tridiagonal solver [`tridiagonal`]), the system of lines ([`lumped`]) and its
 //! three-degree-of-freedom drive and loads ([`spread`]).
 pub mod catenary;
 pub mod kinematics;
 pub mod line;
+pub mod line_step;
 pub mod lumped;
 pub mod lumped_jacobian;
 pub mod multisection;
 pub mod node;
+pub mod nodes;
 pub mod seabed;
 pub mod sections;
 pub mod segment;

@@ -74,8 +74,12 @@ impl NodeLaw {
         // Mean tangent at the node.
         let q0 = da + db;
         let ql = q0.norm();
+        // The reciprocal outside the branch, so that the branch is a select and the node
+        // loop vectorises ([`crate::physics::line_step`]); the same operations as
+        // `q0 * (1 / ql)` inside it.
+        let inv_ql = 1.0 / ql;
         let q = if ql > 0.0 {
-            q0 * (1.0 / ql)
+            q0 * inv_ql
         } else {
             Vec3::new(0.0, 0.0, 1.0)
         };

@@ -97,8 +97,11 @@ impl NodeContact {
     #[inline(always)]
     pub fn force(&self, z: f64, vz: f64) -> f64 {
         let p = self.bed_z - z;
+        // Evaluated on both sides of the branch, which then is a select (the node loop of
+        // [`crate::physics::line_step`] vectorises); the same value where `p > 0`.
+        let f = (self.stiffness * p - self.damping * vz).max(0.0);
         if p > 0.0 {
-            (self.stiffness * p - self.damping * vz).max(0.0)
+            f
         } else {
             0.0
         }

@@ -137,13 +137,14 @@ impl LumpedLine {
         };
         for k in 0..=n {
             let (xc, zc, _) = cat.point_at(self.arc_length(k));
-            self.pos[k] = Vec3::new(a.x + xc * eh[0], a.y + xc * eh[1], a.z + zc);
-            self.vel[k] = Vec3::zeros();
+            self.pos
+                .set(k, Vec3::new(a.x + xc * eh[0], a.y + xc * eh[1], a.z + zc));
+            self.vel.set(k, Vec3::zeros());
         }
-        self.pos[0] = a;
-        self.pos[n] = fair;
+        self.pos.set(0, a);
+        self.pos.set(n, fair);
         self.relax()?;
-        self.vel[n] = vf;
+        self.vel.set(n, vf);
         Ok(())
     }
 
@@ -190,7 +191,9 @@ impl LumpedLine {
     }
 
     /// Solve the discrete static equilibrium from the current node positions (fairlead and
-    /// anchor fixed). See [`crate::physics::static_shape`].
+    /// anchor fixed). See [`crate::physics::static_shape`]. The iterates are arrays of
+    /// 3-vectors (the block-tridiagonal solve's layout); the positions are written back to the
+    /// line's node state after each accepted step.
     fn relax(&mut self) -> Result<StaticSolve, ModelError> {
         let p = self.params;
         let n = p.segments;
@@ -205,11 +208,12 @@ impl LumpedLine {
         let tol = 1e-9 * p.weight;
         let mut f = vec![Vec3::zeros(); m];
         let mut f_trial = vec![Vec3::zeros(); m];
-        let mut r = self.static_residual(&self.pos, &mut f);
-        let mut pi = self.static_energy(&self.pos);
+        let mut pos = self.pos.to_vec();
+        let mut r = self.static_residual(&pos, &mut f);
+        let mut pi = self.static_energy(&pos);
         let mut lambda = 1e-9; // Levenberg damping, relative to EA / l0
         let k_axial = law.axial_stiffness();
-        let mut trial = self.pos.clone();
+        let mut trial = pos.clone();
         let mut diag = vec![Matrix3::zeros(); m];
         let mut off = vec![Matrix3::zeros(); m]; // off[i]: coupling of free node i and i+1
         while solve.iterations < MAX_ITERATIONS {
@@ -223,7 +227,7 @@ impl LumpedLine {
                 *d = Matrix3::zeros();
             }
             for j in 0..n {
-                let d = self.pos[j + 1] - self.pos[j];
+                let d = pos[j + 1] - pos[j];
                 let l = d.norm();
                 // The true tangent of the no-compression law: a slack segment has none (see
                 // the module docs, "Slack segments", for why it must not keep its axial term).
@@ -249,7 +253,7 @@ impl LumpedLine {
                 }
             }
             solve.slack_iterations += usize::from(slack);
-            for (i, (d, r)) in diag.iter_mut().zip(&self.pos[1..n]).enumerate() {
+            for (i, (d, r)) in diag.iter_mut().zip(&pos[1..n]).enumerate() {
                 if p.seabed.penetration(r.z) > 0.0 {
                     d[(2, 2)] += match &self.sections {
                         None => bed_k,
@@ -266,7 +270,7 @@ impl LumpedLine {
                 let mu = lambda * k_axial;
                 let step = solve_block_tridiagonal(&diag, &off, &f, mu);
                 if let Some(step) = step {
-                    trial.copy_from_slice(&self.pos);
+                    trial.copy_from_slice(&pos);
                     for (t, s) in trial[1..].iter_mut().zip(&step) {
                         *t += s;
                     }
@@ -277,7 +281,8 @@ impl LumpedLine {
                     // energy decreases along the (descent) direction there; near the solution
                     // the imbalance converges quadratically.
                     if rt < r || pit < pi {
-                        self.pos.copy_from_slice(&trial);
+                        pos.copy_from_slice(&trial);
+                        self.pos.assign(&pos);
                         std::mem::swap(&mut f, &mut f_trial);
                         r = rt;
                         pi = pit;
@@ -336,7 +341,7 @@ mod tests {
         let mut line = LumpedLine::new(&cfg, 0);
         line.place_at_rest(0.0, 0.0).unwrap();
         let mut f = vec![Vec3::zeros(); line.params.segments - 1];
-        let r = line.static_residual(&line.pos, &mut f);
+        let r = line.static_residual(&line.pos.to_vec(), &mut f);
         assert!(r < 1e-6 * line.params.weight, "imbalance {r} N");
         // Accelerations at rest vanish (no damping or drag at rest).
         let n = line.params.segments;
@@ -404,10 +409,11 @@ mod tests {
         let eh = [(f.x - a.x) / span, (f.y - a.y) / span];
         for k in 0..=p.segments {
             let (xc, zc, _) = cat.point_at(k as f64 * p.l0);
-            line.pos[k] = Vec3::new(a.x + xc * eh[0], a.y + xc * eh[1], a.z + zc);
+            line.pos
+                .set(k, Vec3::new(a.x + xc * eh[0], a.y + xc * eh[1], a.z + zc));
         }
-        line.pos[0] = a;
-        line.pos[p.segments] = f;
+        line.pos.set(0, a);
+        line.pos.set(p.segments, f);
     }
 
     /// The start bug of issue 13: on the catenary's points the touchdown segments of a line
@@ -423,12 +429,13 @@ mod tests {
             let law = line.params.segment_law();
             let slack = line
                 .pos
+                .to_vec()
                 .windows(2)
                 .filter(|w| law.tension((w[1] - w[0]).norm(), 0.0) == 0.0)
                 .count();
             let solve = line.relax().unwrap();
             let mut f = vec![Vec3::zeros(); n - 1];
-            let r = line.static_residual(&line.pos, &mut f);
+            let r = line.static_residual(&line.pos.to_vec(), &mut f);
             println!(
                 "slack at 100 m, {n} segments: {slack} slack on the catenary's points, \
                  {} iterations ({} with a slack segment), imbalance {r:.1e} N",
