@@ -310,18 +310,21 @@ impl LumpedLine {
     /// `strain_limit` [-] or a free node's squared speed exceeds `speed2_limit` [m2/s2]
     /// (or a value is NaN): `None` for a healthy step.
     ///
-    /// This is the hot loop of the whole program (see `benches/PERFORMANCE.md`). It runs in
-    /// three passes over contiguous arrays: segments (vector, tension and force on its first
-    /// node, into scratch) and node accelerations (both in `accelerations`, the one force
-    /// evaluation), and the update. The per-step constants (the [`SegmentLaw`] and the
+    /// This is the hot loop of the whole program (see `benches/PERFORMANCE.md` and
+    /// `docs/performance.md`, issue 16). It runs in three passes over the structure-of-arrays
+    /// node state, [`crate::physics::line_step`], which vectorise: segments (vector, tension
+    /// and force on its first node, into scratch) and node accelerations (both in
+    /// `accelerations`, the one force evaluation), and the update, on the compiled path
+    /// [`LumpedLine::isa`] chosen when the line was built. The per-step constants (the [`SegmentLaw`] and the
     /// `NodeLaw`, a few divisions, negligible next to the `O(N)` loop, derived every step so
     /// that a caller who edits the public `params` is never served stale values) are hoisted
     /// out of the loops, no memory is allocated, each segment costs one square root and one
     /// division, each node two square roots and one division, and the health check is a
     /// compare-and-or per value: the exact largest strain and speed are computed (from the
     /// scratch segment vectors and the updated velocities) only when a limit is exceeded.
-    /// (Measured: fusing the three passes into one, or splitting the square roots into a loop
-    /// of their own where they vectorise, was slower or no faster.)
+    /// (Measured on the array-of-3-vectors layout before issue 16: fusing the three passes
+    /// into one, or splitting the square roots into a loop of their own where they vectorise,
+    /// was slower or no faster.)
     pub fn step_within(
         &mut self,
         dt: f64,
