@@ -237,7 +237,9 @@ impl ForceModel for SpreadEquivalent {
                     let first = self.lines[run + lanes[q]].first;
                     &self.z[first..first + m.states()]
                 });
-                let r = m.forces_lanes(&f, &z).map_err(ModelError::OutOfRange)?;
+                let r = m
+                    .forces_lanes(&f, &z, used)
+                    .map_err(ModelError::OutOfRange)?;
                 for q in 0..used {
                     forces[lanes[q]] = r[q];
                 }

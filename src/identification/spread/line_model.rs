@@ -105,17 +105,19 @@ impl LineModel {
     /// `(R, T, V)` [N] in the frame `f` with states `z` (in-line, then transverse).
     #[inline]
     pub fn forces(&self, f: &LineFrame, z: &[f64]) -> Result<(f64, f64, f64), String> {
-        self.forces_lanes(&[*f], &[z]).map(|[r]| r)
+        self.forces_lanes(&[*f], &[z], 1).map(|[r]| r)
     }
 
-    /// [`LineModel::forces`] of `N` lines of this model at once (frames `f[l]`, states
-    /// `z[l]`), each bit-identical to its own evaluation: the remainders' terms are decoded
-    /// once for all the lines ([`MemoryModel::remainder_lanes`]).
+    /// [`LineModel::forces`] of the first `used` of `N` lines of this model at once (frames
+    /// `f[l]`, states `z[l]`), each bit-identical to its own evaluation: the remainders'
+    /// terms are decoded once for all the lanes ([`MemoryModel::remainder_lanes`]); the
+    /// static tables are read for the lanes in use only (the others stay 0).
     #[inline]
     pub fn forces_lanes<const N: usize>(
         &self,
         f: &[LineFrame; N],
         z: &[&[f64]; N],
+        used: usize,
     ) -> Result<[(f64, f64, f64); N], String> {
         let k = self.inline_states();
         let statics = self.inline.statics().expect("checked in LineModel::new");
@@ -136,7 +138,7 @@ impl LineModel {
             .transverse
             .remainder_lanes(&transverse, &std::array::from_fn(|l| &z[l][k..]));
         let mut out = [(0.0, 0.0, 0.0); N];
-        for l in 0..N {
+        for l in 0..used.min(N) {
             out[l] = (
                 statics.eval(f[l].x)? + r[l],
                 t[l],
