@@ -92,8 +92,8 @@ pub fn identify(system: &SystemConfig, a: &Args) -> Result<AnyModelFile> {
     }))
 }
 
-/// The recorded fit NRMSEs [-] of a file: one, or for a spread every line model's in-line
-/// and transverse fit.
+/// The recorded fit NRMSEs [-] of a file: one, or for a spread every line model's in-line,
+/// transverse and vertical fit ([`SpreadFile`]'s `identified_fits`).
 fn nrmses(f: &AnyModelFile) -> Vec<f64> {
     match f {
         AnyModelFile::Surge(ModelFile::Equivalent(c)) => vec![c.fit.metrics.nrmse],
@@ -101,7 +101,7 @@ fn nrmses(f: &AnyModelFile) -> Vec<f64> {
         AnyModelFile::Spread(s) => s
             .models
             .iter()
-            .flat_map(|m| [m.inline.fit.metrics.nrmse, m.transverse.fit.metrics.nrmse])
+            .flat_map(|m| m.identified_fits().into_iter().map(|f| f.nrmse))
             .collect(),
     }
 }
@@ -195,14 +195,9 @@ pub fn coefficient_entries(f: &AnyModelFile) -> Vec<Entry> {
             let mut names = spread_coefficient_names(s).into_iter();
             let mut out = Vec::new();
             for m in &s.models {
-                out.extend(memory_entries(
-                    &m.inline,
-                    names.by_ref().take(m.inline.names.len()),
-                ));
-                out.extend(memory_entries(
-                    &m.transverse,
-                    names.by_ref().take(m.transverse.names.len()),
-                ));
+                for (_, f) in m.remainders() {
+                    out.extend(memory_entries(f, names.by_ref().take(f.names.len())));
+                }
             }
             out
         }

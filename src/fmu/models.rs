@@ -78,14 +78,20 @@ pub fn fmu_variable_name(label: &str) -> String {
 
 /// The FMU variable names of a spread file's coefficients, in the order of
 /// [`crate::identification::spread::composed::SpreadEquivalent::coefficients`]: line model
-/// `k` (1-based) `m<k>_inline_<name>` then `m<k>_transverse_<name>`, `<name>` the first word of
-/// the file's name (`m1_inline_c3`, `m1_transverse_c2`).
+/// `k` (1-based) `m<k>_inline_<name>`, `m<k>_transverse_<name>`, then (when the file has a
+/// vertical remainder) `m<k>_vertical_<name>`, `<name>` the first word of the file's name
+/// (`m1_inline_c3`, `m1_transverse_c2`, `m1_vertical_c1`).
 pub fn spread_coefficient_names(f: &SpreadFile) -> Vec<String> {
     let mut out = Vec::new();
     for (k, m) in f.models.iter().enumerate() {
-        for (part, file) in [("inline", &m.inline), ("transverse", &m.transverse)] {
+        for (part, file) in m.remainders() {
             for n in &file.names {
-                out.push(format!("m{}_{part}_{}", k + 1, fmu_variable_name(n)));
+                out.push(format!(
+                    "m{}_{}_{}",
+                    k + 1,
+                    part.name(),
+                    fmu_variable_name(n)
+                ));
             }
         }
     }

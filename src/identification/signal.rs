@@ -345,17 +345,23 @@ impl Signal {
             .reduce(f64::max)
     }
 
-    /// One-line human description, e.g. `sine 100 s / 20 m + multisine 161 x 0.1769 m`.
+    /// One-line human description of a displacement, e.g. `sine 100 s / 20 m + multisine
+    /// 161 x 0.1769 m`.
     pub fn describe(&self) -> String {
+        self.describe_in("m")
+    }
+
+    /// [`Signal::describe`] with the amplitudes in `unit` (`rad` for a yaw).
+    pub fn describe_in(&self, unit: &str) -> String {
         let parts: Vec<String> = self
             .components
             .iter()
             .map(|c| match c {
                 Component::Sine {
                     period, amplitude, ..
-                } => format!("sine {period} s / {amplitude} m"),
+                } => format!("sine {period} s / {amplitude} {unit}"),
                 Component::Multisine(m) => format!(
-                    "multisine {} x {:.4} m ({}-{} Hz, RMS {:.3} m)",
+                    "multisine {} x {:.4} {unit} ({}-{} Hz, RMS {:.3} {unit})",
                     m.harmonics,
                     m.amplitude,
                     hz(m.f0),

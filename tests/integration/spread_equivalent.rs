@@ -1,6 +1,7 @@
 //! The equivalent model of a spread (issue 14): the paper's two-line systems line by line
 //! against the vessel-level memory model, spread8's symmetries, synthetic recovery of a
-//! transverse term, the version-3 file and the state round trip.
+//! transverse term, the vertical remainder, the version-3 file (and one written before the
+//! vertical remainder) and the state round trip.
 
 use mooring_fmu::identification::coefficients::CoefficientError;
 use mooring_fmu::identification::memory::file::ModelFile;
@@ -258,10 +259,7 @@ fn lines_evaluated_together_equal_one_by_one() {
     let m0 = whole.models()[0].clone();
     let scale = |c: &[f64], f: f64| -> Vec<f64> { c.iter().map(|c| c * f).collect() };
     let m1 = m0
-        .with_coefficients(
-            &scale(m0.inline.coefficients(), 0.7),
-            &scale(m0.transverse.coefficients(), 1.3),
-        )
+        .with_coefficients(&scale(&m0.coefficients(), 0.7))
         .unwrap();
     let span = m0.span;
     let lines: Vec<SpreadLine> = (0..12)
@@ -359,6 +357,14 @@ fn file_round_trip_and_state() {
         "{}",
         err(&bad).message
     );
+    let mut bad = file.clone();
+    let v = bad.models[0].vertical_remainder.as_mut().unwrap();
+    v.remainder.filters.time_constants[0] *= 2.0;
+    assert!(
+        err(&bad).message.contains("in-line model's"),
+        "{}",
+        err(&bad).message
+    );
     assert!(SpreadFile::from_json_str("{\"version\": 2}", None).is_err());
     let e = ModelFile::from_json_str(&text, None).unwrap_err();
     assert!(e.message.contains("version-3"), "{}", e.message);
@@ -399,4 +405,71 @@ fn file_round_trip_and_state() {
     let mut nan = saved.clone();
     nan[0] = f64::NAN;
     assert!(model.restore_state(&nan).is_err());
+}
+
+/// The vertical remainder: fitted with the in-line model's time constants (no state of its
+/// own), it takes most of the error off the vertical force of the identification record
+/// (turret3's table alone leaves about 70 %); a file written before it (no
+/// `vertical_remainder`) still reads, with the vertical force the catenary table's alone:
+/// the same `Fx, Fy, Mz` bit for bit, `Fz = -sum V_qs(x_i)`.
+#[test]
+fn vertical_remainder_and_files_without_it() {
+    let fit = short_fit("turret3");
+    let f = &fit.fits[0];
+    assert_eq!(
+        f.vertical_remainder.model.filters().taus(),
+        f.inline.model.filters().taus()
+    );
+    println!(
+        "vertical NRMSE: table {:.1} %, table + remainder {:.1} %",
+        100.0 * f.vertical.nrmse,
+        100.0 * f.vertical_model.nrmse
+    );
+    assert!(
+        f.vertical.nrmse > 0.5,
+        "the table alone: {}",
+        f.vertical.nrmse
+    );
+    assert!(
+        f.vertical_model.nrmse < 0.5 * f.vertical.nrmse,
+        "table + remainder {} against the table {}",
+        f.vertical_model.nrmse,
+        f.vertical.nrmse
+    );
+    let file = SpreadFile::from_fit(&fit);
+    let mut old: serde_json::Value = serde_json::from_str(&file.to_json_string()).unwrap();
+    for m in old["models"].as_array_mut().unwrap() {
+        assert!(m
+            .as_object_mut()
+            .unwrap()
+            .remove("vertical_remainder")
+            .is_some());
+    }
+    let old = SpreadFile::from_json_str(&old.to_string(), None).unwrap();
+    assert!(old.models[0].vertical_remainder.is_none());
+    let (t, m) = samples(&validation_motion(), 100.0);
+    let new = run_motion(&mut file.model().unwrap(), &t, &m).unwrap();
+    let was = run_motion(&mut old.model().unwrap(), &t, &m).unwrap();
+    let table = &fit.fits[0].model.vertical;
+    let composed = old.model().unwrap();
+    let mut moved = 0;
+    for (k, (a, b)) in new.iter().zip(&was).enumerate() {
+        assert_eq!(
+            [a.fx, a.fy, a.mz].map(f64::to_bits),
+            [b.fx, b.fy, b.mz].map(f64::to_bits)
+        );
+        let fz: f64 = (0..composed.line_count())
+            .map(|i| {
+                -table
+                    .eval(composed.line_frame(&m[k], i).unwrap().x)
+                    .unwrap()
+            })
+            .sum();
+        assert!((b.fz - fz).abs() <= 1e-9 * fz.abs(), "{} vs {fz}", b.fz);
+        moved += usize::from(a.fz != b.fz);
+    }
+    assert!(
+        moved > t.len() / 2,
+        "the remainder moves Fz: {moved} samples"
+    );
 }

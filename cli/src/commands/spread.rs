@@ -72,12 +72,13 @@ pub fn identify(
     }
     let fit = SpreadFit::new(cfg, setup, fits).map_err(anyhow::Error::msg)?;
     for f in &fit.fits {
-        for m in [&f.inline, &f.transverse] {
-            let warning = super::identify::quality_gate(
-                &m.report.metrics,
-                m.model.coefficients(),
-                max_nrmse,
-            )?;
+        for (m, metrics) in [
+            (&f.inline, &f.inline.report.metrics),
+            (&f.transverse, &f.transverse.report.metrics),
+            (&f.vertical_remainder, &f.vertical_model),
+        ] {
+            let warning =
+                super::identify::quality_gate(metrics, m.model.coefficients(), max_nrmse)?;
             if let Some(w) = warning {
                 eprintln!("warning: {}: {w}", system.display());
             }
@@ -122,11 +123,16 @@ fn identify_table(fit: &SpreadFit, file: &SpreadFile) -> String {
                 100.0 * r.relative_std_error
             );
         }
+        let v = &f.vertical_model;
         let _ = writeln!(
             s,
-            "  vertical   quasi-static table (error bound {:.3e} N): NRMSE {:.2} % against \
-             the lumped-mass vertical force",
+            "  vertical   quasi-static table (error bound {:.3e} N) + remainder of {} terms: \
+             NRMSE {:.2} %, std error {:+.2} % (the table alone {:.2} %) against the \
+             lumped-mass vertical force",
             f.model.vertical.error_bound(),
+            f.vertical_remainder.model.terms().len(),
+            100.0 * v.nrmse,
+            100.0 * v.relative_std_error,
             100.0 * f.vertical.nrmse
         );
     }

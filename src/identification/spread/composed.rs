@@ -116,14 +116,11 @@ impl SpreadEquivalent {
     }
 
     /// The same spread with other line-model coefficients, at rest (`z = 0`): `coefficients`
-    /// holds, model after model, its in-line coefficients then its transverse ones (the
-    /// FMU's tunable parameters, in the order of [`SpreadEquivalent::coefficients`]).
+    /// holds, model after model, its coefficients in the order of
+    /// [`LineModel::coefficients`] (the FMU's tunable parameters, in the order of
+    /// [`SpreadEquivalent::coefficients`]).
     pub fn with_coefficients(&self, coefficients: &[f64]) -> Result<SpreadEquivalent, String> {
-        let want: usize = self
-            .models
-            .iter()
-            .map(|m| m.inline.coefficients().len() + m.transverse.coefficients().len())
-            .sum();
+        let want: usize = self.models.iter().map(LineModel::coefficient_count).sum();
         if coefficients.len() != want {
             return Err(format!(
                 "{} coefficients for line models with {want}",
@@ -133,10 +130,9 @@ impl SpreadEquivalent {
         let mut rest = coefficients;
         let mut models = Vec::with_capacity(self.models.len());
         for m in &self.models {
-            let (ci, tail) = rest.split_at(m.inline.coefficients().len());
-            let (ct, tail) = tail.split_at(m.transverse.coefficients().len());
+            let (c, tail) = rest.split_at(m.coefficient_count());
             rest = tail;
-            models.push(m.with_coefficients(ci, ct)?);
+            models.push(m.with_coefficients(c)?);
         }
         let mut out = self.clone();
         out.models = models;
@@ -144,19 +140,25 @@ impl SpreadEquivalent {
         Ok(out)
     }
 
-    /// Every line model's coefficients, model after model, in-line then transverse (the
+    /// Every line model's coefficients, model after model ([`LineModel::coefficients`]; the
     /// order of [`SpreadEquivalent::with_coefficients`]).
     pub fn coefficients(&self) -> Vec<f64> {
         self.models
             .iter()
-            .flat_map(|m| {
-                m.inline
-                    .coefficients()
-                    .iter()
-                    .chain(m.transverse.coefficients())
-                    .copied()
-            })
+            .flat_map(LineModel::coefficients)
             .collect()
+    }
+
+    /// Line `i`'s frame under the vessel motion `now`.
+    pub fn line_frame(&self, now: &VesselMotion, i: usize) -> Result<LineFrame, ModelError> {
+        if i >= self.lines.len() {
+            return Err(ModelError::InvalidInput(format!(
+                "line {} of {}",
+                i + 1,
+                self.lines.len()
+            )));
+        }
+        self.frame(&now.rigid_map(self.origin), i).map(|(f, _)| f)
     }
 
     #[inline]

@@ -9,7 +9,10 @@
 //!                "inline": <version-2 file of the canonical line, with its static part>,
 //!                "transverse": <version-2 file without static part>,
 //!                "vertical": <static part of kind "catenary_vertical_table">,
-//!                "vertical_fit": {...} }],
+//!                "vertical_fit": {...},
+//!                "vertical_remainder": { "remainder": <version-2 file without static
+//!                                        part, the in-line time constants>,
+//!                                        "fit": {...} } }],
 //!   "sign_convention": "..." }
 //! ```
 //!
@@ -17,7 +20,8 @@
 //! their checks apply. On reading, the lines are grouped again from `system`
 //! ([`DistinctLines::of`]) and must match `lines` and `models` (members, spans, heights and
 //! each in-line file's canonical system, exactly). Numbers read back bit-identically
-//! (serde_json `float_roundtrip`), and so do predictions.
+//! (serde_json `float_roundtrip`), and so do predictions. `vertical_remainder` is optional:
+//! a file written before it existed reads as before (the vertical force is the table alone).
 
 use crate::identification::coefficients::{CoefficientError, SignalRecord, FORMAT};
 use crate::identification::memory::file::{MemoryFile, ModelFile, StaticPart};
@@ -26,7 +30,7 @@ use crate::identification::metrics::Metrics;
 use crate::identification::spread::composed::range::LineBounds;
 use crate::identification::spread::composed::SpreadEquivalent;
 use crate::identification::spread::identify::LineSetup;
-use crate::identification::spread::line_model::LineModel;
+use crate::identification::spread::line_model::{LineModel, Part};
 use crate::identification::spread::lines::DistinctLines;
 use crate::identification::spread::system::SpreadFit;
 use crate::io::config::SystemConfig;
@@ -73,6 +77,46 @@ pub struct LineModelFile {
     pub vertical: StaticPart,
     /// The vertical table against the recorded vertical force.
     pub vertical_fit: Metrics,
+    /// The vertical remainder (absent in files written before it: the table alone).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub vertical_remainder: Option<VerticalRemainderFile>,
+}
+
+/// A line model's vertical remainder as written.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct VerticalRemainderFile {
+    /// The remainder `V - V_qs` over the in-line variables and filter states (version 2, no
+    /// static part, the in-line model's time constants).
+    pub remainder: MemoryFile,
+    /// The table plus the remainder against the recorded vertical force.
+    pub fit: Metrics,
+}
+
+impl LineModelFile {
+    /// The remainders' files, in the order of the line model's coefficients
+    /// ([`LineModel::coefficients`]).
+    pub fn remainders(&self) -> impl Iterator<Item = (Part, &MemoryFile)> {
+        [
+            (Part::Inline, Some(&self.inline)),
+            (Part::Transverse, Some(&self.transverse)),
+            (
+                Part::Vertical,
+                self.vertical_remainder.as_ref().map(|v| &v.remainder),
+            ),
+        ]
+        .into_iter()
+        .filter_map(|(p, f)| f.map(|f| (p, f)))
+    }
+
+    /// The recorded fits of the identified models: in-line, transverse, and (when there is
+    /// a vertical remainder) the vertical model's, table plus remainder, against the
+    /// recorded force (what `fmu-build --max-nrmse` gates; the table alone is not fitted).
+    pub fn identified_fits(&self) -> Vec<&Metrics> {
+        let mut out = vec![&self.inline.fit.metrics, &self.transverse.fit.metrics];
+        out.extend(self.vertical_remainder.as_ref().map(|v| &v.fit));
+        out
+    }
 }
 
 /// A version-3 coefficient file.
@@ -153,6 +197,14 @@ impl SpreadFile {
                         table_slope: v.table_slope().to_vec(),
                     },
                     vertical_fit: f.vertical.clone(),
+                    vertical_remainder: Some(VerticalRemainderFile {
+                        remainder: MemoryFile::from_fit(
+                            &f.vertical_remainder,
+                            None,
+                            signal(&fit.setup, &fit.setup.motion.x),
+                        ),
+                        fit: f.vertical_model.clone(),
+                    }),
                 }
             })
             .collect();
@@ -304,7 +356,23 @@ impl SpreadFile {
                 v.max_interpolation_error,
             )
             .map_err(|e| at(format!("vertical: {e}")))?;
-            models.push(LineModel::new(m.span, inline, transverse, vertical).map_err(at)?);
+            let vertical_remainder = match &m.vertical_remainder {
+                None => None,
+                Some(v) => {
+                    if v.remainder.static_part.is_some() {
+                        return Err(at("the vertical remainder has no static part".into()));
+                    }
+                    Some(
+                        v.remainder
+                            .model()
+                            .map_err(|e| at(format!("vertical_remainder: {e}")))?,
+                    )
+                }
+            };
+            models.push(
+                LineModel::new(m.span, inline, transverse, vertical, vertical_remainder)
+                    .map_err(at)?,
+            );
         }
         SpreadEquivalent::new(models, &grouped.lines, self.system.reference_point())
     }

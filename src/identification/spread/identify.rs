@@ -12,8 +12,10 @@
 //!    ([`crate::identification::memory::terms::filter_product_terms`]);
 //! 3. the transverse record `(x, w, a_w, T)` fitted by the same identification without static
 //!    part, with the odd terms of [`transverse_terms`];
-//! 4. the vertical force tabulated over the same offsets ([`Quantity::Vertical`]) and
-//!    compared with the recorded one.
+//! 4. the vertical force tabulated over the same offsets ([`Quantity::Vertical`]), and the
+//!    vertical remainder `V - V_qs(x)` fitted over the in-line variables with the in-line
+//!    model's terms and time constants (its filter states are the in-line ones); the table
+//!    alone and the table plus the remainder are compared with the recorded force.
 
 use crate::identification::memory::identify::{identify_memory_record, MemoryFit, MemoryOptions};
 use crate::identification::memory::quasistatic::{Quantity, QuasiStatic};
@@ -25,6 +27,7 @@ use crate::identification::spread::lines::LineClass;
 use crate::identification::spread::record::{simulate_motion, PlanarSignal};
 use crate::identification::IdentifyError;
 use crate::io::dataset::Dataset;
+use crate::model::host::run_samples;
 use crate::model::Surge;
 use crate::physics::kinematics::BodyPoint;
 use crate::physics::vector::Vec3;
@@ -136,6 +139,10 @@ pub struct LineFit {
     pub transverse: MemoryFit,
     /// The vertical table against the recorded vertical force on the window.
     pub vertical: Metrics,
+    /// The vertical remainder's fit (to `V - V_qs`).
+    pub vertical_remainder: MemoryFit,
+    /// The table plus the remainder against the recorded vertical force on the window.
+    pub vertical_model: Metrics,
 }
 
 fn err<E: std::fmt::Display>(e: E) -> IdentifyError {
@@ -217,18 +224,52 @@ pub fn fit_line(
             .map_err(|e| IdentifyError(format!("transverse fit: {e}")))?;
     let (lo, hi) = inline.range[0];
     let vertical = QuasiStatic::build_quantity(cfg, Quantity::Vertical, lo, hi).map_err(err)?;
-    let w0 = rec.inline.t.partition_point(|&t| t < fit_start);
-    let w1 = rec.inline.t.partition_point(|&t| t < fit_end);
-    let table: Vec<f64> = (w0..w1)
-        .map(|k| vertical.eval(rec.inline.surge[k].x))
+    let table: Vec<f64> = rec
+        .inline
+        .surge
+        .iter()
+        .map(|s| vertical.eval(s.x))
         .collect::<Result<_, _>>()
         .map_err(err)?;
-    let vertical_metrics = metrics(&rec.vertical[w0..w1], &table)?;
+    // The vertical remainder: the in-line record's variables against V - V_qs, with the
+    // in-line model's terms (even ones as there) and its chosen time constants only.
+    let vertical_record = Dataset {
+        t: rec.inline.t.clone(),
+        surge: rec.inline.surge.clone(),
+        r: rec
+            .vertical
+            .iter()
+            .zip(&table)
+            .map(|(v, q)| v - q)
+            .collect(),
+    };
+    let taus = inline.model.filters().taus().to_vec();
+    let vertical_opts = MemoryOptions {
+        statics: false,
+        even: Some(inline.even),
+        products: true,
+        filters: taus.len(),
+        tau_grid: taus,
+        ..options.clone()
+    };
+    let vertical_remainder =
+        identify_memory_record(None, &vertical_record, fit_start, fit_end, &vertical_opts)
+            .map_err(|e| IdentifyError(format!("vertical fit: {e}")))?;
+    let w0 = rec.inline.t.partition_point(|&t| t < fit_start);
+    let w1 = rec.inline.t.partition_point(|&t| t < fit_end);
+    let vertical_metrics = metrics(&rec.vertical[w0..w1], &table[w0..w1])?;
+    // The remainder as a host runs it (its filters from the record's start), plus the table.
+    let mut run = vertical_remainder.model.clone();
+    let remainder =
+        run_samples(&mut run, &rec.inline.t, &rec.inline.surge, &|_| {}).map_err(err)?;
+    let modelled: Vec<f64> = (w0..w1).map(|k| table[k] + remainder[k]).collect();
+    let vertical_model = metrics(&rec.vertical[w0..w1], &modelled)?;
     let model = LineModel::new(
         class.span,
         inline.model.clone(),
         transverse.model.clone(),
         vertical,
+        Some(vertical_remainder.model.clone()),
     )
     .map_err(err)?;
     Ok(LineFit {
@@ -236,6 +277,8 @@ pub fn fit_line(
         inline,
         transverse,
         vertical: vertical_metrics,
+        vertical_remainder,
+        vertical_model,
     })
 }
 

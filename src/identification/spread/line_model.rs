@@ -10,7 +10,11 @@
 //!   [`transverse_terms`], odd in `w`, `a_w` and the filtered transverse velocities `y_k`);
 //!   the quasi-static transverse force is zero in the line's own frame, the catenary's
 //!   rotation with the line being exact in the composition;
-//! * vertical force `V = V_qs(X0 + x)` [N] (positive downwards), the catenary's, tabulated.
+//! * vertical force `V = V_qs(X0 + x) + sum_n e_n phi_n(x, u, a_u, z_1..z_m)` [N] (positive
+//!   downwards): the catenary's, tabulated, plus (files identified since the vertical
+//!   remainder was added; without it the table alone) a remainder over the in-line
+//!   variables and the in-line filter states (a [`MemoryModel`] without static part whose
+//!   filters are the in-line model's: it adds coefficients, no state).
 //!
 //! The filters step exactly along `u0 + a_u s` and `w0 + a_w s` over a step
 //! ([`crate::identification::memory::filters`]).
@@ -51,6 +55,9 @@ pub fn transverse_terms(m: usize) -> Vec<Vec<u8>> {
     terms
 }
 
+/// The partials of a line's `(R, T, V)` ([`LineModel::force_partials`]).
+pub type ForcePartials = ([f64; 3], [f64; 3], [f64; 3]);
+
 /// The decay factors of one step of a line's in-line and transverse filters.
 pub type Decays = ([f64; MAX_FILTERS], [f64; MAX_FILTERS]);
 
@@ -65,21 +72,61 @@ pub struct LineModel {
     pub transverse: MemoryModel,
     /// Vertical force table.
     pub vertical: QuasiStatic,
+    /// Vertical remainder over the in-line variables and states (none: the table alone).
+    pub vertical_remainder: Option<MemoryModel>,
+}
+
+/// Which force of the line a remainder carries: the in-line `R`, the transverse `T` or the
+/// vertical `V` (the FMU's coefficient names, `m<k>_<part>_<name>`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Part {
+    /// `R`.
+    Inline,
+    /// `T`.
+    Transverse,
+    /// `V`.
+    Vertical,
+}
+
+impl Part {
+    /// The part's name in coefficient names and files.
+    pub fn name(self) -> &'static str {
+        match self {
+            Part::Inline => "inline",
+            Part::Transverse => "transverse",
+            Part::Vertical => "vertical",
+        }
+    }
 }
 
 impl LineModel {
-    /// A model from its parts: `inline` must have a static part, `transverse` none.
+    /// A model from its parts: `inline` must have a static part, `transverse` and
+    /// `vertical_remainder` none, and `vertical_remainder` the in-line filters.
     pub fn new(
         span: f64,
         inline: MemoryModel,
         transverse: MemoryModel,
         vertical: QuasiStatic,
+        vertical_remainder: Option<MemoryModel>,
     ) -> Result<LineModel, String> {
         if inline.statics().is_none() {
             return Err("the in-line model needs its quasi-static part".into());
         }
         if transverse.statics().is_some() {
             return Err("the transverse model has no quasi-static part".into());
+        }
+        if let Some(v) = &vertical_remainder {
+            if v.statics().is_some() {
+                return Err("the vertical remainder has no quasi-static part".into());
+            }
+            if v.filters().taus() != inline.filters().taus() {
+                return Err(format!(
+                    "the vertical remainder's time constants {:?} s are not the in-line \
+                     model's {:?} s (it reads the in-line filter states)",
+                    v.filters().taus(),
+                    inline.filters().taus()
+                ));
+            }
         }
         if !(span.is_finite() && span > 0.0) {
             return Err(format!("bad span {span} m"));
@@ -89,7 +136,32 @@ impl LineModel {
             inline,
             transverse,
             vertical,
+            vertical_remainder,
         })
+    }
+
+    /// The remainders, in the order of the coefficients ([`LineModel::coefficients`]).
+    pub fn remainders(&self) -> impl Iterator<Item = (Part, &MemoryModel)> {
+        [
+            (Part::Inline, Some(&self.inline)),
+            (Part::Transverse, Some(&self.transverse)),
+            (Part::Vertical, self.vertical_remainder.as_ref()),
+        ]
+        .into_iter()
+        .filter_map(|(p, m)| m.map(|m| (p, m)))
+    }
+
+    /// Every remainder's coefficients, in-line, transverse, then vertical (the FMU's
+    /// tunable coefficients of this model).
+    pub fn coefficients(&self) -> Vec<f64> {
+        self.remainders()
+            .flat_map(|(_, m)| m.coefficients().iter().copied())
+            .collect()
+    }
+
+    /// Number of [`LineModel::coefficients`].
+    pub fn coefficient_count(&self) -> usize {
+        self.remainders().map(|(_, m)| m.coefficients().len()).sum()
     }
 
     /// Number of in-line filter states.
@@ -137,12 +209,17 @@ impl LineModel {
         let t = self
             .transverse
             .remainder_lanes(&transverse, &std::array::from_fn(|l| &z[l][k..]));
+        let v = self
+            .vertical_remainder
+            .as_ref()
+            .map(|m| m.remainder_lanes(&inline, &std::array::from_fn(|l| &z[l][..k])));
         let mut out = [(0.0, 0.0, 0.0); N];
         for l in 0..used.min(N) {
+            let table = self.vertical.eval(f[l].x)?;
             out[l] = (
                 statics.eval(f[l].x)? + r[l],
                 t[l],
-                self.vertical.eval(f[l].x)?,
+                v.map_or(table, |v| table + v[l]),
             );
         }
         Ok(out)
@@ -150,23 +227,27 @@ impl LineModel {
 
     /// The partials of [`LineModel::forces`] in the frame `f` with states `z` held:
     /// `[dR/dx, dR/du, dR/da_u]` (the static part's slope [`QuasiStatic::slope`] plus the
-    /// remainder's), `[dT/dx, dT/dw, dT/da_w]` and `dV/dx` [N/m, N s/m, N s2/m].
+    /// remainder's), `[dT/dx, dT/dw, dT/da_w]` and `[dV/dx, dV/du, dV/da_u]` [N/m, N s/m,
+    /// N s2/m].
     pub fn force_partials(
         &self,
         f: &LineFrame,
         z: &[f64],
-    ) -> Result<([f64; 3], [f64; 3], f64), String> {
+    ) -> Result<ForcePartials, String> {
         let (zi, zt) = z.split_at(self.inline_states());
         let statics = self.inline.statics().expect("checked in LineModel::new");
-        let mut dr = self.inline.remainder_partials(
-            Surge {
-                x: f.x,
-                v: f.u,
-                a: f.au,
-            },
-            zi,
-        );
+        let inline = Surge {
+            x: f.x,
+            v: f.u,
+            a: f.au,
+        };
+        let mut dr = self.inline.remainder_partials(inline, zi);
         dr[0] += statics.slope(f.x)?;
+        let mut dv = match &self.vertical_remainder {
+            Some(m) => m.remainder_partials(inline, zi),
+            None => [0.0; 3],
+        };
+        dv[0] += self.vertical.slope(f.x)?;
         let dt = self.transverse.remainder_partials(
             Surge {
                 x: f.x,
@@ -175,21 +256,37 @@ impl LineModel {
             },
             zt,
         );
-        Ok((dr, dt, self.vertical.slope(f.x)?))
+        Ok((dr, dt, dv))
     }
 
-    /// The same model with the in-line coefficients `inline` and the transverse ones
-    /// `transverse` (the FMU's tunable coefficients).
-    pub fn with_coefficients(
-        &self,
-        inline: &[f64],
-        transverse: &[f64],
-    ) -> Result<LineModel, String> {
+    /// The same model with the coefficients `c` in the order of [`LineModel::coefficients`]
+    /// (the FMU's tunable coefficients).
+    pub fn with_coefficients(&self, c: &[f64]) -> Result<LineModel, String> {
+        if c.len() != self.coefficient_count() {
+            return Err(format!(
+                "{} coefficients for a line model with {}",
+                c.len(),
+                self.coefficient_count()
+            ));
+        }
+        let mut rest = c;
+        let mut take = |m: &MemoryModel| {
+            let (head, tail) = rest.split_at(m.coefficients().len());
+            rest = tail;
+            m.with_coefficients(head.to_vec())
+        };
+        let inline = take(&self.inline)?;
+        let transverse = take(&self.transverse)?;
+        let vertical_remainder = match &self.vertical_remainder {
+            Some(m) => Some(take(m)?),
+            None => None,
+        };
         LineModel::new(
             self.span,
-            self.inline.with_coefficients(inline.to_vec())?,
-            self.transverse.with_coefficients(transverse.to_vec())?,
+            inline,
+            transverse,
             self.vertical.clone(),
+            vertical_remainder,
         )
     }
 

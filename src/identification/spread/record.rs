@@ -69,11 +69,15 @@ impl PlanarSignal {
 
     /// One-line description.
     pub fn describe(&self) -> String {
-        [("x", &self.x), ("y", &self.y), ("psi", &self.psi)]
-            .iter()
-            .filter_map(|(n, s)| s.as_ref().map(|s| format!("{n}: {}", s.describe())))
-            .collect::<Vec<_>>()
-            .join("; ")
+        [
+            ("x", &self.x, "m"),
+            ("y", &self.y, "m"),
+            ("psi", &self.psi, "rad"),
+        ]
+        .iter()
+        .filter_map(|(n, s, unit)| s.as_ref().map(|s| format!("{n}: {}", s.describe_in(unit))))
+        .collect::<Vec<_>>()
+        .join("; ")
     }
 }
 

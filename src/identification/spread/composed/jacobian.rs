@@ -5,7 +5,8 @@
 //! For line `i` ([`super`]'s notation), column `q` of [`Input::ALL`]: the frame's partials
 //! `dx, du, da_u, dw, da_w, turn` ([`LineFrame::partials`]), the line model's
 //! ([`LineModel::force_partials`])
-//! `dR = R_x dx + R_u du + R_a da_u`, `dT = T_x dx + T_w dw + T_a da_w`, `dV = V_x dx`; the
+//! `dR = R_x dx + R_u du + R_a da_u`, `dT = T_x dx + T_w dw + T_a da_w`,
+//! `dV = V_x dx + V_u du + V_a da_u`; the
 //! force `f = -R e - T n - V e_z` turns with the line (`de = n turn`, `dn = -e turn`), so
 //! `df = -(dR - T turn) e - (dT + R turn) n - dV e_z` [N per column unit]. Then
 //! `dFx, dFy, dFz = sum df`, `dMz = sum (rho_x df_y - rho_y df_x)` plus, for `q = psi`,
@@ -42,7 +43,7 @@ impl SpreadEquivalent {
                 let c = q.index();
                 let d_r = dr[0] * p.x[c] + dr[1] * p.u[c] + dr[2] * p.au[c];
                 let d_t = dt[0] * p.x[c] + dt[1] * p.w[c] + dt[2] * p.aw[c];
-                let d_v = dv * p.x[c];
+                let d_v = dv[0] * p.x[c] + dv[1] * p.u[c] + dv[2] * p.au[c];
                 let df = frame.force(d_r - t * p.turn[c], d_t + r * p.turn[c], d_v);
                 j.add(Output::Fx, q, df.x);
                 j.add(Output::Fy, q, df.y);
