@@ -98,6 +98,9 @@ pub struct Mooring {
     /// The quasi-static model behind `Fz` and `T_<line>` in the equivalent mode, built on
     /// first use (memoryless, not state).
     statics: Option<Box<dyn Linearized>>,
+    /// A coefficient was set since the built model was checked against the run state's
+    /// coefficients (not state: a build, a restore and a reset bring them together).
+    tuned: bool,
 }
 
 impl Mooring {
@@ -111,6 +114,7 @@ impl Mooring {
             built: None,
             loads: Loads::with_lines(lines),
             statics: None,
+            tuned: false,
         }
     }
 
@@ -246,8 +250,12 @@ impl Mooring {
 
     /// Rebuild the equivalent model when its coefficients were tuned since it was built.
     fn sync_coefficients(&mut self) -> Result<(), String> {
+        if !self.tuned {
+            return Ok(());
+        }
         let Some(b) = &self.built else { return Ok(()) };
         if b.kind != ModelKind::Equivalent || b.coefficients == self.run.coefficients {
+            self.tuned = false;
             return Ok(());
         }
         // The version-1 polynomial is memoryless; the memory model's filter states (version 2)
@@ -258,6 +266,7 @@ impl Mooring {
             .restore_state(&old)
             .map_err(|e| format!("cannot rebuild the equivalent model: {e}"))?;
         self.built = Some(new);
+        self.tuned = false;
         Ok(())
     }
 
@@ -313,6 +322,7 @@ impl fmi2_slave::Model for Mooring {
     fn reset(&mut self) {
         self.run = RunState::start(&*self.factory);
         self.built = None;
+        self.tuned = false;
     }
 
     fn get_real(&mut self, cx: &Context, vrs: &[u32], out: &mut [f64]) -> Result<(), String> {
@@ -385,7 +395,10 @@ impl fmi2_slave::Model for Mooring {
                     self.run.held = None;
                     self.run.inputs[k] = *v;
                 }
-                Some(RealVar::Coefficient(i)) => self.run.coefficients[i] = *v,
+                Some(RealVar::Coefficient(i)) => {
+                    self.run.coefficients[i] = *v;
+                    self.tuned = true;
+                }
                 _ => unreachable!("validated above"),
             }
         }
@@ -573,6 +586,7 @@ impl fmi2_slave::Model for Mooring {
         };
         self.built = built;
         self.run = s.run.clone();
+        self.tuned = false;
         Ok(())
     }
 }

@@ -261,7 +261,7 @@ fn lines_evaluated_together_equal_one_by_one() {
     let m1 = m0
         .with_coefficients(&scale(&m0.coefficients(), 0.7))
         .unwrap();
-    let span = m0.span;
+    let span = m0.span();
     let lines: Vec<SpreadLine> = (0..12)
         .map(|i| {
             let a = 2.0 * std::f64::consts::PI * i as f64 / 12.0;
@@ -450,7 +450,7 @@ fn vertical_remainder_and_files_without_it() {
     let (t, m) = samples(&validation_motion(), 100.0);
     let new = run_motion(&mut file.model().unwrap(), &t, &m).unwrap();
     let was = run_motion(&mut old.model().unwrap(), &t, &m).unwrap();
-    let table = &fit.fits[0].model.vertical;
+    let table = fit.fits[0].model.vertical();
     let composed = old.model().unwrap();
     let mut moved = 0;
     for (k, (a, b)) in new.iter().zip(&was).enumerate() {

@@ -129,7 +129,7 @@ fn identify_table(fit: &SpreadFit, file: &SpreadFile) -> String {
             "  vertical   quasi-static table (error bound {:.3e} N) + remainder of {} terms: \
              NRMSE {:.2} %, std error {:+.2} % (the table alone {:.2} %) against the \
              lumped-mass vertical force",
-            f.model.vertical.error_bound(),
+            f.model.vertical().error_bound(),
             f.vertical_remainder.model.terms().len(),
             100.0 * v.nrmse,
             100.0 * v.relative_std_error,

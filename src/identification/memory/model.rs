@@ -15,6 +15,22 @@ use crate::model::{
     VesselMotion,
 };
 
+/// The variables `x, v, a, z_1..z_m` of `N` points, by variable then point (as
+/// [`Monomials::eval`] reads them).
+#[inline]
+fn variables<const N: usize>(s: &[Surge; N], z: &[&[f64]; N]) -> [[f64; N]; MONOMIAL_VARIABLES] {
+    let mut vars = [[0.0f64; N]; MONOMIAL_VARIABLES];
+    for l in 0..N {
+        vars[0][l] = s[l].x;
+        vars[1][l] = s[l].v;
+        vars[2][l] = s[l].a;
+        for (k, &zk) in z[l].iter().take(MONOMIAL_VARIABLES - 3).enumerate() {
+            vars[3 + k][l] = zk;
+        }
+    }
+    vars
+}
+
 /// The model's name in refusals.
 const WHAT: &str = "memory model";
 
@@ -94,16 +110,21 @@ impl MemoryModel {
     /// bit-identical to its own evaluation ([`Monomials::eval`]).
     #[inline]
     pub fn remainder_lanes<const N: usize>(&self, s: &[Surge; N], z: &[&[f64]; N]) -> [f64; N] {
-        let mut vars = [[0.0f64; N]; MONOMIAL_VARIABLES];
-        for l in 0..N {
-            vars[0][l] = s[l].x;
-            vars[1][l] = s[l].v;
-            vars[2][l] = s[l].a;
-            for (k, &zk) in z[l].iter().take(MONOMIAL_VARIABLES - 3).enumerate() {
-                vars[3 + k][l] = zk;
-            }
-        }
-        self.program.eval(&vars, &self.coefficients)
+        self.program.eval(&variables(s, z), &self.coefficients)
+    }
+
+    /// `(this model's remainder, the remainder of the same terms with the coefficients
+    /// `other`)` at `N` points at once, the term products computed once; each bit-identical
+    /// to its own [`MemoryModel::remainder_lanes`].
+    #[inline]
+    pub fn remainder_pair_lanes<const N: usize>(
+        &self,
+        other: &[f64],
+        s: &[Surge; N],
+        z: &[&[f64]; N],
+    ) -> ([f64; N], [f64; N]) {
+        self.program
+            .eval_pair(&variables(s, z), &self.coefficients, other)
     }
 
     /// The static part, when the model has one.

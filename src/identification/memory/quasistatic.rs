@@ -233,6 +233,36 @@ impl QuasiStatic {
         }
     }
 
+    /// `(self.eval(x), other.eval(x))` for a table `other` with the same nodes (the caller
+    /// checks it once: `table_x()` equal), the interval and the Hermite weights found once;
+    /// each result bit-identical to its own [`QuasiStatic::eval`].
+    #[inline]
+    pub fn eval_pair(&self, other: &QuasiStatic, x: f64) -> Result<(f64, f64), String> {
+        debug_assert!(
+            self.x == other.x,
+            "eval_pair needs tables with the same nodes"
+        );
+        let n = self.x.len();
+        let (lo, hi) = (self.x[0], self.x[n - 1]);
+        if !(lo..=hi).contains(&x) {
+            return Ok((self.eval(x)?, other.eval(x)?));
+        }
+        let dx = (hi - lo) / (n - 1) as f64;
+        let i = (((x - lo) / dx) as usize).min(n - 2);
+        let h = self.x[i + 1] - self.x[i];
+        let s = (x - self.x[i]) / h;
+        let s2 = s * s;
+        let s3 = s2 * s;
+        let h00 = 2.0 * s3 - 3.0 * s2 + 1.0;
+        let h10 = s3 - 2.0 * s2 + s;
+        let h01 = -2.0 * s3 + 3.0 * s2;
+        let h11 = s3 - s2;
+        let at = |q: &QuasiStatic| {
+            h00 * q.r[i] + h10 * h * q.slope[i] + h01 * q.r[i + 1] + h11 * h * q.slope[i + 1]
+        };
+        Ok((at(self), at(other)))
+    }
+
     /// `dR_qs/dx` [N/m]: the derivative of the interpolant [`QuasiStatic::eval`] (the
     /// Hermite cubic's, `(h00' R_i + h10' h m_i + h01' R_i+1 + h11' h m_i+1) / h` with
     /// `h00' = 6 s^2 - 6 s`, `h10' = 3 s^2 - 4 s + 1`, `h01' = -h00'`, `h11' = 3 s^2 - 2 s`)

@@ -131,26 +131,56 @@ impl Monomials {
         vars: &[[f64; N]; MONOMIAL_VARIABLES],
         coefficients: &[f64],
     ) -> [f64; N] {
-        let mul = |a: [f64; N], b: &[f64; N]| -> [f64; N] { std::array::from_fn(|l| a[l] * b[l]) };
         // `Iterator::sum`'s fold (from -0.0), so that one lane is the sum of its products.
         let mut sum = [-0.0; N];
         for (&(d, f), c) in self.terms.iter().zip(coefficients) {
-            // The mask keeps the index inside `vars` (no bounds check; `new` refuses more
-            // variables).
-            let q = |k: usize| &vars[f[k] as usize % MONOMIAL_VARIABLES];
-            let p = match d {
-                0 => [1.0; N],
-                1 => *q(0),
-                2 => mul(*q(0), q(1)),
-                3 => mul(mul(*q(0), q(1)), q(2)),
-                4 => mul(mul(mul(*q(0), q(1)), q(2)), q(3)),
-                _ => mul(mul(mul(mul(*q(0), q(1)), q(2)), q(3)), q(4)),
-            };
+            let p = product(vars, d, &f);
             for l in 0..N {
                 sum[l] += c * p[l];
             }
         }
         sum
+    }
+
+    /// [`Monomials::eval`] with two coefficient lists at once (`(sum a_n phi_n, sum b_n
+    /// phi_n)`), the products computed once; each sum bit-identical to its own `eval`.
+    #[inline]
+    pub fn eval_pair<const N: usize>(
+        &self,
+        vars: &[[f64; N]; MONOMIAL_VARIABLES],
+        a: &[f64],
+        b: &[f64],
+    ) -> ([f64; N], [f64; N]) {
+        let (mut sa, mut sb) = ([-0.0; N], [-0.0; N]);
+        for (&(d, f), (ca, cb)) in self.terms.iter().zip(a.iter().zip(b)) {
+            let p = product(vars, d, &f);
+            for l in 0..N {
+                sa[l] += ca * p[l];
+                sb[l] += cb * p[l];
+            }
+        }
+        (sa, sb)
+    }
+}
+
+/// One term's product at the `N` points: degree `d`, factor list `f` ([`Monomials`]).
+#[inline(always)]
+fn product<const N: usize>(
+    vars: &[[f64; N]; MONOMIAL_VARIABLES],
+    d: u8,
+    f: &[u8; MAX_DEGREE as usize],
+) -> [f64; N] {
+    let mul = |a: [f64; N], b: &[f64; N]| -> [f64; N] { std::array::from_fn(|l| a[l] * b[l]) };
+    // The mask keeps the index inside `vars` (no bounds check; `Monomials::new` refuses more
+    // variables).
+    let q = |k: usize| &vars[f[k] as usize % MONOMIAL_VARIABLES];
+    match d {
+        0 => [1.0; N],
+        1 => *q(0),
+        2 => mul(*q(0), q(1)),
+        3 => mul(mul(*q(0), q(1)), q(2)),
+        4 => mul(mul(mul(*q(0), q(1)), q(2)), q(3)),
+        _ => mul(mul(mul(mul(*q(0), q(1)), q(2)), q(3)), q(4)),
     }
 }
 

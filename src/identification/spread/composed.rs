@@ -177,7 +177,7 @@ impl SpreadEquivalent {
         let m = &self.models[l.model];
         let rho = map.rotate(l.body);
         let k = map.point_at(rho);
-        LineFrame::new(l.anchor, m.span, &k)
+        LineFrame::new(l.anchor, m.span(), &k)
             .map(|f| (f, m, rho))
             .ok_or_else(|| {
                 ModelError::OutOfRange(format!("the fairlead of line {} is over its anchor", i + 1))

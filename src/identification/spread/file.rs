@@ -162,7 +162,7 @@ impl SpreadFile {
             .iter()
             .zip(&fit.fits)
             .map(|(class, f)| {
-                let v = &f.model.vertical;
+                let v = f.model.vertical();
                 LineModelFile {
                     members: class
                         .members

@@ -65,15 +65,27 @@ pub type Decays = ([f64; MAX_FILTERS], [f64; MAX_FILTERS]);
 #[derive(Clone, Debug)]
 pub struct LineModel {
     /// Mean-pose horizontal span `X0` [m].
-    pub span: f64,
+    span: f64,
     /// In-line: the static part `H_qs` and the remainder.
-    pub inline: MemoryModel,
+    inline: MemoryModel,
     /// Transverse remainder (no static part).
-    pub transverse: MemoryModel,
+    transverse: MemoryModel,
     /// Vertical force table.
-    pub vertical: QuasiStatic,
+    vertical: QuasiStatic,
     /// Vertical remainder over the in-line variables and states (none: the table alone).
-    pub vertical_remainder: Option<MemoryModel>,
+    vertical_remainder: Option<MemoryModel>,
+    /// What the in-line and vertical evaluations can share (found once in [`LineModel::new`]).
+    shared: Shared,
+}
+
+/// The work the in-line and the vertical forces of a line can share, each result
+/// bit-identical to its own evaluation: the term products when the vertical remainder has
+/// the in-line terms ([`MemoryModel::remainder_pair_lanes`]), the table interval and Hermite
+/// weights when the two tables have the same nodes ([`QuasiStatic::eval_pair`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+struct Shared {
+    terms: bool,
+    nodes: bool,
 }
 
 /// Which force of the line a remainder carries: the in-line `R`, the transverse `T` or the
@@ -131,13 +143,47 @@ impl LineModel {
         if !(span.is_finite() && span > 0.0) {
             return Err(format!("bad span {span} m"));
         }
+        let shared = Shared {
+            terms: vertical_remainder
+                .as_ref()
+                .is_some_and(|v| v.terms() == inline.terms()),
+            nodes: inline
+                .statics()
+                .is_some_and(|q| q.table_x() == vertical.table_x()),
+        };
         Ok(LineModel {
             span,
             inline,
             transverse,
             vertical,
             vertical_remainder,
+            shared,
         })
+    }
+
+    /// Mean-pose horizontal span `X0` [m].
+    pub fn span(&self) -> f64 {
+        self.span
+    }
+
+    /// The in-line model (static part and remainder).
+    pub fn inline(&self) -> &MemoryModel {
+        &self.inline
+    }
+
+    /// The transverse remainder.
+    pub fn transverse(&self) -> &MemoryModel {
+        &self.transverse
+    }
+
+    /// The vertical force table.
+    pub fn vertical(&self) -> &QuasiStatic {
+        &self.vertical
+    }
+
+    /// The vertical remainder, when the model has one.
+    pub fn vertical_remainder(&self) -> Option<&MemoryModel> {
+        self.vertical_remainder.as_ref()
     }
 
     /// The remainders, in the order of the coefficients ([`LineModel::coefficients`]).
@@ -203,24 +249,31 @@ impl LineModel {
             v: f[l].w,
             a: f[l].aw,
         });
-        let r = self
-            .inline
-            .remainder_lanes(&inline, &std::array::from_fn(|l| &z[l][..k]));
+        let zi: [&[f64]; N] = std::array::from_fn(|l| &z[l][..k]);
+        let (r, v) = match &self.vertical_remainder {
+            Some(vm) if self.shared.terms => {
+                let (r, v) = self
+                    .inline
+                    .remainder_pair_lanes(vm.coefficients(), &inline, &zi);
+                (r, Some(v))
+            }
+            vm => (
+                self.inline.remainder_lanes(&inline, &zi),
+                vm.as_ref().map(|m| m.remainder_lanes(&inline, &zi)),
+            ),
+        };
         let t = self
             .transverse
             .remainder_lanes(&transverse, &std::array::from_fn(|l| &z[l][k..]));
-        let v = self
-            .vertical_remainder
-            .as_ref()
-            .map(|m| m.remainder_lanes(&inline, &std::array::from_fn(|l| &z[l][..k])));
         let mut out = [(0.0, 0.0, 0.0); N];
         for l in 0..used.min(N) {
-            let table = self.vertical.eval(f[l].x)?;
-            out[l] = (
-                statics.eval(f[l].x)? + r[l],
-                t[l],
-                v.map_or(table, |v| table + v[l]),
-            );
+            let x = f[l].x;
+            let (h, table) = if self.shared.nodes {
+                statics.eval_pair(&self.vertical, x)?
+            } else {
+                (statics.eval(x)?, self.vertical.eval(x)?)
+            };
+            out[l] = (h + r[l], t[l], v.map_or(table, |v| table + v[l]));
         }
         Ok(out)
     }
@@ -229,11 +282,7 @@ impl LineModel {
     /// `[dR/dx, dR/du, dR/da_u]` (the static part's slope [`QuasiStatic::slope`] plus the
     /// remainder's), `[dT/dx, dT/dw, dT/da_w]` and `[dV/dx, dV/du, dV/da_u]` [N/m, N s/m,
     /// N s2/m].
-    pub fn force_partials(
-        &self,
-        f: &LineFrame,
-        z: &[f64],
-    ) -> Result<ForcePartials, String> {
+    pub fn force_partials(&self, f: &LineFrame, z: &[f64]) -> Result<ForcePartials, String> {
         let (zi, zt) = z.split_at(self.inline_states());
         let statics = self.inline.statics().expect("checked in LineModel::new");
         let inline = Surge {
@@ -312,5 +361,109 @@ impl LineModel {
         let (zi, zt) = z.split_at_mut(self.inline_states());
         self.inline.filters().step_with(zi, f.u, f.au, h, &d.0);
         self.transverse.filters().step_with(zt, f.w, f.aw, h, &d.1);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::identification::memory::filters::FilterBank;
+    use crate::identification::memory::quasistatic::Quantity;
+    use crate::identification::memory::terms::{default_terms, filter_product_terms};
+    use crate::io::config::SystemConfig;
+
+    /// The shared evaluation (the term products and the table weights computed once for the
+    /// in-line and the vertical force) gives each force bit for bit as its own evaluation,
+    /// inside the tables and beyond them (the catenary).
+    #[test]
+    fn shared_evaluation_is_bit_identical() {
+        let cfg = SystemConfig::from_file(format!(
+            "{}/examples/slack.json",
+            env!("CARGO_MANIFEST_DIR")
+        ))
+        .unwrap();
+        let table = |q| QuasiStatic::build_quantity(&cfg, q, -8.0, 8.0).unwrap();
+        let mut terms = default_terms(2, true);
+        terms.extend(filter_product_terms(2));
+        let coefficients = |k: f64| -> Vec<f64> {
+            (0..terms.len())
+                .map(|n| k * (1.0 + n as f64).sqrt() * if n % 3 == 0 { -1.0 } else { 1.0 })
+                .collect()
+        };
+        let bank = || FilterBank::new(vec![0.6, 1.5]).unwrap();
+        let inline = MemoryModel::new(
+            Some(table(Quantity::Reaction)),
+            bank(),
+            terms.clone(),
+            coefficients(1.3e4),
+        )
+        .unwrap();
+        let t_terms = transverse_terms(2);
+        let transverse = MemoryModel::new(
+            None,
+            FilterBank::new(vec![6.0, 10.0]).unwrap(),
+            t_terms.clone(),
+            vec![2.0e3; t_terms.len()],
+        )
+        .unwrap();
+        let vertical = MemoryModel::new(None, bank(), terms.clone(), coefficients(-7.1e3)).unwrap();
+        let shared = LineModel::new(
+            1000.0,
+            inline,
+            transverse,
+            table(Quantity::Vertical),
+            Some(vertical),
+        )
+        .unwrap();
+        assert_eq!(
+            shared.shared,
+            Shared {
+                terms: true,
+                nodes: true
+            }
+        );
+        let alone = LineModel {
+            shared: Shared {
+                terms: false,
+                nodes: false,
+            },
+            ..shared.clone()
+        };
+        let frames: [LineFrame; 8] = std::array::from_fn(|l| {
+            let s = l as f64;
+            LineFrame {
+                e: [1.0, 0.0],
+                // -20 to 22 m: four lanes beyond the tables (-8 to 8 m and the margin, 5 m).
+                x: -20.0 + 6.0 * s,
+                u: 0.4 * (s - 3.0),
+                au: -0.1 * s,
+                w: 0.2 * (2.0 - s),
+                aw: 0.05 * s,
+            }
+        });
+        let states: Vec<[f64; 4]> = (0..8)
+            .map(|l| {
+                let s = l as f64;
+                [0.3 - 0.1 * s, 0.05 * s, -0.2, 0.1 * s]
+            })
+            .collect();
+        let z: [&[f64]; 8] = std::array::from_fn(|l| &states[l][..]);
+        let a = shared.forces_lanes(&frames, &z, 8).unwrap();
+        let b = alone.forces_lanes(&frames, &z, 8).unwrap();
+        let bits = |r: &[(f64, f64, f64); 8]| -> Vec<u64> {
+            r.iter()
+                .flat_map(|&(x, y, z)| [x.to_bits(), y.to_bits(), z.to_bits()])
+                .collect()
+        };
+        assert_eq!(bits(&a), bits(&b));
+        assert!(a
+            .iter()
+            .all(|&(r, _, v)| r.is_finite() && v.is_finite() && v != 0.0));
+        let (lo, hi) = (
+            shared.vertical.table_x()[0],
+            *shared.vertical.table_x().last().unwrap(),
+        );
+        let outside = frames.iter().filter(|f| f.x < lo || f.x > hi).count();
+        assert_eq!(outside, 4, "table [{lo}, {hi}] m");
     }
 }
