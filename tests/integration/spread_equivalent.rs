@@ -24,6 +24,7 @@ use mooring_fmu::io::dataset::Dataset;
 use mooring_fmu::model::ForceModel;
 use mooring_fmu::model::Surge;
 use mooring_fmu::physics::kinematics::VesselMotion;
+use mooring_fmu::physics::line_step::Isa;
 use mooring_fmu::physics::statics::Loads;
 
 fn system(name: &str) -> SystemConfig {
@@ -472,4 +473,16 @@ fn vertical_remainder_and_files_without_it() {
         moved > t.len() / 2,
         "the remainder moves Fz: {moved} samples"
     );
+}
+
+/// The loads' line forces compiled for AVX2 and FMA give the portable code's bits (run on a
+/// CPU with them; elsewhere both are the portable code).
+#[test]
+fn loads_on_both_compiled_paths_are_bit_identical() {
+    let fit = short_fit("turret3");
+    let (t, m) = samples(&validation_motion(), 200.0);
+    let portable = run_motion(&mut fit.model().with_isa(Isa::Portable), &t, &m).unwrap();
+    let wide = run_motion(&mut fit.model().with_isa(Isa::Avx2Fma), &t, &m).unwrap();
+    println!("detected: {:?}", Isa::detect());
+    assert_eq!(bits(&portable), bits(&wide));
 }

@@ -17,7 +17,7 @@ use crate::model::{
 
 /// The variables `x, v, a, z_1..z_m` of `N` points, by variable then point (as
 /// [`Monomials::eval`] reads them).
-#[inline]
+#[inline(always)]
 fn variables<const N: usize>(s: &[Surge; N], z: &[&[f64]; N]) -> [[f64; N]; MONOMIAL_VARIABLES] {
     let mut vars = [[0.0f64; N]; MONOMIAL_VARIABLES];
     for l in 0..N {
@@ -108,7 +108,7 @@ impl MemoryModel {
 
     /// [`MemoryModel::remainder`] at `N` points at once (`s[l]` with the states `z[l]`), each
     /// bit-identical to its own evaluation ([`Monomials::eval`]).
-    #[inline]
+    #[inline(always)]
     pub fn remainder_lanes<const N: usize>(&self, s: &[Surge; N], z: &[&[f64]; N]) -> [f64; N] {
         self.program.eval(&variables(s, z), &self.coefficients)
     }
@@ -116,7 +116,7 @@ impl MemoryModel {
     /// `(this model's remainder, the remainder of the same terms with the coefficients
     /// `other`)` at `N` points at once, the term products computed once; each bit-identical
     /// to its own [`MemoryModel::remainder_lanes`].
-    #[inline]
+    #[inline(always)]
     pub fn remainder_pair_lanes<const N: usize>(
         &self,
         other: &[f64],

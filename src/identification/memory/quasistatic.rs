@@ -236,7 +236,7 @@ impl QuasiStatic {
     /// `(self.eval(x), other.eval(x))` for a table `other` with the same nodes (the caller
     /// checks it once: `table_x()` equal), the interval and the Hermite weights found once;
     /// each result bit-identical to its own [`QuasiStatic::eval`].
-    #[inline]
+    #[inline(always)]
     pub fn eval_pair(&self, other: &QuasiStatic, x: f64) -> Result<(f64, f64), String> {
         debug_assert!(
             self.x == other.x,

@@ -125,7 +125,7 @@ impl Monomials {
     /// `i` at point `l` (the variables in order, zero beyond the terms'). Each point's result
     /// is bit-identical to evaluating it alone (`N = 1`): the same products and sum per lane,
     /// which the compiler runs in vector registers for `N > 1`.
-    #[inline]
+    #[inline(always)]
     pub fn eval<const N: usize>(
         &self,
         vars: &[[f64; N]; MONOMIAL_VARIABLES],
@@ -144,7 +144,7 @@ impl Monomials {
 
     /// [`Monomials::eval`] with two coefficient lists at once (`(sum a_n phi_n, sum b_n
     /// phi_n)`), the products computed once; each sum bit-identical to its own `eval`.
-    #[inline]
+    #[inline(always)]
     pub fn eval_pair<const N: usize>(
         &self,
         vars: &[[f64; N]; MONOMIAL_VARIABLES],

@@ -26,10 +26,37 @@ use crate::io::number::Num;
 use crate::model::Loads;
 use crate::model::{check_step, host, ForceModel, ModelError};
 use crate::physics::kinematics::{BodyPoint, RigidMap, VesselMotion};
+use crate::physics::line_step::Isa;
 use crate::physics::vector::Vec3;
+use multiversion::multiversion;
 
 /// Lines of one model evaluated together in [`SpreadEquivalent`]'s loads.
 const LANES: usize = 8;
+
+/// The forces of up to [`LANES`] lines of one model ([`LineModel::forces_lanes`]) compiled for
+/// the baseline instruction set.
+#[inline(never)]
+fn run_forces_portable(
+    m: &LineModel,
+    f: &[LineFrame; LANES],
+    z: &[&[f64]; LANES],
+    used: usize,
+) -> Result<[(f64, f64, f64); LANES], String> {
+    m.forces_lanes(f, z, used)
+}
+
+/// [`run_forces_portable`] compiled for AVX2 and FMA (the portable clone where they are
+/// missing): the same operations in the same order, so the same bits (Rust contracts no
+/// `a * b + c` into a fused multiply-add), four lanes per instruction instead of two.
+#[multiversion(targets("x86_64+avx2+fma"), dispatcher = "direct")]
+fn run_forces_wide(
+    m: &LineModel,
+    f: &[LineFrame; LANES],
+    z: &[&[f64]; LANES],
+    used: usize,
+) -> Result<[(f64, f64, f64); LANES], String> {
+    m.forces_lanes(f, z, used)
+}
 
 /// One line of the composed model.
 #[derive(Clone, Debug)]
@@ -51,6 +78,8 @@ pub struct SpreadEquivalent {
     scratch: Vec<f64>,
     /// Each model's filter decays of the last step length (computed once per model per step).
     decays: Vec<Decays>,
+    /// The compiled version of the loads' line forces ([`Isa::detect`] when built).
+    isa: Isa,
 }
 
 fn check_motion(m: &VesselMotion) -> Result<(), ModelError> {
@@ -97,7 +126,15 @@ impl SpreadEquivalent {
             scratch: vec![0.0; first],
             decays: vec![([0.0; MAX_FILTERS], [0.0; MAX_FILTERS]); models.len()],
             models,
+            isa: Isa::detect(),
         })
+    }
+
+    /// The same model on the compiled path `isa` (the default is [`Isa::detect`]'s; a path
+    /// the CPU lacks falls back to the portable code).
+    pub fn with_isa(mut self, isa: Isa) -> SpreadEquivalent {
+        self.isa = isa;
+        self
     }
 
     /// The line models.
@@ -239,9 +276,11 @@ impl ForceModel for SpreadEquivalent {
                     let first = self.lines[run + lanes[q]].first;
                     &self.z[first..first + m.states()]
                 });
-                let r = m
-                    .forces_lanes(&f, &z, used)
-                    .map_err(ModelError::OutOfRange)?;
+                let r = match self.isa {
+                    Isa::Portable => run_forces_portable(m, &f, &z, used),
+                    Isa::Avx2Fma => run_forces_wide(m, &f, &z, used),
+                }
+                .map_err(ModelError::OutOfRange)?;
                 for q in 0..used {
                     forces[lanes[q]] = r[q];
                 }

@@ -230,7 +230,7 @@ impl LineModel {
     /// `f[l]`, states `z[l]`), each bit-identical to its own evaluation: the remainders'
     /// terms are decoded once for all the lanes ([`MemoryModel::remainder_lanes`]); the
     /// static tables are read for the lanes in use only (the others stay 0).
-    #[inline]
+    #[inline(always)]
     pub fn forces_lanes<const N: usize>(
         &self,
         f: &[LineFrame; N],
