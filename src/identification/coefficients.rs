@@ -106,6 +106,20 @@ pub struct CoefficientError {
     pub message: String,
 }
 
+/// Read the coefficient file `path` (bounded, [`crate::io::textfile::read`]) and parse its
+/// text with `parse` (a reader's `from_json_str`, given the path for its errors); a file that
+/// cannot be read is an error naming it. Every coefficient-file reader's `from_file`.
+pub fn read_file<T>(
+    path: &Path,
+    parse: impl FnOnce(&str, Option<&Path>) -> Result<T, CoefficientError>,
+) -> Result<T, CoefficientError> {
+    let text = crate::io::textfile::read(path).map_err(|e| CoefficientError {
+        file: Some(path.to_path_buf()),
+        message: format!("cannot read the file: {e}"),
+    })?;
+    parse(&text, Some(path))
+}
+
 impl fmt::Display for CoefficientError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match &self.file {
@@ -141,12 +155,7 @@ impl CoefficientFile {
 
     /// Read and validate a file.
     pub fn from_file(path: impl AsRef<Path>) -> Result<CoefficientFile, CoefficientError> {
-        let path = path.as_ref();
-        let text = crate::io::textfile::read(path).map_err(|e| CoefficientError {
-            file: Some(path.to_path_buf()),
-            message: format!("cannot read the file: {e}"),
-        })?;
-        Self::from_json_str(&text, Some(path))
+        read_file(path.as_ref(), Self::from_json_str)
     }
 
     /// Parse and validate JSON text; `origin` names the file in errors.

@@ -19,7 +19,7 @@
 //! version and builds the right model.
 
 use crate::identification::coefficients::{
-    CoefficientError, CoefficientFile, SignalRecord, FORMAT, SIGN_CONVENTION,
+    read_file, CoefficientError, CoefficientFile, SignalRecord, FORMAT, SIGN_CONVENTION,
 };
 use crate::identification::equivalent::EquivalentModel;
 use crate::identification::fit::FitReport;
@@ -197,12 +197,7 @@ impl MemoryFile {
 
     /// Read and validate a file.
     pub fn from_file(path: impl AsRef<Path>) -> Result<MemoryFile, CoefficientError> {
-        let path = path.as_ref();
-        let text = crate::io::textfile::read(path).map_err(|e| CoefficientError {
-            file: Some(path.to_path_buf()),
-            message: format!("cannot read the file: {e}"),
-        })?;
-        Self::from_json_str(&text, Some(path))
+        read_file(path.as_ref(), Self::from_json_str)
     }
 
     /// Check the fields and build the model.
@@ -308,12 +303,7 @@ impl ModelFile {
 
     /// Read a file of either version.
     pub fn from_file(path: impl AsRef<Path>) -> Result<ModelFile, CoefficientError> {
-        let path = path.as_ref();
-        let text = crate::io::textfile::read(path).map_err(|e| CoefficientError {
-            file: Some(path.to_path_buf()),
-            message: format!("cannot read the file: {e}"),
-        })?;
-        Self::from_json_str(&text, Some(path))
+        read_file(path.as_ref(), Self::from_json_str)
     }
 
     /// The model the file describes (validated on reading).

@@ -23,7 +23,7 @@
 //! (serde_json `float_roundtrip`), and so do predictions. `vertical_remainder` is optional:
 //! a file written before it existed reads as before (the vertical force is the table alone).
 
-use crate::identification::coefficients::{CoefficientError, SignalRecord, FORMAT};
+use crate::identification::coefficients::{read_file, CoefficientError, SignalRecord, FORMAT};
 use crate::identification::memory::file::{MemoryFile, ModelFile, StaticPart};
 use crate::identification::memory::quasistatic::{Quantity, QuasiStatic};
 use crate::identification::metrics::Metrics;
@@ -271,12 +271,7 @@ impl SpreadFile {
 
     /// Read and validate a file.
     pub fn from_file(path: impl AsRef<Path>) -> Result<SpreadFile, CoefficientError> {
-        let path = path.as_ref();
-        let text = crate::io::textfile::read(path).map_err(|e| CoefficientError {
-            file: Some(path.to_path_buf()),
-            message: format!("cannot read the file: {e}"),
-        })?;
-        Self::from_json_str(&text, Some(path))
+        read_file(path.as_ref(), Self::from_json_str)
     }
 
     /// Check the fields against the system and build the composed model.
@@ -402,12 +397,7 @@ impl AnyModelFile {
 
     /// Read a file of any version.
     pub fn from_file(path: impl AsRef<Path>) -> Result<Self, CoefficientError> {
-        let path = path.as_ref();
-        let text = crate::io::textfile::read(path).map_err(|e| CoefficientError {
-            file: Some(path.to_path_buf()),
-            message: format!("cannot read the file: {e}"),
-        })?;
-        Self::from_json_str(&text, Some(path))
+        read_file(path.as_ref(), Self::from_json_str)
     }
 
     /// The system the file was identified for (`None`: fitted to a record of unknown
