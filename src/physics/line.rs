@@ -44,7 +44,7 @@ use crate::io::config::{LineType, SystemConfig};
 use crate::physics::kinematics::{BodyPoint, RigidMap};
 use crate::physics::line_step::{self, accelerations, nan_max, Isa, Scratch};
 use crate::physics::node::NodeLaw;
-use crate::physics::nodes::Nodes;
+use crate::physics::nodes::{self, Nodes};
 use crate::physics::seabed::SeabedContact;
 use crate::physics::sections::{LineLaws, SectionLaws, UniformLaws};
 use crate::physics::segment::SegmentLaw;
@@ -203,8 +203,8 @@ impl LumpedLine {
             fairlead_body: BodyPoint(Vec3::from(l.fairlead)),
             length: l.total_length(),
             sections: SectionLaws::new(cfg, i).map(Box::new),
-            pos: Nodes::filled(n + 1, anchor),
-            vel: Nodes::filled(n + 1, Vec3::zeros()),
+            pos: Nodes::padded(n + 1, nodes::storage(n), anchor),
+            vel: Nodes::padded(n + 1, nodes::storage(n), Vec3::zeros()),
             scratch: Scratch::new(n),
             isa: Isa::detect(),
         }
@@ -429,7 +429,7 @@ impl LumpedLine {
     pub(crate) fn node_accelerations(&self) -> (Vec<Vec3>, Vec<Vec3>) {
         let mut s = Scratch::new(self.params.segments);
         match &self.sections {
-            None => accelerations(
+            None => accelerations::<_, 4>(
                 &UniformLaws {
                     seg: self.params.segment_law(),
                     node: NodeLaw::new(&self.params),
@@ -439,7 +439,7 @@ impl LumpedLine {
                 &mut s,
                 f64::INFINITY,
             ),
-            Some(l) => accelerations(&**l, &self.pos, &self.vel, &mut s, f64::INFINITY),
+            Some(l) => accelerations::<_, 4>(&**l, &self.pos, &self.vel, &mut s, f64::INFINITY),
         };
         (s.acc.to_vec(), s.seg_d.to_vec())
     }

@@ -1,6 +1,6 @@
 //! The hot loop of the whole program: the force evaluation and the explicit time step of one
 //! lumped-mass line ([`crate::physics::line`]), over the structure-of-arrays node state of
-//! [`crate::physics::nodes`], compiled twice and chosen once at run time.
+//! [`crate::physics::nodes`], compiled three times and chosen once at run time.
 //!
 //! Units SI (m, s, kg, N). One step of `dt` [s] is symplectic Euler,
 //! `v[i] += dt a_i(x, v)`, then `x[i] += dt v[i]` for the free nodes `1..N-1`, with
@@ -18,15 +18,27 @@
 //! portable baseline of `x86_64`) two per instruction, with AVX2 four. The results do not
 //! depend on the width: every lane does the same IEEE operations in the same order as the
 //! scalar code (there is no reduction over floating-point values in the loops, and Rust
-//! contracts no `a * b + c` into a fused multiply-add), so both paths give the same bits.
+//! contracts no `a * b + c` into a fused multiply-add), so every path gives the same bits.
+//!
+//! **Padding.** Each pass runs over its count rounded up to a whole number of chunks of `W`
+//! lanes (`W` = 4 on the portable and AVX2 paths, 8 on AVX-512; the arrays are padded to a
+//! multiple of [`nodes::PAD`] = 8 plus one, [`nodes::storage`]), so that no scalar
+//! remainder is left: pass 1 over `ceil(N/W) W` segments, passes 2 and 3 over
+//! `ceil((N-1)/W) W` nodes. The padding lanes compute values that are never read back into
+//! the lanes in use: the health checks skip them (`| (j >= n)`), pass 2 sets their
+//! accelerations to zero, so that the padding nodes beyond the fairlead never move (they
+//! keep the values they were built with), and the fairlead node, updated as a padding lane
+//! of pass 3, is set from the vessel after every step, as before.
 //!
 //! [`Isa`] is the choice of path, made once when a line is built ([`Isa::detect`]): the
-//! portable code, or the same code compiled for AVX2 and FMA by the `multiversion` crate
-//! (no `target-cpu` at build time: the library stays portable; that crate's dispatcher falls
-//! back to the portable clone where the features are missing).
+//! portable code, or the same code compiled for AVX2 and FMA, or for AVX-512 (F, VL), by the
+//! `multiversion` crate (no `target-cpu` at build time: the library stays portable; that
+//! crate's dispatcher falls back to the portable clone where the features are missing, and
+//! runs an AVX-512 clone only on Ice Lake's AVX-512 set or later unless built with
+//! `--cfg multiversion_allow_slow_avx512`, see `avx512_clone_runs`).
 
 use crate::physics::line::StepHealth;
-use crate::physics::nodes::Nodes;
+use crate::physics::nodes::{self, Nodes};
 use crate::physics::sections::LineLaws;
 use crate::physics::vector::Vec3;
 use multiversion::multiversion;
@@ -38,6 +50,8 @@ pub enum Isa {
     Portable,
     /// `x86_64` with AVX2 and FMA, detected at run time.
     Avx2Fma,
+    /// `x86_64` with AVX-512 (F and VL), AVX2 and FMA, detected at run time.
+    Avx512,
 }
 
 impl Isa {
@@ -45,6 +59,9 @@ impl Isa {
     pub fn detect() -> Isa {
         #[cfg(target_arch = "x86_64")]
         {
+            if avx512_clone_runs() {
+                return Isa::Avx512;
+            }
             if std::arch::is_x86_feature_detected!("avx2")
                 && std::arch::is_x86_feature_detected!("fma")
             {
@@ -53,6 +70,31 @@ impl Isa {
         }
         Isa::Portable
     }
+}
+
+/// Whether the AVX-512 clone of [`step_avx512`] is the one its dispatcher runs on this CPU.
+/// The `multiversion` crate requires, besides the features named, the AVX-512 set of Ice Lake
+/// and later (it treats earlier AVX-512 as slow, e.g. Skylake-SP, which lowers its clock
+/// under 512-bit code) unless built with `--cfg multiversion_allow_slow_avx512`; elsewhere it
+/// would run the portable clone, so the AVX2 path is chosen instead.
+#[cfg(target_arch = "x86_64")]
+fn avx512_clone_runs() -> bool {
+    use std::arch::is_x86_feature_detected as has;
+    let named = has!("avx512f") && has!("avx512vl") && has!("avx2") && has!("fma");
+    let fast = cfg!(multiversion_allow_slow_avx512)
+        || (has!("avx512bitalg")
+            && has!("avx512bw")
+            && has!("avx512cd")
+            && has!("avx512dq")
+            && has!("avx512ifma")
+            && has!("avx512vbmi")
+            && has!("avx512vbmi2")
+            && has!("avx512vnni")
+            && has!("avx512vpopcntdq")
+            && has!("gfni")
+            && has!("vaes")
+            && has!("vpclmulqdq"));
+    named && fast
 }
 
 /// The scratch of a step, reused every step (no allocation in the time loop): the segment
@@ -68,10 +110,11 @@ pub(crate) struct Scratch {
 impl Scratch {
     /// The scratch of a line of `n` segments.
     pub(crate) fn new(n: usize) -> Scratch {
+        let storage = nodes::storage(n);
         Scratch {
-            seg_d: Nodes::filled(n, Vec3::zeros()),
-            seg_f: Nodes::filled(n, Vec3::zeros()),
-            acc: Nodes::filled(n + 1, Vec3::zeros()),
+            seg_d: Nodes::padded(n, storage, Vec3::zeros()),
+            seg_f: Nodes::padded(n, storage, Vec3::zeros()),
+            acc: Nodes::padded(n + 1, storage, Vec3::zeros()),
         }
     }
 }
@@ -93,7 +136,7 @@ pub(crate) fn nan_max(acc: f64, x: f64) -> f64 {
 ///
 /// The one force evaluation of the step and of the accelerations the energy reads.
 #[inline(always)]
-pub(crate) fn accelerations<L: LineLaws>(
+pub(crate) fn accelerations<L: LineLaws, const W: usize>(
     laws: &L,
     pos: &Nodes,
     vel: &Nodes,
@@ -101,29 +144,34 @@ pub(crate) fn accelerations<L: LineLaws>(
     strain_limit: f64,
 ) -> bool {
     let n = s.seg_d.len();
+    // The segments and free nodes, each rounded up to whole chunks of `W` (padding).
+    let ns = n.div_ceil(W) * W;
     let (d, f, a) = (&mut s.seg_d, &mut s.seg_f, &mut s.acc);
     let (p, v) = (pos, vel);
     let healthy = segment_pass(
         laws,
-        (&p.x[..n], &p.y[..n], &p.z[..n]),
-        (&p.x[1..=n], &p.y[1..=n], &p.z[1..=n]),
-        (&v.x[..n], &v.y[..n], &v.z[..n]),
-        (&v.x[1..=n], &v.y[1..=n], &v.z[1..=n]),
-        (&mut d.x[..n], &mut d.y[..n], &mut d.z[..n]),
-        (&mut f.x[..n], &mut f.y[..n], &mut f.z[..n]),
+        n,
+        (&p.x[..ns], &p.y[..ns], &p.z[..ns]),
+        (&p.x[1..=ns], &p.y[1..=ns], &p.z[1..=ns]),
+        (&v.x[..ns], &v.y[..ns], &v.z[..ns]),
+        (&v.x[1..=ns], &v.y[1..=ns], &v.z[1..=ns]),
+        (&mut d.x[..ns], &mut d.y[..ns], &mut d.z[..ns]),
+        (&mut f.x[..ns], &mut f.y[..ns], &mut f.z[..ns]),
         strain_limit,
     );
     if n > 1 {
         let m = n - 1;
+        let ms = m.div_ceil(W) * W;
         node_pass(
             laws,
+            m,
             (&f.x[1..], &f.y[1..], &f.z[1..]),
-            (&f.x[..m], &f.y[..m], &f.z[..m]),
+            (&f.x[..ms], &f.y[..ms], &f.z[..ms]),
             (&d.x[1..], &d.y[1..], &d.z[1..]),
-            (&d.x[..m], &d.y[..m], &d.z[..m]),
-            (&v.x[1..n], &v.y[1..n], &v.z[1..n]),
-            &p.z[1..n],
-            (&mut a.x[1..n], &mut a.y[1..n], &mut a.z[1..n]),
+            (&d.x[..ms], &d.y[..ms], &d.z[..ms]),
+            (&v.x[1..=ms], &v.y[1..=ms], &v.z[1..=ms]),
+            &p.z[1..=ms],
+            (&mut a.x[1..=ms], &mut a.y[1..=ms], &mut a.z[1..=ms]),
         );
     }
     healthy
@@ -139,6 +187,7 @@ type Out<'a> = (&'a mut [f64], &'a mut [f64], &'a mut [f64]);
 #[allow(clippy::too_many_arguments)]
 fn segment_pass<L: LineLaws>(
     laws: &L,
+    n: usize,
     ra: In,
     rb: In,
     va: In,
@@ -149,6 +198,7 @@ fn segment_pass<L: LineLaws>(
 ) -> bool {
     segment_loop(
         laws,
+        n,
         ra.0,
         ra.1,
         ra.2,
@@ -181,6 +231,7 @@ fn segment_pass<L: LineLaws>(
 #[allow(clippy::too_many_arguments)]
 fn segment_loop<L: LineLaws>(
     laws: &L,
+    n_used: usize,
     xa: &[f64],
     ya: &[f64],
     za: &[f64],
@@ -219,7 +270,8 @@ fn segment_loop<L: LineLaws>(
             Vec3::new(xb[j], yb[j], zb[j]),
             Vec3::new(vxb[j] - vxa[j], vyb[j] - vya[j], vzb[j] - vza[j]),
         );
-        healthy &= seg.strain <= strain_limit; // false for NaN
+        // False for NaN; the padding segments `j >= n_used` are not checked.
+        healthy &= (seg.strain <= strain_limit) | (j >= n_used);
         (dx[j], dy[j], dz[j]) = (seg.d.x, seg.d.y, seg.d.z);
         (fx[j], fy[j], fz[j]) = (seg.force.x, seg.force.y, seg.force.z);
     }
@@ -229,10 +281,20 @@ fn segment_loop<L: LineLaws>(
 /// Pass 2 over the free nodes: [`node_loop`] with its arrays as separate arguments.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-fn node_pass<L: LineLaws>(laws: &L, fa: In, fb: In, da: In, db: In, u: In, z: &[f64], acc: Out) {
+fn node_pass<L: LineLaws>(
+    laws: &L,
+    m_used: usize,
+    fa: In,
+    fb: In,
+    da: In,
+    db: In,
+    u: In,
+    z: &[f64],
+    acc: Out,
+) {
     node_loop(
-        laws, fa.0, fa.1, fa.2, fb.0, fb.1, fb.2, da.0, da.1, da.2, db.0, db.1, db.2, u.0, u.1,
-        u.2, z, acc.0, acc.1, acc.2,
+        laws, m_used, fa.0, fa.1, fa.2, fb.0, fb.1, fb.2, da.0, da.1, da.2, db.0, db.1, db.2, u.0,
+        u.1, u.2, z, acc.0, acc.1, acc.2,
     )
 }
 
@@ -243,6 +305,7 @@ fn node_pass<L: LineLaws>(laws: &L, fa: In, fb: In, da: In, db: In, u: In, z: &[
 #[allow(clippy::too_many_arguments)]
 fn node_loop<L: LineLaws>(
     laws: &L,
+    m_used: usize,
     fxa: &[f64],
     fya: &[f64],
     fza: &[f64],
@@ -297,6 +360,8 @@ fn node_loop<L: LineLaws>(
             Vec3::new(ux[k], uy[k], uz[k]),
             z[k],
         );
+        // The padding nodes `k >= m_used` (the fairlead and beyond) do not move.
+        let a = if k < m_used { a } else { Vec3::zeros() };
         (ax[k], ay[k], az[k]) = (a.x, a.y, a.z);
     }
 }
@@ -306,6 +371,7 @@ fn node_loop<L: LineLaws>(
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
 fn update_loop(
+    m_used: usize,
     ax: &[f64],
     ay: &[f64],
     az: &[f64],
@@ -325,7 +391,8 @@ fn update_loop(
     for k in 0..m {
         let mut v = Vec3::new(vx[k], vy[k], vz[k]);
         v += Vec3::new(ax[k], ay[k], az[k]) * dt;
-        healthy &= v.dot(&v) <= speed2_limit; // false for NaN
+        // False for NaN; the padding nodes `k >= m_used` are not checked.
+        healthy &= (v.dot(&v) <= speed2_limit) | (k >= m_used);
         let r = Vec3::new(x[k], y[k], z[k]) + v * dt;
         (vx[k], vy[k], vz[k]) = (v.x, v.y, v.z);
         (x[k], y[k], z[k]) = (r.x, r.y, r.z);
@@ -338,7 +405,7 @@ fn update_loop(
 /// `speed2_limit` [m2/s2], else the exact largest strain (before the update) and speed
 /// (after it), as passes 1 and 3 computed them.
 #[inline(always)]
-fn step_kernel<L: LineLaws>(
+fn step_kernel<L: LineLaws, const W: usize>(
     laws: &L,
     pos: &mut Nodes,
     vel: &mut Nodes,
@@ -347,19 +414,21 @@ fn step_kernel<L: LineLaws>(
     strain_limit: f64,
     speed2_limit: f64,
 ) -> Option<StepHealth> {
-    let n = s.seg_d.len();
-    let mut healthy = accelerations(laws, pos, vel, s, strain_limit);
+    let m = s.seg_d.len() - 1;
+    let ms = m.div_ceil(W) * W;
+    let mut healthy = accelerations::<L, W>(laws, pos, vel, s, strain_limit);
     let (a, v, p) = (&s.acc, &mut *vel, &mut *pos);
     healthy &= update_loop(
-        &a.x[1..n],
-        &a.y[1..n],
-        &a.z[1..n],
-        &mut v.x[1..n],
-        &mut v.y[1..n],
-        &mut v.z[1..n],
-        &mut p.x[1..n],
-        &mut p.y[1..n],
-        &mut p.z[1..n],
+        m,
+        &a.x[1..=ms],
+        &a.y[1..=ms],
+        &a.z[1..=ms],
+        &mut v.x[1..=ms],
+        &mut v.y[1..=ms],
+        &mut v.z[1..=ms],
+        &mut p.x[1..=ms],
+        &mut p.y[1..=ms],
+        &mut p.z[1..=ms],
         dt,
         speed2_limit,
     );
@@ -392,6 +461,13 @@ fn health<L: LineLaws>(laws: &L, vel: &Nodes, seg_d: &Nodes) -> StepHealth {
     }
 }
 
+/// The chunk width of the portable path (SSE2: two registers of two lanes).
+const PORTABLE_LANES: usize = 4;
+/// The chunk width of the AVX2 path (one register of four lanes).
+const AVX2_LANES: usize = 4;
+/// The chunk width of the AVX-512 path (one register of eight lanes).
+const AVX512_LANES: usize = 8;
+
 /// [`step_kernel`] compiled for the baseline instruction set.
 #[inline(never)]
 fn step_portable<L: LineLaws>(
@@ -403,12 +479,12 @@ fn step_portable<L: LineLaws>(
     strain_limit: f64,
     speed2_limit: f64,
 ) -> Option<StepHealth> {
-    step_kernel(laws, pos, vel, s, dt, strain_limit, speed2_limit)
+    step_kernel::<L, PORTABLE_LANES>(laws, pos, vel, s, dt, strain_limit, speed2_limit)
 }
 
 /// [`step_kernel`] compiled for AVX2 and FMA (and the portable clone where they are missing).
 #[multiversion(targets("x86_64+avx2+fma"), dispatcher = "direct")]
-fn step_wide<L: LineLaws>(
+fn step_avx2<L: LineLaws>(
     laws: &L,
     pos: &mut Nodes,
     vel: &mut Nodes,
@@ -417,7 +493,22 @@ fn step_wide<L: LineLaws>(
     strain_limit: f64,
     speed2_limit: f64,
 ) -> Option<StepHealth> {
-    step_kernel(laws, pos, vel, s, dt, strain_limit, speed2_limit)
+    step_kernel::<L, AVX2_LANES>(laws, pos, vel, s, dt, strain_limit, speed2_limit)
+}
+
+/// [`step_kernel`] compiled for AVX-512 (F, VL) with AVX2 and FMA (and the portable clone
+/// where they are missing).
+#[multiversion(targets("x86_64+avx512f+avx512vl+avx2+fma"), dispatcher = "direct")]
+fn step_avx512<L: LineLaws>(
+    laws: &L,
+    pos: &mut Nodes,
+    vel: &mut Nodes,
+    s: &mut Scratch,
+    dt: f64,
+    strain_limit: f64,
+    speed2_limit: f64,
+) -> Option<StepHealth> {
+    step_kernel::<L, AVX512_LANES>(laws, pos, vel, s, dt, strain_limit, speed2_limit)
 }
 
 /// One step of the free nodes of a line of `s.seg_d.len()` segments on the path `isa`:
@@ -436,6 +527,7 @@ pub(crate) fn step<L: LineLaws>(
 ) -> Option<StepHealth> {
     match isa {
         Isa::Portable => step_portable(laws, pos, vel, s, dt, strain_limit, speed2_limit),
-        Isa::Avx2Fma => step_wide(laws, pos, vel, s, dt, strain_limit, speed2_limit),
+        Isa::Avx2Fma => step_avx2(laws, pos, vel, s, dt, strain_limit, speed2_limit),
+        Isa::Avx512 => step_avx512(laws, pos, vel, s, dt, strain_limit, speed2_limit),
     }
 }

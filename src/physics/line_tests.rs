@@ -89,37 +89,52 @@ fn mass_matrix_inverse_is_exact() {
     );
 }
 
-/// The two compiled versions of the step ([`Isa`]) give the same bits: 20 s of a 10 m / 8 s
-/// surge (seabed contact, slack and taut segments) on a line forced to the portable path and
-/// one on the detected path (the same where the CPU has no AVX2: then the test compares the
-/// portable path with itself). Tolerance zero: every SIMD lane does the scalar code's IEEE
-/// operations in its order and no fused multiply-add is formed (see `line_step`).
+/// Every compiled version of the step ([`Isa`]) gives the portable path's bits: 20 s of a
+/// 10 m / 8 s surge (seabed contact, slack and taut segments) on lines of 20 segments (the
+/// padded arrays' last chunk part-used on every path) and 13 (ragged for every width), each
+/// path forced on a copy of the line. Where the CPU lacks a path's features its dispatcher
+/// runs the portable clone, and the test compares the portable code with itself for it.
+/// Tolerance zero: every SIMD lane does the scalar code's IEEE operations in its order and
+/// no fused multiply-add is formed (see `line_step`).
 #[test]
-fn portable_and_dispatched_steps_agree_to_the_bit() {
-    let cfg = slack();
-    let mut a = LumpedLine::new(&cfg, 0);
-    a.place_at_rest(0.0, 0.0).unwrap();
-    assert_eq!(a.isa, Isa::detect());
-    let mut b = a.clone();
-    b.isa = Isa::Portable;
-    println!("detected path: {:?}", a.isa);
-    let dt = 0.8 * a.params.critical_time_step();
-    let w = 2.0 * std::f64::consts::PI / 8.0;
-    let mut bed = 0usize;
-    for k in 1..=(20.0 / dt) as usize {
-        let t = k as f64 * dt;
-        let (x, v) = (10.0 * (w * t).sin(), 10.0 * w * (w * t).cos());
-        let (ha, hb) = (a.step(dt, x, v), b.step(dt, x, v));
-        assert_eq!(ha.max_strain.to_bits(), hb.max_strain.to_bits());
-        assert_eq!(ha.max_speed.to_bits(), hb.max_speed.to_bits());
-        bed += a
-            .pos
-            .z
-            .iter()
-            .filter(|z| **z < -a.params.seabed.depth)
-            .count();
+fn every_compiled_step_agrees_with_the_portable_one_to_the_bit() {
+    for segments in [20, 13] {
+        let cfg = slack().with_segments(segments);
+        let mut portable = LumpedLine::new(&cfg, 0);
+        portable.place_at_rest(0.0, 0.0).unwrap();
+        assert_eq!(portable.isa, Isa::detect());
+        println!("detected path: {:?}", portable.isa);
+        portable.isa = Isa::Portable;
+        let mut others: Vec<LumpedLine> = [Isa::Avx2Fma, Isa::Avx512]
+            .into_iter()
+            .map(|isa| {
+                let mut l = portable.clone();
+                l.isa = isa;
+                l
+            })
+            .collect();
+        let dt = 0.8 * portable.params.critical_time_step();
+        let w = 2.0 * std::f64::consts::PI / 8.0;
+        let mut bed = 0usize;
+        for k in 1..=(20.0 / dt) as usize {
+            let t = k as f64 * dt;
+            let (x, v) = (10.0 * (w * t).sin(), 10.0 * w * (w * t).cos());
+            let hp = portable.step(dt, x, v);
+            for o in &mut others {
+                let h = o.step(dt, x, v);
+                assert_eq!(h.max_strain.to_bits(), hp.max_strain.to_bits());
+                assert_eq!(h.max_speed.to_bits(), hp.max_speed.to_bits());
+            }
+            bed += portable
+                .pos
+                .iter()
+                .filter(|r| r.z < -portable.params.seabed.depth)
+                .count();
+        }
+        for o in &others {
+            assert_eq!(o.pos, portable.pos, "{:?}, {segments} segments", o.isa);
+            assert_eq!(o.vel, portable.vel, "{:?}, {segments} segments", o.isa);
+        }
+        assert!(bed > 0, "the run never touched the seabed");
     }
-    assert_eq!(a.pos, b.pos);
-    assert_eq!(a.vel, b.vel);
-    assert!(bed > 0, "the run never touched the seabed");
 }

@@ -5,40 +5,66 @@
 //!
 //! Units are those of what is stored (positions [m], velocities [m/s], accelerations
 //! [m/s2], segment vectors [m] or forces [N]); global frame of [`crate::io::config`].
+//!
+//! The arrays of a line's step are padded ([`Nodes::padded`], [`storage`]): `len` vectors
+//! in use, followed by padding up to a multiple of [`PAD`] segments plus one, so that every
+//! pass of the step runs over whole chunks of lanes with no scalar remainder. The padding
+//! holds values the step computes and never reads back into the vectors in use; every
+//! method here but [`Nodes::copy_from`] sees only the `len` vectors in use.
 
 use crate::physics::vector::Vec3;
 
-/// `len` 3-vectors, component by component.
+/// The lane count every padded array is a whole multiple of (plus one), the widest chunk a
+/// compiled path of the step processes at once (eight `f64`: one AVX-512 register, two AVX2,
+/// four SSE2).
+pub const PAD: usize = 8;
+
+/// The storage of each padded array of a line of `n` segments: `n` rounded up to a multiple
+/// of [`PAD`], plus one (the nodes `0..=n` and the segments `0..n`, with their padding).
+pub fn storage(n: usize) -> usize {
+    n.div_ceil(PAD) * PAD + 1
+}
+
+/// `len` 3-vectors, component by component, possibly followed by padding.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Nodes {
-    /// The `x` components.
+    /// The `x` components (padding included).
     pub(crate) x: Vec<f64>,
-    /// The `y` components.
+    /// The `y` components (padding included).
     pub(crate) y: Vec<f64>,
-    /// The `z` components.
+    /// The `z` components (padding included).
     pub(crate) z: Vec<f64>,
+    /// The number of vectors in use.
+    len: usize,
 }
 
 impl Nodes {
-    /// `len` copies of `v`.
+    /// `len` copies of `v`, no padding.
     pub fn filled(len: usize, v: Vec3) -> Nodes {
+        Nodes::padded(len, len, v)
+    }
+
+    /// `len` copies of `v` in arrays of `storage >= len` values, the padding also `v`.
+    pub fn padded(len: usize, storage: usize, v: Vec3) -> Nodes {
+        assert!(storage >= len, "Nodes::padded: storage below the length");
         Nodes {
-            x: vec![v.x; len],
-            y: vec![v.y; len],
-            z: vec![v.z; len],
+            x: vec![v.x; storage],
+            y: vec![v.y; storage],
+            z: vec![v.z; storage],
+            len,
         }
     }
 
-    /// The number of vectors.
+    /// The number of vectors in use.
     #[inline]
     pub fn len(&self) -> usize {
-        self.x.len()
+        self.len
     }
 
     /// Whether there are none.
     #[inline]
     pub fn is_empty(&self) -> bool {
-        self.x.is_empty()
+        self.len == 0
     }
 
     /// Vector `i`.
@@ -73,7 +99,8 @@ impl Nodes {
         }
     }
 
-    /// Copy `other` (of the same length) into `self`, without allocating.
+    /// Copy `other` (of the same length and storage) into `self`, padding included, without
+    /// allocating.
     pub fn copy_from(&mut self, other: &Nodes) {
         self.x.copy_from_slice(&other.x);
         self.y.copy_from_slice(&other.y);
@@ -98,5 +125,11 @@ mod tests {
         m.set(0, Vec3::y());
         assert_eq!(m.get(0), Vec3::y());
         assert_eq!(m.iter().count(), 2);
+        // Padding: storage for 20 segments is 25 values, only the 21 in use are seen.
+        assert_eq!(storage(20), 25);
+        assert_eq!(storage(24), 25);
+        assert_eq!(storage(25), 33);
+        let p = Nodes::padded(21, storage(20), Vec3::z());
+        assert_eq!((p.len(), p.x.len(), p.to_vec().len()), (21, 25, 21));
     }
 }

@@ -48,12 +48,14 @@ impl LineLaws for UniformLaws {
 pub struct SectionLaws {
     /// Each section's constants (`segments`, `l0` and the per-node values of that section).
     pub(crate) sections: Vec<LineParams>,
-    /// The axial law of each segment (`N`).
+    /// The axial law of each segment (`N`, then copies of the last up to the padding of
+    /// [`crate::physics::nodes::storage`], read by the step's padding lanes only).
     pub(crate) seg: Vec<SegmentLaw>,
     /// The per-node constants of each node (`N + 1`; the anchor's and the fairlead's are
     /// those of their one segment's section, unused by the dynamics).
     pub(crate) node_params: Vec<LineParams>,
-    /// The force assembly of each node (`N + 1`, from `node_params`).
+    /// The force assembly of each node (`N + 1`, from `node_params`, then copies of the
+    /// last up to the padding, as `seg`).
     pub(crate) node: Vec<NodeLaw>,
     /// Unstretched arc length from the anchor of each node [m] (`N + 1`).
     pub(crate) arc: Vec<f64>,
@@ -126,7 +128,10 @@ impl SectionLaws {
                 }
             })
             .collect();
-        let node = node_params.iter().map(NodeLaw::new).collect();
+        let mut node: Vec<NodeLaw> = node_params.iter().map(NodeLaw::new).collect();
+        let storage = crate::physics::nodes::storage(n);
+        seg.resize(storage - 1, seg[n - 1]);
+        node.resize(storage, node[n]);
         Some(SectionLaws {
             sections: params,
             seg,
