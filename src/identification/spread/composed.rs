@@ -78,7 +78,8 @@ pub struct SpreadEquivalent {
     scratch: Vec<f64>,
     /// Each model's filter decays of the last step length (computed once per model per step).
     decays: Vec<Decays>,
-    /// The compiled version of the loads' line forces ([`Isa::detect`] when built).
+    /// The compiled version of the loads' line forces ([`Isa::detect`] when built; the
+    /// AVX-512 CPUs run the AVX2 one).
     isa: Isa,
 }
 
@@ -278,7 +279,8 @@ impl ForceModel for SpreadEquivalent {
                 });
                 let r = match self.isa {
                     Isa::Portable => run_forces_portable(m, &f, &z, used),
-                    Isa::Avx2Fma => run_forces_wide(m, &f, &z, used),
+                    // Eight lanes of f64 are two AVX2 registers: the AVX-512 CPUs run it.
+                    Isa::Avx2Fma | Isa::Avx512 => run_forces_wide(m, &f, &z, used),
                 }
                 .map_err(ModelError::OutOfRange)?;
                 for q in 0..used {
