@@ -139,7 +139,7 @@ impl QuasiStatic {
                 let exact = quantity
                     .value(&q.system, xm)
                     .map_err(|e| format!("static reaction at x = {xm} m: {e}"))?;
-                worst = worst.max((q.hermite(i, xm) - exact).abs());
+                worst = worst.max((q.hermite(i, q.weights(i, xm)) - exact).abs());
             }
         }
         q.error_bound = 2.0 * worst;
@@ -201,9 +201,21 @@ impl QuasiStatic {
         })
     }
 
-    /// The Hermite cubic of interval `i` at `x`.
-    #[inline]
-    fn hermite(&self, i: usize, x: f64) -> f64 {
+    /// The interval `i` of the evenly spaced nodes holding `x`, `None` outside the table.
+    #[inline(always)]
+    fn interval(&self, x: f64) -> Option<usize> {
+        let n = self.x.len();
+        let (lo, hi) = (self.x[0], self.x[n - 1]);
+        (lo..=hi).contains(&x).then(|| {
+            let dx = (hi - lo) / (n - 1) as f64;
+            (((x - lo) / dx) as usize).min(n - 2)
+        })
+    }
+
+    /// The Hermite basis of interval `i` at `x`: the interval's length `h` and the weights
+    /// `h00, h10 h, h01, h11 h` of `R_i, m_i, R_i+1, m_i+1`.
+    #[inline(always)]
+    fn weights(&self, i: usize, x: f64) -> [f64; 4] {
         let h = self.x[i + 1] - self.x[i];
         let s = (x - self.x[i]) / h;
         let s2 = s * s;
@@ -212,24 +224,23 @@ impl QuasiStatic {
         let h10 = s3 - 2.0 * s2 + s;
         let h01 = -2.0 * s3 + 3.0 * s2;
         let h11 = s3 - s2;
-        h00 * self.r[i]
-            + h10 * h * self.slope[i]
-            + h01 * self.r[i + 1]
-            + h11 * h * self.slope[i + 1]
+        [h00, h10 * h, h01, h11 * h]
+    }
+
+    /// The Hermite cubic of interval `i` with the [`QuasiStatic::weights`] `w`.
+    #[inline(always)]
+    fn hermite(&self, i: usize, w: [f64; 4]) -> f64 {
+        w[0] * self.r[i] + w[1] * self.slope[i] + w[2] * self.r[i + 1] + w[3] * self.slope[i + 1]
     }
 
     /// `R_qs(x)` [N]: the table inside `[x_0, x_N]`, the catenary beyond it.
     pub fn eval(&self, x: f64) -> Result<f64, String> {
-        let n = self.x.len();
-        let (lo, hi) = (self.x[0], self.x[n - 1]);
-        if (lo..=hi).contains(&x) {
-            let dx = (hi - lo) / (n - 1) as f64;
-            let i = (((x - lo) / dx) as usize).min(n - 2);
-            Ok(self.hermite(i, x))
-        } else {
-            self.quantity
+        match self.interval(x) {
+            Some(i) => Ok(self.hermite(i, self.weights(i, x))),
+            None => self
+                .quantity
                 .value(&self.system, x)
-                .map_err(|e| format!("the static catenary at x = {x} m: {e}"))
+                .map_err(|e| format!("the static catenary at x = {x} m: {e}")),
         }
     }
 
@@ -242,25 +253,13 @@ impl QuasiStatic {
             self.x == other.x,
             "eval_pair needs tables with the same nodes"
         );
-        let n = self.x.len();
-        let (lo, hi) = (self.x[0], self.x[n - 1]);
-        if !(lo..=hi).contains(&x) {
-            return Ok((self.eval(x)?, other.eval(x)?));
+        match self.interval(x) {
+            Some(i) => {
+                let w = self.weights(i, x);
+                Ok((self.hermite(i, w), other.hermite(i, w)))
+            }
+            None => Ok((self.eval(x)?, other.eval(x)?)),
         }
-        let dx = (hi - lo) / (n - 1) as f64;
-        let i = (((x - lo) / dx) as usize).min(n - 2);
-        let h = self.x[i + 1] - self.x[i];
-        let s = (x - self.x[i]) / h;
-        let s2 = s * s;
-        let s3 = s2 * s;
-        let h00 = 2.0 * s3 - 3.0 * s2 + 1.0;
-        let h10 = s3 - 2.0 * s2 + s;
-        let h01 = -2.0 * s3 + 3.0 * s2;
-        let h11 = s3 - s2;
-        let at = |q: &QuasiStatic| {
-            h00 * q.r[i] + h10 * h * q.slope[i] + h01 * q.r[i + 1] + h11 * h * q.slope[i + 1]
-        };
-        Ok((at(self), at(other)))
     }
 
     /// `dR_qs/dx` [N/m]: the derivative of the interpolant [`QuasiStatic::eval`] (the
@@ -268,11 +267,7 @@ impl QuasiStatic {
     /// `h00' = 6 s^2 - 6 s`, `h10' = 3 s^2 - 4 s + 1`, `h01' = -h00'`, `h11' = 3 s^2 - 2 s`)
     /// inside the table, the catenary's stiffness beyond it.
     pub fn slope(&self, x: f64) -> Result<f64, String> {
-        let n = self.x.len();
-        let (lo, hi) = (self.x[0], self.x[n - 1]);
-        if (lo..=hi).contains(&x) {
-            let dx = (hi - lo) / (n - 1) as f64;
-            let i = (((x - lo) / dx) as usize).min(n - 2);
+        if let Some(i) = self.interval(x) {
             let h = self.x[i + 1] - self.x[i];
             let s = (x - self.x[i]) / h;
             let d00 = 6.0 * s * s - 6.0 * s;

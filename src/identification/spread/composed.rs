@@ -34,20 +34,10 @@ use multiversion::multiversion;
 const LANES: usize = 8;
 
 /// The forces of up to [`LANES`] lines of one model ([`LineModel::forces_lanes`]) compiled for
-/// the baseline instruction set.
-#[inline(never)]
-fn run_forces_portable(
-    m: &LineModel,
-    f: &[LineFrame; LANES],
-    z: &[&[f64]; LANES],
-    used: usize,
-) -> Result<[(f64, f64, f64); LANES], String> {
-    m.forces_lanes(f, z, used)
-}
-
-/// [`run_forces_portable`] compiled for AVX2 and FMA (the portable clone where they are
-/// missing): the same operations in the same order, so the same bits (Rust contracts no
-/// `a * b + c` into a fused multiply-add), four lanes per instruction instead of two.
+/// AVX2 and FMA (the portable clone where they are missing); the portable path calls
+/// `forces_lanes` itself. The same operations in the same order, so the same bits (Rust
+/// contracts no `a * b + c` into a fused multiply-add), four lanes per instruction instead
+/// of two.
 #[multiversion(targets("x86_64+avx2+fma"), dispatcher = "direct")]
 fn run_forces_wide(
     m: &LineModel,
@@ -278,7 +268,7 @@ impl ForceModel for SpreadEquivalent {
                     &self.z[first..first + m.states()]
                 });
                 let r = match self.isa {
-                    Isa::Portable => run_forces_portable(m, &f, &z, used),
+                    Isa::Portable => m.forces_lanes(&f, &z, used),
                     // Eight lanes of f64 are two AVX2 registers: the AVX-512 CPUs run it.
                     Isa::Avx2Fma | Isa::Avx512 => run_forces_wide(m, &f, &z, used),
                 }
