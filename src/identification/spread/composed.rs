@@ -17,6 +17,7 @@
 
 mod jacobian;
 pub mod range;
+mod runs;
 
 use crate::identification::memory::filters::{restore_states, MAX_FILTERS};
 use crate::identification::spread::frame::LineFrame;
@@ -29,23 +30,28 @@ use crate::physics::kinematics::{BodyPoint, RigidMap, VesselMotion};
 use crate::physics::line_step::Isa;
 use crate::physics::vector::Vec3;
 use multiversion::multiversion;
+use runs::{Run, RunFrames, RunLine, LANES};
 
-/// Lines of one model evaluated together in [`SpreadEquivalent`]'s loads.
-const LANES: usize = 8;
-
-/// The forces of up to [`LANES`] lines of one model ([`LineModel::forces_lanes`]) compiled for
-/// AVX2 and FMA (the portable clone where they are missing); the portable path calls
-/// `forces_lanes` itself. The same operations in the same order, so the same bits (Rust
+/// The forces `(R, T, V)` [N] of one run's lines ([`SpreadEquivalent::run_forces`]) compiled
+/// for AVX2 and FMA (the portable clone where they are missing); the portable path calls
+/// `run_forces` itself. The same operations in the same order, so the same bits (Rust
 /// contracts no `a * b + c` into a fused multiply-add), four lanes per instruction instead
 /// of two.
 #[multiversion(targets("x86_64+avx2+fma"), dispatcher = "direct")]
 fn run_forces_wide(
-    m: &LineModel,
-    f: &[LineFrame; LANES],
-    z: &[&[f64]; LANES],
-    used: usize,
-) -> Result<[(f64, f64, f64); LANES], String> {
-    m.forces_lanes(f, z, used)
+    model: &SpreadEquivalent,
+    run: &Run,
+    map: &RigidMap,
+    frames: &mut RunFrames,
+    forces: &mut [(f64, f64, f64); LANES],
+) -> Result<(), ModelError> {
+    model.run_forces(run, map, frames, forces)
+}
+
+/// [`Run::frames`] compiled as [`run_forces_wide`].
+#[multiversion(targets("x86_64+avx2+fma"), dispatcher = "direct")]
+fn run_frames_wide(run: &Run, map: &RigidMap, out: &mut RunFrames) -> Result<(), ModelError> {
+    run.frames(map, out)
 }
 
 /// One line of the composed model.
@@ -63,11 +69,14 @@ struct Placed {
 pub struct SpreadEquivalent {
     models: Vec<LineModel>,
     lines: Vec<Placed>,
+    /// The lines in runs of [`LANES`].
+    runs: Vec<Run>,
     origin: Vec3,
     z: Vec<f64>,
     scratch: Vec<f64>,
-    /// Each model's filter decays of the last step length (computed once per model per step).
+    /// Each model's filter decays for steps of `decays_h` [s] (NaN: none computed yet).
     decays: Vec<Decays>,
+    decays_h: f64,
     /// The compiled version of the loads' line forces ([`Isa::detect`] when built; the
     /// AVX-512 CPUs run the AVX2 one).
     isa: Isa,
@@ -110,12 +119,25 @@ impl SpreadEquivalent {
             });
             first += m.states();
         }
+        let runs = Run::split(
+            &placed
+                .iter()
+                .map(|p| RunLine {
+                    model: p.model,
+                    body: p.body,
+                    anchor: p.anchor,
+                    span0: models[p.model].span(),
+                })
+                .collect::<Vec<_>>(),
+        );
         Ok(SpreadEquivalent {
             lines: placed,
+            runs,
             origin: Vec3::from(origin),
             z: vec![0.0; first],
             scratch: vec![0.0; first],
             decays: vec![([0.0; MAX_FILTERS], [0.0; MAX_FILTERS]); models.len()],
+            decays_h: f64::NAN,
             models,
             isa: Isa::detect(),
         })
@@ -164,6 +186,7 @@ impl SpreadEquivalent {
         }
         let mut out = self.clone();
         out.models = models;
+        out.decays_h = f64::NAN;
         out.z.iter_mut().for_each(|z| *z = 0.0);
         Ok(out)
     }
@@ -189,27 +212,58 @@ impl SpreadEquivalent {
         self.frame(&now.rigid_map(self.origin), i).map(|(f, _)| f)
     }
 
-    #[inline]
     fn frame(&self, map: &RigidMap, i: usize) -> Result<(LineFrame, &LineModel), ModelError> {
-        self.frame_rho(map, i).map(|(f, m, _)| (f, m))
-    }
-
-    /// [`SpreadEquivalent::frame`] and the fairlead's offset `rho` from the reference point.
-    #[inline]
-    fn frame_rho(
-        &self,
-        map: &RigidMap,
-        i: usize,
-    ) -> Result<(LineFrame, &LineModel, Vec3), ModelError> {
         let l = &self.lines[i];
         let m = &self.models[l.model];
-        let rho = map.rotate(l.body);
-        let k = map.point_at(rho);
-        LineFrame::new(l.anchor, m.span(), &k)
-            .map(|f| (f, m, rho))
+        LineFrame::new(l.anchor, m.span(), &map.point(l.body))
+            .map(|f| (f, m))
             .ok_or_else(|| {
                 ModelError::OutOfRange(format!("the fairlead of line {} is over its anchor", i + 1))
             })
+    }
+
+    /// The frames of `run` under `map` into `out`, on this model's compiled path.
+    #[inline]
+    fn run_frames(&self, run: &Run, map: &RigidMap, out: &mut RunFrames) -> Result<(), ModelError> {
+        match self.isa {
+            Isa::Portable => run.frames(map, out),
+            Isa::Avx2Fma | Isa::Avx512 => run_frames_wide(run, map, out),
+        }
+    }
+
+    /// The frames of `run` under `map` and its lines' forces `(R, T, V)` [N] (lane by lane)
+    /// into `frames` and `forces`, each model's lines evaluated together (bit-identical to
+    /// one by one).
+    #[inline(always)]
+    fn run_forces(
+        &self,
+        run: &Run,
+        map: &RigidMap,
+        frames: &mut RunFrames,
+        forces: &mut [(f64, f64, f64); LANES],
+    ) -> Result<(), ModelError> {
+        run.frames(map, frames)?;
+        for g in &run.groups {
+            let m = &self.models[g.model];
+            let z: [&[f64]; LANES] = std::array::from_fn(|q| {
+                let first = self.lines[run.first + g.lanes[q]].first;
+                &self.z[first..first + m.states()]
+            });
+            if g.whole {
+                *forces = m
+                    .forces_lanes(&frames.frame, &z, g.used)
+                    .map_err(ModelError::OutOfRange)?;
+            } else {
+                let f: [LineFrame; LANES] = std::array::from_fn(|q| frames.frame[g.lanes[q]]);
+                let r = m
+                    .forces_lanes(&f, &z, g.used)
+                    .map_err(ModelError::OutOfRange)?;
+                for q in 0..g.used {
+                    forces[g.lanes[q]] = r[q];
+                }
+            }
+        }
+        Ok(())
     }
 }
 
@@ -235,52 +289,21 @@ impl ForceModel for SpreadEquivalent {
         check_motion(now)?;
         let map = now.rigid_map(self.origin);
         out.clear();
-        // The lines in runs of LANES, each run's lines of one model evaluated together
-        // (bit-identical to one by one), then summed in line order.
-        for run in (0..self.lines.len()).step_by(LANES) {
-            let n = LANES.min(self.lines.len() - run);
-            let mut frames = [LineFrame::AT_REST; LANES];
-            let mut rhos = [Vec3::zeros(); LANES];
-            for j in 0..n {
-                (frames[j], _, rhos[j]) = self.frame_rho(&map, run + j)?;
-            }
-            let mut forces = [(0.0, 0.0, 0.0); LANES];
-            let mut done = [false; LANES];
-            for j in 0..n {
-                if done[j] {
-                    continue;
+        // The lines in runs of LANES, summed in line order.
+        let mut frames = RunFrames::AT_REST;
+        let mut forces = [(0.0, 0.0, 0.0); LANES];
+        for run in &self.runs {
+            match self.isa {
+                Isa::Portable => self.run_forces(run, &map, &mut frames, &mut forces),
+                // Eight lanes of f64 are two AVX2 registers: the AVX-512 CPUs run it.
+                Isa::Avx2Fma | Isa::Avx512 => {
+                    run_forces_wide(self, run, &map, &mut frames, &mut forces)
                 }
-                let model = self.lines[run + j].model;
-                // The run's lines of this model; the unused lanes repeat the first.
-                let mut lanes = [j; LANES];
-                let mut used = 0;
-                for (jj, d) in done.iter_mut().enumerate().take(n).skip(j) {
-                    if self.lines[run + jj].model == model {
-                        lanes[used] = jj;
-                        used += 1;
-                        *d = true;
-                    }
-                }
-                let m = &self.models[model];
-                let f: [LineFrame; LANES] = std::array::from_fn(|q| frames[lanes[q]]);
-                let z: [&[f64]; LANES] = std::array::from_fn(|q| {
-                    let first = self.lines[run + lanes[q]].first;
-                    &self.z[first..first + m.states()]
-                });
-                let r = match self.isa {
-                    Isa::Portable => m.forces_lanes(&f, &z, used),
-                    // Eight lanes of f64 are two AVX2 registers: the AVX-512 CPUs run it.
-                    Isa::Avx2Fma | Isa::Avx512 => run_forces_wide(m, &f, &z, used),
-                }
-                .map_err(ModelError::OutOfRange)?;
-                for q in 0..used {
-                    forces[lanes[q]] = r[q];
-                }
-            }
-            for j in 0..n {
-                let (r, t, v) = forces[j];
-                let f = frames[j].force(r, t, v);
-                out.add_line([f.x, f.y, f.z], [rhos[j].x, rhos[j].y], f.norm());
+            }?;
+            for (l, &(r, t, v)) in forces.iter().enumerate().take(run.len) {
+                let f = frames.frame[l].force(r, t, v);
+                let rho = frames.rho[l];
+                out.add_line([f.x, f.y, f.z], [rho.x, rho.y], f.norm());
             }
         }
         if !out.is_finite() {
@@ -302,18 +325,25 @@ impl ForceModel for SpreadEquivalent {
         let map = start.rigid_map(self.origin);
         let mut next = std::mem::take(&mut self.scratch);
         next.copy_from_slice(&self.z);
-        for (d, m) in self.decays.iter_mut().zip(&self.models) {
-            *d = m.decays(h);
+        if h.to_bits() != self.decays_h.to_bits() {
+            for (d, m) in self.decays.iter_mut().zip(&self.models) {
+                *d = m.decays(h);
+            }
+            self.decays_h = h;
         }
-        let result = (0..self.lines.len()).try_for_each(|i| {
-            let (f, m) = self.frame(&map, i)?;
-            let l = &self.lines[i];
-            m.step(
-                &f,
-                &mut next[l.first..l.first + m.states()],
-                h,
-                &self.decays[l.model],
-            );
+        let mut frames = RunFrames::AT_REST;
+        let result = self.runs.iter().try_for_each(|run| {
+            self.run_frames(run, &map, &mut frames)?;
+            for (l, f) in frames.frame.iter().enumerate().take(run.len) {
+                let line = &self.lines[run.first + l];
+                let m = &self.models[line.model];
+                m.step(
+                    f,
+                    &mut next[line.first..line.first + m.states()],
+                    h,
+                    &self.decays[line.model],
+                );
+            }
             Ok(())
         });
         if let Err(e) = result {

@@ -71,23 +71,30 @@ impl LineFrame {
     /// fairlead has the kinematics `k`. `None` when the fairlead is above the anchor.
     #[inline]
     pub fn new(anchor: [f64; 3], span0: f64, k: &PointKinematics) -> Option<LineFrame> {
+        let (f, span) = LineFrame::unchecked(anchor, span0, k);
+        (span > 0.0).then_some(f)
+    }
+
+    /// [`LineFrame::new`] without its check, and the horizontal span `X` [m]: with the
+    /// fairlead above the anchor (`X` zero or NaN, not positive) the frame is NaN or
+    /// infinite. Branch-free, for a loop over several lines that checks the spans after it.
+    #[inline(always)]
+    pub fn unchecked(anchor: [f64; 3], span0: f64, k: &PointKinematics) -> (LineFrame, f64) {
         let (dx, dy) = (k.position.x - anchor[0], k.position.y - anchor[1]);
         // sqrt of the sum of squares, not `hypot` (a libm call, 10 % of an FMU cycle; the
         // spans are O(1e3) m, far from overflow or underflow; they differ by at most an ulp).
         let span = (dx * dx + dy * dy).sqrt();
-        if span.is_nan() || span <= 0.0 {
-            return None;
-        }
         let e = [dx / span, dy / span];
         let (v, a) = (k.velocity, k.acceleration);
-        Some(LineFrame {
+        let frame = LineFrame {
             e,
             x: span - span0,
             u: v.x * e[0] + v.y * e[1],
             au: a.x * e[0] + a.y * e[1],
             w: -v.x * e[1] + v.y * e[0],
             aw: -a.x * e[1] + a.y * e[0],
-        })
+        };
+        (frame, span)
     }
 
     /// The partials of this frame (of the fairlead kinematics `k`, offset `rho` [m] from the

@@ -10,7 +10,7 @@
 //! term, `sign(u_ij) / b_kj du_ij/dq` ([`crate::identification::spread::frame::LineFrame::partials`]),
 //! the first of equal largest terms (0 where the ratio is 0).
 
-use super::{check_motion, SpreadEquivalent};
+use super::{check_motion, RunFrames, SpreadEquivalent, LANES};
 use crate::model::ModelError;
 use crate::physics::kinematics::VesselMotion;
 
@@ -85,16 +85,26 @@ impl SpreadEquivalent {
             value: 0.0,
             bound: 0.0,
         };
-        for (i, l) in self.lines.iter().enumerate() {
-            let (f, _) = self.frame(&map, i)?;
-            let b = &bounds[l.model];
-            for (j, u) in [f.x, f.u, f.au, f.w, f.aw].into_iter().enumerate() {
-                if b[j] > 0.0 {
-                    let r = u.abs() / b[j];
-                    if r > best.ratio {
+        let mut frames = RunFrames::AT_REST;
+        for run in &self.runs {
+            self.run_frames(run, &map, &mut frames)?;
+            // Every term of the run first (lane by lane, so the divisions go together),
+            // then the largest in line order, the first of equal ones; a zero bound's
+            // term is 0, which never beats `best` (skipped, as the ratio is never below 0).
+            let mut terms = [[0.0; LANES]; 5];
+            for (l, f) in frames.frame.iter().enumerate() {
+                let b = &bounds[self.lines[run.first + l.min(run.len - 1)].model];
+                for (j, u) in [f.x, f.u, f.au, f.w, f.aw].into_iter().enumerate() {
+                    terms[j][l] = if b[j] > 0.0 { u.abs() / b[j] } else { 0.0 };
+                }
+            }
+            for (l, f) in frames.frame.iter().enumerate().take(run.len) {
+                let b = &bounds[self.lines[run.first + l].model];
+                for (j, u) in [f.x, f.u, f.au, f.w, f.aw].into_iter().enumerate() {
+                    if terms[j][l] > best.ratio {
                         best = LineRange {
-                            ratio: r,
-                            line: i,
+                            ratio: terms[j][l],
+                            line: run.first + l,
                             variable: j,
                             value: u,
                             bound: b[j],

@@ -1,0 +1,138 @@
+//! The composed model's lines in runs of [`LANES`]: each run's geometry laid out once, its
+//! line frames computed together, and its lines grouped by model so that one model's lines
+//! are evaluated together ([`crate::identification::spread::line_model::LineModel::forces_lanes`]).
+//!
+//! Lane `l` of a run is line `first + l`; a run's unused lanes (a spread of fewer than
+//! [`LANES`] lines, or the last run's tail) repeat its lane 0, so that every lane computes
+//! a valid frame whose results are never read. The frame of a lane is that of
+//! [`crate::identification::spread::frame::LineFrame::new`] at the fairlead's kinematics
+//! [`crate::physics::kinematics::RigidMap::point_at`] with `rho = Rz(psi) p_b`, the same
+//! operations in the same order as line by line, so the same bits.
+
+use crate::identification::spread::frame::LineFrame;
+use crate::model::ModelError;
+use crate::physics::kinematics::{BodyPoint, RigidMap};
+use crate::physics::vector::Vec3;
+
+/// Lines of one run.
+pub(super) const LANES: usize = 8;
+
+/// The lanes of one run that use one model.
+#[derive(Clone, Debug)]
+pub(super) struct Group {
+    /// The model's index.
+    pub model: usize,
+    /// The lanes using it, in line order; `lanes[used..]` repeat `lanes[0]`.
+    pub lanes: [usize; LANES],
+    /// How many lanes use it.
+    pub used: usize,
+    /// True when the group is the whole run in lane order (`lanes[l] = l` for the run's
+    /// lanes): its frames are the run's, as they are.
+    pub whole: bool,
+}
+
+/// Up to [`LANES`] consecutive lines (module docs).
+#[derive(Clone, Debug)]
+pub(super) struct Run {
+    /// The run's first line.
+    pub first: usize,
+    /// Its number of lines, 1 to [`LANES`].
+    pub len: usize,
+    /// Each lane's fairlead in the body frame [m].
+    body: [BodyPoint; LANES],
+    /// Each lane's anchor [m].
+    anchor: [[f64; 3]; LANES],
+    /// Each lane's model's mean-pose span [m].
+    span0: [f64; LANES],
+    /// The run's lines by model, in the order of each model's first line.
+    pub groups: Vec<Group>,
+}
+
+/// The line frames of a run and the fairleads' offsets `rho` [m] from the reference point.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct RunFrames {
+    pub frame: [LineFrame; LANES],
+    pub rho: [Vec3; LANES],
+}
+
+impl RunFrames {
+    /// Room for a run's frames (every lane at rest).
+    pub const AT_REST: RunFrames = RunFrames {
+        frame: [LineFrame::AT_REST; LANES],
+        rho: [Vec3::new(0.0, 0.0, 0.0); LANES],
+    };
+}
+
+/// One line as a run sees it: its model, fairlead (body frame) [m], anchor [m] and the
+/// model's mean-pose span [m].
+pub(super) struct RunLine {
+    pub model: usize,
+    pub body: BodyPoint,
+    pub anchor: [f64; 3],
+    pub span0: f64,
+}
+
+impl Run {
+    /// The runs of `lines` in line order.
+    pub fn split(lines: &[RunLine]) -> Vec<Run> {
+        lines
+            .chunks(LANES)
+            .enumerate()
+            .map(|(k, chunk)| {
+                let lane = |l: usize| &chunk[if l < chunk.len() { l } else { 0 }];
+                let mut groups: Vec<Group> = Vec::new();
+                for (l, line) in chunk.iter().enumerate() {
+                    match groups.iter_mut().find(|g| g.model == line.model) {
+                        Some(g) => {
+                            g.lanes[g.used] = l;
+                            g.used += 1;
+                        }
+                        None => groups.push(Group {
+                            model: line.model,
+                            lanes: [l; LANES],
+                            used: 1,
+                            whole: false,
+                        }),
+                    }
+                }
+                // One model for the whole run: its lanes are 0, 1, .. and the padding lanes
+                // repeat lane 0, as the run's own padding does.
+                if let [g] = groups.as_mut_slice() {
+                    g.whole = true;
+                }
+                Run {
+                    first: k * LANES,
+                    len: chunk.len(),
+                    body: std::array::from_fn(|l| lane(l).body),
+                    anchor: std::array::from_fn(|l| lane(l).anchor),
+                    span0: std::array::from_fn(|l| lane(l).span0),
+                    groups,
+                }
+            })
+            .collect()
+    }
+
+    /// The run's frames under `map` into `out`; an error names the first line whose
+    /// fairlead is over its anchor.
+    #[inline(always)]
+    pub fn frames(&self, map: &RigidMap, out: &mut RunFrames) -> Result<(), ModelError> {
+        let mut span = [0.0; LANES];
+        // Lane l of six parallel arrays.
+        #[allow(clippy::needless_range_loop)]
+        for l in 0..LANES {
+            out.rho[l] = map.rotate(self.body[l]);
+            (out.frame[l], span[l]) =
+                LineFrame::unchecked(self.anchor[l], self.span0[l], &map.point_at(out.rho[l]));
+        }
+        match span[..self.len]
+            .iter()
+            .position(|&s| s.is_nan() || s <= 0.0)
+        {
+            None => Ok(()),
+            Some(l) => Err(ModelError::OutOfRange(format!(
+                "the fairlead of line {} is over its anchor",
+                self.first + l + 1
+            ))),
+        }
+    }
+}
