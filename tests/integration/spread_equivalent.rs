@@ -252,7 +252,9 @@ fn synthetic_recovery_of_a_transverse_model() {
 
 /// The loads evaluate the lines of one model together, in runs of eight lines: on twelve
 /// lines of two models, interleaved, they are bit for bit the sums, in line order, of the
-/// twelve one-line models' loads (the same states: the same motion history).
+/// twelve one-line models' loads (the same states: the same motion history). The range
+/// watch, which takes the frames of a run together too, finds the largest of the one-line
+/// models' terms, the first line of equal ones (a zero bound skipped).
 #[test]
 fn lines_evaluated_together_equal_one_by_one() {
     let fit = short_fit("turret3");
@@ -294,7 +296,26 @@ fn lines_evaluated_together_equal_one_by_one() {
         mz: 0.0,
         tensions: Vec::new(),
     };
+    let bounds = [[9.0, 0.9, 0.4, 0.7, 0.3], [11.0, 0.0, 0.5, 1.1, 0.25]];
+    let mut winners = std::collections::BTreeSet::new();
     for i in 0..t.len() - 1 {
+        let got = together.range(&bounds, &m[i]).unwrap();
+        let mut want = (0.0, 0, 0, 0.0, 0.0);
+        for (k, a) in alone.iter().enumerate() {
+            let r = a.range(&bounds, &m[i]).unwrap();
+            if r.ratio > want.0 {
+                want = (r.ratio, k, r.variable, r.value, r.bound);
+            }
+        }
+        let bits5 = |r: (f64, usize, usize, f64, f64)| {
+            (r.0.to_bits(), r.1, r.2, r.3.to_bits(), r.4.to_bits())
+        };
+        assert_eq!(
+            bits5((got.ratio, got.line, got.variable, got.value, got.bound)),
+            bits5(want),
+            "sample {i}"
+        );
+        winners.insert((got.line, got.variable));
         let mut got = empty();
         together.loads(&m[i], &mut got).unwrap();
         let mut want = empty();
@@ -313,6 +334,17 @@ fn lines_evaluated_together_equal_one_by_one() {
             .iter_mut()
             .for_each(|a| a.advance(&m[i], t[i + 1] - t[i]).unwrap());
     }
+    // The largest term moved between lines of both runs and between variables.
+    assert!(winners.iter().any(|w| w.0 < 8) && winners.iter().any(|w| w.0 >= 8));
+    assert!(
+        winners
+            .iter()
+            .map(|w| w.1)
+            .collect::<std::collections::BTreeSet<_>>()
+            .len()
+            > 1
+    );
+    println!("largest terms (line, variable): {winners:?}");
 }
 
 fn bits(l: &[Loads]) -> Vec<u64> {

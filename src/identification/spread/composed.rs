@@ -290,7 +290,7 @@ impl ForceModel for SpreadEquivalent {
         let map = now.rigid_map(self.origin);
         out.clear();
         // The lines in runs of LANES, summed in line order.
-        let mut frames = RunFrames::AT_REST;
+        let mut frames = RunFrames::ROOM;
         let mut forces = [(0.0, 0.0, 0.0); LANES];
         for run in &self.runs {
             match self.isa {
@@ -331,7 +331,7 @@ impl ForceModel for SpreadEquivalent {
             }
             self.decays_h = h;
         }
-        let mut frames = RunFrames::AT_REST;
+        let mut frames = RunFrames::ROOM;
         let result = self.runs.iter().try_for_each(|run| {
             self.run_frames(run, &map, &mut frames)?;
             for (l, f) in frames.frame.iter().enumerate().take(run.len) {

@@ -85,32 +85,38 @@ impl SpreadEquivalent {
             value: 0.0,
             bound: 0.0,
         };
-        let mut frames = RunFrames::AT_REST;
+        let mut frames = RunFrames::ROOM;
         for run in &self.runs {
             self.run_frames(run, &map, &mut frames)?;
-            // Every term of the run first (lane by lane, so the divisions go together),
-            // then the largest in line order, the first of equal ones; a zero bound's
-            // term is 0, which never beats `best` (skipped, as the ratio is never below 0).
-            let mut terms = [[0.0; LANES]; 5];
-            for (l, f) in frames.frame.iter().enumerate() {
-                let b = &bounds[self.lines[run.first + l.min(run.len - 1)].model];
-                for (j, u) in [f.x, f.u, f.au, f.w, f.aw].into_iter().enumerate() {
-                    terms[j][l] = if b[j] > 0.0 { u.abs() / b[j] } else { 0.0 };
-                }
-            }
-            for (l, f) in frames.frame.iter().enumerate().take(run.len) {
-                let b = &bounds[self.lines[run.first + l].model];
-                for (j, u) in [f.x, f.u, f.au, f.w, f.aw].into_iter().enumerate() {
-                    if terms[j][l] > best.ratio {
-                        best = LineRange {
-                            ratio: terms[j][l],
-                            line: run.first + l,
-                            variable: j,
-                            value: u,
-                            bound: b[j],
-                        };
+            // Every term of the run, `|u_lj| / b_kj` (0 where the bound is not positive:
+            // skipped, as the ratio is never below 0), ...
+            let mut terms = [[0.0; 5]; LANES];
+            for g in &run.groups {
+                let b = &bounds[g.model];
+                for &l in &g.lanes[..g.used] {
+                    let f = &frames.frame[l];
+                    for (j, u) in [f.x, f.u, f.au, f.w, f.aw].into_iter().enumerate() {
+                        terms[l][j] = if b[j] > 0.0 { u.abs() / b[j] } else { 0.0 };
                     }
                 }
+            }
+            // ... then the largest, the first of equal ones in line and variable order (what
+            // a scan that keeps only a larger term finds).
+            let terms = terms[..run.len].as_flattened();
+            let top = terms
+                .iter()
+                .fold(best.ratio, |m, &t| if t > m { t } else { m });
+            if top > best.ratio {
+                let k = terms.iter().position(|&t| t == top).unwrap_or(0);
+                let (l, j) = (k / 5, k % 5);
+                let f = &frames.frame[l];
+                best = LineRange {
+                    ratio: top,
+                    line: run.first + l,
+                    variable: j,
+                    value: [f.x, f.u, f.au, f.w, f.aw][j],
+                    bound: bounds[self.lines[run.first + l].model][j],
+                };
             }
         }
         best.ratio = best.ratio.min(f64::MAX);

@@ -56,9 +56,17 @@ pub(super) struct RunFrames {
 }
 
 impl RunFrames {
-    /// Room for a run's frames (every lane at rest).
-    pub const AT_REST: RunFrames = RunFrames {
-        frame: [LineFrame::AT_REST; LANES],
+    /// Room for a run's frames, every number 0 (not a frame: [`Run::frames`] writes every
+    /// lane before it is read; zeros are cheaper to lay out than a frame at rest).
+    pub const ROOM: RunFrames = RunFrames {
+        frame: [LineFrame {
+            e: [0.0; 2],
+            x: 0.0,
+            u: 0.0,
+            au: 0.0,
+            w: 0.0,
+            aw: 0.0,
+        }; LANES],
         rho: [Vec3::new(0.0, 0.0, 0.0); LANES],
     };
 }
