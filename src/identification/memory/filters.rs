@@ -93,8 +93,8 @@ pub fn step_one(z0: f64, tau: f64, v0: f64, a0: f64, h: f64) -> f64 {
 }
 
 /// [`step_one`] with `e = exp(-h / tau)` given.
-#[inline]
-fn step_decayed(z0: f64, e: f64, tau: f64, v0: f64, a0: f64, h: f64) -> f64 {
+#[inline(always)]
+pub(crate) fn step_decayed(z0: f64, e: f64, tau: f64, v0: f64, a0: f64, h: f64) -> f64 {
     e * z0 + (1.0 - e) * (v0 - a0 * tau) + a0 * h
 }
 

@@ -334,6 +334,14 @@ impl ForceModel for SpreadEquivalent {
         let mut frames = RunFrames::ROOM;
         let result = self.runs.iter().try_for_each(|run| {
             self.run_frames(run, &map, &mut frames)?;
+            if let [g] = run.groups.as_slice() {
+                // One model: the run's states are consecutive, line after line.
+                let m = &self.models[g.model];
+                let first = self.lines[run.first].first;
+                let z = &mut next[first..first + run.len * m.states()];
+                m.step_lanes(&frames.frame[..run.len], z, h, &self.decays[g.model]);
+                return Ok(());
+            }
             for (l, f) in frames.frame.iter().enumerate().take(run.len) {
                 let line = &self.lines[run.first + l];
                 let m = &self.models[line.model];

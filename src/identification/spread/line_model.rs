@@ -19,7 +19,7 @@
 //! The filters step exactly along `u0 + a_u s` and `w0 + a_w s` over a step
 //! ([`crate::identification::memory::filters`]).
 
-use crate::identification::memory::filters::MAX_FILTERS;
+use crate::identification::memory::filters::{step_decayed, MAX_FILTERS};
 use crate::identification::memory::model::MemoryModel;
 use crate::identification::memory::quasistatic::QuasiStatic;
 use crate::identification::spread::frame::LineFrame;
@@ -361,6 +361,26 @@ impl LineModel {
         let (zi, zt) = z.split_at_mut(self.inline_states());
         self.inline.filters().step_with(zi, f.u, f.au, h, &d.0);
         self.transverse.filters().step_with(zt, f.w, f.aw, h, &d.1);
+    }
+
+    /// [`LineModel::step`] of several lines of this model at once: line `l`'s frame `f[l]`,
+    /// its states the `l`-th chunk of [`LineModel::states`] values of `z`. Filter by filter
+    /// across the lines; each state bit-identical to its own step.
+    #[inline]
+    pub fn step_lanes(&self, f: &[LineFrame], z: &mut [f64], h: f64, d: &Decays) {
+        let (k, n) = (self.inline_states(), self.states());
+        let inline = self.inline.filters().taus().iter().zip(&d.0);
+        for (j, (&tau, &e)) in inline.enumerate() {
+            for (f, zl) in f.iter().zip(z.chunks_exact_mut(n)) {
+                zl[j] = step_decayed(zl[j], e, tau, f.u, f.au, h);
+            }
+        }
+        let transverse = self.transverse.filters().taus().iter().zip(&d.1);
+        for (j, (&tau, &e)) in transverse.enumerate() {
+            for (f, zl) in f.iter().zip(z.chunks_exact_mut(n)) {
+                zl[k + j] = step_decayed(zl[k + j], e, tau, f.w, f.aw, h);
+            }
+        }
     }
 }
 
