@@ -507,6 +507,10 @@ def main(argv=None) -> int:
     ap.add_argument("--comm-dt", type=float, default=0.05, help="coupling (communication) step [s]")
     ap.add_argument("--segments", type=int, default=20, help="segments per line of the headline comparison")
     ap.add_argument("--sweep", default=None, help="segment counts of the cost/accuracy sweep (default 10,20,40,80; spread8: 20,40)")
+    ap.add_argument("--ours-extra", default="",
+                    help="segment counts run by ours only (no MoorDyn run), e.g. 120: where MoorDyn's error "
+                         "at the sweep's largest N is below ours there, they bracket it, so that the "
+                         "equal-error ratio at that N exists")
     ap.add_argument("--ref-segments", type=int, default=None, help="segments of the converged references (default 160; spread8: 80)")
     ap.add_argument("--ref-dt-factor", type=float, default=1.0,
                     help="reference step = this x each code's used step at --ref-segments")
@@ -611,6 +615,8 @@ def main(argv=None) -> int:
           f"|v|max {summary['motion']['v_max']:.2f} m/s, |a|max {summary['motion']['a_max']:.2f} m/s2", flush=True)
 
     sweep = sorted({int(v) for v in args.sweep.split(",") if v.strip()} | {args.segments})
+    # Our runs: the sweep and the extra counts (below the reference's).
+    ours_sweep = sorted(set(sweep) | {int(v) for v in args.ours_extra.split(",") if v.strip()})
     nref = args.ref_segments
     sim_time = float(motion[-1, 0] - motion[0, 0])
 
@@ -688,7 +694,7 @@ def main(argv=None) -> int:
     summary["ours_ran"] = have_ours
     if have_ours:
         extra = args.ours_args.split() if args.ours_args else []
-        for n in sweep:
+        for n in ours_sweep:
             dt = args.ours_dt * args.segments / n if args.ours_dt else None
             if dt is None and args.ours_dt_rule == "corrected":
                 dt = ours_dt_estimate(sysm, n, comm, corrected=True)
@@ -754,7 +760,7 @@ def main(argv=None) -> int:
     res["std_R_N"] = std_r
     res["mean_R_N"] = float(np.mean(ref_series[win])) if ref_series is not None else float("nan")
     o_ref = ours_r(ours_ref) if ours_ref is not None else None
-    for n in sweep:
+    for n in ours_sweep:
         row: dict = {}
         if n in md:
             r = md_r(md[n])
@@ -812,9 +818,10 @@ def main(argv=None) -> int:
     if md_ref is not None and ours_ref is not None:
         res["rms_diff_refs"] = rel_rms(o_ref[win], ref_series[win], std_r)
     if md and ours:
-        pts = [(res["per_segments"][str(n)]["ours"]["err_vs_own_ref"], ours[n]["wall"]) for n in sweep]
-        pts_cpu = [(res["per_segments"][str(n)]["ours"]["err_vs_own_ref"], ours[n]["cpu"]) for n in sweep]
-        pts_step = [(res["per_segments"][str(n)]["ours"]["err_vs_own_ref"], ours[n]["step_cpu"]) for n in sweep]
+        pts = [(res["per_segments"][str(n)]["ours"]["err_vs_own_ref"], ours[n]["wall"]) for n in ours_sweep]
+        pts_cpu = [(res["per_segments"][str(n)]["ours"]["err_vs_own_ref"], ours[n]["cpu"]) for n in ours_sweep]
+        pts_step = [(res["per_segments"][str(n)]["ours"]["err_vs_own_ref"], ours[n]["step_cpu"])
+                    for n in ours_sweep]
         eq = {}
         for n in sweep:
             for key, runs in (("moordyn", md), ("moordyn_alt", md_alt)):
@@ -836,11 +843,11 @@ def main(argv=None) -> int:
     res["cpus"] = os.cpu_count()
     summary["results"] = res
     (out / "summary.json").write_text(json.dumps(summary, indent=2, default=float))
-    table = markdown_table(summary, sweep)
+    table = markdown_table(summary, ours_sweep)
     (out / "summary.md").write_text(table)
     print(table)
     if not args.no_plots:
-        plots(out, tg, md, ours, md_ref, ours_ref, args.md_force, sweep, args.segments, nref, res,
+        plots(out, tg, md, ours, md_ref, ours_ref, args.md_force, ours_sweep, args.segments, nref, res,
               md_alt, args.velocity, args.alt_velocity)
     return 0
 
