@@ -30,7 +30,7 @@ use crate::physics::kinematics::{BodyPoint, RigidMap, VesselMotion};
 use crate::physics::line_step::Isa;
 use crate::physics::vector::Vec3;
 use multiversion::multiversion;
-use runs::{Run, RunFrames, RunLine, LANES};
+use runs::{over_anchor, Run, RunFrames, RunLine, LANES};
 
 /// The forces `(R, T, V)` [N] of one run's lines ([`SpreadEquivalent::run_forces`]) compiled
 /// for AVX2 and FMA (the portable clone where they are missing); the portable path calls
@@ -77,8 +77,8 @@ pub struct SpreadEquivalent {
     /// Each model's filter decays for steps of `decays_h` [s] (NaN: none computed yet).
     decays: Vec<Decays>,
     decays_h: f64,
-    /// The compiled version of the loads' line forces ([`Isa::detect`] when built; the
-    /// AVX-512 CPUs run the AVX2 one).
+    /// The compiled version of the runs' frames and line forces ([`Isa::detect`] when
+    /// built; the AVX-512 CPUs run the AVX2 one).
     isa: Isa,
 }
 
@@ -217,9 +217,7 @@ impl SpreadEquivalent {
         let m = &self.models[l.model];
         LineFrame::new(l.anchor, m.span(), &map.point(l.body))
             .map(|f| (f, m))
-            .ok_or_else(|| {
-                ModelError::OutOfRange(format!("the fairlead of line {} is over its anchor", i + 1))
-            })
+            .ok_or_else(|| over_anchor(i))
     }
 
     /// The frames of `run` under `map` into `out`, on this model's compiled path.

@@ -137,10 +137,12 @@ impl Run {
             .position(|&s| s.is_nan() || s <= 0.0)
         {
             None => Ok(()),
-            Some(l) => Err(ModelError::OutOfRange(format!(
-                "the fairlead of line {} is over its anchor",
-                self.first + l + 1
-            ))),
+            Some(l) => Err(over_anchor(self.first + l)),
         }
     }
+}
+
+/// The error of line `i` (from 0) whose fairlead is over its anchor (no line frame).
+pub(super) fn over_anchor(i: usize) -> ModelError {
+    ModelError::OutOfRange(format!("the fairlead of line {} is over its anchor", i + 1))
 }
