@@ -226,6 +226,76 @@ pub struct Simulation {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     #[schemars(extend("exclusiveMinimum" = 0), range(max = 10.0))]
     pub dt: Option<f64>,
+    /// Time integration of the lumped-mass lines: `"explicit"` (the default: symplectic Euler
+    /// at `dt` or the derived stable step) or `{"implicit": {...}}` (generalised-alpha with
+    /// Newton iterations, `dt` then being the implicit step, required). See
+    /// docs/file-formats.md and docs/performance.md, issue 16.
+    #[serde(default, skip_serializing_if = "Integrator::is_explicit")]
+    pub integrator: Integrator,
+}
+
+/// The time integrator of the lumped-mass model ([`Simulation::integrator`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "snake_case", deny_unknown_fields)]
+pub enum Integrator {
+    /// Symplectic Euler, one force evaluation per step, below the stability limit
+    /// (crate::physics::lumped, "Time integration").
+    #[default]
+    Explicit,
+    /// Generalised-alpha (Chung-Hulbert) with modified Newton iterations on each line's
+    /// block-tridiagonal iteration matrix (crate::physics::implicit_step).
+    Implicit(ImplicitSettings),
+}
+
+impl Integrator {
+    /// Whether this is the explicit scheme (the default).
+    pub fn is_explicit(&self) -> bool {
+        matches!(self, Integrator::Explicit)
+    }
+}
+
+/// The settings of the implicit integrator.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct ImplicitSettings {
+    /// Spectral radius at infinite frequency `rho_inf` [-] in [0, 1]: 1 is the undamped
+    /// trapezoidal rule (energy-conserving for a linear system), smaller values damp the
+    /// modes the step does not resolve (0: asymptotic annihilation). Default 0.5.
+    #[serde(default = "ImplicitSettings::default_rho_inf")]
+    #[schemars(range(min = 0.0, max = 1.0))]
+    pub rho_inf: f64,
+    /// Newton tolerance [-]: the iterations stop when the largest nodal force residual is
+    /// below this fraction of the line's largest segment tension. Default 1e-6.
+    #[serde(default = "ImplicitSettings::default_tolerance")]
+    #[schemars(extend("exclusiveMinimum" = 0), range(max = 0.1))]
+    pub tolerance: f64,
+    /// Most Newton iterations of one step before it is cut in half (at most four times:
+    /// a step that does not converge at `dt/16` ends the run). Default 20.
+    #[serde(default = "ImplicitSettings::default_max_iterations")]
+    #[schemars(range(min = 1, max = 1000))]
+    pub max_iterations: u32,
+}
+
+impl ImplicitSettings {
+    fn default_rho_inf() -> f64 {
+        0.5
+    }
+    fn default_tolerance() -> f64 {
+        1e-6
+    }
+    fn default_max_iterations() -> u32 {
+        20
+    }
+}
+
+impl Default for ImplicitSettings {
+    fn default() -> Self {
+        ImplicitSettings {
+            rho_inf: Self::default_rho_inf(),
+            tolerance: Self::default_tolerance(),
+            max_iterations: Self::default_max_iterations(),
+        }
+    }
 }
 
 /// A configuration that cannot be used, with the file and the field at fault.

@@ -46,6 +46,28 @@ impl SystemConfig {
         if let Some(dt) = self.simulation.dt {
             positive("simulation.dt", dt, 10.0)?;
         }
+        if let super::config::Integrator::Implicit(s) = &self.simulation.integrator {
+            let f = |k: &str| format!("simulation.integrator.implicit.{k}");
+            if !(0.0..=1.0).contains(&s.rho_inf) {
+                return Err(err(
+                    f("rho_inf"),
+                    format!("must be within [0, 1], got {}", s.rho_inf),
+                ));
+            }
+            positive(&f("tolerance"), s.tolerance, 0.1)?;
+            if !(1..=1000).contains(&s.max_iterations) {
+                return Err(err(
+                    f("max_iterations"),
+                    format!("must be within [1, 1000], got {}", s.max_iterations),
+                ));
+            }
+            if self.simulation.dt.is_none() {
+                return Err(err(
+                    "simulation.dt".into(),
+                    "the implicit integrator needs its step `dt` [s]".into(),
+                ));
+            }
+        }
         if let Some(v) = &self.vessel {
             if v.reference_point
                 .iter()

@@ -428,6 +428,14 @@ impl LumpedLine {
     /// vectors [m] of the current state, by the force evaluation of the step.
     pub(crate) fn node_accelerations(&self) -> (Vec<Vec3>, Vec<Vec3>) {
         let mut s = Scratch::new(self.params.segments);
+        self.accelerations_into(&mut s);
+        (s.acc.to_vec(), s.seg_d.to_vec())
+    }
+
+    /// The force evaluation of the step on the current state into `s` (a scratch of this
+    /// line's size): the free nodes' accelerations [m/s2], the segment vectors [m] and the
+    /// segments' forces on their first nodes [N] ([`line_step::accelerations`], portable path).
+    pub(crate) fn accelerations_into(&self, s: &mut Scratch) {
         match &self.sections {
             None => accelerations::<_, 4>(
                 &UniformLaws {
@@ -436,12 +444,11 @@ impl LumpedLine {
                 },
                 &self.pos,
                 &self.vel,
-                &mut s,
+                s,
                 f64::INFINITY,
             ),
-            Some(l) => accelerations::<_, 4>(&**l, &self.pos, &self.vel, &mut s, f64::INFINITY),
+            Some(l) => accelerations::<_, 4>(&**l, &self.pos, &self.vel, s, f64::INFINITY),
         };
-        (s.acc.to_vec(), s.seg_d.to_vec())
     }
 
     /// Energies of the line [J]: `(kinetic, gravitational, elastic, seabed)`.

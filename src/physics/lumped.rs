@@ -52,9 +52,10 @@
 //! [`ForceModel::loads`] and [`ForceModel::advance`] until it is initialised or restored
 //! again. A communication step needing more than [`MAX_SUBSTEPS`] sub-steps is refused.
 
-use crate::io::config::SystemConfig;
+use crate::io::config::{Integrator, SystemConfig};
 use crate::io::number::Num;
 use crate::model::{ForceModel, Loads, ModelError, Surge};
+use crate::physics::implicit_step::{Implicit, NewtonStats};
 use crate::physics::kinematics::VesselMotion;
 use crate::physics::line::{LineParams, LumpedLine};
 use crate::physics::sections::SectionLaws;
@@ -72,6 +73,8 @@ pub const MAX_STRAIN: f64 = 0.5;
 pub const MAX_SUBSTEPS: f64 = 2e6;
 /// First number of a saved state (format tag).
 const STATE_TAG: f64 = 7_150_001.0;
+/// First number of a saved state of the implicit integrator (its accelerations follow).
+const STATE_TAG_IMPLICIT: f64 = 7_150_002.0;
 
 /// Energies of the whole system [J] (see [`LumpedLine::energy`]).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -105,6 +108,8 @@ pub struct LumpedMass {
     pub(crate) checkpoint: Vec<Vec3>,
     /// Mean position of the vessel's reference point [m] (earth frame).
     pub(crate) origin: Vec3,
+    /// The implicit integrator when the system file asks for it (`None`: explicit).
+    pub(crate) implicit: Option<Implicit>,
 }
 
 impl LumpedMass {
@@ -125,6 +130,10 @@ impl LumpedMass {
             diverged: None,
             checkpoint: Vec::new(),
             origin: Vec3::from(cfg.reference_point()),
+            implicit: match cfg.simulation.integrator {
+                Integrator::Explicit => None,
+                Integrator::Implicit(s) => Some(Implicit::new(s)),
+            },
         };
         m.initialize_motion(&VesselMotion::default())?;
         Ok(m)
@@ -145,6 +154,11 @@ impl LumpedMass {
     /// The largest step in use [s]: `cfg.simulation.dt` when given, else the derived one.
     pub fn time_step(&self) -> f64 {
         self.dt_max
+    }
+
+    /// The implicit integrator's counters (`None` for the explicit scheme).
+    pub fn newton_stats(&self) -> Option<NewtonStats> {
+        self.implicit.as_ref().map(|i| i.stats)
     }
 
     /// Model time since the last [`ForceModel::initialize`] [s].
@@ -192,8 +206,14 @@ impl LumpedMass {
     /// Energies of the system [J] in the current state (see [`LumpedLine::energy`]).
     pub fn energy(&self) -> Energy {
         let mut e = Energy::default();
+        // The implicit scheme's velocities are at the positions' time: `1/2 v^T M v`.
+        let dt = if self.implicit.is_some() {
+            0.0
+        } else {
+            self.dt_max
+        };
         for l in &self.lines {
-            let (k, g, el, b) = l.energy(self.dt_max);
+            let (k, g, el, b) = l.energy(dt);
             e.kinetic += k;
             e.gravitational += g;
             e.elastic += el;
@@ -253,6 +273,9 @@ impl LumpedMass {
             self.checkpoint.extend(l.pos.iter());
             self.checkpoint.extend(l.vel.iter());
         }
+        if let Some(imp) = &mut self.implicit {
+            imp.save_checkpoint();
+        }
     }
 
     fn restore_checkpoint(&mut self) {
@@ -262,6 +285,9 @@ impl LumpedMass {
             l.pos.assign(&self.checkpoint[k..k + n]);
             l.vel.assign(&self.checkpoint[k + n..k + 2 * n]);
             k += 2 * n;
+        }
+        if let Some(imp) = &mut self.implicit {
+            imp.restore_checkpoint();
         }
     }
 
@@ -323,10 +349,31 @@ impl LumpedMass {
                 )));
             }
             let map = next.rigid_map(self.origin);
-            for l in &mut self.lines {
-                let (p, v) = l.fairlead_kinematics(&map);
-                let Some(health) = l.step_to(dt, p, v, MAX_STRAIN, MAX_NODE_SPEED * MAX_NODE_SPEED)
-                else {
+            for (i, l) in self.lines.iter_mut().enumerate() {
+                let health = match &mut self.implicit {
+                    None => {
+                        let (p, v) = l.fairlead_kinematics(&map);
+                        l.step_to(dt, p, v, MAX_STRAIN, MAX_NODE_SPEED * MAX_NODE_SPEED)
+                    }
+                    Some(imp) => {
+                        let (body, origin, s0) = (l.fairlead_body, self.origin, s - dt);
+                        let fair = |u: f64| {
+                            let at = if u == dt { s } else { s0 + u };
+                            path(at).rigid_map(origin).position_velocity(body)
+                        };
+                        match imp.step_line(i, l, dt, &fair) {
+                            Ok(h) => Some(h),
+                            Err(why) => {
+                                let (t, name) = (self.t + s, l.name.clone());
+                                self.restore_checkpoint();
+                                let reason = format!("line `{name}`: {why}");
+                                self.diverged = Some((t, reason.clone()));
+                                return Err(ModelError::Diverged { t, reason });
+                            }
+                        }
+                    }
+                };
+                let Some(health) = health else {
                     continue;
                 };
                 let bad = if health.max_strain.is_nan() || health.max_strain > MAX_STRAIN {
@@ -381,11 +428,18 @@ impl ForceModel for LumpedMass {
     /// `[tag, t, number of lines, segments of each line..., then per line the positions
     /// (x, y, z of nodes 0..=N) and the velocities (same layout)]`.
     fn save_state(&self) -> Vec<f64> {
-        let mut s = vec![STATE_TAG, self.t, self.lines.len() as f64];
+        let tag = match self.implicit {
+            None => STATE_TAG,
+            Some(_) => STATE_TAG_IMPLICIT,
+        };
+        let mut s = vec![tag, self.t, self.lines.len() as f64];
         s.extend(self.lines.iter().map(|l| l.params.segments as f64));
         for l in &self.lines {
             s.extend(l.pos.iter().flat_map(|r| [r.x, r.y, r.z]));
             s.extend(l.vel.iter().flat_map(|v| [v.x, v.y, v.z]));
+        }
+        if let Some(imp) = &self.implicit {
+            s.extend(imp.state());
         }
         s
     }
@@ -393,19 +447,22 @@ impl ForceModel for LumpedMass {
     fn restore_state(&mut self, state: &[f64]) -> Result<(), ModelError> {
         let nl = self.lines.len();
         let header = 3 + nl;
-        let expected = header
-            + self
-                .lines
-                .iter()
-                .map(|l| 6 * (l.params.segments + 1))
-                .sum::<usize>();
+        let nodes = self
+            .lines
+            .iter()
+            .map(|l| 6 * (l.params.segments + 1))
+            .sum::<usize>();
+        let (tag, expected) = match self.implicit {
+            None => (STATE_TAG, header + nodes),
+            Some(_) => (STATE_TAG_IMPLICIT, header + 2 * nodes),
+        };
         if state.len() != expected {
             return Err(ModelError::InvalidInput(format!(
                 "a lumped-mass state of this system has {expected} numbers, got {}",
                 state.len()
             )));
         }
-        if state[0] != STATE_TAG
+        if state[0] != tag
             || state[2] != nl as f64
             || self
                 .lines
@@ -414,8 +471,8 @@ impl ForceModel for LumpedMass {
                 .any(|(i, l)| state[3 + i] != l.params.segments as f64)
         {
             return Err(ModelError::InvalidInput(
-                "the state was not saved by a lumped-mass model of this system \
-                 (format tag, line count or segment counts differ)"
+                "the state was not saved by a lumped-mass model of this system with this \
+                 integrator (format tag, line count or segment counts differ)"
                     .into(),
             ));
         }
@@ -436,6 +493,9 @@ impl ForceModel for LumpedMass {
                     .set(i, Vec3::new(state[k], state[k + 1], state[k + 2]));
                 k += 3;
             }
+        }
+        if let Some(imp) = &mut self.implicit {
+            imp.set_state(&state[k..]);
         }
         self.t = state[1];
         self.diverged = None;

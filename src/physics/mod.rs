@@ -9,6 +9,7 @@
 //! block-tridiagonal solver [`tridiagonal`]), the system of lines ([`lumped`]) and its
 //! three-degree-of-freedom drive and loads ([`spread`]).
 pub mod catenary;
+pub mod implicit_step;
 pub mod kinematics;
 pub mod line;
 pub mod line_step;

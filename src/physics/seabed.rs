@@ -99,12 +99,28 @@ impl NodeContact {
         let p = self.bed_z - z;
         // Evaluated on both sides of the branch, which then is a select (the node loop of
         // [`crate::physics::line_step`] vectorises); the same value where `p > 0`.
-        let f = (self.stiffness * p - self.damping * vz).max(0.0);
+        let f = self.force_continued(z, vz);
         if p > 0.0 {
             f
         } else {
             0.0
         }
+    }
+
+    /// [`NodeContact::force`] without the switch on the penetration: `max(0, k d l p -
+    /// c d l vz)` for any `p = -depth - z` (negative above the seabed), the law's
+    /// continuation through `p = 0`, where the switched law jumps from 0 to `max(0, -c d l vz)`
+    /// for a landing node. Used by the implicit step, which holds a node's contact switch
+    /// over the Newton iterations of a step ([`crate::physics::implicit_step`]).
+    #[inline(always)]
+    pub fn force_continued(&self, z: f64, vz: f64) -> f64 {
+        (self.stiffness * (self.bed_z - z) - self.damping * vz).max(0.0)
+    }
+
+    /// Whether a node at height `z` [m] is below the seabed (the switch of [`NodeContact::force`]).
+    #[inline]
+    pub fn in_contact(&self, z: f64) -> bool {
+        self.bed_z - z > 0.0
     }
 }
 

@@ -136,12 +136,22 @@ impl SegmentLaw {
     /// of its iterates).
     #[inline]
     pub fn tension(&self, l: f64, d_dot_dv: f64) -> f64 {
-        let strain = l / self.l0 - 1.0;
-        if strain > 0.0 {
-            (self.ea * strain + self.ba * (d_dot_dv / l / self.l0)).max(0.0)
+        if l / self.l0 - 1.0 > 0.0 {
+            self.tension_continued(l, d_dot_dv)
         } else {
             0.0
         }
+    }
+
+    /// [`SegmentLaw::tension`] without the switch on the strain: `max(0, EA e + BA de/dt)`
+    /// for any strain, the law's continuation through `e = 0` (at `e = 0` it jumps to
+    /// `max(0, BA de/dt)` where the switched law is 0). Used by the implicit step, which
+    /// holds a segment's taut/slack switch over the Newton iterations of a step
+    /// ([`crate::physics::implicit_step`]).
+    #[inline]
+    pub fn tension_continued(&self, l: f64, d_dot_dv: f64) -> f64 {
+        let strain = l / self.l0 - 1.0;
+        (self.ea * strain + self.ba * (d_dot_dv / l / self.l0)).max(0.0)
     }
 
     /// Force [N] of a segment `d = rb - ra` [m] with relative velocity `dv = vb - va` [m/s]

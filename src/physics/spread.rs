@@ -28,7 +28,12 @@ impl LumpedMass {
         }
         let placed = self.place_lines_at(start);
         match &placed {
-            Ok(()) => self.diverged = None,
+            Ok(()) => {
+                self.diverged = None;
+                if let Some(imp) = &mut self.implicit {
+                    imp.restart(&self.lines);
+                }
+            }
             Err(e) => self.diverged = Some((0.0, format!("initialisation failed: {e}"))),
         }
         self.t = 0.0;

@@ -1,45 +1,94 @@
-//! Solver of the symmetric block-tridiagonal systems of the Newton static solve
-//! ([`crate::physics::static_shape`]): the tangent stiffness of a chain of nodes couples each
-//! node (a 3x3 block, [N/m]) only with its neighbours.
+//! Solvers of the block-tridiagonal systems of a chain of nodes, whose matrices couple each
+//! node (a 3x3 block) only with its neighbours: the symmetric tangent stiffness [N/m] of the
+//! Newton static solve ([`crate::physics::static_shape`]) and the general (non-symmetric)
+//! iteration matrix [kg] of the implicit time step ([`crate::physics::implicit_step`]).
 
 use crate::physics::vector::Vec3;
 use nalgebra::Matrix3;
 
 /// Solve `(K + mu I) x = b` for a symmetric block-tridiagonal `K` (3x3 blocks: `diag[i]`,
 /// `off[i]` coupling block rows `i` and `i+1`), by block Gaussian elimination (the Thomas
-/// algorithm). `None` when a pivot block is singular.
+/// algorithm, [`BlockLu`] with `lower[i] = off[i]^T`). `None` when a pivot block is singular.
 pub(crate) fn solve_block_tridiagonal(
     diag: &[Matrix3<f64>],
     off: &[Matrix3<f64>],
     b: &[Vec3],
     mu: f64,
 ) -> Option<Vec<Vec3>> {
-    let m = diag.len();
-    let eye = Matrix3::identity() * mu;
-    let mut dinv = Vec::with_capacity(m);
-    let mut bp = Vec::with_capacity(m);
-    let mut d = diag[0] + eye;
-    let mut rhs = b[0];
-    for i in 0..m {
-        if i > 0 {
-            // L = K[i][i-1] D'^-1_{i-1}; K[i][i-1] = off[i-1]^T = off[i-1] (symmetric blocks).
-            let l: Matrix3<f64> = off[i - 1].transpose() * dinv[i - 1];
-            d = diag[i] + eye - l * off[i - 1];
-            rhs = b[i] - l * bp[i - 1];
+    let lower: Vec<Matrix3<f64>> = off.iter().map(|o| o.transpose()).collect();
+    let mut lu = BlockLu::default();
+    if !lu.factor(diag, &lower, off, mu) {
+        return None;
+    }
+    let mut x = Vec::new();
+    lu.solve(b, &mut x).then_some(x)
+}
+
+/// The block LU factors of a general block-tridiagonal matrix `A + mu I` (3x3 blocks:
+/// `diag[i]` on the diagonal, `lower[i]` at block (i+1, i), `upper[i]` at block (i, i+1)),
+/// kept so that one factorisation serves several right-hand sides (the modified Newton
+/// iterations of [`crate::physics::implicit_step`]). Buffers are reused: no allocation once
+/// they have grown to the line's size.
+///
+/// Elimination (Thomas): `D'_0 = D_0`, `L_i = lower[i-1] D'^-1_(i-1)`,
+/// `D'_i = D_i - L_i upper[i-1]`; forward `b'_i = b_i - L_i b'_(i-1)`, back
+/// `x_i = D'^-1_i (b'_i - upper[i] x_(i+1))`. No pivoting across blocks: meant for matrices
+/// whose diagonal blocks dominate (a stiffness plus `mu I`, a mass plus step-scaled
+/// stiffness and damping).
+#[derive(Clone, Debug, Default)]
+pub(crate) struct BlockLu {
+    dinv: Vec<Matrix3<f64>>,
+    l: Vec<Matrix3<f64>>,
+    upper: Vec<Matrix3<f64>>,
+    bp: Vec<Vec3>,
+}
+
+impl BlockLu {
+    /// Factor `A + mu I`; false when a pivot block is singular (the factors are then unusable).
+    pub(crate) fn factor(
+        &mut self,
+        diag: &[Matrix3<f64>],
+        lower: &[Matrix3<f64>],
+        upper: &[Matrix3<f64>],
+        mu: f64,
+    ) -> bool {
+        let m = diag.len();
+        let eye = Matrix3::identity() * mu;
+        self.dinv.clear();
+        self.l.clear();
+        self.upper.clear();
+        self.upper.extend_from_slice(&upper[..m.saturating_sub(1)]);
+        let mut d = diag[0] + eye;
+        for i in 0..m {
+            if i > 0 {
+                let l: Matrix3<f64> = lower[i - 1] * self.dinv[i - 1];
+                d = diag[i] + eye - l * upper[i - 1];
+                self.l.push(l);
+            }
+            match d.try_inverse() {
+                Some(inv) => self.dinv.push(inv),
+                None => return false,
+            }
         }
-        let inv = d.try_inverse()?;
-        dinv.push(inv);
-        bp.push(rhs);
+        true
     }
-    let mut x = vec![Vec3::zeros(); m];
-    x[m - 1] = dinv[m - 1] * bp[m - 1];
-    for i in (0..m - 1).rev() {
-        x[i] = dinv[i] * (bp[i] - off[i] * x[i + 1]);
-    }
-    if x.iter().all(|v| v.iter().all(|c| c.is_finite())) {
-        Some(x)
-    } else {
-        None
+
+    /// Solve with the factors into `x` (resized); false when a value is not finite.
+    pub(crate) fn solve(&mut self, b: &[Vec3], x: &mut Vec<Vec3>) -> bool {
+        let m = self.dinv.len();
+        self.bp.clear();
+        self.bp.push(b[0]);
+        for i in 1..m {
+            let r = b[i] - self.l[i - 1] * self.bp[i - 1];
+            self.bp.push(r);
+        }
+        x.clear();
+        x.resize(m, Vec3::zeros());
+        x[m - 1] = self.dinv[m - 1] * self.bp[m - 1];
+        for i in (0..m - 1).rev() {
+            x[i] = self.dinv[i] * (self.bp[i] - self.upper[i] * x[i + 1]);
+        }
+        x.iter().all(|v| v.iter().all(|c| c.is_finite()))
     }
 }
 

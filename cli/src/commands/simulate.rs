@@ -14,6 +14,7 @@
 use anyhow::{bail, Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
 use mooring_fmu::io::config::SystemConfig;
+use mooring_fmu::io::config::{ImplicitSettings, Integrator};
 use mooring_fmu::io::motion::MotionSeries;
 use mooring_fmu::model::host::{drive, HostError};
 use mooring_fmu::model::{ForceModel, Loads, VesselMotion};
@@ -44,6 +45,11 @@ pub struct Args {
     /// Integration time step [s] (overrides the configuration and the derived stable step).
     #[arg(long)]
     dt: Option<f64>,
+    /// Time integrator (overrides the configuration's `simulation.integrator`): `explicit`,
+    /// `implicit` (generalised-alpha, default settings) or `implicit:RHO_INF`; the implicit
+    /// one needs a step (`--dt` or `simulation.dt`).
+    #[arg(long)]
+    integrator: Option<String>,
     /// Print timings to standard error: set-up (configuration, motion file, initial static
     /// equilibrium), the time-stepping loop (`reaction`, tensions and `advance` of every
     /// sample, CSV formatting excluded) and output, as CPU time of the process's main thread
@@ -79,7 +85,10 @@ pub fn run(a: Args) -> Result<()> {
     if let Some(dt) = a.dt {
         cfg.simulation.dt = Some(dt);
     }
-    if a.segments.is_some() || a.dt.is_some() {
+    if let Some(i) = &a.integrator {
+        cfg.simulation.integrator = parse_integrator(i)?;
+    }
+    if a.segments.is_some() || a.dt.is_some() || a.integrator.is_some() {
         cfg.validate().map_err(|mut e| {
             e.file = Some(a.system.clone());
             anyhow::anyhow!("with the command-line overrides: {e}")
@@ -214,6 +223,42 @@ pub fn run(a: Args) -> Result<()> {
             stepping.1,
             output.1
         );
+        if let Some(s) = model.newton_stats() {
+            let per = |k: u64| k as f64 / s.steps.max(1) as f64;
+            eprintln!(
+                "implicit: {} line steps, Newton iterations {} ({:.3}/step), factorisations {} \
+                 ({:.3}/step), force evaluations {} ({:.3}/step), step cuts {}",
+                s.steps,
+                s.iterations,
+                per(s.iterations),
+                s.factorizations,
+                per(s.factorizations),
+                s.evaluations,
+                per(s.evaluations),
+                s.cuts
+            );
+        }
     }
     Ok(())
+}
+
+/// `explicit`, `implicit` or `implicit:RHO_INF` (the `--integrator` option).
+fn parse_integrator(s: &str) -> Result<Integrator> {
+    let (kind, rho) = match s.split_once(':') {
+        Some((k, r)) => (k, Some(r)),
+        None => (s, None),
+    };
+    match (kind, rho) {
+        ("explicit", None) => Ok(Integrator::Explicit),
+        ("implicit", rho) => {
+            let mut set = ImplicitSettings::default();
+            if let Some(r) = rho {
+                set.rho_inf = r
+                    .parse()
+                    .map_err(|e| anyhow::anyhow!("--integrator {s}: rho_inf `{r}`: {e}"))?;
+            }
+            Ok(Integrator::Implicit(set))
+        }
+        _ => bail!("--integrator {s}: expected `explicit`, `implicit` or `implicit:RHO_INF`"),
+    }
 }

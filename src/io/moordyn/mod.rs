@@ -413,7 +413,7 @@ pub fn import_str(text: &str, file: &Path, name: &str) -> Result<Import, MoorDyn
         },
         line_types,
         lines: out_lines,
-        simulation: Simulation { dt: None },
+        simulation: Simulation::default(),
         vessel: None,
     };
     let mut system = system;
