@@ -55,8 +55,10 @@
 //!   (modified Newton: it converges linearly at the rate of what is left out).
 //!
 //! `S` is factored once ([`crate::physics::tridiagonal::BlockLu`]) and kept over iterations
-//! and over steps of the same `h` while the iterations contract by at least
-//! [`REFACTOR_RATE`] per iteration; otherwise it is assembled again at the current iterate.
+//! and over the sub-steps of one advance (communication step) of the same `h` while the
+//! iterations contract by at least [`REFACTOR_RATE`] per iteration; otherwise it is
+//! assembled again at the current iterate. It is not kept from one advance to the next (a
+//! restored state continues bit-identically).
 //! An iteration is converged when the largest `|r_i|` is at most `tolerance` times the
 //! line's largest segment force (or its heaviest node's weight when every segment is slack).
 //! Slack segments and seabed contact switch `K` and `C`: when the iterations grow with a
@@ -562,10 +564,14 @@ impl Implicit {
         self.lines[i].step(line, &self.alpha, &self.settings, h, fair, &mut self.stats)
     }
 
-    /// Remember every line's accelerations (the node states are the caller's).
+    /// Remember every line's accelerations (the node states are the caller's) at the start
+    /// of an advance, and drop the factors: they are not carried from one advance to the
+    /// next, so that a restored state continues bit-identically (the state is `q, v, qdd, a`
+    /// alone).
     pub(crate) fn save_checkpoint(&mut self) {
         self.checkpoint.clear();
-        for l in &self.lines {
+        for l in &mut self.lines {
+            l.invalidate();
             self.checkpoint.extend_from_slice(&l.acc);
             self.checkpoint.extend_from_slice(&l.pseudo);
         }

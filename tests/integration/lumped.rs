@@ -9,7 +9,7 @@ use mooring_fmu::physics::lumped::{simulate, LumpedMass};
 use mooring_fmu::physics::statics::StaticSystem;
 use std::f64::consts::PI;
 
-fn load(name: &str) -> SystemConfig {
+pub(super) fn load(name: &str) -> SystemConfig {
     SystemConfig::from_file(format!(
         "{}/examples/{name}.json",
         env!("CARGO_MANIFEST_DIR")
@@ -17,21 +17,21 @@ fn load(name: &str) -> SystemConfig {
     .unwrap()
 }
 
-fn still(x: f64) -> Surge {
+pub(super) fn still(x: f64) -> Surge {
     Surge { x, v: 0.0, a: 0.0 }
 }
 
 /// docs/method.md's Schroeder multisine (161 harmonics, 0.05-0.25 Hz, each 0.1769 m: peak ~3 m)
 /// plus a slow drift `a_sd sin(2 pi t / t_sd)`, ramped in over `ramp` s by
 /// `r(t) = (1 - cos(pi t / ramp)) / 2`. Exact x, v, a.
-struct Excitation {
-    a_sd: f64,
-    t_sd: f64,
-    ramp: f64,
+pub(super) struct Excitation {
+    pub(super) a_sd: f64,
+    pub(super) t_sd: f64,
+    pub(super) ramp: f64,
 }
 
 impl Excitation {
-    fn at(&self, t: f64) -> Surge {
+    pub(super) fn at(&self, t: f64) -> Surge {
         let (mut x, mut v, mut a) = (0.0, 0.0, 0.0);
         let w = 2.0 * PI / self.t_sd;
         x += self.a_sd * (w * t).sin();
@@ -63,7 +63,7 @@ impl Excitation {
     }
 }
 
-fn std_dev(v: &[f64]) -> f64 {
+pub(super) fn std_dev(v: &[f64]) -> f64 {
     let m = v.iter().sum::<f64>() / v.len() as f64;
     (v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / v.len() as f64).sqrt()
 }

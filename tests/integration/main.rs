@@ -16,6 +16,7 @@ mod fmu_reliability;
 mod fmu_spread3dof;
 mod fmu_spread_equivalent;
 mod identify;
+mod implicit;
 mod lumped;
 mod memory;
 mod moordyn_import;
