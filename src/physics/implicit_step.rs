@@ -285,6 +285,7 @@ impl ImplicitLine {
     }
 
     /// The Newton iterations of one step of `h` [s] (fairlead already at its new state).
+    #[inline(never)]
     fn newton(
         &mut self,
         line: &mut LumpedLine,
@@ -396,6 +397,7 @@ impl ImplicitLine {
     ///
     /// [`SegmentLaw::tension_continued`]: crate::physics::segment::SegmentLaw::tension_continued
     /// [`NodeContact::force_continued`]: crate::physics::seabed::NodeContact::force_continued
+    #[inline(never)]
     fn residual(&mut self, line: &LumpedLine, x: &[Vec3], first: bool) -> (f64, f64) {
         line.accelerations_into(&mut self.scratch);
         let n = line.params.segments;
@@ -461,6 +463,7 @@ impl ImplicitLine {
     /// Assemble and factor `S = M - c_q K - c_v C` at the current state (module docs) with
     /// the switches held for the step, the segment vectors in the scratch being those of this
     /// state; false when singular.
+    #[inline(never)]
     fn factor(&mut self, line: &LumpedLine, cq: f64, cv: f64) -> bool {
         let n = line.params.segments;
         let law = line.params.segment_law();

@@ -78,8 +78,8 @@ impl BlockLu {
         let m = self.dinv.len();
         self.bp.clear();
         self.bp.push(b[0]);
-        for i in 1..m {
-            let r = b[i] - self.l[i - 1] * self.bp[i - 1];
+        for (bi, l) in b[1..m].iter().zip(&self.l) {
+            let r = bi - l * self.bp[self.bp.len() - 1];
             self.bp.push(r);
         }
         x.clear();

@@ -45,7 +45,12 @@ fn held_still_matches_catenary() {
                 }
             }
             e.advance(&still(x0).motion(), 60.0).unwrap();
-            for (i, (f, g)) in m.fairlead_forces().iter().zip(e.fairlead_forces()).enumerate() {
+            for (i, (f, g)) in m
+                .fairlead_forces()
+                .iter()
+                .zip(e.fairlead_forces())
+                .enumerate()
+            {
                 let vs_explicit = (f - g).norm() / g.norm();
                 let dh = f[0] / st.line_state(i, x0).unwrap().force[0] - 1.0;
                 println!(
@@ -115,13 +120,22 @@ fn energy_change(rho_inf: f64) -> (f64, f64) {
 #[test]
 fn energy_is_kept_or_numerically_damped_never_gained() {
     let (change, rise) = energy_change(1.0);
-    assert!(change.abs() < 0.01 && rise < 0.01, "rho_inf 1: {change} {rise}");
+    assert!(
+        change.abs() < 0.01 && rise < 0.01,
+        "rho_inf 1: {change} {rise}"
+    );
     let mut last = change;
     for rho in [0.5, 0.0] {
         let (change, rise) = energy_change(rho);
         assert!(rise <= 1e-3, "rho_inf {rho}: energy rose by {rise}");
-        assert!(change < 0.0, "rho_inf {rho}: no numerical damping ({change})");
-        assert!(change <= last, "rho_inf {rho}: less damping than a larger rho_inf");
+        assert!(
+            change < 0.0,
+            "rho_inf {rho}: no numerical damping ({change})"
+        );
+        assert!(
+            change <= last,
+            "rho_inf {rho}: less damping than a larger rho_inf"
+        );
         last = change;
     }
 }
@@ -161,15 +175,22 @@ fn error_against_the_explicit_160_segment_reference() {
     ];
     for (n, dt, bound) in measured {
         let r = run(implicit(load("slack").with_segments(n), dt, 0.5));
-        let rms =
-            (r.iter().zip(&reference).map(|(a, b)| (a - b).powi(2)).sum::<f64>() / r.len() as f64)
-                .sqrt()
-                / sd;
+        let rms = (r
+            .iter()
+            .zip(&reference)
+            .map(|(a, b)| (a - b).powi(2))
+            .sum::<f64>()
+            / r.len() as f64)
+            .sqrt()
+            / sd;
         println!(
             "implicit, {n} segments, dt {dt} s: error against 160 segments {:.4}%",
             100.0 * rms
         );
-        assert!(rms <= 1.01 * bound, "{n} segments, dt {dt}: {rms} > {bound}");
+        assert!(
+            rms <= 1.01 * bound,
+            "{n} segments, dt {dt}: {rms} > {bound}"
+        );
     }
 }
 /// Measured by [`error_against_the_explicit_160_segment_reference`] (relative to std(R)).
@@ -259,9 +280,11 @@ fn integrator_field_parses_and_is_checked() {
     let c = SystemConfig::from_json_str(&with(r#"{"integrator": "explicit"}"#), None).unwrap();
     assert_eq!(c.simulation.integrator, Integrator::Explicit);
     assert_eq!(c, load("slack"));
-    let c =
-        SystemConfig::from_json_str(&with(r#"{"dt": 0.05, "integrator": {"implicit": {}}}"#), None)
-            .unwrap();
+    let c = SystemConfig::from_json_str(
+        &with(r#"{"dt": 0.05, "integrator": {"implicit": {}}}"#),
+        None,
+    )
+    .unwrap();
     assert_eq!(
         c.simulation.integrator,
         Integrator::Implicit(ImplicitSettings::default())
