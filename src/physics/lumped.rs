@@ -26,6 +26,10 @@
 //! with staggered velocities it is second order in positions. RK2 needs two evaluations per
 //! step for the same stability limit.
 //!
+//! `simulation.integrator = {"implicit": {...}}` replaces this by generalised-alpha with
+//! Newton iterations per line ([`crate::physics::implicit_step`]), at the file's `dt`; its
+//! state then includes the nodes' accelerations (saved state tag 7150002).
+//!
 //! # Stable time step
 //! [`LumpedMass::stable_time_step`] is `dt = 0.8 * min over lines of dt_crit`, with
 //! `dt_crit = 4 / (g + sqrt(g^2 + 4 w^2))` the exact stability limit of symplectic Euler
