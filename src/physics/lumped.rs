@@ -59,7 +59,8 @@
 use crate::io::config::{Integrator, SystemConfig};
 use crate::io::number::Num;
 use crate::model::{ForceModel, Loads, ModelError, Surge};
-use crate::physics::implicit_step::{Implicit, NewtonStats};
+use crate::physics::implicit::Implicit;
+use crate::physics::implicit_step::NewtonStats;
 use crate::physics::kinematics::VesselMotion;
 use crate::physics::line::{LineParams, LumpedLine};
 use crate::physics::sections::SectionLaws;

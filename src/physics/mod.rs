@@ -5,10 +5,11 @@
 //! vector type ([`vector`]), the segment tension law ([`segment`]), the nodal force assembly
 //! ([`node`]), the per-segment constants of a line of sections ([`sections`]), one line's state
 //! and time step ([`line`]; the step's loops [`line_step`] over the structure-of-arrays
-//! node state [`nodes`]; the optional implicit step [`implicit_step`]), its static equilibrium ([`static_shape`], with the
+//! node state [`nodes`]; the optional implicit step [`implicit_step`], per system [`implicit`]), its static equilibrium ([`static_shape`], with the
 //! block-tridiagonal solver [`tridiagonal`]), the system of lines ([`lumped`]) and its
 //! three-degree-of-freedom drive and loads ([`spread`]).
 pub mod catenary;
+pub mod implicit;
 pub mod implicit_step;
 pub mod kinematics;
 pub mod line;
