@@ -9,6 +9,11 @@
 #
 # The FMU: $MOORING_FMU (a .fmu file or an unzipped FMU directory), else
 # target/fmu/Mooring.fmu, built with fmu-build when it does not exist.
+#
+# Then `mooring simulate --timing` ($MOORING_BIN, else target/release/mooring, when it exists)
+# runs under valgrind (--tool=none) on a 20 s motion: the profiling recipes of
+# docs/performance.md run the CLI under callgrind, and its CPU clock must not crash there
+# (rustix's own vDSO reader did, rustix issue #1559; it now calls libc's clock_gettime).
 set -euo pipefail
 
 N=${1:-200}
@@ -62,3 +67,14 @@ if [[ $rc -ne 0 ]]; then
     exit 1
 fi
 echo "run.sh: ok (log $log)"
+bin=${MOORING_BIN:-$target/release/mooring}
+if [[ -x $bin ]]; then
+    "$bin" signal --drift-period 100 --drift-amplitude 5 --duration 20 --dt 0.1 -o "$out/motion.csv" >/dev/null 2>&1
+    if ! valgrind --tool=none --error-exitcode=1 --log-file="$out/valgrind-cli.log" "$bin" simulate \
+        --system "$root/examples/slack.json" --segments 10 --motion "$out/motion.csv" \
+        -o "$out/simulate.csv" --timing 2>"$out/simulate.err"; then
+        echo "run.sh: FAILED: mooring simulate --timing under valgrind (log $out/valgrind-cli.log)" >&2
+        exit 1
+    fi
+    echo "run.sh: ok: mooring simulate --timing under valgrind ($(grep -o 'stepping [0-9.e-]*' "$out/simulate.err" | head -n1) s)"
+fi
