@@ -3,13 +3,15 @@
 //! 160-segment explicit reference, a step Newton cannot converge, state round trip and the
 //! file field. Run with `cargo test --release --test integration implicit:: -- --nocapture`
 //! to see the measured numbers.
-use super::lumped::{load, std_dev, still, Excitation};
+use super::lumped::{
+    continue_identically, last_minus_first_tenth, load, released_energy, std_dev, still,
+    without_dissipation, Excitation,
+};
 
 use mooring_fmu::io::config::{ImplicitSettings, Integrator, SystemConfig};
 use mooring_fmu::model::{ForceModel, ModelError, Surge, SurgeReaction};
 use mooring_fmu::physics::lumped::LumpedMass;
 use mooring_fmu::physics::statics::StaticSystem;
-use std::f64::consts::PI;
 
 /// `cfg` with the implicit integrator at step `dt` [s] and spectral radius `rho_inf`.
 fn implicit(mut cfg: SystemConfig, dt: f64, rho_inf: f64) -> SystemConfig {
@@ -73,35 +75,9 @@ fn held_still_matches_catenary() {
 /// perturbation's, returned as (mean of the last 10 s - mean of the first 10 s, largest rise
 /// above the value at release).
 fn energy_change(rho_inf: f64) -> (f64, f64) {
-    let mut cfg = load("taut");
-    for lt in cfg.line_types.values_mut() {
-        lt.cdn = 0.0;
-        lt.cdt = 0.0;
-        lt.internal_damping = 0.0;
-        lt.can = 0.0;
-        lt.cat = 0.0;
-    }
-    cfg.seabed.damping = 0.0;
-    let cfg = implicit(cfg, 0.05, rho_inf);
-    let mut m = LumpedMass::new(&cfg).unwrap();
-    let w = 2.0 * PI / 10.0;
-    m.advance_with(10.0, &|s| Surge {
-        x: (w * s).sin() * (w * s / 2.0).sin(),
-        v: w * ((w * s).cos() * (w * s / 2.0).sin() + 0.5 * (w * s).sin() * (w * s / 2.0).cos()),
-        a: 0.0,
-    })
-    .unwrap();
-    let e_eq = LumpedMass::new(&cfg).unwrap().energy().total();
-    let e0 = m.energy().total();
-    let excess = e0 - e_eq;
-    assert!(excess > 0.0);
-    let mut series = Vec::new();
-    for _ in 0..1000 {
-        m.advance(&still(0.0).motion(), 0.1).unwrap();
-        series.push(m.energy().total());
-    }
-    let mean = |s: &[f64]| s.iter().sum::<f64>() / s.len() as f64;
-    let change = (mean(&series[900..]) - mean(&series[..100])) / excess;
+    let cfg = implicit(without_dissipation(load("taut")), 0.05, rho_inf);
+    let (e0, excess, series) = released_energy(&cfg);
+    let change = last_minus_first_tenth(&series) / excess;
     let rise = series.iter().map(|e| e - e0).fold(f64::MIN, f64::max) / excess;
     println!(
         "taut, rho_inf {rho_inf}, 0.05 s: perturbation {excess:.0} J, change over 100 s \
@@ -247,18 +223,7 @@ fn state_round_trip_is_bit_identical() {
     let saved = a.save_state();
     let mut b = LumpedMass::new(&cfg).unwrap();
     b.restore_state(&saved).unwrap();
-    let t0 = a.time();
-    for k in 0..100 {
-        let start = ex.at(t0 + 0.05 * k as f64);
-        a.advance(&start.motion(), 0.05).unwrap();
-        b.advance(&start.motion(), 0.05).unwrap();
-        let now = ex.at(t0 + 0.05 * (k + 1) as f64);
-        assert_eq!(
-            a.reaction(now).unwrap().newtons().to_bits(),
-            b.reaction(now).unwrap().newtons().to_bits()
-        );
-    }
-    assert_eq!(a.save_state(), b.save_state());
+    continue_identically(&mut a, &mut b, &ex, 0.05, 100);
     let explicit = LumpedMass::new(&load("slack")).unwrap().save_state();
     assert!(b.restore_state(&explicit).is_err());
     assert!(LumpedMass::new(&load("slack"))

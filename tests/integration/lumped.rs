@@ -21,6 +21,30 @@ pub(super) fn still(x: f64) -> Surge {
     Surge { x, v: 0.0, a: 0.0 }
 }
 
+/// `a` and `b` advanced together by `n` communication steps of `h` [s] along `ex` from `a`'s
+/// time: the same reaction, bit for bit, after every step, and the same state at the end.
+pub(super) fn continue_identically(
+    a: &mut LumpedMass,
+    b: &mut LumpedMass,
+    ex: &Excitation,
+    h: f64,
+    n: usize,
+) {
+    let t0 = a.time();
+    for k in 0..n {
+        let start = ex.at(t0 + h * k as f64);
+        a.advance(&start.motion(), h).unwrap();
+        b.advance(&start.motion(), h).unwrap();
+        let now = ex.at(t0 + h * (k + 1) as f64);
+        assert_eq!(
+            a.reaction(now).unwrap().newtons().to_bits(),
+            b.reaction(now).unwrap().newtons().to_bits(),
+            "step {k}"
+        );
+    }
+    assert_eq!(a.save_state(), b.save_state());
+}
+
 /// docs/method.md's Schroeder multisine (161 harmonics, 0.05-0.25 Hz, each 0.1769 m: peak ~3 m)
 /// plus a slow drift `a_sd sin(2 pi t / t_sd)`, ramped in over `ramp` s by
 /// `r(t) = (1 - cos(pi t / ramp)) / 2`. Exact x, v, a.
@@ -161,13 +185,9 @@ fn segment_convergence() {
     assert!(change < 0.02, "std(R) changed by {:.3}%", 100.0 * change);
 }
 
-/// Energy drift after a perturbation with drag, internal and seabed damping and added mass
-/// set to zero and the fairlead then held at x = 0 for 100 s: (mean of the last 10 s - mean
-/// of the first 10 s) / (energy of the perturbation), and the largest excursion on the same
-/// scale. The perturbation is one period of a 1 m, 10 s fairlead motion (small enough that
-/// no segment goes slack).
-fn energy_drift(name: &str, step_factor: f64) -> (f64, f64) {
-    let mut cfg = load(name);
+/// `cfg` without dissipation (drag, internal and seabed damping and added mass set to zero;
+/// its step as it then is).
+pub(super) fn without_dissipation(mut cfg: SystemConfig) -> SystemConfig {
     for lt in cfg.line_types.values_mut() {
         lt.cdn = 0.0;
         lt.cdt = 0.0;
@@ -176,29 +196,49 @@ fn energy_drift(name: &str, step_factor: f64) -> (f64, f64) {
         lt.cat = 0.0;
     }
     cfg.seabed.damping = 0.0;
-    cfg.simulation.dt = Some(step_factor * LumpedMass::stable_time_step(&cfg));
-    let mut m = LumpedMass::new(&cfg).unwrap();
+    cfg
+}
+
+/// The model of `cfg` perturbed by one period of a 1 m, 10 s fairlead motion (small enough
+/// that no segment goes slack) and then held at x = 0 for 100 s (1000 steps of 0.1 s): the
+/// total energy at release [J], the perturbation's energy (above the model at rest) [J] and
+/// the total energy after each step [J].
+pub(super) fn released_energy(cfg: &SystemConfig) -> (f64, f64, Vec<f64>) {
+    let mut m = LumpedMass::new(cfg).unwrap();
     let w = 2.0 * PI / 10.0;
-    let amp = 1.0;
     m.advance_with(10.0, &|s| Surge {
-        x: amp * (w * s).sin() * (w * s / 2.0).sin(),
-        v: amp
-            * w
-            * ((w * s).cos() * (w * s / 2.0).sin() + 0.5 * (w * s).sin() * (w * s / 2.0).cos()),
+        x: (w * s).sin() * (w * s / 2.0).sin(),
+        v: w * ((w * s).cos() * (w * s / 2.0).sin() + 0.5 * (w * s).sin() * (w * s / 2.0).cos()),
         a: 0.0,
     })
     .unwrap();
-    let e_eq = LumpedMass::new(&cfg).unwrap().energy().total();
+    let e_eq = LumpedMass::new(cfg).unwrap().energy().total();
     let e0 = m.energy().total();
     let excess = e0 - e_eq;
     assert!(excess > 0.0);
-    let mut series = Vec::new();
-    for _ in 0..1000 {
-        m.advance(&(still(0.0)).motion(), 0.1).unwrap();
-        series.push(m.energy().total());
-    }
+    let series = (0..1000)
+        .map(|_| {
+            m.advance(&still(0.0).motion(), 0.1).unwrap();
+            m.energy().total()
+        })
+        .collect();
+    (e0, excess, series)
+}
+
+/// Mean of the last 100 of 1000 values minus the mean of the first 100.
+pub(super) fn last_minus_first_tenth(series: &[f64]) -> f64 {
     let mean = |s: &[f64]| s.iter().sum::<f64>() / s.len() as f64;
-    let drift = (mean(&series[900..]) - mean(&series[..100])) / excess;
+    mean(&series[900..]) - mean(&series[..100])
+}
+
+/// Energy drift of [`released_energy`] without dissipation ([`without_dissipation`]) at
+/// `step_factor` x the derived step: (mean of the last 10 s - mean of the first 10 s) /
+/// (energy of the perturbation), and the largest excursion on the same scale.
+fn energy_drift(name: &str, step_factor: f64) -> (f64, f64) {
+    let mut cfg = without_dissipation(load(name));
+    cfg.simulation.dt = Some(step_factor * LumpedMass::stable_time_step(&cfg));
+    let (e0, excess, series) = released_energy(&cfg);
+    let drift = last_minus_first_tenth(&series) / excess;
     let spread = series.iter().map(|e| (e - e0).abs()).fold(0.0, f64::max) / excess;
     println!(
         "{name}, {step_factor} x derived step: perturbation {excess:.0} J, drift over 100 s \
@@ -452,18 +492,7 @@ fn state_round_trip_is_bit_identical() {
     let mut b = LumpedMass::new(&cfg).unwrap();
     b.restore_state(&saved).unwrap();
     assert_eq!(b.time(), a.time());
-    let t0 = a.time();
-    for k in 0..50 {
-        let start = ex.at(t0 + 0.1 * k as f64);
-        a.advance(&start.motion(), 0.1).unwrap();
-        b.advance(&start.motion(), 0.1).unwrap();
-        let now = ex.at(t0 + 0.1 * (k + 1) as f64);
-        assert_eq!(
-            a.reaction(now).unwrap().newtons().to_bits(),
-            b.reaction(now).unwrap().newtons().to_bits()
-        );
-    }
-    assert_eq!(a.save_state(), b.save_state());
+    continue_identically(&mut a, &mut b, &ex, 0.1, 50);
 
     // Malformed states are refused.
     assert!(b.restore_state(&saved[1..]).is_err());
