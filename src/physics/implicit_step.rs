@@ -75,6 +75,7 @@
 use crate::io::config::ImplicitSettings;
 use crate::physics::line::{LumpedLine, StepHealth};
 use crate::physics::line_step::{nan_max, Scratch};
+use crate::physics::node::mean_tangent;
 use crate::physics::tridiagonal::BlockLu;
 use crate::physics::vector::Vec3;
 use nalgebra::Matrix3;
@@ -406,7 +407,7 @@ impl ImplicitLine {
         let mut scale = 0.0f64;
         for i in 1..n {
             let p = line.node_params(i);
-            let q = tangent(s.seg_d.get(i) + s.seg_d.get(i - 1));
+            let q = mean_tangent(s.seg_d.get(i), s.seg_d.get(i - 1));
             let g = x[i - 1] - s.acc.get(i);
             let (mn, mt) = (p.mass + p.added_normal, p.mass + p.added_tangential);
             let mut r = g * mn + q * ((mt - mn) * q.dot(&g));
@@ -483,7 +484,7 @@ impl ImplicitLine {
         self.off.clear();
         for i in 1..n {
             let p = line.node_params(i);
-            let q = tangent(s.seg_d.get(i) + s.seg_d.get(i - 1));
+            let q = mean_tangent(s.seg_d.get(i), s.seg_d.get(i - 1));
             let qq = q * q.transpose();
             let (mn, mt) = (p.mass + p.added_normal, p.mass + p.added_tangential);
             let mut d = Matrix3::identity() * mn + qq * (mt - mn) + g[i] + g[i - 1];
@@ -509,16 +510,5 @@ impl ImplicitLine {
             }
         }
         self.lu.factor(&self.diag, &self.off, &self.off, 0.0)
-    }
-}
-
-/// The unit mean tangent of a node from the sum of its two segment vectors (`z` for a
-/// degenerate node), as in [`crate::physics::node`].
-fn tangent(q0: Vec3) -> Vec3 {
-    let ql = q0.norm();
-    if ql > 0.0 {
-        q0 * (1.0 / ql)
-    } else {
-        Vec3::new(0.0, 0.0, 1.0)
     }
 }

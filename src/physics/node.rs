@@ -71,18 +71,7 @@ impl NodeLaw {
     ) -> Vec3 {
         let mut f = fa - fb;
         f.z -= self.weight;
-        // Mean tangent at the node.
-        let q0 = da + db;
-        let ql = q0.norm();
-        // The reciprocal outside the branch, so that the branch is a select and the node
-        // loop vectorises ([`crate::physics::line_step`]); the same operations as
-        // `q0 * (1 / ql)` inside it.
-        let inv_ql = 1.0 / ql;
-        let q = if ql > 0.0 {
-            q0 * inv_ql
-        } else {
-            Vec3::new(0.0, 0.0, 1.0)
-        };
+        let q = mean_tangent(da, db);
         // Drag in still water.
         let ut = u.dot(&q);
         let un = u - q * ut;
@@ -94,5 +83,22 @@ impl NodeLaw {
         // a = M^-1 f = f / (m + a_n) + (q.f) q (1/(m + a_t) - 1/(m + a_n)).
         let s = f.dot(&q) * self.inv_mt_minus_mn;
         f * self.inv_mn + q * s
+    }
+}
+
+/// The node's unit mean tangent `q = (da + db) / |da + db|` of its two segment vectors
+/// `da`, `db` [m] (`q = z` for a degenerate node; module docs).
+#[inline(always)]
+pub(crate) fn mean_tangent(da: Vec3, db: Vec3) -> Vec3 {
+    let q0 = da + db;
+    let ql = q0.norm();
+    // The reciprocal outside the branch, so that the branch is a select and the node loop
+    // vectorises ([`crate::physics::line_step`]); the same operations as `q0 * (1 / ql)`
+    // inside it.
+    let inv_ql = 1.0 / ql;
+    if ql > 0.0 {
+        q0 * inv_ql
+    } else {
+        Vec3::new(0.0, 0.0, 1.0)
     }
 }
