@@ -241,13 +241,15 @@ impl SpreadEquivalent {
         forces: &mut [(f64, f64, f64); LANES],
     ) -> Result<(), ModelError> {
         run.frames(map, frames)?;
+        let whole = run.groups.len() == 1;
         for g in &run.groups {
             let m = &self.models[g.model];
             let z: [&[f64]; LANES] = std::array::from_fn(|q| {
                 let first = self.lines[run.first + g.lanes[q]].first;
                 &self.z[first..first + m.states()]
             });
-            if g.whole {
+            if whole {
+                // The group's lanes are the run's: its frames as they are.
                 *forces = m
                     .forces_lanes(&frames.frame, &z, g.used)
                     .map_err(ModelError::OutOfRange)?;

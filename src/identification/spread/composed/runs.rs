@@ -26,9 +26,6 @@ pub(super) struct Group {
     pub lanes: [usize; LANES],
     /// How many lanes use it.
     pub used: usize,
-    /// True when the group is the whole run in lane order (`lanes[l] = l` for the run's
-    /// lanes): its frames are the run's, as they are.
-    pub whole: bool,
 }
 
 /// Up to [`LANES`] consecutive lines (module docs).
@@ -44,7 +41,9 @@ pub(super) struct Run {
     anchor: [[f64; 3]; LANES],
     /// Each lane's model's mean-pose span [m].
     span0: [f64; LANES],
-    /// The run's lines by model, in the order of each model's first line.
+    /// The run's lines by model, in the order of each model's first line. A run of one
+    /// model has one group, whose lanes are the run's own (0, 1, .., the padding lanes
+    /// repeating lane 0 as the run's padding does).
     pub groups: Vec<Group>,
 }
 
@@ -99,14 +98,8 @@ impl Run {
                             model: line.model,
                             lanes: [l; LANES],
                             used: 1,
-                            whole: false,
                         }),
                     }
-                }
-                // One model for the whole run: its lanes are 0, 1, .. and the padding lanes
-                // repeat lane 0, as the run's own padding does.
-                if let [g] = groups.as_mut_slice() {
-                    g.whole = true;
                 }
                 Run {
                     first: k * LANES,
