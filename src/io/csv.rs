@@ -11,6 +11,10 @@
 //!
 //! Errors name the file and, when there is one, the 1-based line of the text (the comments and
 //! blank lines counted).
+//!
+//! Writing ([`push_row`]): a header line, then one row per sample, every number as Rust's `{}`
+//! prints it (the shortest decimal that reads back to the same `f64`,
+//! [`crate::io::number::push_decimal`]), so that a file read back gives the same bits.
 
 use std::fmt;
 use std::path::{Path, PathBuf};
@@ -176,6 +180,17 @@ pub fn parse(text: &str, file: &Path, known: &[Column]) -> Result<Table, CsvErro
         ));
     }
     Ok(table)
+}
+
+/// Append one data row to `out`: `values` separated by commas (module docs), then a newline.
+pub fn push_row(out: &mut String, values: impl IntoIterator<Item = f64>) {
+    for (k, v) in values.into_iter().enumerate() {
+        if k > 0 {
+            out.push(',');
+        }
+        crate::io::number::push_decimal(out, v);
+    }
+    out.push('\n');
 }
 
 /// The first row (0-based) of `t` at which it does not increase strictly, if any.

@@ -107,10 +107,7 @@ impl Dataset {
         let mut s = String::from("t,x,v,a,R\n");
         for k in 0..self.t.len() {
             let q = self.surge[k];
-            s.push_str(&format!(
-                "{},{},{},{},{}\n",
-                self.t[k], q.x, q.v, q.a, self.r[k]
-            ));
+            crate::io::csv::push_row(&mut s, [self.t[k], q.x, q.v, q.a, self.r[k]]);
         }
         s
     }

@@ -248,29 +248,22 @@ impl MotionSeries {
     /// The motion as CSV text (shortest round-trip number format): `t,x,v,a` for a
     /// surge-only motion, `t,x,y,psi,vx,vy,r,ax,ay,r_dot` otherwise.
     pub fn to_csv_string(&self) -> String {
-        use std::fmt::Write;
+        use crate::io::csv::push_row;
         let Some(q) = &self.sway_yaw else {
             let mut s = String::from("t,x,v,a\n");
             for i in 0..self.len() {
-                let _ = writeln!(s, "{},{},{},{}", self.t[i], self.x[i], self.v[i], self.a[i]);
+                push_row(&mut s, [self.t[i], self.x[i], self.v[i], self.a[i]]);
             }
             return s;
         };
         let mut s = String::from("t,x,y,psi,vx,vy,r,ax,ay,r_dot\n");
         for i in 0..self.len() {
-            let _ = writeln!(
-                s,
-                "{},{},{},{},{},{},{},{},{},{}",
-                self.t[i],
-                self.x[i],
-                q.y[i],
-                q.psi[i],
-                self.v[i],
-                q.vy[i],
-                q.r[i],
-                self.a[i],
-                q.ay[i],
-                q.r_dot[i]
+            push_row(
+                &mut s,
+                [
+                    self.t[i], self.x[i], q.y[i], q.psi[i], self.v[i], q.vy[i], q.r[i], self.a[i],
+                    q.ay[i], q.r_dot[i],
+                ],
             );
         }
         s

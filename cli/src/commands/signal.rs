@@ -2,8 +2,8 @@
 use anyhow::{bail, Context, Result};
 use mooring_fmu::identification::pipeline::{DEFAULT_OUTPUT_DT, DEFAULT_RAMP};
 use mooring_fmu::identification::signal::{Component, Multisine, Signal, DEFAULT_MULTISINE_PEAK};
+use mooring_fmu::io::csv::push_row;
 use mooring_fmu::io::number::Num;
-use std::fmt::Write;
 use std::path::PathBuf;
 
 /// The signal options shared by `signal` and `identify`.
@@ -154,7 +154,7 @@ pub fn run(a: Args) -> Result<()> {
     let mut out = String::from("t,x,v,a\n");
     for t in sample_times(duration, a.dt)? {
         let q = s.eval(t);
-        writeln!(out, "{t},{},{},{}", q.x, q.v, q.a)?;
+        push_row(&mut out, [t, q.x, q.v, q.a]);
     }
     eprintln!("signal: {}; {duration} s at {} s", s.describe(), a.dt);
     super::output::write_text(a.output.as_deref(), &out)

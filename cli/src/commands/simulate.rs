@@ -15,6 +15,7 @@ use anyhow::{bail, Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
 use mooring_fmu::io::config::SystemConfig;
 use mooring_fmu::io::config::{ImplicitSettings, Integrator};
+use mooring_fmu::io::csv::push_row;
 use mooring_fmu::io::motion::MotionSeries;
 use mooring_fmu::model::host::{drive, HostError};
 use mooring_fmu::model::{ForceModel, Loads, VesselMotion};
@@ -180,20 +181,11 @@ pub fn run(a: Args) -> Result<()> {
     out.push('\n');
     for (t, now, l) in &rows {
         let (p, r, acc) = (&now.pose, &now.rate, &now.accel);
-        if spread {
-            write!(
-                out,
-                "{t},{},{},{},{},{},{},{}",
-                p.x, p.y, p.psi, l.fx, l.fy, l.fz, l.mz
-            )?;
-        } else {
-            // R = -Fx (the surge form's reaction, positive restoring).
-            write!(out, "{t},{},{},{},{}", p.x, r.vx, acc.ax, -l.fx)?;
-        }
-        for tension in &l.tensions {
-            write!(out, ",{tension}")?;
-        }
-        out.push('\n');
+        let spread_head = [*t, p.x, p.y, p.psi, l.fx, l.fy, l.fz, l.mz];
+        // R = -Fx (the surge form's reaction, positive restoring).
+        let surge_head = [*t, p.x, r.vx, acc.ax, -l.fx];
+        let head: &[f64] = if spread { &spread_head } else { &surge_head };
+        push_row(&mut out, head.iter().chain(&l.tensions).copied());
     }
     super::output::write_text(a.output.as_deref(), &out)?;
     if a.timing {

@@ -332,11 +332,11 @@ pub fn predict(
         }
         out.push('\n');
         for i in 0..v.t.len() {
-            let _ = write!(out, "{}", v.t[i]);
-            for l in [&v.lumped[i], &v.equivalent[i], &v.quasi_static[i]] {
-                let _ = write!(out, ",{},{},{},{}", l.fx, l.fy, l.mz, l.tensions[v.line]);
-            }
-            out.push('\n');
+            let models = [&v.lumped[i], &v.equivalent[i], &v.quasi_static[i]];
+            let values = models
+                .into_iter()
+                .flat_map(|l| [l.fx, l.fy, l.mz, l.tensions[v.line]]);
+            mooring_fmu::io::csv::push_row(&mut out, std::iter::once(v.t[i]).chain(values));
         }
         super::output::write_text(Some(p), &out)?;
         println!("wrote {}", p.display());

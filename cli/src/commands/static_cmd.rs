@@ -5,6 +5,7 @@
 use anyhow::{bail, Result};
 use mooring_cli::plot;
 use mooring_fmu::io::config::SystemConfig;
+use mooring_fmu::io::csv::push_row;
 use mooring_fmu::physics::kinematics::Pose;
 use mooring_fmu::physics::statics::StaticSystem;
 use std::fmt::Write;
@@ -124,15 +125,8 @@ pub fn run(a: Args) -> Result<()> {
         out.push('\n');
         for p in poses {
             let l = sys.loads(p).map_err(at)?;
-            write!(
-                out,
-                "{},{},{},{},{},{},{}",
-                p.x, p.y, p.psi, l.fx, l.fy, l.fz, l.mz
-            )?;
-            for t in &l.tensions {
-                write!(out, ",{t}")?;
-            }
-            out.push('\n');
+            let head = [p.x, p.y, p.psi, l.fx, l.fy, l.fz, l.mz];
+            push_row(&mut out, head.into_iter().chain(l.tensions.iter().copied()));
         }
         return super::output::write_text(a.output.as_deref(), &out);
     }
@@ -145,14 +139,13 @@ pub fn run(a: Args) -> Result<()> {
     }
     out.push('\n');
     for &(x, r) in &curve {
-        write!(out, "{x},{r}")?;
+        let mut row = vec![x, r];
         if a.lines {
             for i in 0..sys.line_count() {
-                let f = sys.line_state(i, x).map_err(at)?.force;
-                write!(out, ",{},{},{}", f[0], f[1], f[2])?;
+                row.extend(sys.line_state(i, x).map_err(at)?.force);
             }
         }
-        out.push('\n');
+        push_row(&mut out, row);
     }
     if let Some(png) = &a.plot {
         let x: Vec<f64> = curve.iter().map(|p| p.0).collect();
