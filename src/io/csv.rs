@@ -149,27 +149,36 @@ pub fn parse(text: &str, file: &Path, known: &[Column]) -> Result<Table, CsvErro
         header_line: hline,
     };
     for (ln, row) in lines {
-        let fields: Vec<&str> = row.split(',').map(str::trim).collect();
-        if fields.len() != order.len() {
+        // One pass over the fields, without collecting them: a wrong field count is reported
+        // before a bad number, as if the fields had been counted first.
+        let mut fields = 0;
+        let mut bad: Option<(usize, &str)> = None;
+        for f in row.split(',').map(str::trim) {
+            if let Some(&c) = order.get(fields) {
+                match f.parse::<f64>() {
+                    Ok(v) if v.is_finite() => {
+                        if let Some(col) = table.columns[c].as_mut() {
+                            col.push(v);
+                        }
+                    }
+                    _ => {
+                        bad = bad.or(Some((c, f)));
+                    }
+                }
+            }
+            fields += 1;
+        }
+        if fields != order.len() {
             return Err(err(
                 Some(ln),
-                format!("{} fields, the header has {}", fields.len(), order.len()),
+                format!("{fields} fields, the header has {}", order.len()),
             ));
         }
-        for (&c, f) in order.iter().zip(&fields) {
-            let val: f64 = f
-                .parse()
-                .ok()
-                .filter(|v: &f64| v.is_finite())
-                .ok_or_else(|| {
-                    err(
-                        Some(ln),
-                        format!("`{f}` in column `{}` is not a finite number", known[c].name),
-                    )
-                })?;
-            if let Some(col) = table.columns[c].as_mut() {
-                col.push(val);
-            }
+        if let Some((c, f)) = bad {
+            return Err(err(
+                Some(ln),
+                format!("`{f}` in column `{}` is not a finite number", known[c].name),
+            ));
         }
         table.lines.push(ln);
     }
