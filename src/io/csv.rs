@@ -258,6 +258,11 @@ mod tests {
             ("\nt\n0\n1\n", Some(2), "missing column `x`"),
             ("t,x\n0,0\n1\n", Some(3), "1 fields"),
             ("t,x\n0,inf\n1,0\n", Some(2), "not a finite number"),
+            // The field count is told before a bad number of the same row; the first bad
+            // number of a row is the one named.
+            ("t,x\n0,0\nzz,1,2\n", Some(3), "3 fields"),
+            ("t,x\n0,0\nzz,yy\n", Some(3), "`zz` in column `t`"),
+            ("t,x\n0,0\n1,yy\n", Some(3), "`yy` in column `x`"),
             ("t,x\n0,0\n", None, "found 1"),
         ] {
             let e = parse(text, Path::new("g.csv"), &KNOWN).unwrap_err();
