@@ -69,12 +69,16 @@ lint: setup
 ## libcosim), the leak check under valgrind (reduced counts; the full check is
 ## `tests/leak/run.sh 10000 1000`) and the FMU's Windows library under wine against its
 ## Linux library (tests/wine/run.sh).
+## The Python test files run in parallel (pytest-xdist, one worker per core; a file's tests
+## stay on one worker, so its module fixtures run once). The test build leaves out
+## mooring-fmu-dist (no tests; fmu-package links it, for the FMU, from the test build's
+## compiled dependencies).
 test: export INSTALL_BUILD = true
 test: setup lint
-	$(CARGO) test --workspace --release --no-run
+	$(CARGO) test --workspace --exclude mooring-fmu-dist --release --no-run
 	$(MAKE) --no-print-directory fmu-package FMU_BUILD=target/release/fmu-build
-	$(CARGO) test --workspace --release
-	$(PY) -m pytest -q tests/python
+	$(CARGO) test --workspace --exclude mooring-fmu-dist --release
+	$(PY) -m pytest -q -n auto --dist loadfile --durations=8 tests/python
 	tests/leak/run.sh 200 100
 	tests/wine/run.sh
 

@@ -1,7 +1,7 @@
 //! The FMU's shared libraries: `binaries/<platform>/Mooring.<ext>`.
 //!
 //! `--library PLATFORM=PATH` (repeatable, one per platform) packages the given files, e.g.
-//! `--library linux64=target/x86_64-unknown-linux-gnu/dist/libmooring_fmu_binary.so --library
+//! `--library linux64=target/linux64/libmooring_fmu_binary.so --library
 //! win64=target/x86_64-pc-windows-gnu/dist/mooring_fmu_binary.dll` (what `make fmu-package` passes).
 //! Without any, [`default_libraries`]:
 //! 1. installed (`make install PREFIX=DIR`): every `DIR/lib/mooring-fmu/binaries/<platform>/
