@@ -63,6 +63,7 @@ use crate::physics::implicit::Implicit;
 use crate::physics::implicit_step::NewtonStats;
 use crate::physics::kinematics::VesselMotion;
 use crate::physics::line::{LineParams, LumpedLine};
+use crate::physics::nodes::Nodes;
 use crate::physics::sections::SectionLaws;
 use crate::physics::vector::Vec3;
 
@@ -108,9 +109,9 @@ pub struct LumpedMass {
     pub(crate) dt_max: f64,
     pub(crate) t: f64,
     pub(crate) diverged: Option<(f64, String)>,
-    /// The node positions and velocities at the start of the current
-    /// [`LumpedMass::advance_with`] call, line after line (reused buffer).
-    pub(crate) checkpoint: Vec<Vec3>,
+    /// The node positions and velocities of each line at the start of the current
+    /// [`LumpedMass::advance_with`] call (reused buffers).
+    pub(crate) checkpoint: Vec<[Nodes; 2]>,
     /// Mean position of the vessel's reference point [m] (earth frame).
     pub(crate) origin: Vec3,
     /// The implicit integrator when the system file asks for it (`None`: explicit).
@@ -273,10 +274,11 @@ impl LumpedMass {
     }
 
     fn save_checkpoint(&mut self) {
-        self.checkpoint.clear();
-        for l in &self.lines {
-            self.checkpoint.extend(l.pos.iter());
-            self.checkpoint.extend(l.vel.iter());
+        self.checkpoint
+            .resize_with(self.lines.len(), Default::default);
+        for (saved, l) in self.checkpoint.iter_mut().zip(&self.lines) {
+            saved[0].copy_from(&l.pos);
+            saved[1].copy_from(&l.vel);
         }
         if let Some(imp) = &mut self.implicit {
             imp.save_checkpoint();
@@ -284,12 +286,9 @@ impl LumpedMass {
     }
 
     fn restore_checkpoint(&mut self) {
-        let mut k = 0;
-        for l in &mut self.lines {
-            let n = l.pos.len();
-            l.pos.assign(&self.checkpoint[k..k + n]);
-            l.vel.assign(&self.checkpoint[k + n..k + 2 * n]);
-            k += 2 * n;
+        for (saved, l) in self.checkpoint.iter().zip(&mut self.lines) {
+            l.pos.copy_from(&saved[0]);
+            l.vel.copy_from(&saved[1]);
         }
         if let Some(imp) = &mut self.implicit {
             imp.restore_checkpoint();

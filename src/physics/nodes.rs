@@ -99,12 +99,13 @@ impl Nodes {
         }
     }
 
-    /// Copy `other` (of the same length and storage) into `self`, padding included, without
-    /// allocating.
+    /// Make `self` a copy of `other`, padding included, reusing its storage (no allocation
+    /// when `self` already holds as much, e.g. the same line's nodes).
     pub fn copy_from(&mut self, other: &Nodes) {
-        self.x.copy_from_slice(&other.x);
-        self.y.copy_from_slice(&other.y);
-        self.z.copy_from_slice(&other.z);
+        self.x.clone_from(&other.x);
+        self.y.clone_from(&other.y);
+        self.z.clone_from(&other.z);
+        self.len = other.len;
     }
 }
 
