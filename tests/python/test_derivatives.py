@@ -8,13 +8,12 @@ through fmpy's setReal/getReal with steps 1e-4; tolerance 1e-6 max(|analytic|, |
 see the Rust test). The bad calls return fmi2Error with a logged reason.
 """
 
-from ctypes import byref
 import math
 
 import pytest
-from fmpy import extract, fmi2, read_model_description
+from fmpy import read_model_description
 from fmpy.fmi2 import FMU2Slave
-from fmpy.logging import addLoggerProxy
+from fmu_logging import capturing_callbacks
 
 from test_fmu import VR_A, VR_A_USED, VR_FX, VR_MODEL, VR_USE_A, VR_V, VR_X, fmu, unzipped  # noqa: F401
 from test_memory_fmu import memory_fmu, memory_unzipped  # noqa: F401
@@ -37,14 +36,7 @@ def slave(path, unzipdir, model, use_a, messages=None):
     if messages is None:
         f.instantiate()
     else:
-        def logger(env, name, status, category, message):
-            messages.append(message.decode())
-
-        cb = fmi2.fmi2CallbackFunctions()
-        cb.logger = fmi2.fmi2CallbackLoggerTYPE(logger)
-        cb.allocateMemory = fmi2.fmi2CallbackAllocateMemoryTYPE(fmi2.calloc)
-        cb.freeMemory = fmi2.fmi2CallbackFreeMemoryTYPE(fmi2.free)
-        addLoggerProxy(byref(cb))
+        cb = capturing_callbacks(lambda status, text: messages.append(text))
         f.instantiate(callbacks=cb)
         f._keep = cb
     f.setInteger([VR_MODEL], [model])
@@ -125,14 +117,7 @@ def test_bad_references_are_errors_with_a_reason(fmu, unzipped, unknown, known, 
 def test_wrong_state_is_an_error_with_a_reason(fmu, unzipped):  # noqa: F811
     messages = []
 
-    def logger(env, name, status, category, message):
-        messages.append(message.decode())
-
-    cb = fmi2.fmi2CallbackFunctions()
-    cb.logger = fmi2.fmi2CallbackLoggerTYPE(logger)
-    cb.allocateMemory = fmi2.fmi2CallbackAllocateMemoryTYPE(fmi2.calloc)
-    cb.freeMemory = fmi2.fmi2CallbackFreeMemoryTYPE(fmi2.free)
-    addLoggerProxy(byref(cb))
+    cb = capturing_callbacks(lambda status, text: messages.append(text))
     md = read_model_description(str(fmu))
     f = FMU2Slave(guid=md.guid, unzipDirectory=unzipped, modelIdentifier="Mooring",
                   instanceName="early")

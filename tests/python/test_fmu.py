@@ -18,12 +18,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 from fmpy import extract, read_model_description, simulate_fmu
-from ctypes import byref
-
-from fmpy import fmi2
 from fmpy.fmi2 import FMU2Slave
-from fmpy.logging import addLoggerProxy
 from fmpy.validation import validate_fmu
+
+from fmu_logging import capturing_callbacks
 
 ROOT = Path(__file__).resolve().parents[2]
 VR_X, VR_V, VR_A, VR_FX, VR_A_USED = 0, 1, 2, 3, 4
@@ -298,15 +296,7 @@ def test_bad_resources_fail_to_instantiate(fmu, unzipped, tmp_path, what):
     messages = []
     f = FMU2Slave(guid=guid, unzipDirectory=str(d), modelIdentifier="Mooring", instanceName="bad")
 
-    def logger(env, name, status, category, message):
-        messages.append(message.decode())
-
-    # fmpy's native proxy formats the variadic message (the FMU passes "%s" and the text).
-    cb = fmi2.fmi2CallbackFunctions()
-    cb.logger = fmi2.fmi2CallbackLoggerTYPE(logger)
-    cb.allocateMemory = fmi2.fmi2CallbackAllocateMemoryTYPE(fmi2.calloc)
-    cb.freeMemory = fmi2.fmi2CallbackFreeMemoryTYPE(fmi2.free)
-    addLoggerProxy(byref(cb))
+    cb = capturing_callbacks(lambda status, text: messages.append(text))
     with pytest.raises(Exception, match="Failed to instantiate"):
         f.instantiate(callbacks=cb, loggingOn=True)
     assert messages, "a reason is logged"
@@ -321,14 +311,7 @@ def test_lumped_divergence_is_an_error_and_reset_recovers(fmu, unzipped):
     fmi2Error with the model's reason, no NaN is ever returned, fmi2Reset recovers."""
     messages = []
 
-    def logger(env, name, status, category, message):
-        messages.append(message.decode())
-
-    cb = fmi2.fmi2CallbackFunctions()
-    cb.logger = fmi2.fmi2CallbackLoggerTYPE(logger)
-    cb.allocateMemory = fmi2.fmi2CallbackAllocateMemoryTYPE(fmi2.calloc)
-    cb.freeMemory = fmi2.fmi2CallbackFreeMemoryTYPE(fmi2.free)
-    addLoggerProxy(byref(cb))
+    cb = capturing_callbacks(lambda status, text: messages.append(text))
     md = read_model_description(str(fmu))
     f = FMU2Slave(guid=md.guid, unzipDirectory=unzipped, modelIdentifier="Mooring", instanceName="div")
     f.instantiate(callbacks=cb)

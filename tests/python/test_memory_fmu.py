@@ -12,14 +12,12 @@ Value references (src/fmu/variables.rs): as test_fmu.py, plus Real range_ratio =
 import json
 import subprocess
 import zipfile
-from ctypes import byref
 
 import numpy as np
 import pytest
 from fmpy import extract, read_model_description
-from fmpy import fmi2
 from fmpy.fmi2 import FMU2Slave
-from fmpy.logging import addLoggerProxy
+from fmu_logging import capturing_callbacks
 
 from test_fmu import (  # noqa: F401  (fixtures)
     VR_A, VR_FX, VR_MODEL, VR_V, VR_X, Slave, _path, fmu, mooring, motion, rel, unzipped,
@@ -99,14 +97,7 @@ def test_memory_state_get_set_serialize(memory_fmu, memory_unzipped, motion):
 
 
 def _logging_slave(fmu, unzipdir, name, messages):
-    def logger(env, inst, status, category, message):
-        messages.append((status, message.decode()))
-
-    cb = fmi2.fmi2CallbackFunctions()
-    cb.logger = fmi2.fmi2CallbackLoggerTYPE(logger)
-    cb.allocateMemory = fmi2.fmi2CallbackAllocateMemoryTYPE(fmi2.calloc)
-    cb.freeMemory = fmi2.fmi2CallbackFreeMemoryTYPE(fmi2.free)
-    addLoggerProxy(byref(cb))
+    cb = capturing_callbacks(lambda status, text: messages.append((status, text)))
     md = read_model_description(str(fmu))
     f = FMU2Slave(guid=md.guid, unzipDirectory=unzipdir, modelIdentifier="Mooring",
                   instanceName=name)

@@ -18,12 +18,10 @@ tests/python/test_vessel.py's code). About 30 s once built.
 
 import os
 import re
-import shutil
 import subprocess
 import sys
 from pathlib import Path
 
-import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
 SKIPPED = {"make fmu", "make test", "make vessel"}

@@ -10,14 +10,12 @@ import math
 import os
 import shutil
 import subprocess
-from ctypes import byref
 from pathlib import Path
 
 import pytest
 from fmpy import extract, instantiate_fmu, read_model_description
-from fmpy import fmi2
 from fmpy.fmi2 import FMU2Slave
-from fmpy.logging import addLoggerProxy
+from fmu_logging import capturing_callbacks
 
 import test_spread8_fmu as base
 
@@ -147,14 +145,7 @@ def test_directional_derivatives_in_the_equivalent_mode(tmp_path):
 def _instantiate_logged(d, guid):
     messages = []
 
-    def logger(env, name, status, category, message):
-        messages.append(message.decode())
-
-    cb = fmi2.fmi2CallbackFunctions()
-    cb.logger = fmi2.fmi2CallbackLoggerTYPE(logger)
-    cb.allocateMemory = fmi2.fmi2CallbackAllocateMemoryTYPE(fmi2.calloc)
-    cb.freeMemory = fmi2.fmi2CallbackFreeMemoryTYPE(fmi2.free)
-    addLoggerProxy(byref(cb))
+    cb = capturing_callbacks(lambda status, text: messages.append(text))
     f = FMU2Slave(guid=guid, unzipDirectory=str(d), modelIdentifier="Mooring", instanceName="bad")
     return f, cb, messages
 

@@ -8,14 +8,13 @@ MOORING_BIN."""
 import math
 import os
 import subprocess
-from ctypes import byref
 from pathlib import Path
 
 import pytest
-from fmpy import extract, fmi2, instantiate_fmu, read_model_description
+from fmpy import extract, instantiate_fmu, read_model_description
 from fmpy.fmi2 import FMU2Slave
-from fmpy.logging import addLoggerProxy
 from fmpy.validation import validate_fmu
+from fmu_logging import capturing_callbacks
 
 ROOT = Path(__file__).resolve().parents[2]
 FMU = os.environ.get("MOORING_SPREAD8_FMU", str(ROOT / "target/fmu/spread8/Spread8.fmu"))
@@ -107,14 +106,7 @@ def capturing(md, d, name):
     """An instance whose logged messages are collected (fmpy's proxy formats the "%s")."""
     messages = []
 
-    def logger(env, instance, status, category, message):
-        messages.append((status, message.decode()))
-
-    cb = fmi2.fmi2CallbackFunctions()
-    cb.logger = fmi2.fmi2CallbackLoggerTYPE(logger)
-    cb.allocateMemory = fmi2.fmi2CallbackAllocateMemoryTYPE(fmi2.calloc)
-    cb.freeMemory = fmi2.fmi2CallbackFreeMemoryTYPE(fmi2.free)
-    addLoggerProxy(byref(cb))
+    cb = capturing_callbacks(lambda status, text: messages.append((status, text)))
     f = FMU2Slave(guid=md.guid, unzipDirectory=d, modelIdentifier=md.coSimulation.modelIdentifier,
                   instanceName=name)
     f.instantiate(callbacks=cb)

@@ -333,24 +333,15 @@ VR_VESSEL_FY, VR_VESSEL_MZ = 26, 27
 
 
 def _vessel_slave(vessel_fmu, tmp_path, messages):
-    from ctypes import byref
     from fmpy import extract, read_model_description
-    from fmpy import fmi2
     from fmpy.fmi2 import FMU2Slave
-    from fmpy.logging import addLoggerProxy
+    from fmu_logging import capturing_callbacks
 
     md = read_model_description(vessel_fmu)
     d = extract(vessel_fmu, str(tmp_path / "vessel"))
     f = FMU2Slave(guid=md.guid, unzipDirectory=d, modelIdentifier="vessel", instanceName="bad")
 
-    def logger(env, name, status, category, message):
-        messages.append(message.decode())
-
-    cb = fmi2.fmi2CallbackFunctions()
-    cb.logger = fmi2.fmi2CallbackLoggerTYPE(logger)
-    cb.allocateMemory = fmi2.fmi2CallbackAllocateMemoryTYPE(fmi2.calloc)
-    cb.freeMemory = fmi2.fmi2CallbackFreeMemoryTYPE(fmi2.free)
-    addLoggerProxy(byref(cb))
+    cb = capturing_callbacks(lambda status, text: messages.append(text))
     f.instantiate(callbacks=cb)
     f._test_callbacks = cb  # keep the callbacks alive with the instance
     return f
