@@ -171,11 +171,15 @@ def run_moordyn(sysm, m, corners, motion, segments, dtm, workdir: Path, tmax_ic=
 def run_ours(mooring: Path, system: Path, motion_csv: Path, out_csv: Path, segments: int) -> dict:
     cmd = [str(mooring), "simulate", "--system", str(system), "--motion", str(motion_csv), "-o", str(out_csv),
            "--segments", str(segments), "--timing"]
+    import resource  # noqa: PLC0415
     import subprocess  # noqa: PLC0415
 
     w0 = time.perf_counter()
+    ru0 = resource.getrusage(resource.RUSAGE_CHILDREN)
     r = subprocess.run(cmd, capture_output=True, text=True)
+    ru1 = resource.getrusage(resource.RUSAGE_CHILDREN)
     wall = time.perf_counter() - w0
+    process_cpu = (ru1.ru_utime - ru0.ru_utime) + (ru1.ru_stime - ru0.ru_stime)
     if r.returncode != 0:
         raise RuntimeError(f"{' '.join(cmd)} failed ({r.returncode}):\n{r.stderr[-2000:]}")
     header, data = c.read_csv(out_csv)
@@ -187,7 +191,8 @@ def run_ours(mooring: Path, system: Path, motion_csv: Path, out_csv: Path, segme
     timing["dt"] = float(m.group(1)) if m else None
     return {"t": data[:, col["t"]], "F": data[:, [col["Fx"], col["Fy"], col["Mz"]]],
             "T": data[:, [i for h, i in col.items() if h.startswith("T_")]], "wall": wall,
-            "cpu": timing.get("cpu", {}).get("stepping", float("nan")), "timing": timing, "segments": segments,
+            "cpu": timing.get("cpu", {}).get("stepping", float("nan")), "process_cpu": process_cpu,
+            "timing": timing, "segments": segments,
             "cmd": " ".join(cmd)}
 
 
@@ -224,8 +229,10 @@ def compare_spread(mooring: Path, system: Path, out: Path, sweep, nref: int, dur
         md[n] = min(runs, key=lambda r: r["cpu"])
         o = [run_ours(mooring, system, motion_csv, out / f"ours3_N{n}.csv", n) for _ in range(reps)]
         ours[n] = min(o, key=lambda r: r["cpu"])
+        ours[n]["process_cpu"] = min(r["process_cpu"] for r in o)
         print(f"spread N={n:3d}: MoorDyn dtM {dtm:.5g} s, Step CPU {md[n]['cpu']:.2f} s (RTF {sim / md[n]['cpu']:.0f}); "
-              f"ours stepping CPU {ours[n]['cpu']:.2f} s (RTF {sim / ours[n]['cpu']:.0f})", flush=True)
+              f"ours stepping CPU {ours[n]['cpu']:.2f} s (RTF {sim / ours[n]['cpu']:.0f}), "
+              f"process CPU {ours[n]['process_cpu']:.2f} s", flush=True)
         c.write_csv(out / f"moordyn3_N{n}.csv", ["t", "Fx", "Fy", "Mz"], np.column_stack([t, md[n]["F"]]))
     std = [float(np.std(md[nref]["F"][win, k])) for k in range(3)]
     res = {"system": str(system), "motion": {"duration_s": duration, "ramp_s": ramp, "comm_dt_s": comm,
@@ -236,9 +243,10 @@ def compare_spread(mooring: Path, system: Path, out: Path, sweep, nref: int, dur
     for n in sorted(set(sweep)):
         res["per_segments"][str(n)] = {
             "moordyn_dtM_s": md[n]["dtM"], "moordyn_step_cpu_s": md[n]["cpu"], "moordyn_step_wall_s": md[n]["wall"],
-            "ours_step_cpu_s": ours[n]["cpu"], "ours_process_wall_s": ours[n]["wall"],
-            "ours_dt_s": ours[n]["timing"].get("dt"),
+            "ours_step_cpu_s": ours[n]["cpu"], "ours_process_cpu_s": ours[n]["process_cpu"],
+            "ours_process_wall_s": ours[n]["wall"], "ours_dt_s": ours[n]["timing"].get("dt"),
             "cpu_ratio_moordyn_over_ours": md[n]["cpu"] / ours[n]["cpu"],
+            "cpu_ratio_moordyn_over_ours_process": md[n]["cpu"] / ours[n]["process_cpu"],
             "moordyn_err": errors(md[n], md[nref], t, win, std), "ours_err": errors(ours[n], ours[nref], t, win, std),
             "ours_vs_moordyn": errors(ours[n], md[n], t, win, std)}
     res["reference_cpu_s"] = {"moordyn": md[nref]["cpu"], "ours": ours[nref]["cpu"]}
@@ -251,7 +259,8 @@ def compare_spread(mooring: Path, system: Path, out: Path, sweep, nref: int, dur
 
 
 def markdown(res: dict) -> str:
-    rows = ["| N | MoorDyn dtM [s] | MoorDyn Step CPU [s] | ours dt [s] | ours stepping CPU [s] | CPU MoorDyn/ours | "
+    rows = ["| N | MoorDyn dtM [s] | MoorDyn Step CPU [s] | ours dt [s] | ours CPU, process / stepping [s] | "
+            "CPU MoorDyn/ours, process / stepping | "
             "MoorDyn err Fx / Fy / Mz | ours err Fx / Fy / Mz | ours vs MoorDyn Fx / Fy / Mz |",
             "|---|---|---|---|---|---|---|---|---|"]
 
@@ -260,8 +269,10 @@ def markdown(res: dict) -> str:
 
     for n, r in res["per_segments"].items():
         dt = f"{r['ours_dt_s']:.4g}" if r["ours_dt_s"] else "-"
-        rows.append(f"| {n} | {r['moordyn_dtM_s']:.4g} | {r['moordyn_step_cpu_s']:.2f} | {dt} | {r['ours_step_cpu_s']:.3f} | "
-                    f"{r['cpu_ratio_moordyn_over_ours']:.1f} | {pct(r['moordyn_err'])} | {pct(r['ours_err'])} | "
+        rows.append(f"| {n} | {r['moordyn_dtM_s']:.4g} | {r['moordyn_step_cpu_s']:.2f} | {dt} | "
+                    f"{r['ours_process_cpu_s']:.3f} / {r['ours_step_cpu_s']:.3f} | "
+                    f"{r['cpu_ratio_moordyn_over_ours_process']:.1f} / {r['cpu_ratio_moordyn_over_ours']:.1f} | "
+                    f"{pct(r['moordyn_err'])} | {pct(r['ours_err'])} | "
                     f"{pct(r['ours_vs_moordyn'])} |")
     rows.append(f"\nreferences ({res['reference_segments']} segments) apart: {pct(res['refs_apart'])}; std of the MoorDyn "
                 f"reference: Fx {res['std_ref_moordyn']['Fx'] / 1e3:.1f} kN, Fy {res['std_ref_moordyn']['Fy'] / 1e3:.1f} kN, "
