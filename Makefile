@@ -70,9 +70,7 @@ lint: setup
 ## `tests/leak/run.sh 10000 1000`) and the FMU's Windows library under wine against its
 ## Linux library (tests/wine/run.sh).
 ## The Python test files run in parallel (pytest-xdist, one worker per core; a file's tests
-## stay on one worker, so its module fixtures run once), except those marked `builds` (they
-## run cargo or make, whose re-linking of target/release races with the others;
-## tests/python/conftest.py), which run after them, alone. The test build leaves out
+## stay on one worker, so its module fixtures run once). The test build leaves out
 ## mooring-fmu-dist (no tests; fmu-package links it, for the FMU, from the test build's
 ## compiled dependencies).
 test: export INSTALL_BUILD = true
@@ -80,8 +78,7 @@ test: setup lint
 	$(CARGO) test --workspace --exclude mooring-fmu-dist --release --no-run
 	$(MAKE) --no-print-directory fmu-package FMU_BUILD=target/release/fmu-build
 	$(CARGO) test --workspace --exclude mooring-fmu-dist --release
-	$(PY) -m pytest -q -n auto --dist loadfile --durations=8 -m "not builds" tests/python
-	$(PY) -m pytest -q --durations=4 -m builds tests/python
+	$(PY) -m pytest -q -n auto --dist loadfile --durations=8 tests/python
 	tests/leak/run.sh 200 100
 	tests/wine/run.sh
 

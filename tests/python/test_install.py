@@ -26,10 +26,6 @@ import pytest
 from fmpy import simulate_fmu
 from fmpy.validation import validate_fmu
 
-# This file runs cargo or make (see conftest.py, `builds`): `make test` runs it after the
-# parallel part, alone.
-pytestmark = pytest.mark.builds
-
 ROOT = Path(__file__).resolve().parents[2]
 GLIBC_MAX = (2, 28)
 MAX_BYTES = 3 * 1024 * 1024

@@ -30,10 +30,6 @@ import build_fmus  # noqa: E402
 import masters  # noqa: E402
 import vessel_case as vc  # noqa: E402
 
-# This file runs cargo or make (see conftest.py, `builds`): `make test` runs it after the
-# parallel part, alone.
-pytestmark = pytest.mark.builds
-
 H = 0.1
 N = 100
 X0 = 3.0  # constant fairlead offset [m] set as the input's initial value

@@ -22,12 +22,6 @@ import subprocess
 import sys
 from pathlib import Path
 
-import pytest
-
-# This file runs cargo or make (see conftest.py, `builds`): `make test` runs it after the
-# parallel part, alone.
-pytestmark = pytest.mark.builds
-
 
 ROOT = Path(__file__).resolve().parents[2]
 SKIPPED = {"make fmu", "make test", "make vessel"}

@@ -25,10 +25,6 @@ import build_fmus  # noqa: E402
 import masters  # noqa: E402
 import vessel_case as vc  # noqa: E402
 
-# This file runs cargo or make (see conftest.py, `builds`): `make test` runs it after the
-# parallel part, alone.
-pytestmark = pytest.mark.builds
-
 DURATION = 300.0  # s simulated
 DT = 0.1  # s communication step
 
