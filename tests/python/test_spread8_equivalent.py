@@ -10,6 +10,7 @@ import math
 import os
 import shutil
 import subprocess
+import zipfile
 from pathlib import Path
 
 import pytest
@@ -177,10 +178,16 @@ def test_nan_sway_yaw_inputs_are_refused(unzipped):
 def test_without_an_equivalent_model_the_mode_is_refused(tmp_path):
     """(Moved from test_spread8_fmu.py, whose FMU now has the equivalent model.) A Spread8.fmu
     packaged with `fmu-build --no-equivalent` defaults to lumped_mass and refuses model 1."""
-    lib = ROOT / "target/release/libmooring_fmu_binary.so"
+    # The library Spread8.fmu ships (`make fmu-package` built it); target/release has the host
+    # cdylib only after a `cargo build` of mooring-fmu-binary, which the test build is not.
+    with zipfile.ZipFile(FMU) as z:
+        name = next(n for n in z.namelist() if n.startswith("binaries/linux64/") and n.endswith(".so"))
+        z.extract(name, tmp_path)
+    lib = tmp_path / name
     out = tmp_path / "NoEq.fmu"
-    subprocess.run([FMU_BUILD, "--system", str(ROOT / "examples/spread8.json"), "--no-equivalent",
-                    "--library", f"linux64={lib}", "-o", str(out)], check=True, capture_output=True)
+    r = subprocess.run([FMU_BUILD, "--system", str(ROOT / "examples/spread8.json"), "--no-equivalent",
+                        "--library", f"linux64={lib}", "-o", str(out)], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
     md = read_model_description(str(out), validate=True)
     assert next(v for v in md.modelVariables if v.name == "model").start in ("2", 2)
     d = extract(str(out), unzipdir=str(tmp_path / "fmu"))
