@@ -572,6 +572,9 @@ struct Tracked {
     kind: i32,
     /// The motion inputs, in the order of [`INPUTS`].
     inputs: [f64; 9],
+    /// `use_acceleration_input`: when false the FMU estimates the accelerations and ignores
+    /// the inputs `a, ay, r_dot`.
+    use_acc: bool,
     /// Any input or coefficient set beyond what the models are meant for (|value| > 1e4):
     /// the model may then refuse (fmi2Error), but never return a non-finite value.
     extreme: bool,
@@ -586,6 +589,7 @@ impl Tracked {
             time: 0.0,
             kind: if f.has_equivalent { 1 } else { 2 },
             inputs: [0.0; 9],
+            use_acc: true,
             extreme: false,
         }
     }
@@ -634,6 +638,7 @@ fn donors(f: &'static Fmu) -> &'static Donors {
                 time: 0.1,
                 kind: model,
                 inputs,
+                use_acc: true,
                 extreme: false,
             };
             (bytes, t)
@@ -840,7 +845,9 @@ impl<'a> Runner<'a> {
             }
             Call::ExitInit => {
                 let s = inst.exit_init();
-                let sway_yaw = self.t.inputs[3..].iter().any(|u| *u != 0.0);
+                // y, psi, vy, r, and ay, r_dot when the FMU uses the acceleration inputs.
+                let used = if self.t.use_acc { 9 } else { 7 };
+                let sway_yaw = self.t.inputs[3..used].iter().any(|u| *u != 0.0);
                 let accept: &[u32] = if !self.allowed(&[Init]) {
                     &[ERROR]
                 } else if self.t.kind == 1
@@ -996,7 +1003,13 @@ impl<'a> Runner<'a> {
                 } else {
                     &[ERROR]
                 };
-                self.check(&format!("fmi2SetBoolean({pairs:?})"), s, accept, n0);
+                if self.check(&format!("fmi2SetBoolean({pairs:?})"), s, accept, n0) == OK {
+                    for (r, b) in pairs {
+                        if *r == VR_USE_ACC {
+                            self.t.use_acc = *b;
+                        }
+                    }
+                }
             }
             Call::GetBoolean(vr) => {
                 let (s, out) = inst.get_boolean(vr);
@@ -1520,6 +1533,29 @@ fn run_proptest(which: Which, model: i32, default_cases: u32, max_len: usize) {
 #[test]
 fn random_call_sequences_equivalent() {
     run_proptest(Which::Mooring, 1, 5000, 60);
+}
+
+/// A sequence `random_call_sequences_equivalent` found (2026-12-17): with
+/// `use_acceleration_input` false the FMU ignores `ay` and `r_dot` (it estimates the
+/// accelerations), so a nonzero `ay` set before initialization leaves the surge-only equivalent
+/// model's `fmi2ExitInitializationMode` OK (the runner used to expect a refusal).
+#[test]
+fn ignored_sway_acceleration_keeps_the_surge_only_model() {
+    let f = fmu(Which::Mooring);
+    let start = Call::Lifecycle {
+        model: 1,
+        x0: 0.0,
+        y0: 0.0,
+        psi0: 0.0,
+    };
+    let calls = [
+        start.clone(),
+        Call::Reset,
+        Call::SetBoolean(vec![(VR_USE_ACC, false)]),
+        Call::SetReal(vec![(VR_AY, 1.8656648334544659)]),
+        start,
+    ];
+    run_sequence(f, 1, &calls, &reference_run(f, 1));
 }
 
 /// 1000 random call sequences of up to 60 calls on Mooring.fmu, mostly on the lumped-mass
