@@ -131,24 +131,13 @@ fn exact_digits_at_most_18(v: f64) -> bool {
     if e > 74 {
         return true;
     }
-    let n = u128::from(m) << e;
-    match u64::try_from(n) {
-        Ok(mut n) => {
-            while n % 10 == 0 {
-                n /= 10;
-            }
-            n < LIMIT
-        }
-        // An integer over 2^64 has at least 20 digits, of which at most `e` trailing zeros
-        // (each needs a factor 2 of 2^e and a 5 of `m`): decided exactly as a `u128`.
-        Err(_) => {
-            let mut n = n;
-            while n % 10 == 0 {
-                n /= 10;
-            }
-            n < u128::from(LIMIT)
-        }
+    // At most 2^127 (`m < 2^53`, `e <= 74`); its trailing zeros are at most `e` (each needs a
+    // factor 2 of 2^e and a 5 of `m`).
+    let mut n = u128::from(m) << e;
+    while n % 10 == 0 {
+        n /= 10;
     }
+    n < u128::from(LIMIT)
 }
 
 #[cfg(test)]
