@@ -12,7 +12,11 @@
 //! [`mooring_fmu::identification::memory`]) and writes a version-2 file.
 //!
 //! `--per-line` (the default for a system with a line out of the x-z plane) identifies every
-//! distinct line on its own and writes the spread's file, version 3 ([`super::spread`]).
+//! distinct line on its own and writes the spread's file, version 3 ([`super::spread`]). Its
+//! experiment ([`LineSetup`]) takes `--drift-period` / `--drift-amplitude` (the in-line drift;
+//! neither: 100 s / 20 m), `--multisine-peak` (both multisines; 3 m), `--ramp` and
+//! `--output-dt`; `--prune` and `--max-nrmse` act on each line's fits; any other experiment or
+//! output option is refused (it has no meaning there), not ignored.
 //!
 //! Quality gates, on the fit window, before anything is written: non-finite fit metrics or
 //! coefficients are an error (non-zero exit, no file); a fit with NRMSE above
@@ -34,6 +38,9 @@ use mooring_fmu::identification::metrics::Metrics;
 use mooring_fmu::identification::pipeline::{
     self, DEFAULT_ORDER, DEFAULT_OUTPUT_DT, DEFAULT_RECORD,
 };
+use mooring_fmu::identification::spread::identify::{
+    LineSetup, DEFAULT_DRIFT, DEFAULT_PEAK, LINE_WINDOW,
+};
 use mooring_fmu::io::config::SystemConfig;
 use mooring_fmu::io::dataset::Dataset;
 use std::fmt::Write;
@@ -49,13 +56,14 @@ pub struct Args {
     /// Fit this `t,x,v,a,R` CSV (SI units) instead of simulating.
     #[arg(long)]
     data: Option<PathBuf>,
-    /// The model: `polynomial` (the odd polynomial of --order, a version-1 file) or `memory`
-    /// (quasi-static part + filtered-velocity memory, a version-2 file).
-    #[arg(long, value_enum, default_value_t = ModelChoice::Polynomial)]
-    model: ModelChoice,
-    /// Order of the odd polynomial basis: 3 (13 terms) or 5 (34 terms).
-    #[arg(long, default_value_t = DEFAULT_ORDER)]
-    order: u8,
+    /// The model: `polynomial` (the odd polynomial of --order, a version-1 file; the
+    /// default) or `memory` (quasi-static part + filtered-velocity memory, a version-2 file).
+    /// The per-line identification always fits memory line models.
+    #[arg(long, value_enum)]
+    model: Option<ModelChoice>,
+    /// Order of the odd polynomial basis: 3 (13 terms, the default) or 5 (34 terms).
+    #[arg(long)]
+    order: Option<u8>,
     /// Refuse (non-zero exit, no file written) a fit whose NRMSE exceeds this [%].
     #[arg(long, value_name = "PERCENT")]
     max_nrmse: Option<f64>,
@@ -71,9 +79,10 @@ pub struct Args {
     /// Sample interval of the simulated record [s].
     #[arg(long, default_value_t = DEFAULT_OUTPUT_DT)]
     output_dt: f64,
-    /// Record length without a multisine [s] (with one, the record is one multisine period).
-    #[arg(long, default_value_t = DEFAULT_RECORD)]
-    record: f64,
+    /// Record length without a multisine [s] (default 800 s; with a multisine, the record is
+    /// one multisine period).
+    #[arg(long)]
+    record: Option<f64>,
     /// Segments per line (overrides the configuration).
     #[arg(long)]
     segments: Option<usize>,
@@ -86,12 +95,86 @@ pub struct Args {
     psd: Option<PathBuf>,
     /// Identify line by line (the spread's equivalent model, a version-3 file): the default
     /// for a system with a line out of the x-z plane (spread8, turret3); the paper's
-    /// two-line systems keep the vessel-level fit unless this is given.
+    /// two-line systems keep the vessel-level fit unless this is given. Its experiment takes
+    /// --drift-period / --drift-amplitude (default 100 s / 20 m), --multisine-peak (both
+    /// multisines), --ramp and --output-dt; other experiment options are refused.
     #[arg(long, conflicts_with = "data")]
     per_line: bool,
     /// Output coefficient file (JSON).
     #[arg(short, long)]
     output: PathBuf,
+}
+
+impl Args {
+    fn model(&self) -> ModelChoice {
+        self.model.unwrap_or(ModelChoice::Polynomial)
+    }
+
+    fn order(&self) -> u8 {
+        self.order.unwrap_or(DEFAULT_ORDER)
+    }
+}
+
+/// The per-line experiment and fit options of `a` ([`LineSetup`]: the in-line drift
+/// `--drift-period` / `--drift-amplitude`, both multisines' peak `--multisine-peak`, `--ramp`,
+/// `--output-dt`; `--prune`); an option that has no meaning there is refused, not ignored.
+fn line_experiment(a: &Args) -> Result<(LineSetup, MemoryOptions)> {
+    let s = &a.signal;
+    let refused = [
+        (
+            a.model == Some(ModelChoice::Polynomial),
+            "--model polynomial",
+        ),
+        (a.order.is_some(), "--order"),
+        (a.record.is_some(), "--record"),
+        (a.fit_start.is_some(), "--fit-start"),
+        (s.multisine_rms.is_some(), "--multisine-rms"),
+        (s.no_multisine, "--no-multisine"),
+        (!s.tones.is_empty(), "--tone"),
+        (a.save_record.is_some(), "--save-record"),
+        (a.psd.is_some(), "--psd"),
+    ];
+    if let Some((_, name)) = refused.iter().find(|(given, _)| *given) {
+        bail!(
+            "{name} does not apply to the per-line identification (memory line models, each line \
+             on a record of one multisine period after the ramp); its experiment takes \
+             --drift-period with --drift-amplitude, --multisine-peak, --ramp and --output-dt \
+             (and --prune, --max-nrmse for each line's fits)"
+        );
+    }
+    let drift = match (s.drift_period, s.drift_amplitude) {
+        (Some(p), Some(amp)) => {
+            if !(p.is_finite() && p > 0.0) {
+                bail!("--drift-period must be a positive number of seconds, got {p}");
+            }
+            if !(amp.is_finite() && amp >= 0.0) {
+                bail!("--drift-amplitude must be a non-negative number of metres, got {amp}");
+            }
+            (p, amp)
+        }
+        (None, None) => DEFAULT_DRIFT,
+        _ => bail!("give both --drift-period and --drift-amplitude, or neither"),
+    };
+    let peak = s.multisine_peak.unwrap_or(DEFAULT_PEAK);
+    if !(peak.is_finite() && peak > 0.0) {
+        bail!("--multisine-peak must be a positive number of metres, got {peak}");
+    }
+    if !(s.ramp.is_finite() && s.ramp >= 0.0) {
+        bail!(
+            "--ramp must be a non-negative number of seconds, got {}",
+            s.ramp
+        );
+    }
+    if !(a.output_dt.is_finite() && a.output_dt > 0.0) {
+        bail!(
+            "--output-dt must be a positive number of seconds, got {}",
+            a.output_dt
+        );
+    }
+    let setup = LineSetup::new(drift, peak, peak, LINE_WINDOW)
+        .with_ramp(s.ramp)
+        .with_output_dt(a.output_dt);
+    Ok((setup, memory_options(a, true)))
 }
 
 /// Which model `mooring identify` fits.
@@ -359,7 +442,8 @@ pub fn run(a: Args) -> Result<()> {
             bail!("--system is required unless --data is given");
         };
         if a.per_line || super::spread::is_spread(&cfg) {
-            return super::spread::identify(&path, cfg, &a.output, a.max_nrmse);
+            let (setup, options) = line_experiment(&a)?;
+            return super::spread::identify(&path, cfg, &setup, &options, &a.output, a.max_nrmse);
         }
         return run_simulated(&a, &path, cfg);
     };
@@ -383,7 +467,7 @@ pub fn run(a: Args) -> Result<()> {
             data_path.display()
         ),
     };
-    if a.model == ModelChoice::Memory {
+    if a.model() == ModelChoice::Memory {
         if a.psd.is_some() {
             bail!("--psd is available with --model polynomial only (use `mooring predict --psd`)");
         }
@@ -405,13 +489,13 @@ pub fn run(a: Args) -> Result<()> {
         println!("wrote {}", a.output.display());
         return Ok(());
     }
-    let f = fit_dataset(&kept, a.order, a.prune)
+    let f = fit_dataset(&kept, a.order(), a.prune)
         .map_err(|e| anyhow::anyhow!("{}: {e}", data_path.display()))?;
     gate(&f.report.metrics, &f.coefficients, a.max_nrmse)
         .map_err(|e| anyhow::anyhow!("{}: {e}", data_path.display()))?;
     write_psd(a.psd.as_deref(), &f, &kept)
         .map_err(|e| anyhow::anyhow!("{}: {e}", data_path.display()))?;
-    let file = CoefficientFile::from_fit(&f, a.order, cfg.map(|(_, c)| c), record);
+    let file = CoefficientFile::from_fit(&f, a.order(), cfg.map(|(_, c)| c), record);
     super::output::write_text(Some(&a.output), &file.to_json_string())?;
     print!("{}", fit_table(&f));
     println!("wrote {}", a.output.display());
@@ -419,8 +503,8 @@ pub fn run(a: Args) -> Result<()> {
 }
 
 fn run_simulated(a: &Args, system: &std::path::Path, cfg: SystemConfig) -> Result<()> {
-    if a.model == ModelChoice::Polynomial {
-        pipeline::terms(a.order).map_err(anyhow::Error::msg)?;
+    if a.model() == ModelChoice::Polynomial {
+        pipeline::terms(a.order()).map_err(anyhow::Error::msg)?;
     } else if a.psd.is_some() {
         bail!("--psd is available with --model polynomial only (use `mooring predict --psd`)");
     }
@@ -430,14 +514,12 @@ fn run_simulated(a: &Args, system: &std::path::Path, cfg: SystemConfig) -> Resul
             a.output_dt
         );
     }
-    if !(a.record.is_finite() && a.record > 0.0) {
-        bail!(
-            "--record must be a positive number of seconds, got {}",
-            a.record
-        );
+    let record = a.record.unwrap_or(DEFAULT_RECORD);
+    if !(record.is_finite() && record > 0.0) {
+        bail!("--record must be a positive number of seconds, got {record}");
     }
     let signal = a.signal.signal()?;
-    let mut setup = Setup::new(signal, a.output_dt, a.record);
+    let mut setup = Setup::new(signal, a.output_dt, record);
     if let Some(s) = a.fit_start {
         if !(s.is_finite() && s >= 0.0 && s < setup.fit_end) {
             bail!("--fit-start must be in [0, {}) s, got {s}", setup.fit_end);
@@ -460,7 +542,7 @@ fn run_simulated(a: &Args, system: &std::path::Path, cfg: SystemConfig) -> Resul
         }
     };
     let started = std::time::Instant::now();
-    if a.model == ModelChoice::Memory {
+    if a.model() == ModelChoice::Memory {
         let id = pipeline::identify_memory(&cfg, &setup, &memory_options(a, true), &progress)
             .map_err(|e| anyhow::anyhow!("{}: {e}", system.display()))?;
         if let Some(b) = &bar {
@@ -489,7 +571,7 @@ fn run_simulated(a: &Args, system: &std::path::Path, cfg: SystemConfig) -> Resul
         fit: f,
         record: all,
         file,
-    } = pipeline::identify(&cfg, &setup, a.order, a.prune, &progress)
+    } = pipeline::identify(&cfg, &setup, a.order(), a.prune, &progress)
         .map_err(|e| anyhow::anyhow!("{}: {e}", system.display()))?;
     if let Some(b) = &bar {
         b.finish_and_clear();

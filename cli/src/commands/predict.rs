@@ -63,7 +63,9 @@ pub fn run(a: Args) -> Result<()> {
         }
         if a.motion.is_some() || a.system.is_some() || a.psd.is_some() {
             bail!(
-                "{}: a spread (version-3) file is validated under the built-in 3-DOF motion                  against its own system; --motion, --system and --psd do not apply",
+                "{}: a spread (version-3) file is validated against its own system under the \
+                 built-in 3-DOF motion, or its model alone runs on --motion; --system and \
+                 --psd do not apply to it",
                 a.coefficients.display()
             );
         }

@@ -43,14 +43,14 @@ pub fn is_spread(cfg: &SystemConfig) -> bool {
 pub fn identify(
     system: &Path,
     cfg: SystemConfig,
+    setup: &LineSetup,
+    options: &MemoryOptions,
     output: &Path,
     max_nrmse: Option<f64>,
 ) -> Result<()> {
     let t0 = Instant::now();
     let cpu0 = mooring_fmu::cputime::process();
     let grouped = DistinctLines::of(&cfg);
-    let setup = LineSetup::default();
-    let options = MemoryOptions::default();
     let bar = super::identify::progress_bar(&format!("{} distinct line(s)", grouped.models.len()));
     let done = std::sync::atomic::AtomicU64::new(0);
     let n = grouped.models.len() as u64;
@@ -58,7 +58,7 @@ pub fn identify(
         .models
         .par_iter()
         .map(|class| {
-            let f = identify_line(class, &setup, &options, &|_| {});
+            let f = identify_line(class, setup, options, &|_| {});
             let k = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
             if let Some(b) = &bar {
                 b.set_position(k * 1000 / n);
@@ -70,7 +70,7 @@ pub fn identify(
     if let Some(b) = &bar {
         b.finish_and_clear();
     }
-    let fit = SpreadFit::new(cfg, setup, fits).map_err(anyhow::Error::msg)?;
+    let fit = SpreadFit::new(cfg, setup.clone(), fits).map_err(anyhow::Error::msg)?;
     for f in &fit.fits {
         for (m, metrics) in [
             (&f.inline, &f.inline.report.metrics),

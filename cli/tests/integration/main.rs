@@ -6,4 +6,5 @@
 mod cli_errors;
 mod identify_quality;
 mod motion_check;
+mod per_line_experiment;
 mod report;

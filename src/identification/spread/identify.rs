@@ -109,6 +109,27 @@ impl LineSetup {
             fit_end: LINE_RAMP + window,
         }
     }
+
+    /// The same experiment ramped in over `ramp` [s] instead of [`LINE_RAMP`]: the fitted
+    /// window starts after the new ramp and keeps its length.
+    pub fn with_ramp(mut self, ramp: f64) -> Self {
+        let window = self.fit_end - self.fit_start;
+        for s in [&mut self.motion.x, &mut self.motion.y]
+            .into_iter()
+            .flatten()
+        {
+            s.ramp = ramp;
+        }
+        self.fit_start = ramp;
+        self.fit_end = ramp + window;
+        self
+    }
+
+    /// The same experiment sampled every `dt` [s] instead of [`LINE_DT`].
+    pub fn with_output_dt(mut self, dt: f64) -> Self {
+        self.output_dt = dt;
+        self
+    }
 }
 
 impl Default for LineSetup {
