@@ -3,7 +3,7 @@
 
 use mooring_fmu::identification::basis::ORDER3;
 use mooring_fmu::identification::coefficients::CoefficientFile;
-use mooring_fmu::identification::experiment::simulate_setup;
+use mooring_fmu::identification::experiment::{simulate_setup, Setup};
 use mooring_fmu::identification::fit::fit;
 use mooring_fmu::identification::memory::file::{MemoryFile, ModelFile};
 use mooring_fmu::identification::memory::filters::FilterBank;
@@ -53,8 +53,9 @@ fn std(x: &[f64]) -> f64 {
     (x.iter().map(|v| (v - m).powi(2)).sum::<f64>() / x.len() as f64).sqrt()
 }
 
-#[test]
-fn synthetic_recovery_with_two_filters_and_even_terms() {
+/// The synthetic record of [`synthetic_recovery_with_two_filters_and_even_terms`]: its
+/// experiment, the true model and the record (force with noise of 1e-3 of its std).
+fn synthetic_record() -> (Setup, MemoryModel, Dataset) {
     let setup = drift_setup(100.0, 20.0);
     let t: Vec<f64> = (0..=(setup.fit_end / setup.output_dt).round() as usize)
         .map(|k| k as f64 * setup.output_dt)
@@ -90,6 +91,12 @@ fn synthetic_recovery_with_two_filters_and_even_terms() {
         surge,
         r,
     };
+    (setup, truth, rec)
+}
+
+#[test]
+fn synthetic_recovery_with_two_filters_and_even_terms() {
+    let (setup, truth, rec) = synthetic_record();
     let opts = MemoryOptions {
         statics: false,
         even: Some(true),
@@ -115,6 +122,45 @@ fn synthetic_recovery_with_two_filters_and_even_terms() {
             "c{} = {got}, truth {want}, se {se}",
             i + 1
         );
+    }
+}
+
+/// `tau_tolerance`: the shortest memory among the sets within the tolerance of the best
+/// held-out score. A clear winner (the true pair, at the noise level) stays chosen with a
+/// small tolerance; with zero the choice is the best-scoring one; with a tolerance every
+/// candidate meets, the grid's shortest pair; a negative or NaN tolerance is refused.
+#[test]
+fn time_constant_parsimony() {
+    let (setup, _, rec) = synthetic_record();
+    let run = |tol: Option<f64>| {
+        let opts = MemoryOptions {
+            statics: false,
+            even: Some(true),
+            tau_tolerance: tol,
+            ..MemoryOptions::default()
+        };
+        identify_memory_record(None, &rec, setup.fit_start, setup.fit_end, &opts)
+    };
+    let best = run(None).unwrap();
+    let scores: Vec<f64> = best.candidates.iter().map(|c| c.1).collect();
+    let top = scores.iter().cloned().fold(f64::INFINITY, f64::min);
+    let second = scores
+        .iter()
+        .cloned()
+        .filter(|&s| s > top)
+        .fold(f64::INFINITY, f64::min);
+    assert!(second > 1.05 * top, "the true pair is not a clear winner");
+    for tol in [0.0, 0.02] {
+        let f = run(Some(tol)).unwrap();
+        assert_eq!(f.model.filters().taus(), &[1.0, 6.0], "tolerance {tol}");
+        assert_eq!(f.model.coefficients(), best.model.coefficients());
+    }
+    let all = run(Some(1e9)).unwrap();
+    assert!(scores.iter().all(|s| s.is_finite()));
+    assert_eq!(all.model.filters().taus(), &[0.3, 0.6]);
+    for bad in [-0.01, f64::NAN] {
+        let e = run(Some(bad)).unwrap_err().to_string();
+        assert!(e.contains("tolerance"), "{e}");
     }
 }
 

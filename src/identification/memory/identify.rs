@@ -8,7 +8,9 @@
 //!    NRMSE of `R` on the rest (held out; the validation signals are never used); the filter
 //!    columns are computed once per grid value, over the whole record from `z = v` at its
 //!    first sample with the model's own exact step, so that they equal what the model
-//!    computes when driven by the record;
+//!    computes when driven by the record; with [`MemoryOptions::tau_tolerance`] the set of
+//!    shortest memory among those within the tolerance of the best score is taken instead
+//!    (the scores of neighbouring sets often differ by less than the noise of one record);
 //! 4. the chosen set refitted on the whole window (optionally pruned).
 
 use crate::identification::fit::{fit_columns, FitReport};
@@ -53,6 +55,11 @@ pub struct MemoryOptions {
     pub terms: Option<Vec<Vec<u8>>>,
     /// Add the filter products ([`filter_product_terms`]) to the default terms.
     pub products: bool,
+    /// Parsimony of the time-constant choice: `Some(tol)` takes, among the candidate sets
+    /// whose held-out NRMSE is within `(1 + tol)` times the best, the one with the shortest
+    /// memory (the smallest largest time constant, then the smallest sum); `None` takes the
+    /// best held-out NRMSE.
+    pub tau_tolerance: Option<f64>,
 }
 
 impl Default for MemoryOptions {
@@ -66,6 +73,7 @@ impl Default for MemoryOptions {
             prune: None,
             terms: None,
             products: false,
+            tau_tolerance: None,
         }
     }
 }
@@ -139,6 +147,13 @@ pub fn identify_memory_record(
     fit_end: f64,
     opts: &MemoryOptions,
 ) -> Result<MemoryFit, IdentifyError> {
+    if let Some(tol) = opts.tau_tolerance {
+        if !(tol.is_finite() && tol >= 0.0) {
+            return Err(IdentifyError(format!(
+                "the time-constant tolerance must be a non-negative number, got {tol}"
+            )));
+        }
+    }
     if !(opts.holdout > 0.0 && opts.holdout <= 0.5) {
         return Err(IdentifyError(format!(
             "the held-out fraction must be in (0, 0.5], got {}",
@@ -254,13 +269,27 @@ pub fn identify_memory_record(
         .iter()
         .map(|(combo, score)| (combo.iter().map(|&i| opts.tau_grid[i]).collect(), *score))
         .collect();
+    let candidates_by_index = scored.clone();
     let mut best: Option<(Vec<usize>, f64)> = None;
     for (combo, score) in scored {
         if best.as_ref().is_none_or(|(_, s)| score < *s) {
             best = Some((combo, score));
         }
     }
-    let (combo, score) = best.expect("at least one candidate");
+    let (mut combo, score) = best.expect("at least one candidate");
+    if let Some(tol) = opts.tau_tolerance {
+        // The shortest memory among the near-best (module docs, step 3).
+        let memory = |c: &[usize]| {
+            let taus = c.iter().map(|&i| opts.tau_grid[i]);
+            (taus.clone().fold(0.0, f64::max), taus.sum::<f64>())
+        };
+        let limit = score * (1.0 + tol);
+        for (c, s) in &candidates_by_index {
+            if *s <= limit && memory(c) < memory(&combo) {
+                combo = c.clone();
+            }
+        }
+    }
     if !score.is_finite() {
         return Err(IdentifyError(
             "no set of time constants gives a well-posed fit on this record".into(),

@@ -7,9 +7,9 @@
 //!    line's force recorded and split in the line's frame ([`super::frame`]);
 //! 2. the in-line record `(x, u, a_u, R)` fitted by the memory model's identification
 //!    ([`identify_memory_record`]: exact quasi-static part tabulated over the identified
-//!    offsets plus margin, time constants chosen on the held-out end of the window, linear
-//!    least squares), with the default terms and the filter products
-//!    ([`crate::identification::memory::terms::filter_product_terms`]);
+//!    offsets plus margin, time constants chosen on the held-out end of the window with the
+//!    parsimony of [`INLINE_TAU_TOLERANCE`], linear least squares), with the default terms and
+//!    the filter products ([`crate::identification::memory::terms::filter_product_terms`]);
 //! 3. the transverse record `(x, w, a_w, T)` fitted by the same identification without static
 //!    part, with the odd terms of [`transverse_terms`];
 //! 4. the vertical force tabulated over the same offsets ([`Quantity::Vertical`]), and the
@@ -46,6 +46,16 @@ pub const LINE_RAMP: f64 = 40.0;
 pub const LINE_DT: f64 = 0.05;
 /// Length of the fitted window after the ramp [s] (one period of the pair of multisines).
 pub const LINE_WINDOW: f64 = 800.0;
+
+/// The in-line fit's time-constant choice ([`MemoryOptions::tau_tolerance`]): the shortest
+/// memory among the candidate sets within 2 % of the best held-out NRMSE. The in-line terms
+/// multiply the filter states (the filter products), and a long time constant makes its
+/// state follow the slow drift's velocity, which the products then extrapolate: on spread8
+/// the best-scoring set (often `1.5, 10 s`, within 1 % of sets of `0.3-1.5 s`) gave the
+/// composed `Mz` 34-66 % NRMSE where the short sets give 21-31 % (docs/validation.md, "The
+/// experiment of the line identification"). The transverse fit has no products and keeps the
+/// best-scoring set (turret3's transverse force needs its 10 s).
+pub const INLINE_TAU_TOLERANCE: f64 = 0.02;
 
 /// The identification experiment of one line.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -230,6 +240,7 @@ pub fn fit_line(
     let inline_opts = MemoryOptions {
         statics: true,
         products: true,
+        tau_tolerance: options.tau_tolerance.or(Some(INLINE_TAU_TOLERANCE)),
         ..options.clone()
     };
     let inline = identify_memory_record(Some(cfg), &rec.inline, fit_start, fit_end, &inline_opts)
