@@ -6,7 +6,8 @@
 //! valgrind --tool=callgrind target/release/deps/fmi_cycle_count-HASH spread8_equivalent 2000
 //! ```
 //!
-//! (arguments: a substring of the row labels, default all; the cycles, default 10000). With
+//! (arguments: a row label, or a substring of the labels, default all: `lumped_mass` is that
+//! row alone, `lumped` both lumped-mass rows; the cycles, default 10000). With
 //! two runs of different counts under callgrind, the difference of their instruction totals
 //! over the difference of the counts is the cost of one cycle, set-up excluded.
 
@@ -28,8 +29,16 @@ fn main() {
             std::process::exit(2)
         }
     };
+    // A label given exactly is that row alone (`lumped_mass` is also part of
+    // `spread8_lumped_mass`).
+    let exact = rows::ROWS.iter().any(|r| r.3 == filter);
     for (var, default, kind, label, three_dof) in rows::ROWS {
-        if !label.contains(filter.as_str()) {
+        let chosen = if exact {
+            label == filter
+        } else {
+            label.contains(filter.as_str())
+        };
+        if !chosen {
             continue;
         }
         let mut row = rows::Row::start(var, default, kind, three_dof);
