@@ -5,8 +5,9 @@
 //! Without `--coefficients`: a surge-only system gets `--model polynomial` (a version-1
 //! file) or `--model memory` (version 2) from [`pipeline::identify`] /
 //! [`pipeline::identify_memory`]; any other system (a spread: spread8, turret3) its composed
-//! line-by-line model (version 3) from [`identify_spread`] with the defaults of `mooring
-//! identify --per-line` ([`LineSetup::default`], [`MemoryOptions::default`]).
+//! line-by-line model (version 3) from [`identify_spread`] as `mooring identify --per-line`
+//! does ([`LineSetup::checked`] of `--drift-period`, `--drift-amplitude` and
+//! `--multisine-peak`, whose defaults are the line experiment's; [`MemoryOptions::default`]).
 
 use crate::{Args, Identified};
 use anyhow::{bail, Result};
@@ -14,9 +15,9 @@ use mooring_fmu::fmu::models::{fmu_variable_name, spread_coefficient_names, surg
 use mooring_fmu::identification::basis::{degree, monomial, Term};
 use mooring_fmu::identification::memory::file::{MemoryFile, ModelFile};
 use mooring_fmu::identification::memory::identify::MemoryOptions;
-use mooring_fmu::identification::pipeline;
+use mooring_fmu::identification::pipeline::{self, DEFAULT_ORDER};
 use mooring_fmu::identification::spread::file::{AnyModelFile, SpreadFile};
-use mooring_fmu::identification::spread::identify::LineSetup;
+use mooring_fmu::identification::spread::identify::{LineSetup, LINE_DT, LINE_RAMP};
 use mooring_fmu::identification::spread::system::identify_spread;
 use mooring_fmu::io::config::SystemConfig;
 
@@ -27,15 +28,23 @@ use mooring_fmu::io::config::SystemConfig;
 pub fn identify(system: &SystemConfig, a: &Args) -> Result<AnyModelFile> {
     let id = |e: mooring_fmu::identification::IdentifyError| anyhow::anyhow!("identification: {e}");
     if surge_only_refusal(system).is_some() {
-        if a.model != Identified::Polynomial || a.prune.is_some() {
+        if a.model != Identified::Polynomial || a.prune.is_some() || a.order != DEFAULT_ORDER {
             bail!(
                 "`{}` is a spread: its equivalent model is identified line by line (as \
-                 `mooring identify --per-line`); --model memory and --prune apply to a \
-                 surge-only system",
+                 `mooring identify --per-line`); --model memory, --order and --prune apply \
+                 to a surge-only system",
                 system.name
             );
         }
-        let setup = LineSetup::default();
+        // Each line's experiment: the drift and multisine peak of the options (their defaults
+        // are the line experiment's), the line experiment's ramp and sample interval.
+        let setup = LineSetup::checked(
+            (a.drift_period, a.drift_amplitude),
+            a.multisine_peak,
+            LINE_RAMP,
+            LINE_DT,
+        )
+        .map_err(anyhow::Error::msg)?;
         eprintln!(
             "fmu-build: identifying `{}` line by line under {} (fit on [{}, {}) s)",
             system.name,

@@ -38,9 +38,7 @@ use mooring_fmu::identification::metrics::Metrics;
 use mooring_fmu::identification::pipeline::{
     self, DEFAULT_ORDER, DEFAULT_OUTPUT_DT, DEFAULT_RECORD,
 };
-use mooring_fmu::identification::spread::identify::{
-    LineSetup, DEFAULT_DRIFT, DEFAULT_PEAK, LINE_WINDOW,
-};
+use mooring_fmu::identification::spread::identify::{LineSetup, DEFAULT_DRIFT, DEFAULT_PEAK};
 use mooring_fmu::io::config::SystemConfig;
 use mooring_fmu::io::dataset::Dataset;
 use std::fmt::Write;
@@ -143,37 +141,12 @@ fn line_experiment(a: &Args) -> Result<(LineSetup, MemoryOptions)> {
         );
     }
     let drift = match (s.drift_period, s.drift_amplitude) {
-        (Some(p), Some(amp)) => {
-            if !(p.is_finite() && p > 0.0) {
-                bail!("--drift-period must be a positive number of seconds, got {p}");
-            }
-            if !(amp.is_finite() && amp >= 0.0) {
-                bail!("--drift-amplitude must be a non-negative number of metres, got {amp}");
-            }
-            (p, amp)
-        }
+        (Some(p), Some(amp)) => (p, amp),
         (None, None) => DEFAULT_DRIFT,
         _ => bail!("give both --drift-period and --drift-amplitude, or neither"),
     };
     let peak = s.multisine_peak.unwrap_or(DEFAULT_PEAK);
-    if !(peak.is_finite() && peak > 0.0) {
-        bail!("--multisine-peak must be a positive number of metres, got {peak}");
-    }
-    if !(s.ramp.is_finite() && s.ramp >= 0.0) {
-        bail!(
-            "--ramp must be a non-negative number of seconds, got {}",
-            s.ramp
-        );
-    }
-    if !(a.output_dt.is_finite() && a.output_dt > 0.0) {
-        bail!(
-            "--output-dt must be a positive number of seconds, got {}",
-            a.output_dt
-        );
-    }
-    let setup = LineSetup::new(drift, peak, peak, LINE_WINDOW)
-        .with_ramp(s.ramp)
-        .with_output_dt(a.output_dt);
+    let setup = LineSetup::checked(drift, peak, s.ramp, a.output_dt).map_err(anyhow::Error::msg)?;
     Ok((setup, memory_options(a, true)))
 }
 

@@ -1,6 +1,7 @@
 //! `--segments`, `--multisine-peak`, `--prune` and `--version` of the packager: the same
-//! meaning as `mooring identify`'s (one pipeline, `identification::pipeline`), recorded in the
-//! packaged resources; and the OSP description written beside the FMU.
+//! meaning as `mooring identify`'s (one pipeline, `identification::pipeline`; for a spread
+//! the line experiment of `LineSetup::checked`), recorded in the packaged resources; and the
+//! OSP description written beside the FMU.
 
 use std::io::Read;
 use std::path::{Path, PathBuf};
@@ -114,4 +115,64 @@ fn bad_identification_options_refused() {
             "{args:?}: {e}"
         );
     }
+}
+
+/// A spread (identified line by line) takes `--drift-period`, `--drift-amplitude` and
+/// `--multisine-peak` as `mooring identify --per-line` does: the packaged file records the
+/// experiment of [`LineSetup::checked`] (they were ignored before); the options of the
+/// vessel-level fit are refused, as are bad values.
+#[test]
+fn spread_experiment_options_recorded_or_refused() {
+    use mooring_fmu::identification::spread::identify::{LineSetup, LINE_DT, LINE_RAMP};
+    let dir = std::env::temp_dir().join(format!("fmu-build-spread-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = dir.join("s.fmu");
+    let lib = dir.join("lib.so");
+    std::fs::write(&lib, b"\x7fELF stand-in library bytes".repeat(100)).unwrap();
+    let run = |args: &[&str], out: &Path| {
+        Command::new(env!("CARGO_BIN_EXE_fmu-build"))
+            .current_dir(root())
+            .args(["--system", "examples/turret3.json"])
+            .args(args)
+            .arg(format!("--library=linux64={}", lib.display()))
+            .arg("-o")
+            .arg(out)
+            .output()
+            .unwrap()
+    };
+    let o = run(
+        &[
+            "--drift-period",
+            "130",
+            "--drift-amplitude",
+            "12",
+            "--multisine-peak",
+            "2.5",
+        ],
+        &out,
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let c: serde_json::Value =
+        serde_json::from_str(&entry(&out, "resources/coefficients.json")).unwrap();
+    let want = LineSetup::checked((130.0, 12.0), 2.5, LINE_RAMP, LINE_DT).unwrap();
+    assert_eq!(c["setup"], serde_json::to_value(&want).unwrap());
+    assert_ne!(
+        c["setup"],
+        serde_json::to_value(LineSetup::default()).unwrap()
+    );
+    let never = dir.join("never.fmu");
+    for (args, says) in [
+        (vec!["--order", "5"], "--order"),
+        (vec!["--model", "memory"], "--model memory"),
+        (vec!["--prune", "0.1"], "--prune"),
+        (vec!["--multisine-peak", "0"], "--multisine-peak must"),
+        (vec!["--drift-period", "0"], "--drift-period must"),
+    ] {
+        let o = run(&args, &never);
+        let e = String::from_utf8_lossy(&o.stderr);
+        assert!(!o.status.success(), "{args:?} accepted");
+        assert!(e.contains(says), "{args:?}: {e}");
+        assert!(!never.exists(), "{args:?} wrote an FMU");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
 }

@@ -20,6 +20,10 @@
 use crate::identification::memory::identify::{identify_memory_record, MemoryFit, MemoryOptions};
 use crate::identification::memory::quasistatic::{Quantity, QuasiStatic};
 use crate::identification::metrics::{metrics, Metrics};
+use crate::identification::pipeline::{
+    DEFAULT_DRIFT_AMPLITUDE, DEFAULT_DRIFT_PERIOD, DEFAULT_MULTISINE_PEAK, DEFAULT_OUTPUT_DT,
+    DEFAULT_RAMP,
+};
 use crate::identification::signal::{Component, Multisine, Signal};
 use crate::identification::spread::frame::LineFrame;
 use crate::identification::spread::line_model::{transverse_terms, LineModel};
@@ -33,17 +37,19 @@ use crate::physics::kinematics::BodyPoint;
 use crate::physics::vector::Vec3;
 use serde::{Deserialize, Serialize};
 
-/// Default in-line slow drift: period [s] and amplitude [m].
-pub const DEFAULT_DRIFT: (f64, f64) = (100.0, 20.0);
-/// Default peak of the in-line and of the transverse multisine [m].
-pub const DEFAULT_PEAK: f64 = 3.0;
+/// Default in-line slow drift: period [s] and amplitude [m] (the vessel-level
+/// identification's).
+pub const DEFAULT_DRIFT: (f64, f64) = (DEFAULT_DRIFT_PERIOD, DEFAULT_DRIFT_AMPLITUDE);
+/// Default peak of the in-line and of the transverse multisine [m] (the vessel-level
+/// identification's).
+pub const DEFAULT_PEAK: f64 = DEFAULT_MULTISINE_PEAK;
 /// Frequency spacing of each multisine [Hz]: in-line on `0.05 + k 0.0025`, transverse on
 /// `0.05125 + k 0.0025` (disjoint, interleaved), so their sum repeats every 800 s.
 pub const LINE_DF: f64 = 0.0025;
-/// Ramp-in [s].
-pub const LINE_RAMP: f64 = 40.0;
-/// Sample interval [s].
-pub const LINE_DT: f64 = 0.05;
+/// Ramp-in [s] (the vessel-level identification's).
+pub const LINE_RAMP: f64 = DEFAULT_RAMP;
+/// Sample interval [s] (the vessel-level identification's).
+pub const LINE_DT: f64 = DEFAULT_OUTPUT_DT;
 /// Length of the fitted window after the ramp [s] (one period of the pair of multisines).
 pub const LINE_WINDOW: f64 = 800.0;
 
@@ -118,6 +124,46 @@ impl LineSetup {
             fit_start: LINE_RAMP,
             fit_end: LINE_RAMP + window,
         }
+    }
+
+    /// The experiment of the options of `mooring identify --per-line` and `fmu-build`: the
+    /// in-line drift `(period [s], amplitude [m])`, the peak of both multisines [m], the ramp
+    /// and the sample interval [s], each checked (a message naming the option otherwise).
+    pub fn checked(
+        drift: (f64, f64),
+        peak: f64,
+        ramp: f64,
+        output_dt: f64,
+    ) -> Result<LineSetup, String> {
+        let (period, amplitude) = drift;
+        if !(period.is_finite() && period > 0.0) {
+            return Err(format!(
+                "--drift-period must be a positive number of seconds, got {period}"
+            ));
+        }
+        if !(amplitude.is_finite() && amplitude >= 0.0) {
+            return Err(format!(
+                "--drift-amplitude must be a non-negative number of metres, got {amplitude}"
+            ));
+        }
+        if !(peak.is_finite() && peak > 0.0) {
+            return Err(format!(
+                "--multisine-peak must be a positive number of metres, got {peak}"
+            ));
+        }
+        if !(ramp.is_finite() && ramp >= 0.0) {
+            return Err(format!(
+                "--ramp must be a non-negative number of seconds, got {ramp}"
+            ));
+        }
+        if !(output_dt.is_finite() && output_dt > 0.0) {
+            return Err(format!(
+                "--output-dt must be a positive number of seconds, got {output_dt}"
+            ));
+        }
+        Ok(LineSetup::new(drift, peak, peak, LINE_WINDOW)
+            .with_ramp(ramp)
+            .with_output_dt(output_dt))
     }
 
     /// The same experiment ramped in over `ramp` [s] instead of [`LINE_RAMP`]: the fitted
