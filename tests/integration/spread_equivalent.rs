@@ -18,7 +18,9 @@ use mooring_fmu::identification::spread::line_model::transverse_terms;
 use mooring_fmu::identification::spread::lines::SpreadLine;
 use mooring_fmu::identification::spread::record::PlanarSignal;
 use mooring_fmu::identification::spread::system::{identify_spread, SpreadFit};
-use mooring_fmu::identification::spread::validate::validation_motion;
+use mooring_fmu::identification::spread::validate::{
+    validate, validate_samples, validation_motion,
+};
 use mooring_fmu::io::config::SystemConfig;
 use mooring_fmu::io::dataset::Dataset;
 use mooring_fmu::model::ForceModel;
@@ -517,4 +519,63 @@ fn loads_on_both_compiled_paths_are_bit_identical() {
     let wide = run_motion(&mut fit.model().with_isa(Isa::Avx2Fma), &t, &m).unwrap();
     println!("detected: {:?}", Isa::detect());
     assert_eq!(bits(&portable), bits(&wide));
+}
+
+/// `validate_samples` (a motion file's samples, the lumped-mass spread driven by the host loop
+/// at constant acceleration between samples) against `validate` (the analytic motion at
+/// every sub-step) under the same validation motion sampled every 0.05 s: the same lumped-mass
+/// loads to within the sampling's difference, and the same metrics to within a few tenths of
+/// a point; too short a window is an error.
+#[test]
+fn sampled_validation_matches_the_analytic_one() {
+    let fit = short_fit("spread8");
+    let model = fit.model();
+    let cfg = system("spread8");
+    let motion = validation_motion();
+    let (duration, dt, start) = (240.0, 0.05, 40.0);
+    let analytic = validate(&cfg, &model, &motion, duration, dt, start, &|_| {}).unwrap();
+    // The record's samples (`i dt`, both ends included).
+    let t: Vec<f64> = (0..=(duration / dt).round() as usize)
+        .map(|k| k as f64 * dt)
+        .collect();
+    let m: Vec<VesselMotion> = t.iter().map(|&t| motion.eval(t)).collect();
+    let sampled = validate_samples(&cfg, &model, &t, &m, start, &|_| {}).unwrap();
+    assert_eq!(sampled.t, analytic.t);
+    assert_eq!(sampled.line, analytic.line);
+    // The composed and the quasi-static model see the same samples: identical.
+    assert_eq!(sampled.equivalent, analytic.equivalent);
+    assert_eq!(sampled.quasi_static, analytic.quasi_static);
+    // The lumped-mass spread: the vessel between samples extrapolated, not exact.
+    let std_fx = {
+        let f: Vec<f64> = analytic.lumped.iter().map(|l| l.fx).collect();
+        let mean = f.iter().sum::<f64>() / f.len() as f64;
+        (f.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / f.len() as f64).sqrt()
+    };
+    let worst = sampled
+        .lumped
+        .iter()
+        .zip(&analytic.lumped)
+        .map(|(a, b)| (a.fx - b.fx).abs())
+        .fold(0.0, f64::max);
+    println!("sampled vs analytic lumped Fx: worst {worst:.3e} N, std {std_fx:.3e} N");
+    assert!(worst > 0.0, "the two drives cannot be identical");
+    assert!(
+        worst < 0.01 * std_fx,
+        "worst {worst} N against std {std_fx} N"
+    );
+    let (a, s) = (&analytic.equivalent_metrics, &sampled.equivalent_metrics);
+    for (name, x, y) in [
+        ("Fx", a.fx.nrmse, s.fx.nrmse),
+        ("Fy", a.fy.nrmse, s.fy.nrmse),
+        ("Mz", a.mz.nrmse, s.mz.nrmse),
+    ] {
+        assert!(
+            (x - y).abs() < 0.003,
+            "{name}: NRMSE {x} analytic, {y} sampled"
+        );
+    }
+    let e = validate_samples(&cfg, &model, &t, &m, duration, &|_| {})
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("fewer than two samples"), "{e}");
 }

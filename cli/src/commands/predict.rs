@@ -31,9 +31,16 @@ pub struct Args {
     /// Fairlead motion (CSV `t,x,v[,a]`, e.g. from `mooring signal`); required for version 1
     /// and 2 files. A version-3 (spread) file runs under the built-in three-degree-of-freedom
     /// validation motion instead, or with this (any motion file of `mooring simulate`) only
-    /// its composed model, written to --output as `t,x,y,psi,Fx,Fy,Fz,Mz,T_<line>...`.
+    /// its composed model, written to --output as `t,x,y,psi,Fx,Fy,Fz,Mz,T_<line>...`, or
+    /// with --compare beside the lumped-mass spread under this motion.
     #[arg(long)]
     motion: Option<PathBuf>,
+    /// For a version-3 file with --motion: run the lumped-mass spread under the motion too and
+    /// compare the composed and the quasi-static model with it (NRMSE, std and peak errors of
+    /// `Fx`, `Fy`, `Mz` and the most loaded line's tension, from --skip on; --output and
+    /// --plots as for the built-in validation).
+    #[arg(long, requires = "motion")]
+    compare: bool,
     /// For a version-3 file: write the trace and spectrum plots (PNG) into this directory.
     #[arg(long)]
     plots: Option<PathBuf>,
@@ -53,7 +60,17 @@ pub fn run(a: Args) -> Result<()> {
     let text = mooring_fmu::io::textfile::read(&a.coefficients)
         .with_context(|| format!("cannot read {}", a.coefficients.display()))?;
     if SpreadFile::is_version3(&text) {
-        if let (Some(motion), None, None) = (&a.motion, &a.system, &a.psd) {
+        if let (Some(motion), true, None, None) = (&a.motion, a.compare, &a.system, &a.psd) {
+            return super::spread::predict_compare(
+                &a.coefficients,
+                &text,
+                motion,
+                a.skip,
+                a.plots.as_deref(),
+                a.output.as_deref(),
+            );
+        }
+        if let (Some(motion), None, None, None) = (&a.motion, &a.system, &a.psd, &a.plots) {
             return super::spread::predict_motion(
                 &a.coefficients,
                 &text,
@@ -64,8 +81,8 @@ pub fn run(a: Args) -> Result<()> {
         if a.motion.is_some() || a.system.is_some() || a.psd.is_some() {
             bail!(
                 "{}: a spread (version-3) file is validated against its own system under the \
-                 built-in 3-DOF motion, or its model alone runs on --motion; --system and \
-                 --psd do not apply to it",
+                 built-in 3-DOF motion, or under --motion with --compare (--plots needs it), \
+                 or its model alone runs on --motion; --system and --psd do not apply to it",
                 a.coefficients.display()
             );
         }

@@ -6,7 +6,8 @@
 //!   parallel (rayon), the composed model's file (version 3) written;
 //! * `mooring predict --coefficients F` for a version-3 file: the lumped-mass spread, the
 //!   composed model and the quasi-static model under the validation motion
-//!   ([`validation_motion`], not used for identification): NRMSE, std and peak errors of `Fx`,
+//!   ([`validation_motion`], not used for identification), or with `--motion M --compare`
+//!   under the motion file `M`: NRMSE, std and peak errors of `Fx`,
 //!   `Fy`, `Mz` and the most loaded line's tension; optionally the traces (CSV), and plots of
 //!   the traces and spectra.
 use anyhow::{anyhow, bail, Context, Result};
@@ -19,7 +20,7 @@ use mooring_fmu::identification::spread::identify::{identify_line, LineSetup};
 use mooring_fmu::identification::spread::lines::DistinctLines;
 use mooring_fmu::identification::spread::system::SpreadFit;
 use mooring_fmu::identification::spread::validate::{
-    validate, validation_motion, LoadMetrics, Validation, VALIDATION_RAMP,
+    validate, validate_samples, validation_motion, LoadMetrics, Validation, VALIDATION_RAMP,
 };
 use mooring_fmu::io::config::SystemConfig;
 use mooring_fmu::physics::statics::Loads;
@@ -139,10 +140,10 @@ fn identify_table(fit: &SpreadFit, file: &SpreadFile) -> String {
     s
 }
 
-fn row(s: &mut String, name: &str, m: &Metrics) {
+fn row(s: &mut String, name: &str, width: usize, m: &Metrics) {
     let _ = writeln!(
         s,
-        "  {name:<12} {:>8.2} {:>+9.2} {:>+9.2}",
+        "  {name:<width$} {:>8.2} {:>+9.2} {:>+9.2}",
         100.0 * m.nrmse,
         100.0 * m.relative_std_error,
         100.0 * m.relative_peak_error
@@ -150,14 +151,16 @@ fn row(s: &mut String, name: &str, m: &Metrics) {
 }
 
 fn table(label: &str, m: &LoadMetrics, line: &str) -> String {
+    let tension = format!("T {line}");
+    let w = tension.len().max(12);
     let mut s = format!(
-        "{label}:\n  {:<12} {:>8} {:>9} {:>9}\n",
+        "{label}:\n  {:<w$} {:>8} {:>9} {:>9}\n",
         "", "NRMSE %", "std %", "peak %"
     );
-    row(&mut s, "Fx", &m.fx);
-    row(&mut s, "Fy", &m.fy);
-    row(&mut s, "Mz", &m.mz);
-    row(&mut s, &format!("T {line}"), &m.tension);
+    row(&mut s, "Fx", w, &m.fx);
+    row(&mut s, "Fy", w, &m.fy);
+    row(&mut s, "Mz", w, &m.mz);
+    row(&mut s, &tension, w, &m.tension);
     s
 }
 
@@ -170,7 +173,7 @@ const COLUMNS: [Column; 4] = [
     ("T", "T [kN]", 1e-3, |l, k| l.tensions[k]),
 ];
 
-fn plots(dir: &Path, v: &Validation, name: &str) -> Result<()> {
+fn plots(dir: &Path, v: &Validation, name: &str, under: &str) -> Result<()> {
     let line = v.line;
     let col = |l: &[Loads], c: &Column| l.iter().map(|q| c.3(q, line) * c.2).collect::<Vec<f64>>();
     let traces: Vec<[Vec<f64>; 3]> = COLUMNS
@@ -202,7 +205,7 @@ fn plots(dir: &Path, v: &Validation, name: &str) -> Result<()> {
     let trace = dir.join(format!("{name}_trace.png"));
     plot::stacked(
         &trace,
-        &format!("{name}: loads under the validation motion (last 200 s)"),
+        &format!("{name}: loads under {under} (last 200 s)"),
         "Time t [s]",
         Some((end - 200.0, end)),
         &panels,
@@ -265,15 +268,11 @@ pub fn predict_motion(
     out.push('\n');
     for ((t, m), l) in series.t.iter().zip(&samples).zip(&loads) {
         let p = &m.pose;
-        let _ = write!(
-            out,
-            "{t:?},{:?},{:?},{:?},{:?},{:?},{:?},{:?}",
-            p.x, p.y, p.psi, l.fx, l.fy, l.fz, l.mz
+        let head = [*t, p.x, p.y, p.psi, l.fx, l.fy, l.fz, l.mz];
+        mooring_fmu::io::csv::push_row(
+            &mut out,
+            head.into_iter().chain(l.tensions.iter().copied()),
         );
-        for q in &l.tensions {
-            let _ = write!(out, ",{q:?}");
-        }
-        out.push('\n');
     }
     super::output::write_text(output, &out)
 }
@@ -308,15 +307,100 @@ pub fn predict(
     if let Some(b) = &bar {
         b.finish_and_clear();
     }
-    let line = &cfg.lines[v.line].name;
-    println!(
-        "predict: {} against the lumped-mass spread `{}` under the validation motion ({}; \
-         {} samples from t = {VALIDATION_RAMP} s; {:.2} s)",
-        coefficients.display(),
-        cfg.name,
+    let what = format!(
+        "the validation motion ({}; {} samples from t = {VALIDATION_RAMP} s; {:.2} s)",
         motion.describe(),
         v.t.len(),
         t0.elapsed().as_secs_f64()
+    );
+    report(
+        coefficients,
+        cfg,
+        &v,
+        &what,
+        "the validation motion",
+        plot_dir,
+        output,
+    )
+}
+
+/// `mooring predict --coefficients F --motion M --compare`: the lumped-mass spread, the
+/// composed model and the quasi-static model under the motion file `motion` (any motion file
+/// of `mooring simulate`), compared from `skip` [s] on, reported as the built-in validation.
+pub fn predict_compare(
+    coefficients: &Path,
+    text: &str,
+    motion: &Path,
+    skip: f64,
+    plot_dir: Option<&Path>,
+    output: Option<&Path>,
+) -> Result<()> {
+    let file = SpreadFile::from_json_str(text, Some(coefficients))?;
+    let model = file.model().map_err(anyhow::Error::msg)?;
+    let cfg = &file.system;
+    let series = mooring_fmu::io::motion::MotionSeries::from_csv_file(motion)?;
+    for d in mooring_fmu::io::motion_check::check_motion(&series) {
+        eprintln!("warning: {}: {d}", motion.display());
+    }
+    if !(skip.is_finite() && skip >= 0.0) {
+        bail!("--skip must be a non-negative number of seconds, got {skip}");
+    }
+    if plot_dir.is_some() {
+        let dt = series.t.get(1).map_or(0.0, |t1| t1 - series.t[0]);
+        let uniform = series
+            .t
+            .windows(2)
+            .all(|w| ((w[1] - w[0]) - dt).abs() <= 1e-9 * dt.abs());
+        if !(dt > 0.0 && uniform) {
+            bail!(
+                "--plots draws spectra, which need a uniformly sampled motion; {} is not",
+                motion.display()
+            );
+        }
+    }
+    let samples: Vec<_> = (0..series.len()).map(|i| series.motion(i)).collect();
+    let bar = super::identify::progress_bar("lumped-mass spread");
+    let progress = |f: f64| {
+        if let Some(b) = &bar {
+            b.set_position((f * 1000.0) as u64);
+        }
+    };
+    let t0 = Instant::now();
+    let v = validate_samples(cfg, &model, &series.t, &samples, skip, &progress)
+        .with_context(|| format!("{} under {}", coefficients.display(), motion.display()))?;
+    if let Some(b) = &bar {
+        b.finish_and_clear();
+    }
+    let what = format!(
+        "{} ({} samples from t = {} s; {:.2} s)",
+        motion.display(),
+        v.t.len(),
+        v.t[0],
+        t0.elapsed().as_secs_f64()
+    );
+    let under = motion.file_name().map_or_else(
+        || motion.display().to_string(),
+        |n| n.to_string_lossy().into_owned(),
+    );
+    report(coefficients, cfg, &v, &what, &under, plot_dir, output)
+}
+
+/// The tables, the traces (`output`) and the plots (`plot_dir`) of a validation `v` of the
+/// spread `cfg` under `what` (the plots' title: under `under`).
+fn report(
+    coefficients: &Path,
+    cfg: &SystemConfig,
+    v: &Validation,
+    what: &str,
+    under: &str,
+    plot_dir: Option<&Path>,
+    output: Option<&Path>,
+) -> Result<()> {
+    let line = &cfg.lines[v.line].name;
+    println!(
+        "predict: {} against the lumped-mass spread `{}` under {what}",
+        coefficients.display(),
+        cfg.name,
     );
     print!("{}", table("equivalent model", &v.equivalent_metrics, line));
     print!(
@@ -345,7 +429,7 @@ pub fn predict(
         if d.exists() && !d.is_dir() {
             bail!("--plots {}: not a directory", d.display());
         }
-        plots(d, &v, &cfg.name)?;
+        plots(d, v, &cfg.name, under)?;
     }
     Ok(())
 }

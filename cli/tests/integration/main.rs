@@ -8,3 +8,4 @@ mod identify_quality;
 mod motion_check;
 mod per_line_experiment;
 mod report;
+mod spread_compare;

@@ -4,7 +4,8 @@
 //! `Mz` and of the most loaded line's tension (the line of the largest peak lumped-mass
 //! tension), for the composed model ([`super::composed::run_motion`], driven by the samples
 //! as a host drives it) and for the quasi-static model ([`StaticSystem::loads`] at each
-//! pose), over the samples from `fit_start` on (after the ramp-in).
+//! pose), over the samples from `fit_start` on (after the ramp-in); or the same under a
+//! sampled motion of the user's ([`validate_samples`]).
 
 use crate::identification::metrics::{metrics, Metrics};
 use crate::identification::signal::{Component, Multisine, Signal};
@@ -12,6 +13,9 @@ use crate::identification::spread::composed::{run_motion, SpreadEquivalent};
 use crate::identification::spread::record::{simulate_motion, PlanarSignal};
 use crate::identification::IdentifyError;
 use crate::io::config::SystemConfig;
+use crate::model::host;
+use crate::physics::kinematics::VesselMotion;
+use crate::physics::lumped::LumpedMass;
 use crate::physics::statics::{Loads, StaticSystem};
 use serde::{Deserialize, Serialize};
 
@@ -120,18 +124,68 @@ pub fn validate(
 ) -> Result<Validation, IdentifyError> {
     let rec = simulate_motion(cfg, motion, duration, output_dt, progress)
         .map_err(|e| IdentifyError(format!("lumped-mass spread `{}`: {e}", cfg.name)))?;
+    compare_with(cfg, model, &rec.t, &rec.motion, rec.loads, fit_start)
+}
+
+/// [`validate`] under a sampled motion (`motion[i]` at `t[i]` [s], e.g. a motion file of
+/// `mooring simulate`): the lumped-mass spread driven through the samples by the one host loop
+/// ([`crate::model::host::run_motion`]: the vessel extrapolated from each sample at constant
+/// acceleration over the interval, as `mooring simulate` and the FMU drive it), like the two
+/// models.
+pub fn validate_samples(
+    cfg: &SystemConfig,
+    model: &SpreadEquivalent,
+    t: &[f64],
+    motion: &[VesselMotion],
+    fit_start: f64,
+    progress: &dyn Fn(f64),
+) -> Result<Validation, IdentifyError> {
+    let mut lumped = LumpedMass::new(cfg)
+        .map_err(|e| IdentifyError(format!("lumped-mass spread `{}`: {e}", cfg.name)))?;
+    let mut loads = Vec::with_capacity(t.len());
+    host::run_motion(
+        &mut lumped,
+        t,
+        motion,
+        &mut |_, l| loads.push(l.clone()),
+        progress,
+    )
+    .map_err(|e| {
+        IdentifyError(format!(
+            "lumped-mass spread `{}`: {}",
+            cfg.name,
+            e.into_model_error()
+        ))
+    })?;
+    compare_with(cfg, model, t, motion, loads, fit_start)
+}
+
+/// The equivalent and the quasi-static model under `motion` against the lumped-mass loads
+/// `lumped` recorded at the same samples, compared from `fit_start` on.
+fn compare_with(
+    cfg: &SystemConfig,
+    model: &SpreadEquivalent,
+    t: &[f64],
+    motion: &[VesselMotion],
+    lumped: Vec<Loads>,
+    fit_start: f64,
+) -> Result<Validation, IdentifyError> {
     let mut run = model.clone();
-    let eq = run_motion(&mut run, &rec.t, &rec.motion)
+    let eq = run_motion(&mut run, t, motion)
         .map_err(|e| IdentifyError(format!("equivalent model: {e}")))?;
     let statics = StaticSystem::new(cfg);
-    let qs = rec
-        .motion
+    let qs = motion
         .iter()
         .map(|m| statics.loads(m.pose))
         .collect::<Result<Vec<_>, _>>()
         .map_err(|e| IdentifyError(format!("quasi-static model: {e}")))?;
-    let w0 = rec.t.partition_point(|&t| t < fit_start);
-    let lumped = rec.loads[w0..].to_vec();
+    let w0 = t.partition_point(|&s| s < fit_start);
+    if t.len() - w0 < 2 {
+        return Err(IdentifyError(format!(
+            "fewer than two samples from t = {fit_start} s on to compare"
+        )));
+    }
+    let lumped = lumped[w0..].to_vec();
     let lines = lumped.first().map_or(0, |l| l.tensions.len());
     let line = (0..lines)
         .max_by(|&a, &b| {
@@ -144,7 +198,7 @@ pub fn validate(
     Ok(Validation {
         equivalent_metrics: compare(&lumped, &equivalent, line)?,
         quasi_static_metrics: compare(&lumped, &quasi_static, line)?,
-        t: rec.t[w0..].to_vec(),
+        t: t[w0..].to_vec(),
         lumped,
         equivalent,
         quasi_static,
