@@ -325,6 +325,22 @@ pub fn progress_bar(what: &str) -> Option<ProgressBar> {
     Some(b)
 }
 
+/// `run(progress)` under a progress bar of `what` on a terminal (none elsewhere):
+/// `progress(f)` shows the fraction `f` in `[0, 1]`; the bar is cleared when `run` returns.
+pub fn with_progress<T>(what: &str, run: impl FnOnce(&dyn Fn(f64)) -> T) -> T {
+    let bar = progress_bar(what);
+    let progress = |f: f64| {
+        if let Some(b) = &bar {
+            b.set_position((f * 1000.0) as u64);
+        }
+    };
+    let out = run(&progress);
+    if let Some(b) = &bar {
+        b.finish_and_clear();
+    }
+    out
+}
+
 /// The fit and the metrics as a text table.
 pub fn metrics_table(m: &Metrics) -> String {
     let mut s = String::new();

@@ -287,26 +287,19 @@ pub fn predict(
     let model = file.model().map_err(anyhow::Error::msg)?;
     let cfg = &file.system;
     let motion = validation_motion();
-    let bar = super::identify::progress_bar("lumped-mass spread");
-    let progress = |f: f64| {
-        if let Some(b) = &bar {
-            b.set_position((f * 1000.0) as u64);
-        }
-    };
     let t0 = Instant::now();
-    let v = validate(
-        cfg,
-        &model,
-        &motion,
-        VALIDATION_RAMP + VALIDATION_WINDOW,
-        VALIDATION_DT,
-        VALIDATION_RAMP,
-        &progress,
-    )
+    let v = super::identify::with_progress("lumped-mass spread", |progress| {
+        validate(
+            cfg,
+            &model,
+            &motion,
+            VALIDATION_RAMP + VALIDATION_WINDOW,
+            VALIDATION_DT,
+            VALIDATION_RAMP,
+            progress,
+        )
+    })
     .with_context(|| format!("validation of {}", coefficients.display()))?;
-    if let Some(b) = &bar {
-        b.finish_and_clear();
-    }
     let what = format!(
         "the validation motion ({}; {} samples from t = {VALIDATION_RAMP} s; {:.2} s)",
         motion.describe(),
@@ -359,18 +352,11 @@ pub fn predict_compare(
         }
     }
     let samples: Vec<_> = (0..series.len()).map(|i| series.motion(i)).collect();
-    let bar = super::identify::progress_bar("lumped-mass spread");
-    let progress = |f: f64| {
-        if let Some(b) = &bar {
-            b.set_position((f * 1000.0) as u64);
-        }
-    };
     let t0 = Instant::now();
-    let v = validate_samples(cfg, &model, &series.t, &samples, skip, &progress)
-        .with_context(|| format!("{} under {}", coefficients.display(), motion.display()))?;
-    if let Some(b) = &bar {
-        b.finish_and_clear();
-    }
+    let v = super::identify::with_progress("lumped-mass spread", |progress| {
+        validate_samples(cfg, &model, &series.t, &samples, skip, progress)
+    })
+    .with_context(|| format!("{} under {}", coefficients.display(), motion.display()))?;
     let what = format!(
         "{} ({} samples from t = {} s; {:.2} s)",
         motion.display(),

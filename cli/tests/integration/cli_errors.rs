@@ -12,7 +12,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
-const BIN: &str = env!("CARGO_BIN_EXE_mooring");
+use crate::common::{root, BIN};
 const MEMORY_LIMIT: u64 = 2 << 30;
 const TIME_LIMIT: Duration = Duration::from_secs(30);
 
@@ -187,10 +187,6 @@ impl Checker {
             self.failures.join("\n  ")
         );
     }
-}
-
-fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..")
 }
 
 fn good_system() -> PathBuf {

@@ -9,23 +9,9 @@ use mooring_fmu::io::dataset::Dataset;
 use mooring_fmu::io::motion::MotionSeries;
 use mooring_fmu::model::host::run_samples;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
 
-const BIN: &str = env!("CARGO_BIN_EXE_mooring");
-
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .parent()
-        .unwrap()
-        .to_path_buf()
-}
-
-fn mooring(args: &[&str]) -> Output {
-    let o = Command::new(BIN).args(args).output().unwrap();
-    let err = String::from_utf8_lossy(&o.stderr);
-    assert!(!err.contains("panicked"), "{err}");
-    o
-}
+use crate::common::{mooring, root};
 
 fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()

@@ -4,6 +4,7 @@
 //! integration report::`. A new test file goes here with a `mod` line below.
 
 mod cli_errors;
+mod common;
 mod identify_quality;
 mod motion_check;
 mod per_line_experiment;

@@ -3,36 +3,22 @@
 //! `--ramp`, `--output-dt`) drive the identification and are recorded in the version-3 file;
 //! the options it has no use for are refused with a message naming them, and no file is
 //! written (they were silently ignored before).
+use crate::common::{mooring, root};
 use mooring_fmu::identification::spread::file::SpreadFile;
 use mooring_fmu::identification::spread::identify::{LineSetup, LINE_WINDOW};
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
-const BIN: &str = env!("CARGO_BIN_EXE_mooring");
-
-fn spread8() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .parent()
-        .unwrap()
-        .join("examples/spread8.json")
-}
+use std::ffi::OsString;
+use std::path::Path;
+use std::process::Output;
 
 fn identify(extra: &[&str], out: &Path) -> Output {
-    let o = Command::new(BIN)
-        .arg("identify")
-        .arg("--system")
-        .arg(spread8())
-        .args(extra)
-        .arg("-o")
-        .arg(out)
-        .output()
-        .unwrap();
-    assert!(
-        !String::from_utf8_lossy(&o.stderr).contains("panicked"),
-        "{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
-    o
+    let mut args: Vec<OsString> = vec![
+        "identify".into(),
+        "--system".into(),
+        root().join("examples/spread8.json").into(),
+    ];
+    args.extend(extra.iter().map(OsString::from));
+    args.extend(["-o".into(), out.into()]);
+    mooring(&args)
 }
 
 #[test]

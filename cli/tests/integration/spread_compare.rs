@@ -3,24 +3,7 @@
 //! traces are `mooring simulate`'s under the same file bit for bit (one host loop), its
 //! model traces those of `predict --motion` alone, and `--plots` without `--compare` is
 //! refused instead of ignored.
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
-const BIN: &str = env!("CARGO_BIN_EXE_mooring");
-
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .parent()
-        .unwrap()
-        .to_path_buf()
-}
-
-fn mooring(args: &[&str]) -> Output {
-    let o = Command::new(BIN).args(args).output().unwrap();
-    let err = String::from_utf8_lossy(&o.stderr);
-    assert!(!err.contains("panicked"), "{err}");
-    o
-}
+use crate::common::{mooring, root};
 
 fn column(csv: &str, name: &str) -> Vec<f64> {
     let mut lines = csv.lines();
@@ -59,46 +42,41 @@ fn compare_runs_the_lumped_mass_spread_as_simulate_does() {
     std::fs::write(p("m.csv"), csv).unwrap();
     let system = root().join("examples/spread8.json");
     let system = system.to_str().unwrap();
-    let o = mooring(&["identify", "--system", system, "-o", &p("c.json")]);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let o = mooring(&[
-        "predict",
-        "--coefficients",
-        &p("c.json"),
-        "--motion",
-        &p("m.csv"),
-        "--compare",
-        "--skip",
-        "20",
-        "-o",
-        &p("cmp.csv"),
-    ]);
+    let ok = |args: &[&str]| {
+        let o = mooring(args);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        String::from_utf8_lossy(&o.stdout).into_owned()
+    };
+    let (coefficients, motion) = (p("c.json"), p("m.csv"));
+    let predict = |extra: &[&str]| {
+        let mut args = vec![
+            "predict",
+            "--coefficients",
+            &coefficients,
+            "--motion",
+            &motion,
+        ];
+        args.extend_from_slice(extra);
+        mooring(&args)
+    };
+    ok(&["identify", "--system", system, "-o", &coefficients]);
+    let o = predict(&["--compare", "--skip", "20", "-o", &p("cmp.csv")]);
     let out = String::from_utf8_lossy(&o.stdout);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     assert!(
         out.contains("equivalent model:") && out.contains("quasi-static model:"),
         "{out}"
     );
-    let o = mooring(&[
+    ok(&[
         "simulate",
         "--system",
         system,
         "--motion",
-        &p("m.csv"),
+        &motion,
         "-o",
         &p("lm.csv"),
     ]);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let o = mooring(&[
-        "predict",
-        "--coefficients",
-        &p("c.json"),
-        "--motion",
-        &p("m.csv"),
-        "-o",
-        &p("eq.csv"),
-    ]);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(predict(&["-o", &p("eq.csv")]).status.success());
     let (cmp, lm, eq) = (
         std::fs::read_to_string(p("cmp.csv")).unwrap(),
         std::fs::read_to_string(p("lm.csv")).unwrap(),
@@ -120,15 +98,7 @@ fn compare_runs_the_lumped_mass_spread_as_simulate_does() {
             "{c}"
         );
     }
-    let o = mooring(&[
-        "predict",
-        "--coefficients",
-        &p("c.json"),
-        "--motion",
-        &p("m.csv"),
-        "--plots",
-        &p("plots"),
-    ]);
+    let o = predict(&["--plots", &p("plots")]);
     assert!(!o.status.success(), "--plots without --compare accepted");
     assert!(String::from_utf8_lossy(&o.stderr).contains("--compare"));
 }
