@@ -273,8 +273,10 @@ pub fn line_record(
 }
 
 /// Fit a line's model to its record on `[fit_start, fit_end)` (module docs); `options` are
-/// the memory identification's choices for both fits (the transverse one has no static part,
-/// no even terms and the terms of [`transverse_terms`]).
+/// the memory identification's choices for both fits (the in-line one with the filter
+/// products and, unless `options` sets one, the tolerance [`INLINE_TAU_TOLERANCE`]; the
+/// transverse one has no static part, no even terms, the terms of [`transverse_terms`] and
+/// the best-scoring time constants).
 pub fn fit_line(
     class: &LineClass,
     rec: &LineRecord,
@@ -295,6 +297,8 @@ pub fn fit_line(
         statics: false,
         even: Some(false),
         terms: Some(transverse_terms(options.filters)),
+        // The best-scoring set ([`INLINE_TAU_TOLERANCE`]'s docs).
+        tau_tolerance: None,
         ..options.clone()
     };
     let transverse =
