@@ -67,6 +67,21 @@ fn windowed(x: &[f64], w: &[f64], dt: f64, planner: &mut FftPlanner<f64>) -> Vec
         .collect()
 }
 
+/// The sample interval [s] of the times `t` [s] if they are uniformly spaced: the mean
+/// interval `(t_last - t_0) / (n - 1)` when every interval is within a relative 1e-6 of it;
+/// `None` for fewer than two samples, a non-positive mean interval or an uneven spacing.
+pub fn uniform_interval(t: &[f64]) -> Option<f64> {
+    let n = t.len();
+    if n < 2 {
+        return None;
+    }
+    let dt = (t[n - 1] - t[0]) / (n - 1) as f64;
+    let even = t
+        .windows(2)
+        .all(|w| ((w[1] - w[0]) / dt - 1.0).abs() <= 1e-6);
+    (dt.is_finite() && dt > 0.0 && even).then_some(dt)
+}
+
 /// Unsmoothed periodogram (rectangular window, whole record) of `x` sampled every `dt` s.
 /// Resolution `1 / (n dt)`; by Parseval its integral equals the variance of `x` exactly.
 pub fn periodogram(x: &[f64], dt: f64) -> Psd {
@@ -130,6 +145,19 @@ mod tests {
     fn variance(x: &[f64]) -> f64 {
         let m = x.iter().sum::<f64>() / x.len() as f64;
         x.iter().map(|v| (v - m) * (v - m)).sum::<f64>() / x.len() as f64
+    }
+
+    #[test]
+    fn uniform_interval_of_even_and_uneven_times() {
+        let t: Vec<f64> = (0..=200).map(|k| 40.0 + k as f64 * 0.1).collect();
+        let dt = uniform_interval(&t).unwrap();
+        assert!((dt - 0.1).abs() < 1e-12, "{dt}");
+        let mut uneven = t.clone();
+        uneven[100] += 1e-3;
+        assert_eq!(uniform_interval(&uneven), None);
+        assert_eq!(uniform_interval(&t[..1]), None);
+        assert_eq!(uniform_interval(&[1.0, 1.0]), None);
+        assert_eq!(uniform_interval(&[2.0, 1.0, 0.0]), None);
     }
 
     #[test]

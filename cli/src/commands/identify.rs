@@ -38,6 +38,7 @@ use mooring_fmu::identification::metrics::Metrics;
 use mooring_fmu::identification::pipeline::{
     self, DEFAULT_ORDER, DEFAULT_OUTPUT_DT, DEFAULT_RECORD,
 };
+use mooring_fmu::identification::spectrum::uniform_interval;
 use mooring_fmu::identification::spread::identify::{LineSetup, DEFAULT_DRIFT, DEFAULT_PEAK};
 use mooring_fmu::io::config::SystemConfig;
 use mooring_fmu::io::dataset::Dataset;
@@ -300,14 +301,9 @@ fn model_force(f: &Fit, d: &Dataset) -> Result<Vec<f64>> {
 /// data (which must then be uniform).
 fn write_psd(path: Option<&std::path::Path>, f: &Fit, d: &Dataset) -> Result<()> {
     let Some(p) = path else { return Ok(()) };
-    let n = d.t.len();
-    let dt = (d.t[n - 1] - d.t[0]) / (n - 1) as f64;
-    if d.t
-        .windows(2)
-        .any(|w| ((w[1] - w[0]) / dt - 1.0).abs() > 1e-6)
-    {
+    let Some(dt) = uniform_interval(&d.t) else {
         bail!("--psd needs uniformly sampled data");
-    }
+    };
     let text = psd_csv(&d.r, &model_force(f, d)?, dt, 1.0);
     super::output::write_text(Some(p), &text)
 }

@@ -9,6 +9,7 @@
 use anyhow::{bail, Context, Result};
 use mooring_fmu::identification::memory::file::ModelFile;
 use mooring_fmu::identification::metrics::metrics;
+use mooring_fmu::identification::spectrum::uniform_interval;
 use mooring_fmu::identification::spread::file::SpreadFile;
 use mooring_fmu::io::config::SystemConfig;
 use mooring_fmu::io::motion::MotionSeries;
@@ -161,16 +162,12 @@ pub fn run(a: Args) -> Result<()> {
     );
     print!("{}", super::identify::metrics_table(&m));
     if let Some(p) = &a.psd {
-        let t = &motion.t[k..];
-        let dt = (t[t.len() - 1] - t[0]) / (t.len() - 1) as f64;
-        if t.windows(2)
-            .any(|w| ((w[1] - w[0]) / dt - 1.0).abs() > 1e-6)
-        {
+        let Some(dt) = uniform_interval(&motion.t[k..]) else {
             bail!(
                 "{}: --psd needs uniformly sampled motion",
                 motion_path.display()
             );
-        }
+        };
         let text = super::identify::psd_csv(&r_ref[k..], &r_mod[k..], dt, 1.0);
         super::output::write_text(Some(p), &text)?;
         println!("wrote {}", p.display());

@@ -14,7 +14,7 @@ use anyhow::{anyhow, bail, Context, Result};
 use mooring_cli::plot::{self, Figure, Panel, Series, Style};
 use mooring_fmu::identification::memory::identify::MemoryOptions;
 use mooring_fmu::identification::metrics::Metrics;
-use mooring_fmu::identification::spectrum::periodogram;
+use mooring_fmu::identification::spectrum::{periodogram, uniform_interval};
 use mooring_fmu::identification::spread::file::SpreadFile;
 use mooring_fmu::identification::spread::identify::{identify_line, LineSetup};
 use mooring_fmu::identification::spread::lines::DistinctLines;
@@ -173,7 +173,8 @@ const COLUMNS: [Column; 4] = [
     ("T", "T [kN]", 1e-3, |l, k| l.tensions[k]),
 ];
 
-fn plots(dir: &Path, v: &Validation, name: &str, under: &str) -> Result<()> {
+/// The trace and spectrum plots of `v` (sampled every `dt` [s]) into `dir`.
+fn plots(dir: &Path, v: &Validation, dt: f64, name: &str, under: &str) -> Result<()> {
     let line = v.line;
     let col = |l: &[Loads], c: &Column| l.iter().map(|q| c.3(q, line) * c.2).collect::<Vec<f64>>();
     let traces: Vec<[Vec<f64>; 3]> = COLUMNS
@@ -214,7 +215,7 @@ fn plots(dir: &Path, v: &Validation, name: &str, under: &str) -> Result<()> {
     .map_err(anyhow::Error::msg)?;
     println!("wrote {}", trace.display());
     for (c, d) in COLUMNS.iter().zip(&traces) {
-        let spectra: Vec<_> = d.iter().map(|y| periodogram(y, VALIDATION_DT)).collect();
+        let spectra: Vec<_> = d.iter().map(|y| periodogram(y, dt)).collect();
         let k = spectra[0].frequency.partition_point(|&f| f <= 0.4);
         let series: Vec<Series> = (0..3)
             .map(|j| Series {
@@ -312,7 +313,7 @@ pub fn predict(
         &v,
         &what,
         "the validation motion",
-        plot_dir,
+        plot_dir.map(|d| (d, VALIDATION_DT)),
         output,
     )
 }
@@ -338,19 +339,17 @@ pub fn predict_compare(
     if !(skip.is_finite() && skip >= 0.0) {
         bail!("--skip must be a non-negative number of seconds, got {skip}");
     }
-    if plot_dir.is_some() {
-        let dt = series.t.get(1).map_or(0.0, |t1| t1 - series.t[0]);
-        let uniform = series
-            .t
-            .windows(2)
-            .all(|w| ((w[1] - w[0]) - dt).abs() <= 1e-9 * dt.abs());
-        if !(dt > 0.0 && uniform) {
-            bail!(
+    // The spectra of --plots at the motion's own sample interval.
+    let plot = match plot_dir {
+        None => None,
+        Some(d) => match uniform_interval(&series.t) {
+            Some(dt) => Some((d, dt)),
+            None => bail!(
                 "--plots draws spectra, which need a uniformly sampled motion; {} is not",
                 motion.display()
-            );
-        }
-    }
+            ),
+        },
+    };
     let samples: Vec<_> = (0..series.len()).map(|i| series.motion(i)).collect();
     let t0 = Instant::now();
     let v = super::identify::with_progress("lumped-mass spread", |progress| {
@@ -368,18 +367,19 @@ pub fn predict_compare(
         || motion.display().to_string(),
         |n| n.to_string_lossy().into_owned(),
     );
-    report(coefficients, cfg, &v, &what, &under, plot_dir, output)
+    report(coefficients, cfg, &v, &what, &under, plot, output)
 }
 
-/// The tables, the traces (`output`) and the plots (`plot_dir`) of a validation `v` of the
-/// spread `cfg` under `what` (the plots' title: under `under`).
+/// The tables, the traces (`output`) and the plots (`plot`: the directory and the sample
+/// interval [s] of `v`) of a validation `v` of the spread `cfg` under `what` (the plots' title:
+/// under `under`).
 fn report(
     coefficients: &Path,
     cfg: &SystemConfig,
     v: &Validation,
     what: &str,
     under: &str,
-    plot_dir: Option<&Path>,
+    plot: Option<(&Path, f64)>,
     output: Option<&Path>,
 ) -> Result<()> {
     let line = &cfg.lines[v.line].name;
@@ -411,11 +411,11 @@ fn report(
         super::output::write_text(Some(p), &out)?;
         println!("wrote {}", p.display());
     }
-    if let Some(d) = plot_dir {
+    if let Some((d, dt)) = plot {
         if d.exists() && !d.is_dir() {
             bail!("--plots {}: not a directory", d.display());
         }
-        plots(d, v, &cfg.name, under)?;
+        plots(d, v, dt, &cfg.name, under)?;
     }
     Ok(())
 }
