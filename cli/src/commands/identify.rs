@@ -141,11 +141,7 @@ fn line_experiment(a: &Args) -> Result<(LineSetup, MemoryOptions)> {
              (and --prune, --max-nrmse for each line's fits)"
         );
     }
-    let drift = match (s.drift_period, s.drift_amplitude) {
-        (Some(p), Some(amp)) => (p, amp),
-        (None, None) => DEFAULT_DRIFT,
-        _ => bail!("give both --drift-period and --drift-amplitude, or neither"),
-    };
+    let drift = s.drift()?.unwrap_or(DEFAULT_DRIFT);
     let peak = s.multisine_peak.unwrap_or(DEFAULT_PEAK);
     let setup = LineSetup::checked(drift, peak, s.ramp, a.output_dt).map_err(anyhow::Error::msg)?;
     Ok((setup, memory_options(a, true)))

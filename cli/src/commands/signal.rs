@@ -41,25 +41,31 @@ fn finite(name: &str, v: f64) -> Result<f64> {
 }
 
 impl SignalArgs {
+    /// The slow drift `(period [s], amplitude [m])` of the options, if given (both or
+    /// neither; the values are checked by their users).
+    pub fn drift(&self) -> Result<Option<(f64, f64)>> {
+        match (self.drift_period, self.drift_amplitude) {
+            (Some(p), Some(a)) => Ok(Some((p, a))),
+            (None, None) => Ok(None),
+            _ => bail!("give both --drift-period and --drift-amplitude, or neither"),
+        }
+    }
+
     /// The signal described by the options.
     pub fn signal(&self) -> Result<Signal> {
         let mut components = Vec::new();
-        match (self.drift_period, self.drift_amplitude) {
-            (Some(p), Some(a)) => {
-                if !(p.is_finite() && p > 0.0) {
-                    bail!(
-                        "--drift-period must be a positive number of seconds, got {}",
-                        Num(p)
-                    );
-                }
-                components.push(Component::Sine {
-                    period: p,
-                    amplitude: finite("--drift-amplitude", a)?,
-                    phase: 0.0,
-                });
+        if let Some((p, a)) = self.drift()? {
+            if !(p.is_finite() && p > 0.0) {
+                bail!(
+                    "--drift-period must be a positive number of seconds, got {}",
+                    Num(p)
+                );
             }
-            (None, None) => {}
-            _ => bail!("give both --drift-period and --drift-amplitude, or neither"),
+            components.push(Component::Sine {
+                period: p,
+                amplitude: finite("--drift-amplitude", a)?,
+                phase: 0.0,
+            });
         }
         if !self.no_multisine {
             let m = match (self.multisine_peak, self.multisine_rms) {

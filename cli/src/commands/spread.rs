@@ -15,6 +15,7 @@ use mooring_cli::plot::{self, Figure, Panel, Series, Style};
 use mooring_fmu::identification::memory::identify::MemoryOptions;
 use mooring_fmu::identification::metrics::Metrics;
 use mooring_fmu::identification::spectrum::{periodogram, uniform_interval};
+use mooring_fmu::identification::spread::composed::SpreadEquivalent;
 use mooring_fmu::identification::spread::file::SpreadFile;
 use mooring_fmu::identification::spread::identify::{identify_line, LineSetup};
 use mooring_fmu::identification::spread::lines::DistinctLines;
@@ -23,6 +24,8 @@ use mooring_fmu::identification::spread::validate::{
     validate, validate_samples, validation_motion, LoadMetrics, Validation, VALIDATION_RAMP,
 };
 use mooring_fmu::io::config::SystemConfig;
+use mooring_fmu::io::motion::MotionSeries;
+use mooring_fmu::physics::kinematics::VesselMotion;
 use mooring_fmu::physics::statics::Loads;
 use rayon::prelude::*;
 use std::fmt::Write;
@@ -243,7 +246,20 @@ fn plots(dir: &Path, v: &Validation, dt: f64, name: &str, under: &str) -> Result
     Ok(())
 }
 
-/// `mooring predict` of a version-3 file (module docs).
+/// The version-3 file `coefficients` (its text `text`) and its composed model.
+fn spread_model(coefficients: &Path, text: &str) -> Result<(SpreadFile, SpreadEquivalent)> {
+    let file = SpreadFile::from_json_str(text, Some(coefficients))?;
+    let model = file.model().map_err(anyhow::Error::msg)?;
+    Ok((file, model))
+}
+
+/// The motion file `motion` and its samples.
+fn motion_samples(motion: &Path) -> Result<(MotionSeries, Vec<VesselMotion>)> {
+    let series = MotionSeries::from_csv_file(motion)?;
+    let samples = (0..series.len()).map(|i| series.motion(i)).collect();
+    Ok((series, samples))
+}
+
 /// `mooring predict --coefficients F --motion M` for a version-3 file: the composed model
 /// alone, driven through the samples of `M` by the one host loop
 /// ([`mooring_fmu::identification::spread::composed::run_motion`]), written as
@@ -255,10 +271,8 @@ pub fn predict_motion(
     motion: &Path,
     output: Option<&Path>,
 ) -> Result<()> {
-    let file = SpreadFile::from_json_str(text, Some(coefficients))?;
-    let mut model = file.model().map_err(anyhow::Error::msg)?;
-    let series = mooring_fmu::io::motion::MotionSeries::from_csv_file(motion)?;
-    let samples: Vec<_> = (0..series.len()).map(|i| series.motion(i)).collect();
+    let (file, mut model) = spread_model(coefficients, text)?;
+    let (series, samples) = motion_samples(motion)?;
     let loads =
         mooring_fmu::identification::spread::composed::run_motion(&mut model, &series.t, &samples)
             .with_context(|| format!("{} under {}", coefficients.display(), motion.display()))?;
@@ -278,14 +292,15 @@ pub fn predict_motion(
     super::output::write_text(output, &out)
 }
 
+/// `mooring predict --coefficients F` of a version-3 file: the built-in validation (module
+/// docs).
 pub fn predict(
     coefficients: &Path,
     text: &str,
     plot_dir: Option<&Path>,
     output: Option<&Path>,
 ) -> Result<()> {
-    let file = SpreadFile::from_json_str(text, Some(coefficients))?;
-    let model = file.model().map_err(anyhow::Error::msg)?;
+    let (file, model) = spread_model(coefficients, text)?;
     let cfg = &file.system;
     let motion = validation_motion();
     let t0 = Instant::now();
@@ -329,10 +344,9 @@ pub fn predict_compare(
     plot_dir: Option<&Path>,
     output: Option<&Path>,
 ) -> Result<()> {
-    let file = SpreadFile::from_json_str(text, Some(coefficients))?;
-    let model = file.model().map_err(anyhow::Error::msg)?;
+    let (file, model) = spread_model(coefficients, text)?;
     let cfg = &file.system;
-    let series = mooring_fmu::io::motion::MotionSeries::from_csv_file(motion)?;
+    let (series, samples) = motion_samples(motion)?;
     for d in mooring_fmu::io::motion_check::check_motion(&series) {
         eprintln!("warning: {}: {d}", motion.display());
     }
@@ -350,7 +364,6 @@ pub fn predict_compare(
             ),
         },
     };
-    let samples: Vec<_> = (0..series.len()).map(|i| series.motion(i)).collect();
     let t0 = Instant::now();
     let v = super::identify::with_progress("lumped-mass spread", |progress| {
         validate_samples(cfg, &model, &series.t, &samples, skip, progress)

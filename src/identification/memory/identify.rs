@@ -269,14 +269,13 @@ pub fn identify_memory_record(
         .iter()
         .map(|(combo, score)| (combo.iter().map(|&i| opts.tau_grid[i]).collect(), *score))
         .collect();
-    let candidates_by_index = scored.clone();
-    let mut best: Option<(Vec<usize>, f64)> = None;
-    for (combo, score) in scored {
-        if best.as_ref().is_none_or(|(_, s)| score < *s) {
-            best = Some((combo, score));
+    let mut best: Option<&(Vec<usize>, f64)> = None;
+    for c in &scored {
+        if best.is_none_or(|(_, s)| c.1 < *s) {
+            best = Some(c);
         }
     }
-    let (mut combo, score) = best.expect("at least one candidate");
+    let (mut combo, score) = best.cloned().expect("at least one candidate");
     if let Some(tol) = opts.tau_tolerance {
         // The shortest memory among the near-best (module docs, step 3).
         let memory = |c: &[usize]| {
@@ -284,7 +283,7 @@ pub fn identify_memory_record(
             (taus.clone().fold(0.0, f64::max), taus.sum::<f64>())
         };
         let limit = score * (1.0 + tol);
-        for (c, s) in &candidates_by_index {
+        for (c, s) in &scored {
             if *s <= limit && memory(c) < memory(&combo) {
                 combo = c.clone();
             }
