@@ -140,6 +140,8 @@ pub fn validate_samples(
     fit_start: f64,
     progress: &dyn Fn(f64),
 ) -> Result<Validation, IdentifyError> {
+    // A window too short is refused before the lumped-mass run.
+    window_start(t, fit_start)?;
     let mut lumped = LumpedMass::new(cfg)
         .map_err(|e| IdentifyError(format!("lumped-mass spread `{}`: {e}", cfg.name)))?;
     let mut loads = Vec::with_capacity(t.len());
@@ -160,6 +162,17 @@ pub fn validate_samples(
     compare_with(cfg, model, t, motion, loads, fit_start)
 }
 
+/// The first sample of `t` at or after `fit_start`, refusing a window of fewer than two.
+fn window_start(t: &[f64], fit_start: f64) -> Result<usize, IdentifyError> {
+    let w0 = t.partition_point(|&s| s < fit_start);
+    if t.len() - w0 < 2 {
+        return Err(IdentifyError(format!(
+            "fewer than two samples from t = {fit_start} s on to compare"
+        )));
+    }
+    Ok(w0)
+}
+
 /// The equivalent and the quasi-static model under `motion` against the lumped-mass loads
 /// `lumped` recorded at the same samples, compared from `fit_start` on.
 fn compare_with(
@@ -167,25 +180,21 @@ fn compare_with(
     model: &SpreadEquivalent,
     t: &[f64],
     motion: &[VesselMotion],
-    lumped: Vec<Loads>,
+    mut lumped: Vec<Loads>,
     fit_start: f64,
 ) -> Result<Validation, IdentifyError> {
+    let w0 = window_start(t, fit_start)?;
     let mut run = model.clone();
-    let eq = run_motion(&mut run, t, motion)
+    let mut eq = run_motion(&mut run, t, motion)
         .map_err(|e| IdentifyError(format!("equivalent model: {e}")))?;
     let statics = StaticSystem::new(cfg);
-    let qs = motion
+    let mut qs = motion
         .iter()
         .map(|m| statics.loads(m.pose))
         .collect::<Result<Vec<_>, _>>()
         .map_err(|e| IdentifyError(format!("quasi-static model: {e}")))?;
-    let w0 = t.partition_point(|&s| s < fit_start);
-    if t.len() - w0 < 2 {
-        return Err(IdentifyError(format!(
-            "fewer than two samples from t = {fit_start} s on to compare"
-        )));
-    }
-    let lumped = lumped[w0..].to_vec();
+    // The samples from the window's start on.
+    let lumped = lumped.split_off(w0);
     let lines = lumped.first().map_or(0, |l| l.tensions.len());
     let line = (0..lines)
         .max_by(|&a, &b| {
@@ -193,8 +202,8 @@ fn compare_with(
             peak(a).total_cmp(&peak(b))
         })
         .ok_or_else(|| IdentifyError("the system has no lines".into()))?;
-    let equivalent = eq[w0..].to_vec();
-    let quasi_static = qs[w0..].to_vec();
+    let equivalent = eq.split_off(w0);
+    let quasi_static = qs.split_off(w0);
     Ok(Validation {
         equivalent_metrics: compare(&lumped, &equivalent, line)?,
         quasi_static_metrics: compare(&lumped, &quasi_static, line)?,
