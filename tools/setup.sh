@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Installs what a fresh Debian machine lacks for building and testing, idempotently:
 #  - libclang-dev (bindgen in fmi-sys, a dev-dependency, needs libclang);
+#  - libzstd-dev and pkg-config (zstd-sys, under the same dev-dependency, links the system's
+#    libzstd instead of compiling it: .cargo/config.toml);
 #  - binutils (nm: the FMU test checks the library's exported symbols);
 #  - valgrind, a C compiler and unzip (tests/leak: the leak check of the FMU's library);
 #  - python3-venv when the Python has no venv/ensurepip;
@@ -29,6 +31,12 @@ have_libclang() {
 if ! have_libclang; then
     echo "setup: installing libclang-dev (needed by fmi-sys's bindgen)"
     apt_install libclang-dev
+fi
+
+# zstd for the fmi test importer's zip, linked from the system (.cargo/config.toml).
+if ! pkg-config --exists libzstd 2>/dev/null; then
+    echo "setup: installing libzstd-dev and pkg-config (zstd-sys links the system's libzstd)"
+    apt_install libzstd-dev pkg-config
 fi
 
 if ! command -v nm >/dev/null 2>&1; then
@@ -77,7 +85,9 @@ if [ -f "$req" ]; then
     want=$(sha256sum "$req" | cut -d' ' -f1)
     if [ ! -f "$stamp" ] || [ "$(cat "$stamp")" != "$want" ]; then
         echo "setup: installing pinned Python packages from $req"
-        .venv/bin/python -m pip install -q --disable-pip-version-check -r "$req"
+        # --no-compile: no byte-compiling of every module of every package up front (about 10
+        # s); Python compiles the modules the tests import when they first import them.
+        .venv/bin/python -m pip install -q --no-compile --disable-pip-version-check -r "$req"
         echo "$want" > "$stamp"
     fi
 fi
