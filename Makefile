@@ -72,19 +72,21 @@ lint: setup
 ## The Python test files run in parallel (pytest-xdist, one worker per core; a file's tests
 ## stay on one worker, so its module fixtures run once). The test build leaves out
 ## mooring-fmu-dist (no tests; fmu-package links it, for the FMU, from the test build's
-## compiled dependencies).
+## compiled dependencies) and mooring-bench (benches/: no tests; criterion stays out of the
+## build; `make lint` checks it).
+TEST_PACKAGES := --workspace --exclude mooring-fmu-dist --exclude mooring-bench
 test: export INSTALL_BUILD = true
 test: setup lint
-	$(CARGO) test --workspace --exclude mooring-fmu-dist --release --no-run
+	$(CARGO) test $(TEST_PACKAGES) --release --no-run
 	$(MAKE) --no-print-directory fmu-package FMU_BUILD=target/release/fmu-build
-	$(CARGO) test --workspace --exclude mooring-fmu-dist --release
+	$(CARGO) test $(TEST_PACKAGES) --release
 	$(PY) -m pytest -q -n auto --dist loadfile --durations=8 tests/python
 	tests/leak/run.sh 200 100
 	tests/wine/run.sh
 
 ## Cost of one fmi2SetReal + fmi2DoStep + fmi2GetReal cycle in each mode.
 bench:
-	$(CARGO) bench -p mooring-fmu-binary --bench fmi_cycle
+	$(CARGO) bench -p mooring-bench --bench fmi_cycle
 
 ## Side by side with MoorDyn (benches/moordyn/README.md): installs moordyn into .venv, about
 ## 8 minutes; options through ARGS, e.g. make moordyn-compare ARGS="--sweep 10,20 --repeat 1";

@@ -1,7 +1,7 @@
 //! Cost of one evaluation of the identified model (the FMU's hot path), and of a whole
 //! identification (lumped-mass run + fit) of the slack system, S10020.
 //!
-//! `cargo bench --bench identify`
+//! `cargo bench -p mooring-bench --bench identify`
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use mooring_fmu::identification::basis::odd_terms;
 use mooring_fmu::identification::equivalent::EquivalentModel;
@@ -28,8 +28,11 @@ fn evaluation(c: &mut Criterion) {
 }
 
 fn end_to_end(c: &mut Criterion) {
-    let cfg = SystemConfig::from_file(concat!(env!("CARGO_MANIFEST_DIR"), "/examples/slack.json"))
-        .unwrap();
+    let cfg = SystemConfig::from_file(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../examples/slack.json"
+    ))
+    .unwrap();
     let signal = Signal::identification(100.0, 20.0, Some(Multisine::with_peak(3.0)), 40.0);
     let setup = Setup::new(signal, DEFAULT_OUTPUT_DT, 800.0);
     let terms = odd_terms(3).unwrap();

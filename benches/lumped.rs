@@ -2,7 +2,7 @@
 //! slack system at 10, 20, 40 and 80 segments per line, and the growth exponent `p` of the
 //! cost per simulated second, `cost ~ N^p` (least squares on log-log).
 //!
-//! `cargo bench --bench lumped` (criterion measures one simulated second per iteration; the
+//! `cargo bench -p mooring-bench --bench lumped` (criterion measures one simulated second per iteration; the
 //! summary after it times 200 simulated seconds per discretisation and prints, per segment
 //! count, the step in use, the thread CPU time and wall time per simulated second, the
 //! real-time factor on CPU time (simulated seconds per CPU second; wall time is inflated on a
@@ -34,9 +34,12 @@ fn motion(t: f64) -> Surge {
 }
 
 fn config(segments: usize) -> SystemConfig {
-    SystemConfig::from_file(concat!(env!("CARGO_MANIFEST_DIR"), "/examples/slack.json"))
-        .expect("examples/slack.json")
-        .with_segments(segments)
+    SystemConfig::from_file(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../examples/slack.json"
+    ))
+    .expect("examples/slack.json")
+    .with_segments(segments)
 }
 
 fn advance_one_second(m: &mut LumpedMass) {
@@ -168,7 +171,7 @@ fn spread_rows() {
         ("spread8", [10, 20, 40].as_slice()),
         ("turret3", [40, 80].as_slice()),
     ] {
-        let path = format!("{}/examples/{name}.json", env!("CARGO_MANIFEST_DIR"));
+        let path = format!("{}/../examples/{name}.json", env!("CARGO_MANIFEST_DIR"));
         let base = SystemConfig::from_file(&path).expect("examples/ system");
         // One quasi-static evaluation of all lines' loads.
         let qs = StaticSystem::new(&base);

@@ -4,7 +4,7 @@
 //! experiment (200 s window: the coefficients' values do not change the cost), driven along
 //! the validation motion.
 //!
-//! `cargo bench --bench spread`
+//! `cargo bench -p mooring-bench --bench spread`
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use mooring_fmu::identification::memory::identify::MemoryOptions;
 use mooring_fmu::identification::spread::identify::{LineSetup, DEFAULT_DRIFT, DEFAULT_PEAK};
@@ -17,7 +17,7 @@ use mooring_fmu::physics::statics::Loads;
 fn step(c: &mut Criterion) {
     for name in ["spread8", "turret3"] {
         let cfg = SystemConfig::from_file(format!(
-            "{}/examples/{name}.json",
+            "{}/../examples/{name}.json",
             env!("CARGO_MANIFEST_DIR")
         ))
         .unwrap();

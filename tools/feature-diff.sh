@@ -1,15 +1,15 @@
 #!/usr/bin/env bash
-# Prints the dependency features that `cargo test --workspace` resolves but the README's
-# `cargo build -p mooring-cli -p fmu-build`, fmu-build/build-libs.sh's `cargo rustc -p
-# mooring-fmu-dist` (the FMU's linux64 library) or examples/vessel/build_fmus.py's `cargo
-# build -p vessel-fmu` does not (each such difference makes `make test` compile the crates
-# above that dependency twice). Empty output: feature-unify/Cargo.toml is complete.
+# Prints the dependency features that `make test`'s `cargo test --workspace --exclude
+# mooring-bench` resolves but the README's `cargo build -p mooring-cli -p fmu-build`,
+# fmu-build/build-libs.sh's `cargo rustc -p mooring-fmu-dist` (the FMU's linux64 library) or
+# examples/vessel/build_fmus.py's `cargo build -p vessel-fmu` does not (each such difference
+# makes `make test` compile the crates above that dependency twice). Empty output: feature-unify/Cargo.toml is complete.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 tree() { cargo tree "$@" -f '{p} [{f}]' --prefix none 2>/dev/null | sort -u; }
 for set in "-p mooring-cli -p fmu-build" "-p mooring-fmu-dist" "-p vessel-fmu"; do
     # shellcheck disable=SC2086 # $set: the package options, split on purpose
-    python3 - "$set" <(tree --workspace -e normal,build,dev) <(tree $set -e normal,build) <<'PY'
+    python3 - "$set" <(tree --workspace --exclude mooring-bench -e normal,build,dev) <(tree $set -e normal,build) <<'PY'
 import re, sys
 def load(path):
     d = {}

@@ -7,8 +7,8 @@
 //! vectors nalgebra's operations compile to the same scalar code the hand-written
 //! component maths did (its `dot` of 3-vectors is `a0 b0 + a1 b1 + a2 b2` in that order, and
 //! `norm` the square root of that), so the lumped-mass hot loop is as fast as before (measured
-//! with `cargo bench --bench lumped`, see `benches/PERFORMANCE.md`). The configuration keeps
-//! plain `[f64; 3]` arrays; they are converted once, when a line is built.
+//! with `cargo bench -p mooring-bench --bench lumped`, see `benches/PERFORMANCE.md`). The
+//! configuration keeps plain `[f64; 3]` arrays; they are converted once, when a line is built.
 
 /// A 3-vector in the global frame [m, m/s, m/s2 or N].
 pub type Vec3 = nalgebra::Vector3<f64>;

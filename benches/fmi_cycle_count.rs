@@ -2,7 +2,7 @@
 //! a warm-up, timed, for a deterministic cost under an instruction counter:
 //!
 //! ```sh
-//! cargo bench -p mooring-fmu-binary --bench fmi_cycle_count -- spread8_equivalent 20000
+//! cargo bench -p mooring-bench --bench fmi_cycle_count -- spread8_equivalent 20000
 //! valgrind --tool=callgrind target/release/deps/fmi_cycle_count-HASH spread8_equivalent 2000
 //! ```
 //!

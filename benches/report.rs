@@ -1,7 +1,7 @@
 //! Wall-clock and CPU time of the full `mooring report` (the paper's whole test matrix: 14
 //! lumped-mass simulations, 54 fits, the figures and the documents), on all cores (rayon).
 //!
-//! `cargo bench --bench report` runs it `REPORT_BENCH_RUNS` times (default 3) into
+//! `cargo bench -p mooring-bench --bench report` runs it `REPORT_BENCH_RUNS` times (default 3) into
 //! `target/bench-report/` and prints each run and the fastest; `-- --quick` times the
 //! `--quick` settings instead. A bench binary rather than criterion: one run takes seconds.
 use mooring_cli::report::{self, NoProgress, Settings};
@@ -9,7 +9,7 @@ use std::time::Instant;
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
-    // `cargo test --benches` passes `--test`: one quick run only, to check the bench works.
+    // `cargo test -p mooring-bench --benches` passes `--test`: one quick run only, to check the bench works.
     let test_mode = args.iter().any(|a| a == "--test");
     let quick = test_mode || args.iter().any(|a| a == "--quick");
     let runs: usize = if test_mode {

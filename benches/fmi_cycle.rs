@@ -6,7 +6,7 @@
 //!   (Fx, Fy, Mz).
 //!
 //! ```sh
-//! make bench   # cargo bench -p mooring-fmu-binary --bench fmi_cycle
+//! make bench   # cargo bench -p mooring-bench --bench fmi_cycle
 //! ```
 //!
 //! `fmi_cycle_count` runs the same rows a fixed number of cycles (for instruction counts).
