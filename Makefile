@@ -24,11 +24,18 @@ export MOORING_MEMORY_FMU := $(CURDIR)/$(MEMORY_FMU)
 export MOORING_SPREAD8_FMU := $(CURDIR)/$(SPREAD8_FMU)
 export MOORING_BIN := $(CURDIR)/target/release/mooring
 
-.PHONY: setup fmu fmu-package install test lint bench vessel moordyn-compare
+.PHONY: setup setup-system venv fmu fmu-package install test lint bench vessel moordyn-compare
 PREFIX ?= /usr/local
 
 setup:
 	@tools/setup.sh
+
+# The two halves of setup: what the Rust builds need (apt packages, rustup target,
+# cargo-zigbuild) and the Python venv (fmu-package's zig, the Python tests).
+setup-system:
+	@tools/setup.sh system
+venv:
+	@tools/setup.sh venv
 
 ## Package the FMU of the slack system (identifies the coefficients: S10020, order 3), and
 ## MooringMemory.fmu (the memory model identified on the same motion), both with
@@ -58,7 +65,7 @@ fmu: fmu-package
 	MPLBACKEND=Agg $(PY) tools/fmpy_demo.py --fmu $(FMU) --motion target/fmu/motion.csv \
 		-o target/fmu/fx.png
 
-lint: setup
+lint: setup-system
 	$(CARGO) fmt --all -- --check
 	$(CARGO) clippy --workspace --all-targets --release -- -D warnings
 	$(CARGO) fmt --manifest-path tests/wine/Cargo.toml -- --check
@@ -76,7 +83,10 @@ lint: setup
 ## build; `make lint` checks it).
 TEST_PACKAGES := --workspace --exclude mooring-fmu-dist --exclude mooring-bench
 test: export INSTALL_BUILD = true
-test: setup lint
+## The venv is created while the lint runs (two make jobs: pip is one process; cargo takes the
+## other job's place when it is done).
+test: setup-system
+	$(MAKE) --no-print-directory -j2 venv lint
 	$(CARGO) test $(TEST_PACKAGES) --release --no-run
 	$(MAKE) --no-print-directory fmu-package FMU_BUILD=target/release/fmu-build
 	$(CARGO) test $(TEST_PACKAGES) --release
