@@ -24,7 +24,7 @@ export MOORING_MEMORY_FMU := $(CURDIR)/$(MEMORY_FMU)
 export MOORING_SPREAD8_FMU := $(CURDIR)/$(SPREAD8_FMU)
 export MOORING_BIN := $(CURDIR)/target/release/mooring
 
-.PHONY: setup setup-system venv test-build win64-lib fmu fmu-package install test lint bench vessel moordyn-compare
+.PHONY: setup setup-system venv fmu fmu-package install test lint bench vessel moordyn-compare
 PREFIX ?= /usr/local
 
 setup:
@@ -83,23 +83,16 @@ lint: setup-system
 ## build; `make lint` checks it).
 TEST_PACKAGES := --workspace --exclude mooring-fmu-dist --exclude mooring-bench
 test: export INSTALL_BUILD = true
-## The venv is created while the lint runs, and the FMU's Windows library is compiled while
-## the test build runs: two make jobs each time (cargo shares make's two job slots, so the
-## machine's two cores are kept busy, not oversubscribed; the two cargo builds lock different
-## directories of target/, the profiles release and dist).
+## The venv is created while the lint runs (two make jobs: pip is one process; cargo takes the
+## other job's place when it is done).
 test: setup-system
 	$(MAKE) --no-print-directory -j2 venv lint
-	$(MAKE) --no-print-directory -j2 test-build win64-lib
+	$(CARGO) test $(TEST_PACKAGES) --release --no-run
 	$(MAKE) --no-print-directory fmu-package FMU_BUILD=target/release/fmu-build
 	$(CARGO) test $(TEST_PACKAGES) --release
 	$(PY) -m pytest -q -n auto --dist loadfile --durations=8 tests/python
 	tests/leak/run.sh 200 100
 	tests/wine/run.sh
-
-test-build:
-	$(CARGO) test $(TEST_PACKAGES) --release --no-run
-win64-lib: setup-system
-	@CARGO=$(CARGO) fmu-build/build-libs.sh win64
 
 ## Cost of one fmi2SetReal + fmi2DoStep + fmi2GetReal cycle in each mode.
 bench:

@@ -19,9 +19,6 @@
 #    stripped, panic = "unwind". Without the target's std or the linker it says so and the FMU
 #    has no Windows binary.
 # tools/setup.sh installs all of these.
-#
-# `build-libs.sh win64` builds the win64 library alone and prints nothing (`make test` builds it
-# beside its test build; the full run then finds it compiled).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 CARGO=${CARGO:-cargo}
@@ -30,25 +27,6 @@ MAX_BYTES=$((3 * 1024 * 1024))
 target=${CARGO_TARGET_DIR:-target}
 py=.venv/bin/python
 say() { echo "build-libs: $*" >&2; }
-
-win_std=$(rustc --print target-libdir --target x86_64-pc-windows-gnu 2>/dev/null || true)
-have_win64() {
-    compgen -G "$win_std/libstd-*.rlib" >/dev/null && command -v x86_64-w64-mingw32-gcc >/dev/null 2>&1
-}
-build_win64() {
-    "$CARGO" build --profile dist -p mooring-fmu-binary --lib --target x86_64-pc-windows-gnu >&2
-}
-case ${1:-} in
-    "") ;;
-    win64)
-        if have_win64; then build_win64; fi
-        exit 0
-        ;;
-    *)
-        say "usage: build-libs.sh [win64]"
-        exit 2
-        ;;
-esac
 
 libs=()
 # The zig-linked library replaces target/release/libmooring_fmu_dist.so until the next host
@@ -87,9 +65,10 @@ else
 fi
 libs+=("--library" "linux64=$so")
 
-if have_win64; then
+win_std=$(rustc --print target-libdir --target x86_64-pc-windows-gnu 2>/dev/null || true)
+if compgen -G "$win_std/libstd-*.rlib" >/dev/null && command -v x86_64-w64-mingw32-gcc >/dev/null 2>&1; then
     say "win64: cargo build --profile dist --target x86_64-pc-windows-gnu (MinGW-w64)"
-    build_win64
+    "$CARGO" build --profile dist -p mooring-fmu-binary --lib --target x86_64-pc-windows-gnu >&2
     dll=$target/x86_64-pc-windows-gnu/dist/mooring_fmu_binary.dll
     say "win64: $dll, $(stat -c %s "$dll") bytes"
     libs+=("--library" "win64=$dll")
