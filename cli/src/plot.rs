@@ -96,7 +96,7 @@ pub fn lines_styled(
 ) -> Result<(), String> {
     ensure_font();
     create_parent(path)?;
-    let err = |e: &dyn std::fmt::Display| format!("{}: {e}", path.display());
+    let err = about(path);
     // Check the data before creating the file, so that a refused figure leaves nothing.
     data_ranges(fig, series, style).ok_or_else(|| err(&"no finite data to plot"))?;
     write_png(path, fig.size, |root| {
@@ -117,7 +117,7 @@ pub fn stacked(
 ) -> Result<(), String> {
     ensure_font();
     create_parent(path)?;
-    let err = |e: &dyn std::fmt::Display| format!("{}: {e}", path.display());
+    let err = about(path);
     if panels.is_empty() {
         return Err(err(&"no panels to plot"));
     }
@@ -161,7 +161,7 @@ fn write_png(
     size: (u32, u32),
     draw: impl FnOnce(&DrawingArea<BitMapBackend, Shift>) -> Result<(), String>,
 ) -> Result<(), String> {
-    let err = |e: &dyn std::fmt::Display| format!("{}: {e}", path.display());
+    let err = about(path);
     let mut pixels = vec![0u8; 3 * size.0 as usize * size.1 as usize];
     {
         let root = BitMapBackend::with_buffer(&mut pixels, size).into_drawing_area();
@@ -180,9 +180,14 @@ fn write_png(
     writer.finish().map_err(|e| err(&e))
 }
 
+/// The error message of a figure: the file, then what went wrong.
+fn about(path: &Path) -> impl Fn(&dyn std::fmt::Display) -> String + '_ {
+    move |e| format!("{}: {e}", path.display())
+}
+
 fn create_parent(path: &Path) -> Result<(), String> {
     if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-        std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+        std::fs::create_dir_all(dir).map_err(|e| about(dir)(&e))?;
     }
     Ok(())
 }

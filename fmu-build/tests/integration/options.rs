@@ -23,6 +23,17 @@ fn entry(fmu: &Path, name: &str) -> String {
     s
 }
 
+/// A scratch directory `fmu-build-NAME-PID` and, in it, bytes that stand in for the FMU's
+/// library (these tests read the resources only; without --library the in-tree packager would
+/// build the host's with cargo): `(directory, library)`.
+fn scratch(name: &str) -> (PathBuf, PathBuf) {
+    let dir = std::env::temp_dir().join(format!("fmu-build-{name}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let lib = dir.join("lib.so");
+    std::fs::write(&lib, b"\x7fELF stand-in library bytes".repeat(100)).unwrap();
+    (dir, lib)
+}
+
 #[test]
 fn version_printed() {
     let o = Command::new(env!("CARGO_BIN_EXE_fmu-build"))
@@ -38,13 +49,8 @@ fn version_printed() {
 
 #[test]
 fn identification_options_recorded() {
-    let dir = std::env::temp_dir().join(format!("fmu-build-options-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let (dir, lib) = scratch("options");
     let out = dir.join("o.fmu");
-    // Library bytes stand in for the FMU's library (this test reads the resources only;
-    // without --library the in-tree packager would build the host's with cargo).
-    let lib = dir.join("lib.so");
-    std::fs::write(&lib, b"\x7fELF stand-in library bytes".repeat(100)).unwrap();
     let o = Command::new(env!("CARGO_BIN_EXE_fmu-build"))
         .current_dir(root())
         .args(["--system", "examples/slack.json", "--segments", "12"])
@@ -124,11 +130,8 @@ fn bad_identification_options_refused() {
 #[test]
 fn spread_experiment_options_recorded_or_refused() {
     use mooring_fmu::identification::spread::identify::{LineSetup, LINE_DT, LINE_RAMP};
-    let dir = std::env::temp_dir().join(format!("fmu-build-spread-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let (dir, lib) = scratch("spread");
     let out = dir.join("s.fmu");
-    let lib = dir.join("lib.so");
-    std::fs::write(&lib, b"\x7fELF stand-in library bytes".repeat(100)).unwrap();
     let run = |args: &[&str], out: &Path| {
         Command::new(env!("CARGO_BIN_EXE_fmu-build"))
             .current_dir(root())
