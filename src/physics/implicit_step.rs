@@ -44,8 +44,8 @@
 //! the nodal force imbalance `r_i = M_i (x_i - A_i(q+, v+))` [N]; the iteration matrix [kg]
 //! is `S = M - c_q K - c_v C` with `K = dF/dq` [N/m] and `C = dF/dv` [N s/m]:
 //!
-//! * segments: `SegmentLaw::force_partials` of each segment (`P_d`, `P_dv`, exact, zero for a
-//!   slack segment or a tension clipped at 0): node `i` gets `-P(i) - P(i-1)` on its
+//! * segments: `SegmentLaw::force_partials_held` of each segment (`P_d`, `P_dv`, exact, the
+//!   elastic part's as held for the step; a slack segment has its damping's): node `i` gets `-P(i) - P(i-1)` on its
 //!   diagonal and `P(i)` at `(i, i+1)` and at `(i+1, i)` (block tridiagonal, not symmetric:
 //!   the internal damping makes `P_d` non-symmetric);
 //! * seabed, while the contact pushes: `-k d l0` in `K_zz`, `-c d l0` in `C_zz`;
@@ -392,11 +392,12 @@ impl ImplicitLine {
     ///
     /// The force is the step's ([`LumpedLine::accelerations_into`]), corrected where a
     /// segment's or a node's switch differs from the one held for the step: a segment held
-    /// taut pulls with [`SegmentLaw::tension_continued`], one held slack not at all; a node
+    /// taut pulls with its elastic law continued, one held slack with its damping alone
+    /// ([`SegmentLaw::tension_held`]); a node
     /// held in contact gets [`NodeContact::force_continued`], one held out of contact none.
     /// On the first evaluation of a step (`first`) the switches of the predictor are added.
     ///
-    /// [`SegmentLaw::tension_continued`]: crate::physics::segment::SegmentLaw::tension_continued
+    /// [`SegmentLaw::tension_held`]: crate::physics::segment::SegmentLaw::tension_held
     /// [`NodeContact::force_continued`]: crate::physics::seabed::NodeContact::force_continued
     #[inline(never)]
     fn residual(&mut self, line: &LumpedLine, x: &[Vec3], first: bool) -> (f64, f64) {
@@ -442,12 +443,8 @@ impl ImplicitLine {
             if now == self.taut[j] {
                 continue;
             }
-            let held = if self.taut[j] {
-                let dv = line.vel.get(j + 1) - line.vel.get(j);
-                d * (lj.tension_continued(l, d.dot(&dv)) / l)
-            } else {
-                Vec3::zeros()
-            };
+            let dv = line.vel.get(j + 1) - line.vel.get(j);
+            let held = lj.force_held(d, dv, self.taut[j]);
             // The segment pulls node j with `held` instead of `f`, node j + 1 with the opposite.
             let delta = held - f;
             if j >= 1 {
@@ -472,11 +469,10 @@ impl ImplicitLine {
         // G(j) = c_q P_d(j) + c_v P_dv(j) of each segment.
         let g: Vec<Matrix3<f64>> = (0..n)
             .map(|j| {
-                if !self.taut[j] {
-                    return Matrix3::zeros();
-                }
                 let dv = line.vel.get(j + 1) - line.vel.get(j);
-                let (pd, pdv) = line.law_of(j, &law).force_partials(s.seg_d.get(j), dv);
+                let (pd, pdv) =
+                    line.law_of(j, &law)
+                        .force_partials_held(s.seg_d.get(j), dv, self.taut[j]);
                 Matrix3::from_fn(|r, c| cq * pd[r][c] + cv * pdv[r][c])
             })
             .collect();

@@ -25,9 +25,9 @@
 //!
 //! Segment `j` joins nodes `j` and `j+1`. With stretched length `l`, strain
 //! `e = l / l0 - 1` and strain rate `de/dt = u_seg . (v[j+1] - v[j]) / l0`, its tension is
-//! `T = max(0, EA e + BA de/dt)` while the segment is stretched (`e > 0`) and `T = 0` when
-//! it is not: a rope transmits no compression, neither elastic nor viscous. `BA` is the
-//! internal damping [N s] (MoorDyn's `BA`, axial force per unit strain rate).
+//! `T = EA max(0, e) + BA de/dt` ([`crate::physics::segment`], MoorDyn's law): no elastic
+//! compression, and the internal damping `BA` [N s] (MoorDyn's `BA`, axial force per unit
+//! strain rate) on every segment, slack or stretched, so a closing segment pushes.
 //!
 //! # Force on the fairlead
 //! The force of the line on the fairlead is the tension (elastic plus internal damping) of the

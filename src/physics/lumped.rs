@@ -1,7 +1,7 @@
 //! The lumped-mass (MoorDyn-like) dynamic model of a whole mooring system.
 //!
 //! Every line is discretised as in [`crate::physics::line`] (module docs there: masses, added mass,
-//! drag, axial elasticity without compression, internal damping); the seabed is
+//! drag, axial elasticity without compression, internal damping on every segment); the seabed is
 //! [`crate::physics::seabed`]. Units SI; global frame of [`crate::io::config`]. The fairlead of every line
 //! is driven by the vessel: through the surge interface ([`ForceModel`], [`LumpedMass::advance_with`])
 //! by the surge `x(t)` [m] (position = mean fairlead + `(x, 0, 0)`, velocity `(v, 0, 0)`), and in

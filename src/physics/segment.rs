@@ -8,22 +8,32 @@
 //! `dl/dt = d . (vb - va) / l` [m/s] (so the strain rate is `de/dt = (dl/dt) / l0` [1/s]), the
 //! tension [N] is
 //!
-//! `T = max(0, EA e + BA de/dt)` while the segment is stretched (`e > 0`), `T = 0` when not:
+//! `T = EA max(0, e) + BA de/dt`:
 //!
-//! a rope transmits no compression, neither elastic nor viscous. `EA` [N] is the axial
-//! stiffness, `BA` [N s] the internal damping (MoorDyn's `BA`, axial force per unit strain
-//! rate). The segment pulls node `a` towards `b` with `T d / l` and node `b` with the opposite
-//! force. The static (elastic-only) law is the same law at zero elongation rate: `BA` drops
-//! out, `T = max(0, EA e)`; its potential is `EA / (2 l0) max(0, l - l0)^2` [J].
+//! the elastic part is a rope's, which transmits no compression (zero while the segment is
+//! not stretched, `e <= 0`); the internal damping acts on the elongation rate of every
+//! segment, stretched or slack, and is therefore compressive (`T < 0`) while a slack segment
+//! closes or a taut one shortens faster than its stretch holds. This is MoorDyn's law
+//! (`Line.cpp`: `T` zero when slack, `Td = BA ldot / l0` always), and it is what makes the
+//! discretisation converge: with the damping switched off on slack segments as well (until
+//! session 12: `T = max(0, EA e + BA de/dt)` for `e > 0`, else 0) the slack segments'
+//! snapping between slack and taut had no dissipation, the line's highest modes rang at
+//! 1-5 Hz, and the slack system's reaction converged about half as fast in the segment count
+//! (docs/performance.md, "the slack segments' damping"). `EA` [N] is the axial stiffness, `BA`
+//! [N s] the internal damping (MoorDyn's `BA`, axial force per unit strain rate). The segment
+//! pulls node `a` towards `b` with `T d / l` and node `b` with the opposite force (a push
+//! where `T < 0`). The static (elastic-only) law is the same law at zero elongation rate:
+//! `BA` drops out, `T = EA max(0, e)`; its potential is `EA / (2 l0) max(0, l - l0)^2` [J].
+//! A segment of zero length has no direction and no force.
 //!
-//! In floating point the dynamic law ([`SegmentLaw::evaluate`]: time step, fairlead force) is
-//! evaluated as `e = l (1/l0) - 1` and, for `e > 0`,
-//! `T = max(0, EA e + (BA/l0) (d . dv) (1/l))`, the force `(T (1/l)) d`: one square root and
-//! one division per segment (the reciprocals `1/l0` and `BA/l0` are constants of the line).
-//! The force on the fairlead and the static solve use [`SegmentLaw::tension`] and
-//! [`SegmentLaw::force`], the same law evaluated with divisions, `e = l / l0 - 1`,
-//! `T = max(0, EA e + BA (d . dv) / l / l0)`, the force `(T / l) d`, as they always did (why
-//! two roundings: see there); the static law is that with `dv = 0`.
+//! In floating point the dynamic law ([`SegmentLaw::evaluate`]: time step) is evaluated as
+//! `e = l (1/l0) - 1`, `T = EA max(0, e) + (BA/l0) (d . dv) (1/l)`, the force `(T (1/l)) d`:
+//! one square root and one division per segment (the reciprocals `1/l0` and `BA/l0` are
+//! constants of the line). The force on the fairlead and the static solve use
+//! [`SegmentLaw::tension`] and [`SegmentLaw::force`], the same law evaluated with divisions,
+//! `e = l / l0 - 1`, `T = EA max(0, e) + BA ((d . dv) / l / l0)`, the force `(T / l) d`, as they
+//! always did (why two roundings: see there); the static law is that with `dv = 0`, bit for
+//! bit the elastic law alone (`BA` times zero adds zero).
 
 use crate::physics::vector::Vec3;
 
@@ -50,9 +60,9 @@ pub struct SegmentForce {
     pub d: Vec3,
     /// Strain `e = l / l0 - 1` [-] (NaN when a position is not finite).
     pub strain: f64,
-    /// Tension `T` [N] (>= 0).
+    /// Tension `T` [N] (negative while the damping compresses).
     pub tension: f64,
-    /// `1 / l` [1/m] (only computed, and only meaningful, while `e > 0`; else 0).
+    /// `1 / l` [1/m] (0 for a segment of zero or non-finite length).
     pub inv_l: f64,
     /// Force of the segment on node `a`, `T d / l` [N] (towards `b`); node `b` gets `-force`.
     pub force: Vec3,
@@ -91,17 +101,17 @@ impl SegmentLaw {
     }
 
     /// The segment from node `ra` [m] to node `rb` [m] with relative velocity
-    /// `dv = vb - va` [m/s]: `T = max(0, EA e + BA de/dt)` while `e > 0`, else 0
-    /// (NaN-propagating in the strain; a NaN strain gives no force).
+    /// `dv = vb - va` [m/s]: `T = EA max(0, e) + BA de/dt` (NaN-propagating in the strain;
+    /// a NaN or zero length gives no force).
     #[inline(always)]
     pub fn evaluate(&self, ra: Vec3, rb: Vec3, dv: Vec3) -> SegmentForce {
         let d = rb - ra;
         let l = d.norm();
         let strain = self.strain(l);
-        if strain > 0.0 {
+        if l > 0.0 {
             let inv_l = 1.0 / l;
-            // EA e + BA (d . dv) / (l l0)
-            let tension = (self.ea * strain + self.ba_l0 * d.dot(&dv) * inv_l).max(0.0);
+            // EA max(0, e) + BA (d . dv) / (l l0)
+            let tension = self.ea * strain.max(0.0) + self.ba_l0 * d.dot(&dv) * inv_l;
             SegmentForce {
                 d,
                 strain,
@@ -121,9 +131,10 @@ impl SegmentLaw {
     }
 
     /// Tension [N] at stretched length `l` [m] with `d . dv = l dl/dt` [m2/s]: the law
-    /// `T = max(0, EA e + BA de/dt)` for `e > 0`, else 0, evaluated with divisions,
-    /// `e = l / l0 - 1`, `de/dt = (d . dv) / l / l0`. With `d . dv = 0` this is the static
-    /// (elastic-only) law `max(0, EA e)` to the last bit (`BA` times zero adds zero).
+    /// `T = EA max(0, e) + BA de/dt`, evaluated with divisions, `e = l / l0 - 1`,
+    /// `de/dt = (d . dv) / l / l0`; 0 for a zero or non-finite length. With `d . dv = 0` this
+    /// is the static (elastic-only) law `EA max(0, e)` to the last bit (`BA` times zero adds
+    /// zero).
     ///
     /// The same law as [`SegmentLaw::evaluate`] in another rounding: the force on the fairlead
     /// and the static solve ([`crate::physics::static_shape`]) have always divided, the time
@@ -136,50 +147,81 @@ impl SegmentLaw {
     /// of its iterates).
     #[inline]
     pub fn tension(&self, l: f64, d_dot_dv: f64) -> f64 {
-        if l / self.l0 - 1.0 > 0.0 {
-            self.tension_continued(l, d_dot_dv)
+        self.tension_held(l, d_dot_dv, self.is_taut(l))
+    }
+
+    /// Whether the elastic part pulls at stretched length `l` [m]: `e = l / l0 - 1 > 0`
+    /// (false for a NaN length).
+    #[inline]
+    pub fn is_taut(&self, l: f64) -> bool {
+        l / self.l0 - 1.0 > 0.0
+    }
+
+    /// [`SegmentLaw::tension`] with the taut/slack switch of the elastic part given: `taut`
+    /// gives `EA e + BA de/dt` for any strain (the elastic law continued through `e = 0`),
+    /// not `taut` the damping `BA de/dt` alone. Used by the implicit step, which holds each
+    /// segment's switch over the Newton iterations of a step
+    /// ([`crate::physics::implicit_step`]); the damping is continuous and never switched.
+    #[inline]
+    pub fn tension_held(&self, l: f64, d_dot_dv: f64, taut: bool) -> f64 {
+        if l > 0.0 {
+            let elastic = if taut {
+                self.ea * (l / self.l0 - 1.0)
+            } else {
+                0.0
+            };
+            elastic + self.ba * (d_dot_dv / l / self.l0)
         } else {
             0.0
         }
     }
 
-    /// [`SegmentLaw::tension`] without the switch on the strain: `max(0, EA e + BA de/dt)`
-    /// for any strain, the law's continuation through `e = 0` (at `e = 0` it jumps to
-    /// `max(0, BA de/dt)` where the switched law is 0). Used by the implicit step, which
-    /// holds a segment's taut/slack switch over the Newton iterations of a step
-    /// ([`crate::physics::implicit_step`]).
-    #[inline]
-    pub fn tension_continued(&self, l: f64, d_dot_dv: f64) -> f64 {
-        let strain = l / self.l0 - 1.0;
-        (self.ea * strain + self.ba * (d_dot_dv / l / self.l0)).max(0.0)
-    }
-
     /// Force [N] of a segment `d = rb - ra` [m] with relative velocity `dv = vb - va` [m/s]
-    /// on its first node `a`: `T d / l`, `T` by [`SegmentLaw::tension`].
+    /// on its first node `a`: `T d / l`, `T` by [`SegmentLaw::tension`] (0 for `l = 0`).
     #[inline]
     pub fn force(&self, d: Vec3, dv: Vec3) -> Vec3 {
         let l = d.norm();
-        d * (self.tension(l, d.dot(&dv)) / l)
+        self.force_held(d, dv, self.is_taut(l))
+    }
+
+    /// [`SegmentLaw::force`] with the elastic part's switch given ([`SegmentLaw::tension_held`]).
+    #[inline]
+    pub fn force_held(&self, d: Vec3, dv: Vec3, taut: bool) -> Vec3 {
+        let l = d.norm();
+        if l > 0.0 {
+            d * (self.tension_held(l, d.dot(&dv), taut) / l)
+        } else {
+            Vec3::zeros()
+        }
     }
 
     /// The partials of [`SegmentLaw::force`] (the force `F = T d / l` on node `a`) with
-    /// respect to `d` and `dv`: `(dF/dd, dF/ddv)`, `m[r][c] = dF_r / dq_c`. With `u = d / l`,
-    /// while `e > 0` and `T > 0`:
-    /// `dT/dd = (EA/l0) u + (BA/l0) (dv - (u . dv) u) / l`, `dT/ddv = (BA/l0) u`,
-    /// `dF/dd = u dT/dd^T + T (I - u u^T) / l`, `dF/ddv = u dT/ddv^T`; both 0 where the
-    /// segment is slack (`e <= 0`) or the tension clipped at 0 (one-sided there: the force
-    /// is 0 on the slack side).
+    /// respect to `d` and `dv`: `(dF/dd, dF/ddv)`, `m[r][c] = dF_r / dq_c`. With `u = d / l`:
+    /// `dT/dd = (EA/l0) u [e > 0] + (BA/l0) (dv - (u . dv) u) / l`, `dT/ddv = (BA/l0) u`,
+    /// `dF/dd = u dT/dd^T + T (I - u u^T) / l`, `dF/ddv = u dT/ddv^T` (the elastic term is
+    /// one-sided at `e = 0`: the slack side's); both 0 for `l = 0`.
     pub fn force_partials(&self, d: Vec3, dv: Vec3) -> ([[f64; 3]; 3], [[f64; 3]; 3]) {
+        self.force_partials_held(d, dv, self.is_taut(d.norm()))
+    }
+
+    /// [`SegmentLaw::force_partials`] with the elastic part's switch given
+    /// ([`SegmentLaw::tension_held`]).
+    pub fn force_partials_held(
+        &self,
+        d: Vec3,
+        dv: Vec3,
+        taut: bool,
+    ) -> ([[f64; 3]; 3], [[f64; 3]; 3]) {
         let l = d.norm();
-        // Never NaN: `tension` is 0 for a NaN strain and clips at 0.
-        let t = self.tension(l, d.dot(&dv));
         let (mut dd, mut ddv) = ([[0.0; 3]; 3], [[0.0; 3]; 3]);
-        if t <= 0.0 {
+        if l.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
             return (dd, ddv);
         }
+        let t = self.tension_held(l, d.dot(&dv), taut);
         let u = d / l;
         let udv = u.dot(&dv);
-        let dt_dd = u * (self.ea / self.l0) + (dv - u * udv) * (self.ba / self.l0 / l);
+        let elastic = if taut { self.ea / self.l0 } else { 0.0 };
+        let dt_dd = u * elastic + (dv - u * udv) * (self.ba / self.l0 / l);
         let dt_ddv = u * (self.ba / self.l0);
         for r in 0..3 {
             for c in 0..3 {
@@ -226,18 +268,57 @@ mod tests {
                 );
             }
         }
-        let slack = law.force_partials(Vec3::new(1.0, 0.0, 0.0), dv);
-        assert_eq!(slack, ([[0.0; 3]; 3], [[0.0; 3]; 3]));
+        // Slack: the damping's partials alone, by differences as well.
+        let d = Vec3::new(6.0, -2.0, 5.1);
+        let (dd, ddv) = law.force_partials(d, dv);
+        for c in 0..3 {
+            let mut e = Vec3::zeros();
+            e[c] = 1e-6;
+            let fd = (law.force(d + e, dv) - law.force(d - e, dv)) / 2e-6;
+            let fv = (law.force(d, dv + e) - law.force(d, dv - e)) / 2e-6;
+            for r in 0..3 {
+                assert!(
+                    (fd[r] - dd[r][c]).abs() < 1e-5 * ddv[2][2].abs(),
+                    "slack dd {r}{c}"
+                );
+                assert!(
+                    (fv[r] - ddv[r][c]).abs() < 1e-6 * ddv[2][2].abs(),
+                    "slack ddv {r}{c}"
+                );
+            }
+        }
+        assert!(ddv[2][2] > 0.0);
+        let none = law.force_partials(Vec3::zeros(), dv);
+        assert_eq!(none, ([[0.0; 3]; 3], [[0.0; 3]; 3]));
     }
 
     #[test]
-    fn no_compression_and_damping_only_while_stretched() {
+    fn no_elastic_compression_and_damping_on_every_segment() {
         let law = SegmentLaw::new(10.0, 1e6, 1e4);
         let a = Vec3::zeros();
-        // Slack: no force whatever the velocity.
-        let s = law.evaluate(a, Vec3::new(9.0, 0.0, 0.0), Vec3::new(100.0, 0.0, 0.0));
+        // Slack at rest: no force.
+        let s = law.evaluate(a, Vec3::new(9.0, 0.0, 0.0), Vec3::zeros());
         assert_eq!(s.tension, 0.0);
         assert_eq!(s.force, Vec3::zeros());
+        // Slack and lengthening at 100 m/s: the damping alone, BA de/dt = 1e4 * 100 / 10,
+        // in both roundings; closing, the same compression.
+        let s = law.evaluate(a, Vec3::new(9.0, 0.0, 0.0), Vec3::new(100.0, 0.0, 0.0));
+        assert!((s.tension - 1e5).abs() < 1e-6, "{}", s.tension);
+        assert!((law.tension(9.0, 900.0) - 1e5).abs() < 1e-6);
+        let s = law.evaluate(a, Vec3::new(9.0, 0.0, 0.0), Vec3::new(-100.0, 0.0, 0.0));
+        assert!((s.tension + 1e5).abs() < 1e-6, "{}", s.tension);
+        assert!(
+            (s.force.x + 1e5).abs() < 1e-6,
+            "pushes a away from b: {:?}",
+            s.force
+        );
+        // Zero length: no direction, no force.
+        let s = law.evaluate(a, a, Vec3::new(1.0, 0.0, 0.0));
+        assert_eq!((s.tension, s.force), (0.0, Vec3::zeros()));
+        assert_eq!(
+            law.force(Vec3::zeros(), Vec3::new(1.0, 0.0, 0.0)),
+            Vec3::zeros()
+        );
         // Stretched by 1%, at rest: EA e, towards b, by the dynamic and the static law.
         let b = Vec3::new(0.0, 0.0, 10.1);
         let s = law.evaluate(a, b, Vec3::zeros());
@@ -246,10 +327,13 @@ mod tests {
         assert!((law.tension(10.1, 0.0) - s.tension).abs() < 1e-9);
         assert!((law.force(b, Vec3::zeros()) - s.force).norm() < 1e-9);
         assert_eq!(law.tension(9.0, 0.0), 0.0);
-        // Shortening fast enough: the damper cannot push.
+        // Shortening fast: EA e + BA de/dt = 1e4 - 1e4 * 2 < 0, the damper pushes.
         let s = law.evaluate(a, Vec3::new(10.1, 0.0, 0.0), Vec3::new(-20.0, 0.0, 0.0));
-        assert_eq!(s.tension, 0.0);
-        assert_eq!(law.tension(10.1, -20.0 * 10.1), 0.0);
+        assert!((s.tension + 1e4).abs() < 1e-6, "{}", s.tension);
+        assert!((law.tension(10.1, -20.0 * 10.1) + 1e4).abs() < 1e-6);
+        // The implicit step's held switch: taut continues the elastic law below e = 0.
+        assert!((law.tension_held(9.9, 0.0, true) + 1e4).abs() < 1e-6);
+        assert_eq!(law.tension_held(10.1, 0.0, false), 0.0);
         // Lengthening: EA e + BA de/dt = 1e4 + 1e4 * (1 / 10), in both roundings.
         let s = law.evaluate(a, Vec3::new(10.1, 0.0, 0.0), Vec3::new(1.0, 0.0, 0.0));
         assert!((s.tension - 11e3).abs() < 1e-6, "{}", s.tension);

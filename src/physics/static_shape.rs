@@ -10,7 +10,7 @@
 //! solved for, by Newton's method on the free node positions:
 //! * residual: the static net force on each free node `F_i = f_i - f_{i-1} - w l0 z_hat +
 //!   seabed(z_i)` [N], the segment forces `f` by the static law of
-//!   [`crate::physics::segment`] (`T = max(0, EA e)`, the dynamic law at zero elongation
+//!   [`crate::physics::segment`] (`T = EA max(0, e)`, the dynamic law at zero elongation
 //!   rate, [`crate::physics::segment::SegmentLaw::force`] with `dv = 0`) and the seabed of
 //!   [`crate::physics::seabed`] at zero velocity;
 //! * merit: the potential energy `Pi = sum EA/(2 l0) max(0, l - l0)^2 + sum w l0 z_i +

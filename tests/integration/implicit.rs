@@ -119,9 +119,10 @@ fn energy_is_kept_or_numerically_damped_never_gained() {
 /// The error of R against the explicit 160-segment reference on the shortened run of
 /// `lumped::accuracy_is_not_worse` (120 s, RMS over [20, 120] s every 0.5 s, relative to the
 /// reference's std(R)), for the implicit integrator at 20 and 40 segments, `rho_inf = 0.5`,
-/// at 0.01 and 0.05 s steps. Bounded by the measured values plus 1%; the explicit scheme's
-/// errors on this run are 2.46% / 1.54% (`lumped::BEFORE_20`, `BEFORE_40`): the implicit
-/// scheme is less accurate at both steps (the finding, docs/performance.md).
+/// at 0.01 and 0.05 s steps. Bounded by the measured values plus 1% (measured with the
+/// segment law of session 12, MoorDyn's: before it 2.548 / 3.171 / 1.638 / 2.017%); the
+/// explicit scheme's errors on this run are 2.43% / 1.43% (`lumped::NOW_20`, `NOW_40`): the
+/// implicit scheme is less accurate at both steps (the finding, docs/performance.md).
 #[test]
 fn error_against_the_explicit_160_segment_reference() {
     let ex = Excitation {
@@ -170,10 +171,10 @@ fn error_against_the_explicit_160_segment_reference() {
     }
 }
 /// Measured by [`error_against_the_explicit_160_segment_reference`] (relative to std(R)).
-const MEASURED_20_001: f64 = 0.025483;
-const MEASURED_20_005: f64 = 0.031711;
-const MEASURED_40_001: f64 = 0.016375;
-const MEASURED_40_005: f64 = 0.020165;
+const MEASURED_20_001: f64 = 0.025771;
+const MEASURED_20_005: f64 = 0.028250;
+const MEASURED_40_001: f64 = 0.014728;
+const MEASURED_40_005: f64 = 0.018497;
 
 /// A step Newton cannot converge (one iteration allowed, a tolerance no single iteration
 /// meets under a moving fairlead, even after four cuts) is refused as a divergence, the state

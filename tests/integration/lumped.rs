@@ -379,8 +379,8 @@ fn too_long_step_is_refused_up_front() {
 /// safety factor) give the same R, sampled every 0.5 s, as the derived step (RMS difference
 /// below 3% of std(R); measured 0.03-1.7%, the time-discretisation error) on the three
 /// systems and on a 30x stiffer seabed, from 10 to 80 segments. (Measured on the 840 s comparison run, slack, 80 segments: at 1.22 times the
-/// bound the run does not diverge, the no-compression law bounds the unstable overdamped
-/// axial mode, but R is 66% of std(R) off: "does not diverge" alone would be a weak test.)
+/// bound the run does not diverge, the law of then, without compression or
+/// damping in a slack segment, bounded the unstable overdamped axial mode, but R is 66% of std(R) off: "does not diverge" alone would be a weak test.)
 #[test]
 fn derived_step_has_a_margin() {
     let ex = Excitation {
@@ -679,28 +679,46 @@ fn error_against_160_segments() -> Vec<(usize, f64)> {
 }
 
 /// (issue 16) The error against the 160-segment reference at each segment count is not larger
-/// than main's at 5a92d30 (`cargo test --release --test integration lumped::accuracy_is_not_worse --
-/// --nocapture` on that commit's `src/`, where the file was its own test binary, printed these: the explicit scheme at 0.8 x
-/// `4 / (g + sqrt(g^2 + 4 w^2))`). Allowed: 1% of the value above it. It fails for the seabed
-/// damper taken at the new velocity with the step that allows (docs/performance.md, issue
-/// 16: 2.502 / 1.596 / 0.781%, 2-5% above these).
+/// than the model's at its last change of physics (1% allowed above it), and not larger than
+/// main's at 5a92d30, the issue's "before" (`cargo test --release --test integration
+/// lumped::accuracy_is_not_worse -- --nocapture` on that commit's `src/`, where the file was its
+/// own test binary, printed [`BEFORE_20`]...: the explicit scheme at 0.8 x
+/// `4 / (g + sqrt(g^2 + 4 w^2))`, the slack segments undamped). The last change is the segment
+/// law of session 12 (MoorDyn's: the internal damping on slack segments too), [`NOW_20`]...,
+/// measured by this test on that commit. It would fail for the seabed damper taken at the
+/// new velocity with the step that allows (docs/performance.md, issue 16: 2.502 / 1.596 /
+/// 0.781% on the old law, 2-5% above its values).
 #[test]
 fn accuracy_is_not_worse() {
-    let before = [(20, BEFORE_20), (40, BEFORE_40), (80, BEFORE_80)];
+    let bounds = [
+        (20, NOW_20, BEFORE_20),
+        (40, NOW_40, BEFORE_40),
+        (80, NOW_80, BEFORE_80),
+    ];
     let now = error_against_160_segments();
-    for ((n, e), (nb, eb)) in now.iter().zip(before) {
+    for ((n, e), (nb, en, eb)) in now.iter().zip(bounds) {
         assert_eq!(*n, nb);
         println!(
-            "{n} segments: error against 160 segments {:.4}% (before {:.4}%)",
+            "{n} segments: error against 160 segments {:.4}% (last physics change {:.4}%, \
+             issue 16's before {:.4}%)",
             100.0 * e,
+            100.0 * en,
             100.0 * eb
         );
     }
-    for ((n, e), (_, eb)) in now.iter().zip(before) {
-        assert!(*e <= 1.01 * eb, "{n} segments: {e} > {eb}");
+    for ((n, e), (_, en, eb)) in now.iter().zip(bounds) {
+        assert!(
+            *e <= 1.01 * en && *e <= eb,
+            "{n} segments: {e} > {en} or {eb}"
+        );
     }
 }
-/// Main's errors (the command in [`accuracy_is_not_worse`]'s docs), 20 / 40 / 80 segments.
+/// Main's errors at 5a92d30 (the command in [`accuracy_is_not_worse`]'s docs), 20 / 40 / 80
+/// segments.
 const BEFORE_20: f64 = 0.024585;
 const BEFORE_40: f64 = 0.015401;
 const BEFORE_80: f64 = 0.007408;
+/// The errors with the segment law of session 12, 20 / 40 / 80 segments.
+const NOW_20: f64 = 0.024269;
+const NOW_40: f64 = 0.014344;
+const NOW_80: f64 = 0.005259;

@@ -36,7 +36,8 @@ fn slack_at_100m() -> SystemConfig {
 /// The model starts at surge offset `x` [m] (its static solve converges, which checks the
 /// nodal force imbalance) and, held still for 2 s, stays still: every fairlead force
 /// component moves by less than 1e-6 of the force (the criterion of tests/integration/lumped.rs
-/// `held_still_matches_catenary`). Returns the model after the 2 s.
+/// `held_still_matches_catenary`), or of one segment's weight in water where that is larger.
+/// Returns the model after the 2 s.
 fn starts_at(cfg: &SystemConfig, x: f64, label: &str) -> LumpedMass {
     let mut m = LumpedMass::new(cfg).unwrap_or_else(|e| panic!("{label}: {e}"));
     if x != 0.0 {
@@ -47,9 +48,15 @@ fn starts_at(cfg: &SystemConfig, x: f64, label: &str) -> LumpedMass {
     m.advance(&(still(x)).motion(), 2.0)
         .unwrap_or_else(|e| panic!("{label}: {e}"));
     let mut worst: f64 = 0.0;
-    for (f, g) in m.fairlead_forces().iter().zip(&f0) {
+    for (i, (f, g)) in m.fairlead_forces().iter().zip(&f0).enumerate() {
         let mv = (0..3).map(|c| (f[c] - g[c]).abs()).fold(0.0, f64::max);
-        worst = worst.max(mv / g.norm());
+        // A top segment slack at rest (slack at 100 m, 10 segments) has no force; its
+        // internal damping then moves it by the settling nodes' speeds, measured against
+        // one segment's weight in water.
+        let segment_weight = cfg.line_type(i).weight_in_water(&cfg.environment)
+            * cfg.lines[i].total_length()
+            / cfg.lines[i].total_segments() as f64;
+        worst = worst.max(mv / g.norm().max(segment_weight));
     }
     println!("{label}: started, force moved by {worst:.1e} of itself in 2 s");
     assert!(worst < 1e-6, "{label}: force moved by {worst:e}");
