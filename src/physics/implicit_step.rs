@@ -45,9 +45,9 @@
 //! is `S = M - c_q K - c_v C` with `K = dF/dq` [N/m] and `C = dF/dv` [N s/m]:
 //!
 //! * segments: `SegmentLaw::force_partials_held` of each segment (`P_d`, `P_dv`, exact, the
-//!   elastic part's as held for the step; a slack segment has its damping's): node `i` gets `-P(i) - P(i-1)` on its
-//!   diagonal and `P(i)` at `(i, i+1)` and at `(i+1, i)` (block tridiagonal, not symmetric:
-//!   the internal damping makes `P_d` non-symmetric);
+//!   elastic part's as held for the step; a slack segment has its damping's): node `i` gets
+//!   `-P(i) - P(i-1)` on its diagonal and `P(i)` at `(i, i+1)` and at `(i+1, i)` (block
+//!   tridiagonal, not symmetric: the internal damping makes `P_d` non-symmetric);
 //! * seabed, while the contact pushes: `-k d l0` in `K_zz`, `-c d l0` in `C_zz`;
 //! * drag, the tangent `q` held: `-c_n |u_n| (I - q q^T + n n^T) - 2 c_t |u_t| q q^T`
 //!   in `C` (`n = u_n / |u_n|`);
