@@ -246,48 +246,43 @@ impl SegmentLaw {
 mod tests {
     use super::*;
 
+    type Partials = ([[f64; 3]; 3], [[f64; 3]; 3]);
+
+    /// `partials` of `law` at `(d, dv)` against central differences of [`SegmentLaw::force`],
+    /// within `tol_d` (of `dF/dd`) and `tol_v` (of `dF/ddv`) [N/m, N s/m].
+    fn assert_partials(law: &SegmentLaw, d: Vec3, dv: Vec3, partials: Partials, tol: (f64, f64)) {
+        let (dd, ddv) = partials;
+        for c in 0..3 {
+            let mut e = Vec3::zeros();
+            e[c] = 1e-6;
+            let fd = (law.force(d + e, dv) - law.force(d - e, dv)) / 2e-6;
+            let fv = (law.force(d, dv + e) - law.force(d, dv - e)) / 2e-6;
+            for r in 0..3 {
+                assert!((fd[r] - dd[r][c]).abs() < tol.0, "d = {d:?}: dd {r}{c}");
+                assert!((fv[r] - ddv[r][c]).abs() < tol.1, "d = {d:?}: ddv {r}{c}");
+            }
+        }
+    }
+
     #[test]
     fn force_partials_match_central_differences() {
         let law = SegmentLaw::new(10.0, 5e8, 2e7);
-        let d = Vec3::new(6.0, -2.0, 8.1);
         let dv = Vec3::new(0.3, 0.1, -0.2);
+        // Taut.
+        let d = Vec3::new(6.0, -2.0, 8.1);
         let (dd, ddv) = law.force_partials(d, dv);
-        for c in 0..3 {
-            let mut e = Vec3::zeros();
-            e[c] = 1e-6;
-            let fd = (law.force(d + e, dv) - law.force(d - e, dv)) / 2e-6;
-            let fv = (law.force(d, dv + e) - law.force(d, dv - e)) / 2e-6;
-            for r in 0..3 {
-                assert!(
-                    (fd[r] - dd[r][c]).abs() < 1e-6 * dd[0][0].abs(),
-                    "dd {r}{c}"
-                );
-                assert!(
-                    (fv[r] - ddv[r][c]).abs() < 1e-6 * ddv[2][2].abs(),
-                    "ddv {r}{c}"
-                );
-            }
-        }
-        // Slack: the damping's partials alone, by differences as well.
+        assert_partials(
+            &law,
+            d,
+            dv,
+            (dd, ddv),
+            (1e-6 * dd[0][0].abs(), 1e-6 * ddv[2][2].abs()),
+        );
+        // Slack: the damping's partials alone.
         let d = Vec3::new(6.0, -2.0, 5.1);
         let (dd, ddv) = law.force_partials(d, dv);
-        for c in 0..3 {
-            let mut e = Vec3::zeros();
-            e[c] = 1e-6;
-            let fd = (law.force(d + e, dv) - law.force(d - e, dv)) / 2e-6;
-            let fv = (law.force(d, dv + e) - law.force(d, dv - e)) / 2e-6;
-            for r in 0..3 {
-                assert!(
-                    (fd[r] - dd[r][c]).abs() < 1e-5 * ddv[2][2].abs(),
-                    "slack dd {r}{c}"
-                );
-                assert!(
-                    (fv[r] - ddv[r][c]).abs() < 1e-6 * ddv[2][2].abs(),
-                    "slack ddv {r}{c}"
-                );
-            }
-        }
         assert!(ddv[2][2] > 0.0);
+        assert_partials(&law, d, dv, (dd, ddv), (1e-5 * ddv[2][2], 1e-6 * ddv[2][2]));
         let none = law.force_partials(Vec3::zeros(), dv);
         assert_eq!(none, ([[0.0; 3]; 3], [[0.0; 3]; 3]));
     }
