@@ -214,20 +214,19 @@ impl SegmentLaw {
     ) -> ([[f64; 3]; 3], [[f64; 3]; 3]) {
         let l = d.norm();
         let (mut dd, mut ddv) = ([[0.0; 3]; 3], [[0.0; 3]; 3]);
-        if l.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
-            return (dd, ddv);
-        }
-        let t = self.tension_held(l, d.dot(&dv), taut);
-        let u = d / l;
-        let udv = u.dot(&dv);
-        let elastic = if taut { self.ea / self.l0 } else { 0.0 };
-        let dt_dd = u * elastic + (dv - u * udv) * (self.ba / self.l0 / l);
-        let dt_ddv = u * (self.ba / self.l0);
-        for r in 0..3 {
-            for c in 0..3 {
-                let eye = if r == c { 1.0 } else { 0.0 };
-                dd[r][c] = u[r] * dt_dd[c] + t * (eye - u[r] * u[c]) / l;
-                ddv[r][c] = u[r] * dt_ddv[c];
+        if l > 0.0 {
+            let t = self.tension_held(l, d.dot(&dv), taut);
+            let u = d / l;
+            let udv = u.dot(&dv);
+            let elastic = if taut { self.ea / self.l0 } else { 0.0 };
+            let dt_dd = u * elastic + (dv - u * udv) * (self.ba / self.l0 / l);
+            let dt_ddv = u * (self.ba / self.l0);
+            for r in 0..3 {
+                for c in 0..3 {
+                    let eye = if r == c { 1.0 } else { 0.0 };
+                    dd[r][c] = u[r] * dt_dd[c] + t * (eye - u[r] * u[c]) / l;
+                    ddv[r][c] = u[r] * dt_ddv[c];
+                }
             }
         }
         (dd, ddv)
