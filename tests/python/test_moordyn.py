@@ -12,6 +12,9 @@ weight, so only the horizontal components are compared.
 `test_spread8_in_motion_matches_moordyn`: both codes under the same 150 s surge-sway-yaw motion
 of spread8 (benches/moordyn/spread.py), Fx, Fy, Mz within 1.5 % of their standard deviations
 (about 25 s).
+
+`test_slack_in_motion_matches_moordyn`: the slack system under `make moordyn-compare`'s 840 s
+motion at 20 segments, R within 2 % of its standard deviation (the segment law, below).
 """
 
 import csv
@@ -164,3 +167,52 @@ def test_spread8_in_motion_matches_moordyn(mooring, tmp_path):
     assert max(wrong.values()) > SPREAD_TOLERANCE, f"MoorDyn without the yaw passes: {wrong}"
     print(f"spread8, {SPREAD_SEGMENTS} segments: ours vs MoorDyn " + ", ".join(f"{k} {100 * v:.2f} %" for k, v in err.items())
           + "; without the yaw " + ", ".join(f"{k} {100 * v:.1f} %" for k, v in wrong.items()))
+
+
+# ------------------------------------------------------------------------------------------
+# The slack system in motion: the segment law. `make moordyn-compare`'s run at 20 segments
+# (840 s, drift 100 s / 20 m plus the 3 m multisine, MoorDyn driven along the sample chords
+# at dtM 0.01 s): the two codes' R differs by 1.25 % of std(R) over [40, 840] s with MoorDyn's
+# segment law in ours (docs/performance.md, "the slack segments' damping"), and by 3.82 % with
+# the law before it (no damping in a slack segment), the difference growing through the run as
+# the slack segments snap; 3.50 % with the damping kept on slack segments but the total tension
+# clipped at zero (a local build). 2 % is 1.6 times the first and below the others: the test
+# fails if the damping of a closing segment goes. About 3 s.
+SLACK_TOLERANCE = 0.02
+SLACK_SEGMENTS = 20
+
+
+def _compare_module():
+    import sys
+
+    sys.path.insert(0, str(ROOT / "benches" / "moordyn"))
+    import compare
+
+    return compare
+
+
+def test_slack_in_motion_matches_moordyn(mooring, tmp_path):
+    import numpy as np
+
+    c = _compare_module()
+    system = ROOT / "examples/slack.json"
+    sysm = c.System.from_json(system)
+    mapping = c.moordyn_mapping(sysm, sysm.d_drag)
+    motion_csv = tmp_path / "motion.csv"
+    subprocess.run([str(mooring), "signal", "--drift-period", "100", "--drift-amplitude", "20",
+                    "--duration", "840", "-o", str(motion_csv)], check=True, capture_output=True)
+    header, motion = c.read_csv(motion_csv)
+    col = {h: i for i, h in enumerate(header)}
+    motion = motion[:, [col["t"], col["x"], col["v"], col["a"]]]
+    dtm = c.used_dt(c.KNOWN_STABLE[SLACK_SEGMENTS][0], 0.5, 0.05)
+    md = c.run_moordyn(sysm, mapping, motion, SLACK_SEGMENTS, dtm, tmp_path / "md", "chord")
+    ours = c.run_ours(mooring, system, motion_csv, tmp_path / "ours.csv", SLACK_SEGMENTS, None, [])
+    r_md = md["R"]["segment"]
+    t = md["t"]
+    assert len(t) == len(ours["t"]) and np.allclose(t, ours["t"])
+    win = t >= 40.0
+    std = float(np.std(r_md[win]))
+    assert std > 3e5, f"the motion must load the lines: std(R) {std:.0f} N"
+    err = c.rel_rms(ours["R"][win], r_md[win], std)
+    print(f"slack, {SLACK_SEGMENTS} segments, 840 s: ours vs MoorDyn {100 * err:.2f} % of std(R)")
+    assert err < SLACK_TOLERANCE, f"ours and MoorDyn {100 * err:.2f} % of std(R) apart"
