@@ -129,19 +129,21 @@ SPREAD_TOLERANCE = 0.015
 SPREAD_SEGMENTS = 20
 
 
-def _spread_module():
+def _bench(name):
+    """A module of benches/moordyn (`compare`, `spread`), which the tests drive as the bench does."""
+    import importlib
     import sys
 
-    sys.path.insert(0, str(ROOT / "benches" / "moordyn"))
-    import spread
-
-    return spread
+    path = str(ROOT / "benches" / "moordyn")
+    if path not in sys.path:
+        sys.path.insert(0, path)
+    return importlib.import_module(name)
 
 
 def test_spread8_in_motion_matches_moordyn(mooring, tmp_path):
     import numpy as np
 
-    sp = _spread_module()
+    sp = _bench("spread")
     system = ROOT / "examples/spread8.json"
     sysm, corners = sp.load_system(system)
     assert len(corners) == 4 and len(sysm.lines) == 8
@@ -182,19 +184,10 @@ SLACK_TOLERANCE = 0.02
 SLACK_SEGMENTS = 20
 
 
-def _compare_module():
-    import sys
-
-    sys.path.insert(0, str(ROOT / "benches" / "moordyn"))
-    import compare
-
-    return compare
-
-
 def test_slack_in_motion_matches_moordyn(mooring, tmp_path):
     import numpy as np
 
-    c = _compare_module()
+    c = _bench("compare")
     system = ROOT / "examples/slack.json"
     sysm = c.System.from_json(system)
     mapping = c.moordyn_mapping(sysm, sysm.d_drag)
