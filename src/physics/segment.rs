@@ -181,13 +181,18 @@ impl SegmentLaw {
     #[inline]
     pub fn force(&self, d: Vec3, dv: Vec3) -> Vec3 {
         let l = d.norm();
-        self.force_held(d, dv, self.is_taut(l))
+        self.force_of_length(d, l, dv, self.is_taut(l))
     }
 
     /// [`SegmentLaw::force`] with the elastic part's switch given ([`SegmentLaw::tension_held`]).
     #[inline]
     pub fn force_held(&self, d: Vec3, dv: Vec3, taut: bool) -> Vec3 {
-        let l = d.norm();
+        self.force_of_length(d, d.norm(), dv, taut)
+    }
+
+    /// [`SegmentLaw::force_held`] of `d` with its length `l = |d|` [m] given.
+    #[inline]
+    fn force_of_length(&self, d: Vec3, l: f64, dv: Vec3, taut: bool) -> Vec3 {
         if l > 0.0 {
             d * (self.tension_held(l, d.dot(&dv), taut) / l)
         } else {
@@ -201,7 +206,8 @@ impl SegmentLaw {
     /// `dF/dd = u dT/dd^T + T (I - u u^T) / l`, `dF/ddv = u dT/ddv^T` (the elastic term is
     /// one-sided at `e = 0`: the slack side's); both 0 for `l = 0`.
     pub fn force_partials(&self, d: Vec3, dv: Vec3) -> ([[f64; 3]; 3], [[f64; 3]; 3]) {
-        self.force_partials_held(d, dv, self.is_taut(d.norm()))
+        let l = d.norm();
+        self.partials_of_length(d, l, dv, self.is_taut(l))
     }
 
     /// [`SegmentLaw::force_partials`] with the elastic part's switch given
@@ -212,7 +218,17 @@ impl SegmentLaw {
         dv: Vec3,
         taut: bool,
     ) -> ([[f64; 3]; 3], [[f64; 3]; 3]) {
-        let l = d.norm();
+        self.partials_of_length(d, d.norm(), dv, taut)
+    }
+
+    /// [`SegmentLaw::force_partials_held`] of `d` with its length `l = |d|` [m] given.
+    fn partials_of_length(
+        &self,
+        d: Vec3,
+        l: f64,
+        dv: Vec3,
+        taut: bool,
+    ) -> ([[f64; 3]; 3], [[f64; 3]; 3]) {
         let (mut dd, mut ddv) = ([[0.0; 3]; 3], [[0.0; 3]; 3]);
         if l > 0.0 {
             let t = self.tension_held(l, d.dot(&dv), taut);
