@@ -53,14 +53,17 @@ fn starts_at(cfg: &SystemConfig, x: f64, label: &str) -> LumpedMass {
         // A top segment slack at rest (slack at 100 m, 10 segments) has no force; its
         // internal damping then moves it by the settling nodes' speeds, measured against
         // one segment's weight in water.
-        let segment_weight = cfg.line_type(i).weight_in_water(&cfg.environment)
-            * cfg.lines[i].total_length()
-            / cfg.lines[i].total_segments() as f64;
-        worst = worst.max(mv / g.norm().max(segment_weight));
+        worst = worst.max(mv / g.norm().max(segment_weight(cfg, i)));
     }
     println!("{label}: started, force moved by {worst:.1e} of itself in 2 s");
     assert!(worst < 1e-6, "{label}: force moved by {worst:e}");
     m
+}
+
+/// The weight in water [N] of one segment of line `i`: `w L / N`.
+fn segment_weight(cfg: &SystemConfig, i: usize) -> f64 {
+    cfg.line_type(i).weight_in_water(&cfg.environment) * cfg.lines[i].total_length()
+        / cfg.lines[i].total_segments() as f64
 }
 
 /// Horizontal (magnitude) and vertical fairlead force of each line against the catenary,
@@ -74,9 +77,7 @@ fn against_catenary(cfg: &SystemConfig, m: &LumpedMass, label: &str) -> (f64, f6
         let s = st.line_state(i, 0.0).unwrap();
         let h = f[0].hypot(f[1]);
         let dh = h / s.catenary.h() - 1.0;
-        let half =
-            0.5 * cfg.line_type(i).weight_in_water(&cfg.environment) * cfg.lines[i].total_length()
-                / cfg.lines[i].total_segments() as f64;
+        let half = 0.5 * segment_weight(cfg, i);
         let dv = (f[2] - half) / s.force[2] - 1.0;
         // The horizontal force points from the fairlead to the anchor.
         let dir = (f[0] / h + s.direction[0]).hypot(f[1] / h + s.direction[1]);
