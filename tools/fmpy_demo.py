@@ -4,8 +4,8 @@
     tools/fmpy_demo.py --fmu target/fmu/Mooring.fmu --motion target/fmu/motion.csv -o target/fmu/fx.png
 
 The motion (CSV `t,x,v,a`, from `mooring signal`) is given to fmpy's simulate_fmu as its
-`input`, with the sway and yaw inputs zero; the communication step is the motion's sample interval. fmpy sets the inputs at t_k,
-steps to t_k+1 and records there, so a recorded Fx is the force for the inputs one step
+`input`, with the sway and yaw inputs zero; the communication step is the motion's sample
+interval. fmpy sets the inputs at t_k, steps to t_k+1 and records there, so a recorded Fx is the force for the inputs one step
 earlier. Also writes the two runs as CSV next to the plot (`fx.csv`: t, Fx_equivalent,
 Fx_lumped_mass [N]).
 """
@@ -34,13 +34,13 @@ def main():
         if c not in m.dtype.names:
             sys.exit(f"{a.motion}: no column `{c}`")
     h = float(np.median(np.diff(m["t"])))
-    # A surge motion: the FMU's sway and yaw inputs are given as zeros (fmpy warns about any
-    # input left out).
-    surge = [("time", m["t"]), ("x", m["x"]), ("v", m["v"]), ("a", m["a"])]
-    still = [(c, np.zeros(len(m))) for c in ("y", "psi", "vy", "r", "ay", "r_dot")]
-    signals = np.zeros(len(m), dtype=[(c, float) for c, _ in surge + still])
-    for c, values in surge + still:
-        signals[c] = values
+    # A surge motion: the FMU's sway and yaw inputs stay zero (fmpy warns about any input
+    # left out).
+    surge = {"time": "t", "x": "x", "v": "v", "a": "a"}
+    still = ("y", "psi", "vy", "r", "ay", "r_dot")
+    signals = np.zeros(len(m), dtype=[(c, float) for c in (*surge, *still)])
+    for c, column in surge.items():
+        signals[c] = m[column]
     runs = {}
     for model, name in [(1, "equivalent"), (2, "lumped_mass")]:
         r = simulate_fmu(a.fmu, start_time=float(m["t"][0]), stop_time=float(m["t"][-1]),
