@@ -182,11 +182,19 @@ impl RigidMap {
     #[inline(always)]
     pub fn rotate(&self, p: BodyPoint) -> Vec3 {
         let p = p.0;
-        Vec3::new(
-            self.c * p.x - self.s * p.y,
-            self.s * p.x + self.c * p.y,
-            p.z,
-        )
+        let [[x], [y]] = self.rotate_lanes(&[[p.x], [p.y]]);
+        Vec3::new(x, y, p.z)
+    }
+
+    /// [`RigidMap::rotate`] of `N` points at once, by lanes: `p[0][l]`, `p[1][l]` the `x`,
+    /// `y` of point `l` (the `z` of a point does not turn). The same operations lane by lane.
+    #[inline(always)]
+    pub fn rotate_lanes<const N: usize>(&self, p: &[[f64; N]; 2]) -> [[f64; N]; 2] {
+        let (c, s) = (self.c, self.s);
+        [
+            std::array::from_fn(|l| c * p[0][l] - s * p[1][l]),
+            std::array::from_fn(|l| s * p[0][l] + c * p[1][l]),
+        ]
     }
 
     /// The reference point's current position [m] (earth frame).
@@ -242,25 +250,47 @@ impl RigidMap {
     /// rotation for a caller that also needs `rho`; bit-identical).
     #[inline(always)]
     pub fn point_at(&self, rho: Vec3) -> PointKinematics {
-        let (q, v) = (&self.motion.pose, &self.motion.rate);
-        let position = Vec3::new(
-            self.origin.x + q.x + rho.x,
-            self.origin.y + q.y + rho.y,
-            self.origin.z + rho.z,
-        );
-        let velocity = Vec3::new(v.vx - v.r * rho.y, v.vy + v.r * rho.x, 0.0);
-        let (r, a) = (self.motion.rate.r, &self.motion.accel);
-        let acceleration = Vec3::new(
-            a.ax - a.r_dot * rho.y - r * r * rho.x,
-            a.ay + a.r_dot * rho.x - r * r * rho.y,
-            0.0,
-        );
+        let h = self.horizontal_lanes(&[[rho.x], [rho.y]]);
         PointKinematics {
-            position,
-            velocity,
-            acceleration,
+            position: Vec3::new(h.position[0][0], h.position[1][0], self.origin.z + rho.z),
+            velocity: Vec3::new(h.velocity[0][0], h.velocity[1][0], 0.0),
+            acceleration: Vec3::new(h.acceleration[0][0], h.acceleration[1][0], 0.0),
         }
     }
+
+    /// The horizontal parts of [`RigidMap::point_at`] of `N` points at once, by lanes (the
+    /// offsets `rho[0][l]`, `rho[1][l]` of point `l` from [`RigidMap::rotate_lanes`]). The
+    /// same operations lane by lane, so the same bits.
+    #[inline(always)]
+    pub fn horizontal_lanes<const N: usize>(&self, rho: &[[f64; N]; 2]) -> HorizontalLanes<N> {
+        let (q, v, a) = (&self.motion.pose, &self.motion.rate, &self.motion.accel);
+        let (o, r) = (self.origin, v.r);
+        let [rx, ry] = rho;
+        HorizontalLanes {
+            position: [
+                std::array::from_fn(|l| o.x + q.x + rx[l]),
+                std::array::from_fn(|l| o.y + q.y + ry[l]),
+            ],
+            velocity: [
+                std::array::from_fn(|l| v.vx - r * ry[l]),
+                std::array::from_fn(|l| v.vy + r * rx[l]),
+            ],
+            acceleration: [
+                std::array::from_fn(|l| a.ax - a.r_dot * ry[l] - r * r * rx[l]),
+                std::array::from_fn(|l| a.ay + a.r_dot * rx[l] - r * r * ry[l]),
+            ],
+        }
+    }
+}
+
+/// The horizontal kinematics of `N` vessel-fixed points by lanes ([`RigidMap::horizontal_lanes`]):
+/// `[x, y]` of each quantity, lane `l` the `l`-th point. Position [m], velocity [m/s],
+/// acceleration [m/s2], earth frame.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct HorizontalLanes<const N: usize> {
+    pub position: [[f64; N]; 2],
+    pub velocity: [[f64; N]; 2],
+    pub acceleration: [[f64; N]; 2],
 }
 
 #[cfg(test)]

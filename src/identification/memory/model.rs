@@ -15,15 +15,17 @@ use crate::model::{
     VesselMotion,
 };
 
+/// `x` [m], `v` [m/s], `a` [m/s2] of `N` points by lanes: `s[0][l]`, `s[1][l]`, `s[2][l]`
+/// those of point `l`.
+pub type SurgeLanes<const N: usize> = [[f64; N]; 3];
+
 /// The variables `x, v, a, z_1..z_m` of `N` points, by variable then point (as
-/// [`Monomials::eval`] reads them).
+/// [`Monomials::eval`] reads them): `s` holds `x`, `v`, `a` by lanes ([`SurgeLanes`]).
 #[inline(always)]
-fn variables<const N: usize>(s: &[Surge; N], z: &[&[f64]; N]) -> [[f64; N]; MONOMIAL_VARIABLES] {
+fn variables<const N: usize>(s: &SurgeLanes<N>, z: &[&[f64]; N]) -> [[f64; N]; MONOMIAL_VARIABLES] {
     let mut vars = [[0.0f64; N]; MONOMIAL_VARIABLES];
+    [vars[0], vars[1], vars[2]] = *s;
     for l in 0..N {
-        vars[0][l] = s[l].x;
-        vars[1][l] = s[l].v;
-        vars[2][l] = s[l].a;
         for (k, &zk) in z[l].iter().take(MONOMIAL_VARIABLES - 3).enumerate() {
             vars[3 + k][l] = zk;
         }
@@ -103,13 +105,13 @@ impl MemoryModel {
 
     /// The remainder `sum_n c_n phi_n` [N] at `s` with filter states `z`.
     pub fn remainder(&self, s: Surge, z: &[f64]) -> f64 {
-        self.remainder_lanes(&[s], &[z])[0]
+        self.remainder_lanes(&[[s.x], [s.v], [s.a]], &[z])[0]
     }
 
-    /// [`MemoryModel::remainder`] at `N` points at once (`s[l]` with the states `z[l]`), each
-    /// bit-identical to its own evaluation ([`Monomials::eval`]).
+    /// [`MemoryModel::remainder`] at `N` points at once (lane `l` of `s` with the states
+    /// `z[l]`), each bit-identical to its own evaluation ([`Monomials::eval`]).
     #[inline(always)]
-    pub fn remainder_lanes<const N: usize>(&self, s: &[Surge; N], z: &[&[f64]; N]) -> [f64; N] {
+    pub fn remainder_lanes<const N: usize>(&self, s: &SurgeLanes<N>, z: &[&[f64]; N]) -> [f64; N] {
         self.program.eval(&variables(s, z), &self.coefficients)
     }
 
@@ -120,7 +122,7 @@ impl MemoryModel {
     pub fn remainder_pair_lanes<const N: usize>(
         &self,
         other: &[f64],
-        s: &[Surge; N],
+        s: &SurgeLanes<N>,
         z: &[&[f64]; N],
     ) -> ([f64; N], [f64; N]) {
         self.program

@@ -20,7 +20,7 @@ pub mod range;
 mod runs;
 
 use crate::identification::memory::filters::{restore_states, MAX_FILTERS};
-use crate::identification::spread::frame::LineFrame;
+use crate::identification::spread::frame::{FrameLanes, LineFrame};
 use crate::identification::spread::line_model::{Decays, LineModel};
 use crate::identification::spread::lines::SpreadLine;
 use crate::io::number::Num;
@@ -32,8 +32,8 @@ use crate::physics::vector::Vec3;
 use multiversion::multiversion;
 use runs::{over_anchor, Run, RunFrames, RunLine, LANES};
 
-/// The forces `(R, T, V)` [N] of one run's lines ([`SpreadEquivalent::run_forces`]) compiled
-/// for AVX2 and FMA (the portable clone where they are missing); the portable path calls
+/// The forces of one run's lines on their fairleads ([`SpreadEquivalent::run_forces`])
+/// compiled for AVX2 and FMA (the portable clone where they are missing); the portable path calls
 /// `run_forces` itself. The same operations in the same order, so the same bits (Rust
 /// contracts no `a * b + c` into a fused multiply-add), four lanes per instruction instead
 /// of two.
@@ -43,9 +43,17 @@ fn run_forces_wide(
     run: &Run,
     map: &RigidMap,
     frames: &mut RunFrames,
-    forces: &mut [(f64, f64, f64); LANES],
+    forces: &mut RunForces,
 ) -> Result<(), ModelError> {
     model.run_forces(run, map, frames, forces)
+}
+
+/// The forces of a run's lines on their fairleads, by lanes: `f` [N] by component (earth
+/// frame) and its magnitude, the line's tension estimate [N].
+#[derive(Clone, Copy, Debug)]
+struct RunForces {
+    f: [[f64; LANES]; 3],
+    tension: [f64; LANES],
 }
 
 /// [`Run::frames`] compiled as [`run_forces_wide`].
@@ -229,18 +237,19 @@ impl SpreadEquivalent {
         }
     }
 
-    /// The frames of `run` under `map` and its lines' forces `(R, T, V)` [N] (lane by lane)
-    /// into `frames` and `forces`, each model's lines evaluated together (bit-identical to
-    /// one by one).
+    /// The frames of `run` under `map` and its lines' forces on the fairleads (lane by lane,
+    /// from each line's `(R, T, V)` [N]) into `frames` and `forces`, each model's lines
+    /// evaluated together (bit-identical to one by one).
     #[inline(always)]
     fn run_forces(
         &self,
         run: &Run,
         map: &RigidMap,
         frames: &mut RunFrames,
-        forces: &mut [(f64, f64, f64); LANES],
+        forces: &mut RunForces,
     ) -> Result<(), ModelError> {
         run.frames(map, frames)?;
+        let mut rtv = [[0.0; LANES]; 3];
         let whole = run.groups.len() == 1;
         for g in &run.groups {
             let m = &self.models[g.model];
@@ -250,19 +259,27 @@ impl SpreadEquivalent {
             });
             if whole {
                 // The group's lanes are the run's: its frames as they are.
-                *forces = m
+                rtv = m
                     .forces_lanes(&frames.frame, &z, g.used)
                     .map_err(ModelError::OutOfRange)?;
             } else {
-                let f: [LineFrame; LANES] = std::array::from_fn(|q| frames.frame[g.lanes[q]]);
+                let f = FrameLanes::of(|q| frames.frame.lane(g.lanes[q]));
                 let r = m
                     .forces_lanes(&f, &z, g.used)
                     .map_err(ModelError::OutOfRange)?;
                 for q in 0..g.used {
-                    forces[g.lanes[q]] = r[q];
+                    for (k, r) in r.iter().enumerate() {
+                        rtv[k][g.lanes[q]] = r[q];
+                    }
                 }
             }
         }
+        forces.f = frames.frame.forces(&rtv);
+        let f = &forces.f;
+        // `|f|`, as `Vec3::norm` (`sqrt((x x + y y) + z z)`).
+        forces.tension = std::array::from_fn(|l| {
+            (f[0][l] * f[0][l] + f[1][l] * f[1][l] + f[2][l] * f[2][l]).sqrt()
+        });
         Ok(())
     }
 }
@@ -291,7 +308,10 @@ impl ForceModel for SpreadEquivalent {
         out.clear();
         // The lines in runs of LANES, summed in line order.
         let mut frames = RunFrames::ROOM;
-        let mut forces = [(0.0, 0.0, 0.0); LANES];
+        let mut forces = RunForces {
+            f: [[0.0; LANES]; 3],
+            tension: [0.0; LANES],
+        };
         for run in &self.runs {
             match self.isa {
                 Isa::Portable => self.run_forces(run, &map, &mut frames, &mut forces),
@@ -300,10 +320,10 @@ impl ForceModel for SpreadEquivalent {
                     run_forces_wide(self, run, &map, &mut frames, &mut forces)
                 }
             }?;
-            for (l, &(r, t, v)) in forces.iter().enumerate().take(run.len) {
-                let f = frames.frame[l].force(r, t, v);
-                let rho = frames.rho[l];
-                out.add_line([f.x, f.y, f.z], [rho.x, rho.y], f.norm());
+            let (f, rho) = (&forces.f, &frames.rho);
+            for l in 0..run.len {
+                let fl = [f[0][l], f[1][l], f[2][l]];
+                out.add_line(fl, [rho[0][l], rho[1][l]], forces.tension[l]);
             }
         }
         if !out.is_finite() {
@@ -339,14 +359,14 @@ impl ForceModel for SpreadEquivalent {
                 let m = &self.models[g.model];
                 let first = self.lines[run.first].first;
                 let z = &mut next[first..first + run.len * m.states()];
-                m.step_lanes(&frames.frame[..run.len], z, h, &self.decays[g.model]);
+                m.step_lanes(&frames.frame, run.len, z, h, &self.decays[g.model]);
                 return Ok(());
             }
-            for (l, f) in frames.frame.iter().enumerate().take(run.len) {
+            for l in 0..run.len {
                 let line = &self.lines[run.first + l];
                 let m = &self.models[line.model];
                 m.step(
-                    f,
+                    &frames.frame.lane(l),
                     &mut next[line.first..line.first + m.states()],
                     h,
                     &self.decays[line.model],
@@ -358,7 +378,12 @@ impl ForceModel for SpreadEquivalent {
             self.scratch = next;
             return Err(e);
         }
-        if let Some(k) = next.iter().position(|v| !v.is_finite()) {
+        // A branch-free pass over the states first (it vectorises), the search on failure.
+        let finite = next.iter().fold(true, |ok, v| ok & v.is_finite());
+        if let Some(k) = (!finite)
+            .then(|| next.iter().position(|v| !v.is_finite()))
+            .flatten()
+        {
             self.scratch = next;
             return Err(ModelError::Diverged {
                 t: f64::NAN,

@@ -16,7 +16,7 @@
 //! inverse is `f = -R e - T n - V e_z`.
 
 use crate::model::jacobian::Input;
-use crate::physics::kinematics::{PointKinematics, VesselMotion};
+use crate::physics::kinematics::{HorizontalLanes, PointKinematics, VesselMotion};
 use crate::physics::vector::Vec3;
 
 /// The partials of a [`LineFrame`]'s kinematics with respect to the nine motion columns
@@ -80,21 +80,15 @@ impl LineFrame {
     /// infinite. Branch-free, for a loop over several lines that checks the spans after it.
     #[inline(always)]
     pub fn unchecked(anchor: [f64; 3], span0: f64, k: &PointKinematics) -> (LineFrame, f64) {
-        let (dx, dy) = (k.position.x - anchor[0], k.position.y - anchor[1]);
-        // sqrt of the sum of squares, not `hypot` (a libm call, 10 % of an FMU cycle; the
-        // spans are O(1e3) m, far from overflow or underflow; they differ by at most an ulp).
-        let span = (dx * dx + dy * dy).sqrt();
-        let e = [dx / span, dy / span];
-        let (v, a) = (k.velocity, k.acceleration);
-        let frame = LineFrame {
-            e,
-            x: span - span0,
-            u: v.x * e[0] + v.y * e[1],
-            au: a.x * e[0] + a.y * e[1],
-            w: -v.x * e[1] + v.y * e[0],
-            aw: -a.x * e[1] + a.y * e[0],
+        let (p, v, a) = (k.position, k.velocity, k.acceleration);
+        let k = HorizontalLanes {
+            position: [[p.x], [p.y]],
+            velocity: [[v.x], [v.y]],
+            acceleration: [[a.x], [a.y]],
         };
-        (frame, span)
+        let mut f = FrameLanes::ZERO;
+        let [span] = f.set_unchecked(&[[anchor[0]], [anchor[1]]], &[span0], &k);
+        (f.lane(0), span)
     }
 
     /// The partials of this frame (of the fairlead kinematics `k`, offset `rho` [m] from the
@@ -176,8 +170,111 @@ impl LineFrame {
     /// `f = -R e - T n - V e_z` [N].
     #[inline]
     pub fn force(&self, r: f64, t: f64, v: f64) -> Vec3 {
-        let e = self.e;
-        Vec3::new(-r * e[0] + t * e[1], -r * e[1] - t * e[0], -v)
+        let [[x], [y], [z]] = FrameLanes::of(|_| *self).forces(&[[r], [t], [v]]);
+        Vec3::new(x, y, z)
+    }
+}
+
+/// The frames of `N` lines by lanes: lane `l` of each array is line `l`'s [`LineFrame`]
+/// quantity (`e[0][l]`, `e[1][l]` its `e`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FrameLanes<const N: usize> {
+    /// `e` [-] by component.
+    pub e: [[f64; N]; 2],
+    /// `x` [m].
+    pub x: [f64; N],
+    /// `u` [m/s].
+    pub u: [f64; N],
+    /// `a_u` [m/s2].
+    pub au: [f64; N],
+    /// `w` [m/s].
+    pub w: [f64; N],
+    /// `a_w` [m/s2].
+    pub aw: [f64; N],
+}
+
+impl<const N: usize> FrameLanes<N> {
+    /// Every number 0 (not a frame: room to be written).
+    pub const ZERO: FrameLanes<N> = FrameLanes {
+        e: [[0.0; N]; 2],
+        x: [0.0; N],
+        u: [0.0; N],
+        au: [0.0; N],
+        w: [0.0; N],
+        aw: [0.0; N],
+    };
+
+    /// Lane `l`'s frame.
+    #[inline(always)]
+    pub fn lane(&self, l: usize) -> LineFrame {
+        LineFrame {
+            e: [self.e[0][l], self.e[1][l]],
+            x: self.x[l],
+            u: self.u[l],
+            au: self.au[l],
+            w: self.w[l],
+            aw: self.aw[l],
+        }
+    }
+
+    /// [`LineFrame::force`] of every lane, `f = -R e - T n - V e_z` [N] by component: lane
+    /// `l` from `rtv[0][l]`, `rtv[1][l]`, `rtv[2][l]` = `R`, `T`, `V` [N].
+    #[inline(always)]
+    pub fn forces(&self, rtv: &[[f64; N]; 3]) -> [[f64; N]; 3] {
+        let ([r, t, v], e) = (rtv, &self.e);
+        [
+            std::array::from_fn(|l| -r[l] * e[0][l] + t[l] * e[1][l]),
+            std::array::from_fn(|l| -r[l] * e[1][l] - t[l] * e[0][l]),
+            std::array::from_fn(|l| -v[l]),
+        ]
+    }
+
+    /// The lanes of the frames `frame(0)`, .., `frame(N - 1)`.
+    #[inline(always)]
+    pub fn of(frame: impl Fn(usize) -> LineFrame) -> FrameLanes<N> {
+        let f: [LineFrame; N] = std::array::from_fn(frame);
+        FrameLanes {
+            e: [
+                std::array::from_fn(|l| f[l].e[0]),
+                std::array::from_fn(|l| f[l].e[1]),
+            ],
+            x: std::array::from_fn(|l| f[l].x),
+            u: std::array::from_fn(|l| f[l].u),
+            au: std::array::from_fn(|l| f[l].au),
+            w: std::array::from_fn(|l| f[l].w),
+            aw: std::array::from_fn(|l| f[l].aw),
+        }
+    }
+
+    /// [`LineFrame::unchecked`] of `N` lines at once into `self`: anchors `anchor[0][l]`,
+    /// `anchor[1][l]` [m], mean-pose spans `span0[l]` [m], fairlead kinematics `k` (lane `l`
+    /// of each); returns the spans `X` [m]. The one formula of a line frame (module docs),
+    /// lane by lane; written in place (a returned frame of 8 lanes is copied).
+    #[inline(always)]
+    pub fn set_unchecked(
+        &mut self,
+        anchor: &[[f64; N]; 2],
+        span0: &[f64; N],
+        k: &HorizontalLanes<N>,
+    ) -> [f64; N] {
+        let (p, v, a) = (&k.position, &k.velocity, &k.acceleration);
+        let dx: [f64; N] = std::array::from_fn(|l| p[0][l] - anchor[0][l]);
+        let dy: [f64; N] = std::array::from_fn(|l| p[1][l] - anchor[1][l]);
+        // sqrt of the sum of squares, not `hypot` (a libm call, 10 % of an FMU cycle; the
+        // spans are O(1e3) m, far from overflow or underflow; they differ by at most an ulp).
+        let span: [f64; N] = std::array::from_fn(|l| (dx[l] * dx[l] + dy[l] * dy[l]).sqrt());
+        for l in 0..N {
+            let e = [dx[l] / span[l], dy[l] / span[l]];
+            let (v, a) = ([v[0][l], v[1][l]], [a[0][l], a[1][l]]);
+            self.e[0][l] = e[0];
+            self.e[1][l] = e[1];
+            self.x[l] = span[l] - span0[l];
+            self.u[l] = v[0] * e[0] + v[1] * e[1];
+            self.au[l] = a[0] * e[0] + a[1] * e[1];
+            self.w[l] = -v[0] * e[1] + v[1] * e[0];
+            self.aw[l] = -a[0] * e[1] + a[1] * e[0];
+        }
+        span
     }
 }
 

@@ -22,7 +22,7 @@
 use crate::identification::memory::filters::{step_decayed, MAX_FILTERS};
 use crate::identification::memory::model::MemoryModel;
 use crate::identification::memory::quasistatic::QuasiStatic;
-use crate::identification::spread::frame::LineFrame;
+use crate::identification::spread::frame::{FrameLanes, LineFrame};
 use crate::model::Surge;
 
 /// The transverse term set for `m` filters over `x, w, a_w, y_1..y_m`: `w`, `a_w`, `w^3`,
@@ -223,32 +223,26 @@ impl LineModel {
     /// `(R, T, V)` [N] in the frame `f` with states `z` (in-line, then transverse).
     #[inline]
     pub fn forces(&self, f: &LineFrame, z: &[f64]) -> Result<(f64, f64, f64), String> {
-        self.forces_lanes(&[*f], &[z], 1).map(|[r]| r)
+        self.forces_lanes(&FrameLanes::of(|_| *f), &[z], 1)
+            .map(|[[r], [t], [v]]| (r, t, v))
     }
 
-    /// [`LineModel::forces`] of the first `used` of `N` lines of this model at once (frames
-    /// `f[l]`, states `z[l]`), each bit-identical to its own evaluation: the remainders'
-    /// terms are decoded once for all the lanes ([`MemoryModel::remainder_lanes`]); the
-    /// static tables are read for the lanes in use only (the others stay 0).
+    /// [`LineModel::forces`] of the first `used` of `N` lines of this model at once (frame
+    /// lane `l` of `f`, states `z[l]`), by lanes (`R`, `T`, `V` [N]), each bit-identical to
+    /// its own evaluation: the remainders' terms are decoded once for all the lanes
+    /// ([`MemoryModel::remainder_lanes`]); the static tables are read for the lanes in use
+    /// only (the others stay 0).
     #[inline(always)]
     pub fn forces_lanes<const N: usize>(
         &self,
-        f: &[LineFrame; N],
+        f: &FrameLanes<N>,
         z: &[&[f64]; N],
         used: usize,
-    ) -> Result<[(f64, f64, f64); N], String> {
+    ) -> Result<[[f64; N]; 3], String> {
         let k = self.inline_states();
         let statics = self.inline.statics().expect("checked in LineModel::new");
-        let inline: [Surge; N] = std::array::from_fn(|l| Surge {
-            x: f[l].x,
-            v: f[l].u,
-            a: f[l].au,
-        });
-        let transverse: [Surge; N] = std::array::from_fn(|l| Surge {
-            x: f[l].x,
-            v: f[l].w,
-            a: f[l].aw,
-        });
+        let inline = [f.x, f.u, f.au];
+        let transverse = [f.x, f.w, f.aw];
         let zi: [&[f64]; N] = std::array::from_fn(|l| &z[l][..k]);
         let (r, v) = match &self.vertical_remainder {
             Some(vm) if self.shared.terms => {
@@ -265,15 +259,17 @@ impl LineModel {
         let t = self
             .transverse
             .remainder_lanes(&transverse, &std::array::from_fn(|l| &z[l][k..]));
-        let mut out = [(0.0, 0.0, 0.0); N];
+        let mut out = [[0.0; N]; 3];
         for l in 0..used.min(N) {
-            let x = f[l].x;
+            let x = f.x[l];
             let (h, table) = if self.shared.nodes {
                 statics.eval_pair(&self.vertical, x)?
             } else {
                 (statics.eval(x)?, self.vertical.eval(x)?)
             };
-            out[l] = (h + r[l], t[l], v.map_or(table, |v| table + v[l]));
+            out[0][l] = h + r[l];
+            out[1][l] = t[l];
+            out[2][l] = v.map_or(table, |v| table + v[l]);
         }
         Ok(out)
     }
@@ -363,22 +359,31 @@ impl LineModel {
         self.transverse.filters().step_with(zt, f.w, f.aw, h, &d.1);
     }
 
-    /// [`LineModel::step`] of several lines of this model at once: line `l`'s frame `f[l]`,
-    /// its states the `l`-th chunk of [`LineModel::states`] values of `z`. Filter by filter
-    /// across the lines; each state bit-identical to its own step.
+    /// [`LineModel::step`] of the first `used` lines of `f` at once, all of this model:
+    /// line `l`'s frame lane `l` of `f`, its states the `l`-th chunk of
+    /// [`LineModel::states`] values of `z`. Filter by filter across the lines; each state
+    /// bit-identical to its own step.
     #[inline]
-    pub fn step_lanes(&self, f: &[LineFrame], z: &mut [f64], h: f64, d: &Decays) {
+    pub fn step_lanes<const N: usize>(
+        &self,
+        f: &FrameLanes<N>,
+        used: usize,
+        z: &mut [f64],
+        h: f64,
+        d: &Decays,
+    ) {
         let (k, n) = (self.inline_states(), self.states());
+        let lines = (z.len() / n).min(used).min(N);
         let inline = self.inline.filters().taus().iter().zip(&d.0);
         for (j, (&tau, &e)) in inline.enumerate() {
-            for (f, zl) in f.iter().zip(z.chunks_exact_mut(n)) {
-                zl[j] = step_decayed(zl[j], e, tau, f.u, f.au, h);
+            for (l, zl) in z.chunks_exact_mut(n).take(lines).enumerate() {
+                zl[j] = step_decayed(zl[j], e, tau, f.u[l], f.au[l], h);
             }
         }
         let transverse = self.transverse.filters().taus().iter().zip(&d.1);
         for (j, (&tau, &e)) in transverse.enumerate() {
-            for (f, zl) in f.iter().zip(z.chunks_exact_mut(n)) {
-                zl[k + j] = step_decayed(zl[k + j], e, tau, f.w, f.aw, h);
+            for (l, zl) in z.chunks_exact_mut(n).take(lines).enumerate() {
+                zl[k + j] = step_decayed(zl[k + j], e, tau, f.w[l], f.aw[l], h);
             }
         }
     }
@@ -468,17 +473,14 @@ mod tests {
             })
             .collect();
         let z: [&[f64]; 8] = std::array::from_fn(|l| &states[l][..]);
-        let a = shared.forces_lanes(&frames, &z, 8).unwrap();
-        let b = alone.forces_lanes(&frames, &z, 8).unwrap();
-        let bits = |r: &[(f64, f64, f64); 8]| -> Vec<u64> {
-            r.iter()
-                .flat_map(|&(x, y, z)| [x.to_bits(), y.to_bits(), z.to_bits()])
-                .collect()
+        let lanes = FrameLanes::of(|l| frames[l]);
+        let a = shared.forces_lanes(&lanes, &z, 8).unwrap();
+        let b = alone.forces_lanes(&lanes, &z, 8).unwrap();
+        let bits = |r: &[[f64; 8]; 3]| -> Vec<u64> {
+            r.as_flattened().iter().map(|x| x.to_bits()).collect()
         };
         assert_eq!(bits(&a), bits(&b));
-        assert!(a
-            .iter()
-            .all(|&(r, _, v)| r.is_finite() && v.is_finite() && v != 0.0));
+        assert!((0..8).all(|l| a[0][l].is_finite() && a[2][l].is_finite() && a[2][l] != 0.0));
         let (lo, hi) = (
             shared.vertical.table_x()[0],
             *shared.vertical.table_x().last().unwrap(),

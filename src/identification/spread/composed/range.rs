@@ -88,28 +88,39 @@ impl SpreadEquivalent {
         let mut frames = RunFrames::ROOM;
         for run in &self.runs {
             self.run_frames(run, &map, &mut frames)?;
-            // Every term of the run, `|u_lj| / b_kj` (0 where the bound is not positive:
-            // skipped, as the ratio is never below 0), ...
-            let mut terms = [[0.0; 5]; LANES];
+            let f = &frames.frame;
+            // Every term of the run, `|u_lj| / b_kj` by variable and lane (0 where the bound
+            // is not positive: skipped, as the ratio is never below 0), ...
+            let mut terms = [[0.0; LANES]; 5];
             for g in &run.groups {
                 let b = &bounds[g.model];
-                for &l in &g.lanes[..g.used] {
-                    let f = &frames.frame[l];
-                    for (j, u) in [f.x, f.u, f.au, f.w, f.aw].into_iter().enumerate() {
-                        terms[l][j] = if b[j] > 0.0 { u.abs() / b[j] } else { 0.0 };
+                for (j, u) in [&f.x, &f.u, &f.au, &f.w, &f.aw].into_iter().enumerate() {
+                    let t = &mut terms[j];
+                    if run.groups.len() == 1 {
+                        // The run's lanes are the group's: lane by lane, a vector division.
+                        for l in 0..LANES {
+                            t[l] = if b[j] > 0.0 { u[l].abs() / b[j] } else { 0.0 };
+                        }
+                    } else {
+                        for &l in &g.lanes[..g.used] {
+                            t[l] = if b[j] > 0.0 { u[l].abs() / b[j] } else { 0.0 };
+                        }
                     }
                 }
             }
-            // ... then the largest, the first of equal ones in line and variable order (what
-            // a scan that keeps only a larger term finds).
-            let terms = terms[..run.len].as_flattened();
-            let top = terms
-                .iter()
-                .fold(best.ratio, |m, &t| if t > m { t } else { m });
+            // ... then the largest of the lanes in use, the first of equal ones in line and
+            // variable order (what a scan that keeps only a larger term finds).
+            let top = terms.iter().fold(best.ratio, |m, t| {
+                t[..run.len]
+                    .iter()
+                    .fold(m, |m, &t| if t > m { t } else { m })
+            });
             if top > best.ratio {
-                let k = terms.iter().position(|&t| t == top).unwrap_or(0);
-                let (l, j) = (k / 5, k % 5);
-                let f = &frames.frame[l];
+                let (l, j) = (0..run.len)
+                    .flat_map(|l| (0..5).map(move |j| (l, j)))
+                    .find(|&(l, j)| terms[j][l] == top)
+                    .unwrap_or((0, 0));
+                let f = f.lane(l);
                 best = LineRange {
                     ratio: top,
                     line: run.first + l,

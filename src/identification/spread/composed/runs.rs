@@ -7,12 +7,13 @@
 //! a valid frame whose results are never read. The frame of a lane is that of
 //! [`crate::identification::spread::frame::LineFrame::new`] at the fairlead's kinematics
 //! [`crate::physics::kinematics::RigidMap::point_at`] with `rho = Rz(psi) p_b`, the same
-//! operations in the same order as line by line, so the same bits.
+//! operations in the same order as line by line, so the same bits. The geometry and the
+//! frames are laid out by lanes (one array per quantity), so that the lanes' arithmetic
+//! compiles to vector instructions.
 
-use crate::identification::spread::frame::LineFrame;
+use crate::identification::spread::frame::FrameLanes;
 use crate::model::ModelError;
 use crate::physics::kinematics::{BodyPoint, RigidMap};
-use crate::physics::vector::Vec3;
 
 /// Lines of one run.
 pub(super) const LANES: usize = 8;
@@ -35,10 +36,10 @@ pub(super) struct Run {
     pub first: usize,
     /// Its number of lines, 1 to [`LANES`].
     pub len: usize,
-    /// Each lane's fairlead in the body frame [m].
-    body: [BodyPoint; LANES],
-    /// Each lane's anchor [m].
-    anchor: [[f64; 3]; LANES],
+    /// Each lane's fairlead in the body frame, `x` and `y` [m] (its `z` does not turn).
+    body: [[f64; LANES]; 2],
+    /// Each lane's anchor, `x` and `y` [m].
+    anchor: [[f64; LANES]; 2],
     /// Each lane's model's mean-pose span [m].
     span0: [f64; LANES],
     /// The run's lines by model, in the order of each model's first line. A run of one
@@ -47,26 +48,20 @@ pub(super) struct Run {
     pub groups: Vec<Group>,
 }
 
-/// The line frames of a run and the fairleads' offsets `rho` [m] from the reference point.
+/// The line frames of a run and the fairleads' horizontal offsets `rho` [m] from the
+/// reference point (`x`, `y`), by lanes.
 #[derive(Clone, Copy, Debug)]
 pub(super) struct RunFrames {
-    pub frame: [LineFrame; LANES],
-    pub rho: [Vec3; LANES],
+    pub frame: FrameLanes<LANES>,
+    pub rho: [[f64; LANES]; 2],
 }
 
 impl RunFrames {
     /// Room for a run's frames, every number 0 (not a frame: [`Run::frames`] writes every
     /// lane before it is read; zeros are cheaper to lay out than a frame at rest).
     pub const ROOM: RunFrames = RunFrames {
-        frame: [LineFrame {
-            e: [0.0; 2],
-            x: 0.0,
-            u: 0.0,
-            au: 0.0,
-            w: 0.0,
-            aw: 0.0,
-        }; LANES],
-        rho: [Vec3::new(0.0, 0.0, 0.0); LANES],
+        frame: FrameLanes::ZERO,
+        rho: [[0.0; LANES]; 2],
     };
 }
 
@@ -104,8 +99,14 @@ impl Run {
                 Run {
                     first: k * LANES,
                     len: chunk.len(),
-                    body: std::array::from_fn(|l| lane(l).body),
-                    anchor: std::array::from_fn(|l| lane(l).anchor),
+                    body: [
+                        std::array::from_fn(|l| lane(l).body.0.x),
+                        std::array::from_fn(|l| lane(l).body.0.y),
+                    ],
+                    anchor: [
+                        std::array::from_fn(|l| lane(l).anchor[0]),
+                        std::array::from_fn(|l| lane(l).anchor[1]),
+                    ],
                     span0: std::array::from_fn(|l| lane(l).span0),
                     groups,
                 }
@@ -117,14 +118,10 @@ impl Run {
     /// fairlead is over its anchor.
     #[inline(always)]
     pub fn frames(&self, map: &RigidMap, out: &mut RunFrames) -> Result<(), ModelError> {
-        let mut span = [0.0; LANES];
-        // Lane l of six parallel arrays.
-        #[allow(clippy::needless_range_loop)]
-        for l in 0..LANES {
-            out.rho[l] = map.rotate(self.body[l]);
-            (out.frame[l], span[l]) =
-                LineFrame::unchecked(self.anchor[l], self.span0[l], &map.point_at(out.rho[l]));
-        }
+        out.rho = map.rotate_lanes(&self.body);
+        let span =
+            out.frame
+                .set_unchecked(&self.anchor, &self.span0, &map.horizontal_lanes(&out.rho));
         match span[..self.len]
             .iter()
             .position(|&s| s.is_nan() || s <= 0.0)
