@@ -160,15 +160,25 @@ impl Mooring {
         self.run.kind == ModelKind::Equivalent && self.factory.equivalent_surge_only()
     }
 
-    /// The range watch at the start of a step from `start` (equivalent mode only: the other
-    /// models are valid at any offset): one warning per excursion of `range_ratio`
+    /// The range watch at the start of a step from `start`, after the model's advance from
+    /// it (equivalent mode only: the other models are valid at any offset): one warning per
+    /// excursion of `range_ratio`
     /// ([`super::range`]) above [`RANGE_WARNING_RATIO`], re-armed when the ratio is back at
     /// or below 1.
     fn watch_range(&mut self, cx: &Context, start: &VesselMotion) -> Result<(), String> {
         if self.run.kind != ModelKind::Equivalent {
             return Ok(());
         }
-        let ratio = self.factory.range_ratio(start)?;
+        // The model's own watch (the spread's composed model, from the frames it advanced
+        // with) or the factory's.
+        let own = self
+            .built
+            .as_ref()
+            .and_then(|b| b.model.start_range_ratio());
+        let ratio = match own {
+            Some(r) => r,
+            None => self.factory.range_ratio(start)?,
+        };
         if self.run.range_warned {
             if ratio <= 1.0 {
                 self.run.range_warned = false;

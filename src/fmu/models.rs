@@ -405,7 +405,11 @@ impl ModelFactory for MooringFactory {
                 Equivalent::Memory(proto) => {
                     Ok(Box::new(proto.with_coefficients(coefficients.to_vec())?))
                 }
-                Equivalent::Spread(r) => Ok(Box::new(r.model.with_coefficients(coefficients)?)),
+                Equivalent::Spread(r) => Ok(Box::new(
+                    r.model
+                        .with_coefficients(coefficients)?
+                        .watching(r.bounds.clone())?,
+                )),
             },
             ModelKind::LumpedMass => {
                 let proto = self

@@ -196,6 +196,14 @@ pub trait ForceModel: Send {
     /// from the same configuration. A state of the wrong length or with non-finite values is
     /// refused.
     fn restore_state(&mut self, state: &[f64]) -> Result<(), ModelError>;
+
+    /// For a model that watches its own identified range: the range ratio (the FMU's
+    /// `range_ratio`) at the `start` of the last successful [`advance`](ForceModel::advance),
+    /// from the quantities that advance computed anyway. `None` (the default): the host
+    /// computes it.
+    fn start_range_ratio(&self) -> Option<f64> {
+        None
+    }
 }
 
 /// The surge vocabulary over the seam, for surge-only hosts (identification, `predict`, the

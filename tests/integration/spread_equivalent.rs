@@ -256,7 +256,8 @@ fn synthetic_recovery_of_a_transverse_model() {
 /// lines of two models, interleaved, they are bit for bit the sums, in line order, of the
 /// twelve one-line models' loads (the same states: the same motion history). The range
 /// watch, which takes the frames of a run together too, finds the largest of the one-line
-/// models' terms, the first line of equal ones (a zero bound skipped).
+/// models' terms, the first line of equal ones (a zero bound skipped); a model watching its
+/// range finds the same at the start of each advance, from the frames it advances with.
 #[test]
 fn lines_evaluated_together_equal_one_by_one() {
     let fit = short_fit("turret3");
@@ -299,6 +300,10 @@ fn lines_evaluated_together_equal_one_by_one() {
         tensions: Vec::new(),
     };
     let bounds = [[9.0, 0.9, 0.4, 0.7, 0.3], [11.0, 0.0, 0.5, 1.1, 0.25]];
+    assert!(together.clone().watching(bounds[..1].to_vec()).is_err());
+    let mut watched = together.clone().watching(bounds.to_vec()).unwrap();
+    assert_eq!(watched.start_range_ratio(), None, "no advance yet");
+    assert_eq!(together.start_range_ratio(), None, "not watching");
     let mut winners = std::collections::BTreeSet::new();
     for i in 0..t.len() - 1 {
         let got = together.range(&bounds, &m[i]).unwrap();
@@ -332,6 +337,20 @@ fn lines_evaluated_together_equal_one_by_one() {
         }
         assert_eq!(bits(&[got]), bits(&[want]), "sample {i}");
         together.advance(&m[i], t[i + 1] - t[i]).unwrap();
+        // The watching model's advance finds the range at its start from its own frames:
+        // what `range` finds, bit for bit, and the same states.
+        watched.advance(&m[i], t[i + 1] - t[i]).unwrap();
+        let (own, want) = (
+            watched.start_range().unwrap(),
+            together.range(&bounds, &m[i]).unwrap(),
+        );
+        assert_eq!(
+            bits5((own.ratio, own.line, own.variable, own.value, own.bound)),
+            bits5((want.ratio, want.line, want.variable, want.value, want.bound)),
+            "sample {i}"
+        );
+        assert_eq!(watched.start_range_ratio(), Some(want.ratio));
+        assert_eq!(watched.save_state(), together.save_state());
         alone
             .iter_mut()
             .for_each(|a| a.advance(&m[i], t[i + 1] - t[i]).unwrap());

@@ -30,6 +30,7 @@ use crate::physics::kinematics::{BodyPoint, RigidMap, VesselMotion};
 use crate::physics::line_step::Isa;
 use crate::physics::vector::Vec3;
 use multiversion::multiversion;
+use range::{LineBounds, LineRange};
 use runs::{over_anchor, Run, RunFrames, RunLine, LANES};
 
 /// The forces of one run's lines on their fairleads ([`SpreadEquivalent::run_forces`])
@@ -56,11 +57,34 @@ struct RunForces {
     tension: [f64; LANES],
 }
 
-/// [`Run::frames`] compiled as [`run_forces_wide`].
+/// [`SpreadEquivalent::frames_and_range`] compiled as [`run_forces_wide`].
 #[multiversion(targets("x86_64+avx2+fma"), dispatcher = "direct")]
-fn run_frames_wide(run: &Run, map: &RigidMap, out: &mut RunFrames) -> Result<(), ModelError> {
-    run.frames(map, out)
+fn run_frames_wide(
+    model: &SpreadEquivalent,
+    run: &Run,
+    map: &RigidMap,
+    out: &mut RunFrames,
+    watch: Option<(&[LineBounds], &mut LineRange)>,
+) -> Result<(), ModelError> {
+    model.frames_and_range(run, map, out, watch)
 }
+
+/// [`SpreadEquivalent::advance_run`] compiled as [`run_forces_wide`].
+#[multiversion(targets("x86_64+avx2+fma"), dispatcher = "direct")]
+fn advance_run_wide(
+    model: &SpreadEquivalent,
+    run: &Run,
+    map: &RigidMap,
+    frames: &mut RunFrames,
+    watch: Watch,
+    next: &mut [f64],
+    h: f64,
+) -> Result<(), ModelError> {
+    model.advance_run(run, map, frames, watch, next, h)
+}
+
+/// The bounds of each line model and the largest range term so far, for a range watch.
+type Watch<'a> = Option<(&'a [LineBounds], &'a mut LineRange)>;
 
 /// One line of the composed model.
 #[derive(Clone, Debug)]
@@ -88,6 +112,11 @@ pub struct SpreadEquivalent {
     /// The compiled version of the runs' frames and line forces ([`Isa::detect`] when
     /// built; the AVX-512 CPUs run the AVX2 one).
     isa: Isa,
+    /// Each model's identified bounds, when the model watches its range
+    /// ([`SpreadEquivalent::watching`]).
+    watch: Option<Vec<LineBounds>>,
+    /// The largest range term at the start of the last advance (watched models).
+    start_range: Option<LineRange>,
 }
 
 fn check_motion(m: &VesselMotion) -> Result<(), ModelError> {
@@ -148,6 +177,8 @@ impl SpreadEquivalent {
             decays_h: f64::NAN,
             models,
             isa: Isa::detect(),
+            watch: None,
+            start_range: None,
         })
     }
 
@@ -195,6 +226,7 @@ impl SpreadEquivalent {
         let mut out = self.clone();
         out.models = models;
         out.decays_h = f64::NAN;
+        out.start_range = None;
         out.z.iter_mut().for_each(|z| *z = 0.0);
         Ok(out)
     }
@@ -228,13 +260,71 @@ impl SpreadEquivalent {
             .ok_or_else(|| over_anchor(i))
     }
 
-    /// The frames of `run` under `map` into `out`, on this model's compiled path.
+    /// The frames of `run` under `map` into `out` and, with `watch`, the run's largest
+    /// range term into its best ([`SpreadEquivalent::run_range`]), on this model's compiled
+    /// path.
     #[inline]
-    fn run_frames(&self, run: &Run, map: &RigidMap, out: &mut RunFrames) -> Result<(), ModelError> {
+    fn run_frames(
+        &self,
+        run: &Run,
+        map: &RigidMap,
+        out: &mut RunFrames,
+        watch: Watch,
+    ) -> Result<(), ModelError> {
         match self.isa {
-            Isa::Portable => run.frames(map, out),
-            Isa::Avx2Fma | Isa::Avx512 => run_frames_wide(run, map, out),
+            Isa::Portable => self.frames_and_range(run, map, out, watch),
+            Isa::Avx2Fma | Isa::Avx512 => run_frames_wide(self, run, map, out, watch),
         }
+    }
+
+    /// [`SpreadEquivalent::run_frames`] on the path it is compiled in.
+    #[inline(always)]
+    fn frames_and_range(
+        &self,
+        run: &Run,
+        map: &RigidMap,
+        out: &mut RunFrames,
+        watch: Watch,
+    ) -> Result<(), ModelError> {
+        run.frames(map, out)?;
+        if let Some((bounds, best)) = watch {
+            self.run_range(run, out, bounds, best);
+        }
+        Ok(())
+    }
+
+    /// The advance of `run`'s filter states in `next` over `h` [s] from the vessel at `map`
+    /// (frames into `frames`, with the range watch `watch`), on the path it is compiled in.
+    #[inline(always)]
+    fn advance_run(
+        &self,
+        run: &Run,
+        map: &RigidMap,
+        frames: &mut RunFrames,
+        watch: Watch,
+        next: &mut [f64],
+        h: f64,
+    ) -> Result<(), ModelError> {
+        self.frames_and_range(run, map, frames, watch)?;
+        if let [g] = run.groups.as_slice() {
+            // One model: the run's states are consecutive, line after line.
+            let m = &self.models[g.model];
+            let first = self.lines[run.first].first;
+            let z = &mut next[first..first + run.len * m.states()];
+            m.step_lanes(&frames.frame, run.len, z, h, &self.decays[g.model]);
+            return Ok(());
+        }
+        for l in 0..run.len {
+            let line = &self.lines[run.first + l];
+            let m = &self.models[line.model];
+            m.step(
+                &frames.frame.lane(l),
+                &mut next[line.first..line.first + m.states()],
+                h,
+                &self.decays[line.model],
+            );
+        }
+        Ok(())
     }
 
     /// The frames of `run` under `map` and its lines' forces on the fairleads (lane by lane,
@@ -298,6 +388,7 @@ impl ForceModel for SpreadEquivalent {
             Ok(())
         });
         self.z = z;
+        self.start_range = None;
         result
     }
 
@@ -352,27 +443,15 @@ impl ForceModel for SpreadEquivalent {
             self.decays_h = h;
         }
         let mut frames = RunFrames::ROOM;
+        let mut best = LineRange::NONE;
         let result = self.runs.iter().try_for_each(|run| {
-            self.run_frames(run, &map, &mut frames)?;
-            if let [g] = run.groups.as_slice() {
-                // One model: the run's states are consecutive, line after line.
-                let m = &self.models[g.model];
-                let first = self.lines[run.first].first;
-                let z = &mut next[first..first + run.len * m.states()];
-                m.step_lanes(&frames.frame, run.len, z, h, &self.decays[g.model]);
-                return Ok(());
+            let watch = self.watch.as_deref().map(|b| (b, &mut best));
+            match self.isa {
+                Isa::Portable => self.advance_run(run, &map, &mut frames, watch, &mut next, h),
+                Isa::Avx2Fma | Isa::Avx512 => {
+                    advance_run_wide(self, run, &map, &mut frames, watch, &mut next, h)
+                }
             }
-            for l in 0..run.len {
-                let line = &self.lines[run.first + l];
-                let m = &self.models[line.model];
-                m.step(
-                    &frames.frame.lane(l),
-                    &mut next[line.first..line.first + m.states()],
-                    h,
-                    &self.decays[line.model],
-                );
-            }
-            Ok(())
         });
         if let Err(e) = result {
             self.scratch = next;
@@ -391,6 +470,8 @@ impl ForceModel for SpreadEquivalent {
             });
         }
         self.scratch = std::mem::replace(&mut self.z, next);
+        best.ratio = best.ratio.min(f64::MAX);
+        self.start_range = self.watch.as_ref().map(|_| best);
         Ok(())
     }
 
@@ -401,7 +482,15 @@ impl ForceModel for SpreadEquivalent {
 
     /// Restore states saved by [`SpreadEquivalent::save_state`].
     fn restore_state(&mut self, state: &[f64]) -> Result<(), ModelError> {
-        restore_states("spread's equivalent model", &mut self.z, state)
+        restore_states("spread's equivalent model", &mut self.z, state)?;
+        self.start_range = None;
+        Ok(())
+    }
+
+    /// The range ratio at the start of the last advance, when watched
+    /// ([`SpreadEquivalent::watching`]).
+    fn start_range_ratio(&self) -> Option<f64> {
+        self.start_range.map(|r| r.ratio)
     }
 }
 

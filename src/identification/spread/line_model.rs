@@ -363,7 +363,7 @@ impl LineModel {
     /// line `l`'s frame lane `l` of `f`, its states the `l`-th chunk of
     /// [`LineModel::states`] values of `z`. Filter by filter across the lines; each state
     /// bit-identical to its own step.
-    #[inline]
+    #[inline(always)]
     pub fn step_lanes<const N: usize>(
         &self,
         f: &FrameLanes<N>,

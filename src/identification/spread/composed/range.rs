@@ -10,7 +10,7 @@
 //! term, `sign(u_ij) / b_kj du_ij/dq` ([`crate::identification::spread::frame::LineFrame::partials`]),
 //! the first of equal largest terms (0 where the ratio is 0).
 
-use super::{check_motion, RunFrames, SpreadEquivalent, LANES};
+use super::{check_motion, Run, RunFrames, SpreadEquivalent, LANES};
 use crate::model::ModelError;
 use crate::physics::kinematics::VesselMotion;
 
@@ -42,7 +42,44 @@ pub struct LineRange {
     pub bound: f64,
 }
 
+impl LineRange {
+    /// No term yet (ratio 0).
+    pub const NONE: LineRange = LineRange {
+        ratio: 0.0,
+        line: 0,
+        variable: 0,
+        value: 0.0,
+        bound: 0.0,
+    };
+}
+
 impl SpreadEquivalent {
+    /// The same model watching its range: each [`ForceModel::advance`] also finds the
+    /// largest term of the range ratio at its start (module docs), from the frames it
+    /// advances with ([`ForceModel::start_range_ratio`]); `bounds[k]` the bounds of model
+    /// `k`.
+    ///
+    /// [`ForceModel::advance`]: crate::model::ForceModel::advance
+    /// [`ForceModel::start_range_ratio`]: crate::model::ForceModel::start_range_ratio
+    pub fn watching(mut self, bounds: Vec<LineBounds>) -> Result<SpreadEquivalent, String> {
+        if bounds.len() != self.models.len() {
+            return Err(format!(
+                "{} bounds for {} line models",
+                bounds.len(),
+                self.models.len()
+            ));
+        }
+        self.watch = Some(bounds);
+        self.start_range = None;
+        Ok(self)
+    }
+
+    /// The largest term of the range ratio at the start of the last advance of a model
+    /// [`SpreadEquivalent::watching`] its range (`None` before the first, or unwatched).
+    pub fn start_range(&self) -> Option<LineRange> {
+        self.start_range
+    }
+
     /// The largest term of the range ratio at `now`, `bounds[k]` the bounds of model `k`
     /// (module docs).
     pub fn range(
@@ -78,57 +115,10 @@ impl SpreadEquivalent {
             )));
         }
         let map = now.rigid_map(self.origin);
-        let mut best = LineRange {
-            ratio: 0.0,
-            line: 0,
-            variable: 0,
-            value: 0.0,
-            bound: 0.0,
-        };
+        let mut best = LineRange::NONE;
         let mut frames = RunFrames::ROOM;
         for run in &self.runs {
-            self.run_frames(run, &map, &mut frames)?;
-            let f = &frames.frame;
-            // Every term of the run, `|u_lj| / b_kj` by variable and lane (0 where the bound
-            // is not positive: skipped, as the ratio is never below 0), ...
-            let mut terms = [[0.0; LANES]; 5];
-            for g in &run.groups {
-                let b = &bounds[g.model];
-                for (j, u) in [&f.x, &f.u, &f.au, &f.w, &f.aw].into_iter().enumerate() {
-                    let t = &mut terms[j];
-                    if run.groups.len() == 1 {
-                        // The run's lanes are the group's: lane by lane, a vector division.
-                        for l in 0..LANES {
-                            t[l] = if b[j] > 0.0 { u[l].abs() / b[j] } else { 0.0 };
-                        }
-                    } else {
-                        for &l in &g.lanes[..g.used] {
-                            t[l] = if b[j] > 0.0 { u[l].abs() / b[j] } else { 0.0 };
-                        }
-                    }
-                }
-            }
-            // ... then the largest of the lanes in use, the first of equal ones in line and
-            // variable order (what a scan that keeps only a larger term finds).
-            let top = terms.iter().fold(best.ratio, |m, t| {
-                t[..run.len]
-                    .iter()
-                    .fold(m, |m, &t| if t > m { t } else { m })
-            });
-            if top > best.ratio {
-                let (l, j) = (0..run.len)
-                    .flat_map(|l| (0..5).map(move |j| (l, j)))
-                    .find(|&(l, j)| terms[j][l] == top)
-                    .unwrap_or((0, 0));
-                let f = f.lane(l);
-                best = LineRange {
-                    ratio: top,
-                    line: run.first + l,
-                    variable: j,
-                    value: [f.x, f.u, f.au, f.w, f.aw][j],
-                    bound: bounds[self.lines[run.first + l].model][j],
-                };
-            }
+            self.run_frames(run, &map, &mut frames, Some((bounds, &mut best)))?;
         }
         best.ratio = best.ratio.min(f64::MAX);
         let mut g = [0.0; 9];
@@ -143,5 +133,60 @@ impl SpreadEquivalent {
             }
         }
         Ok((best, g))
+    }
+
+    /// The largest term of `run` (frames `frames`) into `best` when it is larger (module
+    /// docs; `bounds[k]` the bounds of model `k`).
+    #[inline(always)]
+    pub(super) fn run_range(
+        &self,
+        run: &Run,
+        frames: &RunFrames,
+        bounds: &[LineBounds],
+        best: &mut LineRange,
+    ) {
+        let f = &frames.frame;
+        // Every term of the run, `|u_lj| / b_kj` by variable and lane (0 where the bound is
+        // not positive: skipped, as the ratio is never below 0), ...
+        let mut terms = [[0.0; LANES]; 5];
+        for g in &run.groups {
+            let b = &bounds[g.model];
+            for (j, u) in [&f.x, &f.u, &f.au, &f.w, &f.aw].into_iter().enumerate() {
+                let t = &mut terms[j];
+                if run.groups.len() == 1 {
+                    // The run's lanes are the group's: lane by lane, a vector division.
+                    for l in 0..LANES {
+                        t[l] = if b[j] > 0.0 { u[l].abs() / b[j] } else { 0.0 };
+                    }
+                } else {
+                    for &l in &g.lanes[..g.used] {
+                        t[l] = if b[j] > 0.0 { u[l].abs() / b[j] } else { 0.0 };
+                    }
+                }
+            }
+        }
+        // ... then the largest of the lanes in use, the first of equal ones in line and
+        // variable order (what a scan that keeps only a larger term finds): each lane's
+        // largest, then the largest lane's.
+        let lane: [f64; LANES] = std::array::from_fn(|l| {
+            terms
+                .iter()
+                .fold(0.0, |m: f64, t| if t[l] > m { t[l] } else { m })
+        });
+        let top = lane[..run.len]
+            .iter()
+            .fold(best.ratio, |m, &t| if t > m { t } else { m });
+        if top > best.ratio {
+            let l = lane[..run.len].iter().position(|&t| t == top).unwrap_or(0);
+            let j = terms.iter().position(|t| t[l] == top).unwrap_or(0);
+            let f = f.lane(l);
+            *best = LineRange {
+                ratio: top,
+                line: run.first + l,
+                variable: j,
+                value: [f.x, f.u, f.au, f.w, f.aw][j],
+                bound: bounds[self.lines[run.first + l].model][j],
+            };
+        }
     }
 }
