@@ -225,9 +225,14 @@ def compare_spread(mooring: Path, system: Path, out: Path, sweep, nref: int, dur
         lo, _hi = c.KNOWN_STABLE[n]
         dtm = c.used_dt(lo, dt_fraction, comm)
         reps = repeat if n in sweep else 1  # the references once
-        runs = [run_moordyn(sysm, mapping, corners, motion, n, dtm, work) for _ in range(reps)]
+        # The two codes in turn, repeat after repeat, so that both sample the same spells of a
+        # shared machine (its speed moves by 1.3-1.4x over seconds to minutes); each the
+        # fastest of its repeats.
+        runs, o = [], []
+        for _ in range(reps):
+            runs.append(run_moordyn(sysm, mapping, corners, motion, n, dtm, work))
+            o.append(run_ours(mooring, system, motion_csv, out / f"ours3_N{n}.csv", n))
         md[n] = min(runs, key=lambda r: r["cpu"])
-        o = [run_ours(mooring, system, motion_csv, out / f"ours3_N{n}.csv", n) for _ in range(reps)]
         ours[n] = min(o, key=lambda r: r["cpu"])
         ours[n]["process_cpu"] = min(r["process_cpu"] for r in o)
         print(f"spread N={n:3d}: MoorDyn dtM {dtm:.5g} s, Step CPU {md[n]['cpu']:.2f} s (RTF {sim / md[n]['cpu']:.0f}); "

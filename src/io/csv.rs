@@ -153,7 +153,7 @@ pub fn parse(text: &str, file: &Path, known: &[Column]) -> Result<Table, CsvErro
         // before a bad number, as if the fields had been counted first.
         let mut fields = 0;
         let mut bad: Option<(usize, &str)> = None;
-        for f in row.split(',').map(str::trim) {
+        for f in split_fields(row) {
             if let Some(&c) = order.get(fields) {
                 match f.parse::<f64>() {
                     Ok(v) if v.is_finite() => {
@@ -191,6 +191,24 @@ pub fn parse(text: &str, file: &Path, known: &[Column]) -> Result<Table, CsvErro
     Ok(table)
 }
 
+/// The comma-separated fields of `row`, each trimmed ([`str::trim`]), in order: what
+/// `row.split(',').map(str::trim)` gives, by one scan of the bytes (a comma is one byte in
+/// UTF-8, so every cut is at a character boundary; `split`'s search per field cost several
+/// times the number's parse).
+fn split_fields(row: &str) -> impl Iterator<Item = &str> {
+    let bytes = row.as_bytes();
+    let mut start = Some(0);
+    std::iter::from_fn(move || {
+        let from = start?;
+        let end = bytes[from..]
+            .iter()
+            .position(|&c| c == b',')
+            .map_or(bytes.len(), |k| from + k);
+        start = (end < bytes.len()).then_some(end + 1);
+        Some(row[from..end].trim())
+    })
+}
+
 /// Append one data row to `out`: `values` separated by commas (module docs), then a newline.
 pub fn push_row(out: &mut String, values: impl IntoIterator<Item = f64>) {
     for (k, v) in values.into_iter().enumerate() {
@@ -210,6 +228,24 @@ pub fn first_non_increasing(t: &[f64]) -> Option<usize> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The byte scan splits as `split(',')` and trims as `str::trim`.
+    #[test]
+    fn fields_are_split_and_trimmed() {
+        for row in [
+            "",
+            ",",
+            "a",
+            " a , b ,c",
+            "1,,2,",
+            ",x",
+            "  ",
+            "é,ü ,\u{3000}z\u{3000}",
+        ] {
+            let want: Vec<&str> = row.split(',').map(str::trim).collect();
+            assert_eq!(split_fields(row).collect::<Vec<_>>(), want, "{row:?}");
+        }
+    }
 
     const KNOWN: [Column; 3] = [
         Column {
