@@ -16,11 +16,12 @@
 //! from the line frame at `start` (the projections at `start` held through the step).
 
 mod jacobian;
+mod kernels;
 pub mod range;
 mod runs;
 
 use crate::identification::memory::filters::{restore_states, MAX_FILTERS};
-use crate::identification::spread::frame::{FrameLanes, LineFrame};
+use crate::identification::spread::frame::LineFrame;
 use crate::identification::spread::line_model::{Decays, LineModel};
 use crate::identification::spread::lines::SpreadLine;
 use crate::io::number::Num;
@@ -29,62 +30,9 @@ use crate::model::{check_step, host, ForceModel, ModelError};
 use crate::physics::kinematics::{BodyPoint, RigidMap, VesselMotion};
 use crate::physics::line_step::Isa;
 use crate::physics::vector::Vec3;
-use multiversion::multiversion;
+use kernels::RunForces;
 use range::{LineBounds, LineRange};
-use runs::{over_anchor, Run, RunFrames, RunLine, LANES};
-
-/// The forces of one run's lines on their fairleads ([`SpreadEquivalent::run_forces`])
-/// compiled for AVX2 and FMA (the portable clone where they are missing); the portable path calls
-/// `run_forces` itself. The same operations in the same order, so the same bits (Rust
-/// contracts no `a * b + c` into a fused multiply-add), four lanes per instruction instead
-/// of two.
-#[multiversion(targets("x86_64+avx2+fma"), dispatcher = "direct")]
-fn run_forces_wide(
-    model: &SpreadEquivalent,
-    run: &Run,
-    map: &RigidMap,
-    frames: &mut RunFrames,
-    forces: &mut RunForces,
-) -> Result<(), ModelError> {
-    model.run_forces(run, map, frames, forces)
-}
-
-/// The forces of a run's lines on their fairleads, by lanes: `f` [N] by component (earth
-/// frame) and its magnitude, the line's tension estimate [N].
-#[derive(Clone, Copy, Debug)]
-struct RunForces {
-    f: [[f64; LANES]; 3],
-    tension: [f64; LANES],
-}
-
-/// [`SpreadEquivalent::frames_and_range`] compiled as [`run_forces_wide`].
-#[multiversion(targets("x86_64+avx2+fma"), dispatcher = "direct")]
-fn run_frames_wide(
-    model: &SpreadEquivalent,
-    run: &Run,
-    map: &RigidMap,
-    out: &mut RunFrames,
-    watch: Option<(&[LineBounds], &mut LineRange)>,
-) -> Result<(), ModelError> {
-    model.frames_and_range(run, map, out, watch)
-}
-
-/// [`SpreadEquivalent::advance_run`] compiled as [`run_forces_wide`].
-#[multiversion(targets("x86_64+avx2+fma"), dispatcher = "direct")]
-fn advance_run_wide(
-    model: &SpreadEquivalent,
-    run: &Run,
-    map: &RigidMap,
-    frames: &mut RunFrames,
-    watch: Watch,
-    next: &mut [f64],
-    h: f64,
-) -> Result<(), ModelError> {
-    model.advance_run(run, map, frames, watch, next, h)
-}
-
-/// The bounds of each line model and the largest range term so far, for a range watch.
-type Watch<'a> = Option<(&'a [LineBounds], &'a mut LineRange)>;
+use runs::{over_anchor, Run, RunFrames, RunLine};
 
 /// One line of the composed model.
 #[derive(Clone, Debug)]
@@ -101,7 +49,7 @@ struct Placed {
 pub struct SpreadEquivalent {
     models: Vec<LineModel>,
     lines: Vec<Placed>,
-    /// The lines in runs of [`LANES`].
+    /// The lines in runs of eight (`runs::LANES`).
     runs: Vec<Run>,
     origin: Vec3,
     z: Vec<f64>,
@@ -259,119 +207,6 @@ impl SpreadEquivalent {
             .map(|f| (f, m))
             .ok_or_else(|| over_anchor(i))
     }
-
-    /// The frames of `run` under `map` into `out` and, with `watch`, the run's largest
-    /// range term into its best ([`SpreadEquivalent::run_range`]), on this model's compiled
-    /// path.
-    #[inline]
-    fn run_frames(
-        &self,
-        run: &Run,
-        map: &RigidMap,
-        out: &mut RunFrames,
-        watch: Watch,
-    ) -> Result<(), ModelError> {
-        match self.isa {
-            Isa::Portable => self.frames_and_range(run, map, out, watch),
-            Isa::Avx2Fma | Isa::Avx512 => run_frames_wide(self, run, map, out, watch),
-        }
-    }
-
-    /// [`SpreadEquivalent::run_frames`] on the path it is compiled in.
-    #[inline(always)]
-    fn frames_and_range(
-        &self,
-        run: &Run,
-        map: &RigidMap,
-        out: &mut RunFrames,
-        watch: Watch,
-    ) -> Result<(), ModelError> {
-        run.frames(map, out)?;
-        if let Some((bounds, best)) = watch {
-            self.run_range(run, out, bounds, best);
-        }
-        Ok(())
-    }
-
-    /// The advance of `run`'s filter states in `next` over `h` [s] from the vessel at `map`
-    /// (frames into `frames`, with the range watch `watch`), on the path it is compiled in.
-    #[inline(always)]
-    fn advance_run(
-        &self,
-        run: &Run,
-        map: &RigidMap,
-        frames: &mut RunFrames,
-        watch: Watch,
-        next: &mut [f64],
-        h: f64,
-    ) -> Result<(), ModelError> {
-        self.frames_and_range(run, map, frames, watch)?;
-        if let [g] = run.groups.as_slice() {
-            // One model: the run's states are consecutive, line after line.
-            let m = &self.models[g.model];
-            let first = self.lines[run.first].first;
-            let z = &mut next[first..first + run.len * m.states()];
-            m.step_lanes(&frames.frame, run.len, z, h, &self.decays[g.model]);
-            return Ok(());
-        }
-        for l in 0..run.len {
-            let line = &self.lines[run.first + l];
-            let m = &self.models[line.model];
-            m.step(
-                &frames.frame.lane(l),
-                &mut next[line.first..line.first + m.states()],
-                h,
-                &self.decays[line.model],
-            );
-        }
-        Ok(())
-    }
-
-    /// The frames of `run` under `map` and its lines' forces on the fairleads (lane by lane,
-    /// from each line's `(R, T, V)` [N]) into `frames` and `forces`, each model's lines
-    /// evaluated together (bit-identical to one by one).
-    #[inline(always)]
-    fn run_forces(
-        &self,
-        run: &Run,
-        map: &RigidMap,
-        frames: &mut RunFrames,
-        forces: &mut RunForces,
-    ) -> Result<(), ModelError> {
-        run.frames(map, frames)?;
-        let mut rtv = [[0.0; LANES]; 3];
-        let whole = run.groups.len() == 1;
-        for g in &run.groups {
-            let m = &self.models[g.model];
-            let z: [&[f64]; LANES] = std::array::from_fn(|q| {
-                let first = self.lines[run.first + g.lanes[q]].first;
-                &self.z[first..first + m.states()]
-            });
-            if whole {
-                // The group's lanes are the run's: its frames as they are.
-                rtv = m
-                    .forces_lanes(&frames.frame, &z, g.used)
-                    .map_err(ModelError::OutOfRange)?;
-            } else {
-                let f = FrameLanes::of(|q| frames.frame.lane(g.lanes[q]));
-                let r = m
-                    .forces_lanes(&f, &z, g.used)
-                    .map_err(ModelError::OutOfRange)?;
-                for q in 0..g.used {
-                    for (k, r) in r.iter().enumerate() {
-                        rtv[k][g.lanes[q]] = r[q];
-                    }
-                }
-            }
-        }
-        forces.f = frames.frame.forces(&rtv);
-        let f = &forces.f;
-        // `|f|`, as `Vec3::norm` (`sqrt((x x + y y) + z z)`).
-        forces.tension = std::array::from_fn(|l| {
-            (f[0][l] * f[0][l] + f[1][l] * f[1][l] + f[2][l] * f[2][l]).sqrt()
-        });
-        Ok(())
-    }
 }
 
 /// The seam ([`ForceModel`]): every FMU host and [`crate::model::host`] drive it.
@@ -399,18 +234,9 @@ impl ForceModel for SpreadEquivalent {
         out.clear();
         // The lines in runs of LANES, summed in line order.
         let mut frames = RunFrames::ROOM;
-        let mut forces = RunForces {
-            f: [[0.0; LANES]; 3],
-            tension: [0.0; LANES],
-        };
+        let mut forces = RunForces::ROOM;
         for run in &self.runs {
-            match self.isa {
-                Isa::Portable => self.run_forces(run, &map, &mut frames, &mut forces),
-                // Eight lanes of f64 are two AVX2 registers: the AVX-512 CPUs run it.
-                Isa::Avx2Fma | Isa::Avx512 => {
-                    run_forces_wide(self, run, &map, &mut frames, &mut forces)
-                }
-            }?;
+            self.forces_of(run, &map, &mut frames, &mut forces)?;
             let (f, rho) = (&forces.f, &frames.rho);
             for l in 0..run.len {
                 let fl = [f[0][l], f[1][l], f[2][l]];
@@ -446,12 +272,7 @@ impl ForceModel for SpreadEquivalent {
         let mut best = LineRange::NONE;
         let result = self.runs.iter().try_for_each(|run| {
             let watch = self.watch.as_deref().map(|b| (b, &mut best));
-            match self.isa {
-                Isa::Portable => self.advance_run(run, &map, &mut frames, watch, &mut next, h),
-                Isa::Avx2Fma | Isa::Avx512 => {
-                    advance_run_wide(self, run, &map, &mut frames, watch, &mut next, h)
-                }
-            }
+            self.advance_of(run, &map, &mut frames, watch, &mut next, h)
         });
         if let Err(e) = result {
             self.scratch = next;

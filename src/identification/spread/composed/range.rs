@@ -10,7 +10,8 @@
 //! term, `sign(u_ij) / b_kj du_ij/dq` ([`crate::identification::spread::frame::LineFrame::partials`]),
 //! the first of equal largest terms (0 where the ratio is 0).
 
-use super::{check_motion, Run, RunFrames, SpreadEquivalent, LANES};
+use super::runs::{Run, RunFrames, LANES};
+use super::{check_motion, SpreadEquivalent};
 use crate::model::ModelError;
 use crate::physics::kinematics::VesselMotion;
 
