@@ -620,6 +620,22 @@ def main(argv=None) -> int:
     nref = args.ref_segments
     sim_time = float(motion[-1, 0] - motion[0, 0])
 
+    # Our runs at N, with the step rule of the options (used below and, repeat by repeat, in
+    # turn with MoorDyn's: both codes then sample the same spells of a shared machine).
+    have_ours = not args.skip_ours
+    extra = args.ours_args.split() if args.ours_args else []
+
+    def ours_dt(n: int):
+        dt = args.ours_dt * args.segments / n if args.ours_dt else None
+        if dt is None and args.ours_dt_rule == "corrected":
+            dt = ours_dt_estimate(sysm, n, comm, corrected=True)
+        return dt
+
+    def ours_once(n: int) -> dict:
+        return run_ours(args.mooring, args.system, motion_csv, out / f"ours_N{n}.csv", n, ours_dt(n), extra)
+
+    ours_repeats: dict[int, list[dict]] = {}
+
     # ---------------- MoorDyn ----------------
     md: dict[int, dict] = {}
     md_ref = None
@@ -647,12 +663,17 @@ def main(argv=None) -> int:
             stab[n]["used"] = used_dt(stab[n]["stable"], args.dt_fraction, comm)
         hdr = ["t", "x", "v", "a", "R"] + [f"T_{ln[0]}" for ln in sysm.lines]
         for n in sweep:
+            # MoorDyn, ours, MoorDyn, ours, ...: the timed repeats of both codes in turn.
+            together = have_ours and n in ours_sweep
             r = run_moordyn(sysm, mapping, motion, n, stab[n]["used"], work, args.velocity)
             walls, cpus = [r["wall"]], [r["cpu"]]
+            ours_repeats[n] = [ours_once(n)] if together else []
             for _ in range(args.repeat - 1):
                 again = run_moordyn(sysm, mapping, motion, n, stab[n]["used"], work, args.velocity)
                 walls.append(again["wall"])
                 cpus.append(again["cpu"])
+                if together:
+                    ours_repeats[n].append(ours_once(n))
             r["walls"], r["cpus"] = walls, cpus
             r["wall"], r["cpu"] = min(walls), min(cpus)
             md[n] = r
@@ -690,21 +711,17 @@ def main(argv=None) -> int:
     # ---------------- ours ----------------
     ours: dict[int, dict] = {}
     ours_ref = None
-    have_ours = not args.skip_ours
     summary["ours_ran"] = have_ours
+    summary["timed_in_turn"] = sorted(n for n, runs in ours_repeats.items() if runs)
     if have_ours:
-        extra = args.ours_args.split() if args.ours_args else []
         for n in ours_sweep:
-            dt = args.ours_dt * args.segments / n if args.ours_dt else None
-            if dt is None and args.ours_dt_rule == "corrected":
-                dt = ours_dt_estimate(sysm, n, comm, corrected=True)
-            o = run_ours(args.mooring, args.system, motion_csv, out / f"ours_N{n}.csv", n, dt, extra)
-            walls, cpus, scpus = [o["wall"]], [o["cpu"]], [o["step_cpu"]]
-            for _ in range(args.repeat - 1):
-                again = run_ours(args.mooring, args.system, motion_csv, out / f"ours_N{n}.csv", n, dt, extra)
-                walls.append(again["wall"])
-                cpus.append(again["cpu"])
-                scpus.append(again["step_cpu"])
+            dt = ours_dt(n)
+            # The repeats run in turn with MoorDyn's, or (counts MoorDyn does not run) here.
+            runs = ours_repeats.get(n) or [ours_once(n) for _ in range(args.repeat)]
+            o = runs[-1]
+            walls = [q["wall"] for q in runs]
+            cpus = [q["cpu"] for q in runs]
+            scpus = [q["step_cpu"] for q in runs]
             o["walls"], o["cpus"], o["step_cpus"] = walls, cpus, scpus
             o["wall"], o["cpu"], o["step_cpu"] = min(walls), min(cpus), min(scpus)
             o["dt_used"] = dt or _reported_dt(o) or ours_dt_estimate(sysm, n, comm)
