@@ -373,6 +373,9 @@ impl LineModel {
         d: &Decays,
     ) {
         let (k, n) = (self.inline_states(), self.states());
+        if n == 0 {
+            return;
+        }
         let lines = (z.len() / n).min(used).min(N);
         let inline = self.inline.filters().taus().iter().zip(&d.0);
         for (j, (&tau, &e)) in inline.enumerate() {

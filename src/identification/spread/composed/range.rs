@@ -9,6 +9,10 @@
 //! variables; its gradient with respect to the nine motion columns is that of the largest
 //! term, `sign(u_ij) / b_kj du_ij/dq` ([`crate::identification::spread::frame::LineFrame::partials`]),
 //! the first of equal largest terms (0 where the ratio is 0).
+//!
+//! A model [`SpreadEquivalent::watching`] its range finds the largest term at the start of
+//! each advance, from the frames it advances with (the FMU's range watch, without a second
+//! evaluation of the frames).
 
 use super::runs::{Run, RunFrames, LANES};
 use super::{check_motion, SpreadEquivalent};
@@ -153,15 +157,14 @@ impl SpreadEquivalent {
         for g in &run.groups {
             let b = &bounds[g.model];
             for (j, u) in [&f.x, &f.u, &f.au, &f.w, &f.aw].into_iter().enumerate() {
+                let term = |u: f64| if b[j] > 0.0 { u.abs() / b[j] } else { 0.0 };
                 let t = &mut terms[j];
                 if run.groups.len() == 1 {
                     // The run's lanes are the group's: lane by lane, a vector division.
-                    for l in 0..LANES {
-                        t[l] = if b[j] > 0.0 { u[l].abs() / b[j] } else { 0.0 };
-                    }
+                    *t = std::array::from_fn(|l| term(u[l]));
                 } else {
                     for &l in &g.lanes[..g.used] {
-                        t[l] = if b[j] > 0.0 { u[l].abs() / b[j] } else { 0.0 };
+                        t[l] = term(u[l]);
                     }
                 }
             }
