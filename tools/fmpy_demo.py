@@ -5,9 +5,9 @@
 
 The motion (CSV `t,x,v,a`, from `mooring signal`) is given to fmpy's simulate_fmu as its
 `input`, with the sway and yaw inputs zero; the communication step is the motion's sample
-interval. fmpy sets the inputs at t_k, steps to t_k+1 and records there, so a recorded Fx is the force for the inputs one step
-earlier. Also writes the two runs as CSV next to the plot (`fx.csv`: t, Fx_equivalent,
-Fx_lumped_mass [N]).
+interval. fmpy sets the inputs at t_k, steps to t_k+1 and records there, so a recorded Fx is
+the force for the inputs one step earlier. Also writes the two runs as CSV next to the plot
+(`fx.csv`: t, Fx_equivalent, Fx_lumped_mass [N]).
 """
 
 import argparse

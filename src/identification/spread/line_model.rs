@@ -376,7 +376,8 @@ impl LineModel {
         if n == 0 {
             return;
         }
-        let lines = (z.len() / n).min(used).min(N);
+        // The chunks end with `z`; the frames have `N` lanes.
+        let lines = used.min(N);
         let inline = self.inline.filters().taus().iter().zip(&d.0);
         for (j, (&tau, &e)) in inline.enumerate() {
             for (l, zl) in z.chunks_exact_mut(n).take(lines).enumerate() {
