@@ -27,6 +27,12 @@ fixed; the fairleads on a coupled body at the vessel's reference point), then at
 The systems: the paper's three (examples/slack, moderate, taut), spread8, turret3, and a
 chain-wire-chain spread with a reference point off the origin (three lines of three sections,
 the bottom chains on the seabed).
+
+`test_imported_moordyn_files_match_moorpy`: MoorPy also reads MoorDyn v2 input files, so the
+MoorDyn files of examples/moordyn, read by MoorPy (`System(file=...)`, its vessel points
+coupled) and converted by `mooring import-moordyn`, must give the same fairlead force of every
+line at surge offsets -10, 0 and 10 m (`mooring static --lines`), within 1e-6 of that line's
+vertical force: a check of the importer's reading of the format against another reader.
 """
 
 import json
@@ -227,3 +233,34 @@ def test_stiffness_matches_moorpy(mooring, systems, name):
         worst = max(worst, err)
         assert err <= STIFFNESS_TOL, f"{name} at {pose}:\nours\n{k}\nMoorPy\n{kk}"
     print(f"{name}: stiffness within {worst:.1e} of sqrt(K_aa K_bb)")
+
+
+@pytest.mark.parametrize("dat", sorted((ROOT / "examples/moordyn").glob("*.dat")),
+                         ids=lambda p: p.stem)
+def test_imported_moordyn_files_match_moorpy(mooring, tmp_path, dat):
+    system = tmp_path / (dat.stem + ".json")
+    subprocess.run([str(mooring), "import-moordyn", str(dat), "-o", str(system)], check=True,
+                   capture_output=True, text=True)
+    names = [line["name"] for line in json.loads(system.read_text())["lines"]]
+    out = subprocess.run([str(mooring), "static", "--system", str(system), "--range", "10",
+                          "--points", "3", "--lines"], check=True, capture_output=True,
+                         text=True).stdout.strip().splitlines()
+    header = out[0].split(",")
+    rows = {float(r.split(",")[0]): dict(zip(header, map(float, r.split(",")))) for r in out[1:]}
+    ms = moorpy.System(file=str(dat))
+    ms.initialize()
+    assert len(ms.lineList) == len(names)
+    coupled = [(p, p.r.copy()) for p in ms.pointList if p.type == -1]
+    assert coupled, "no vessel points"
+    worst = 0.0
+    for x in (-10.0, 0.0, 10.0):
+        for p, r0 in coupled:
+            p.setPosition(r0 + [x, 0.0, 0.0])
+        for line in ms.lineList:
+            line.staticSolve(tol=1e-10)
+        for name, line in zip(names, ms.lineList):
+            ours = np.array([rows[x][f"{c}_{name}"] for c in ("Fx", "Fy", "Fz")])
+            err = float(np.abs(ours - line.fB).max() / abs(line.fB[2]))
+            worst = max(worst, err)
+            assert err <= FORCE_TOL, f"{dat.name}, line {name}, x = {x}: ours {ours}, MoorPy {line.fB}"
+    print(f"{dat.stem}: fairlead forces within {worst:.1e} of each line's vertical force")
