@@ -143,9 +143,7 @@ class MoorPySystem:
         for line in self.ms.lineList:
             line.staticSolve(tol=1e-10)
         if self.has_joints:
-            assert self.ms.solveEquilibrium(tol=1e-8, maxIter=2000), "MoorPy: no equilibrium"
-            for line in self.ms.lineList:
-                line.staticSolve(tol=1e-10)
+            # (its lines solved to 0.01 of this tolerance on the way)
             assert self.ms.solveEquilibrium(tol=1e-9, maxIter=2000), "MoorPy: no equilibrium"
 
     def loads(self):
