@@ -23,6 +23,10 @@ export MOORING_FMU := $(CURDIR)/$(FMU)
 export MOORING_MEMORY_FMU := $(CURDIR)/$(MEMORY_FMU)
 export MOORING_SPREAD8_FMU := $(CURDIR)/$(SPREAD8_FMU)
 export MOORING_BIN := $(CURDIR)/target/release/mooring
+# Vessel.fmu of examples/vessel: another model on the same generic slave (the foreign-state
+# tests load it beside Mooring.fmu).
+VESSEL_FMU := target/fmu/vessel/Vessel.fmu
+export MOORING_VESSEL_FMU := $(CURDIR)/$(VESSEL_FMU)
 
 .PHONY: setup setup-system venv fmu fmu-package install test lint bench vessel moordyn-compare
 PREFIX ?= /usr/local
@@ -37,17 +41,19 @@ setup-system:
 venv:
 	@tools/setup.sh venv
 
-## Package the FMU of the slack system (identifies the coefficients: S10020, order 3), and
-## MooringMemory.fmu (the memory model identified on the same motion), both with
+## Package the FMU of the slack system (identifies the coefficients: S10020, order 3),
+## MooringMemory.fmu (the memory model identified on the same motion) and Spread8.fmu, all with
 ## binaries/linux64 (glibc 2.28, stripped) and binaries/win64 (MinGW-w64) built by
 ## fmu-build/build-libs.sh, which says so when it falls back to the plain host build.
-## SOURCE_DATE_EPOCH, when set, dates the archive's entries and generationDateAndTime.
+## SOURCE_DATE_EPOCH, when set, dates the archive's entries and generationDateAndTime. Then
+## Vessel.fmu (examples/vessel/build_fmus.py), for the tests that load two FMUs in one process.
 fmu-package: setup
 	libs="$$(CARGO=$(CARGO) fmu-build/build-libs.sh)" && \
 		$(FMU_BUILD) --system examples/slack.json -o $(FMU) $$libs && \
 		$(FMU_BUILD) --system examples/slack.json --model memory -o $(MEMORY_FMU) $$libs && \
 		mkdir -p target/fmu/spread8 && \
-		$(FMU_BUILD) --system examples/spread8.json -o $(SPREAD8_FMU) $$libs
+		$(FMU_BUILD) --system examples/spread8.json -o $(SPREAD8_FMU) $$libs && \
+		$(PY) examples/vessel/build_fmus.py --out $(dir $(VESSEL_FMU)) >/dev/null
 
 ## A standalone installation (docs/fmu.md#installing): PREFIX/bin/mooring, PREFIX/bin/fmu-build
 ## and the FMU's libraries of build-libs.sh under PREFIX/lib/mooring-fmu/binaries/<platform>/;

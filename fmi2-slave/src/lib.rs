@@ -91,7 +91,7 @@ pub trait Model: Sized + Send + 'static {
     /// stores [`Model::save`], `fmi2SetFMUstate` gives it back to [`Model::restore`], and the
     /// serialized state is its postcard encoding. Non-finite numbers in a deserialized state
     /// are refused by the slave before the model sees it.
-    type State: Clone + Serialize + DeserializeOwned;
+    type State: Clone + Serialize + DeserializeOwned + 'static;
 
     /// A new instance (`fmi2Instantiate`), at its start values.
     fn instantiate(args: &Instantiation) -> Result<Self, String>;

@@ -405,3 +405,90 @@ fn directional_derivative_refused_by_default() {
     assert_eq!(i.exit_initialization_mode(), Status::Ok);
     assert_eq!(dd(&mut i), Status::Error, "refused in stepComplete too");
 }
+
+/// A started instance of [`Plain`] through the generic ABI (the exported functions are
+/// [`Lin`]'s).
+unsafe fn started_plain() -> fmi2Component {
+    use crate::abi;
+    let cb = callbacks();
+    // SAFETY: valid strings and callbacks.
+    unsafe {
+        let c = abi::instantiate::<Plain>(
+            c"p".as_ptr(),
+            fmi2Type_fmi2CoSimulation,
+            c"{g}".as_ptr(),
+            c"file:///ok".as_ptr(),
+            &cb,
+            0,
+        );
+        assert!(!c.is_null());
+        assert_eq!(abi::enter_initialization_mode::<Plain>(c), OK);
+        assert_eq!(abi::exit_initialization_mode::<Plain>(c), OK);
+        c
+    }
+}
+
+#[test]
+fn states_this_model_did_not_make_are_refused_unread() {
+    use crate::abi;
+    // SAFETY: live instances and states, freed at the end; the foreign pointers are what is
+    // tested: the functions must refuse them without reading them.
+    unsafe {
+        let inst = started();
+        let plain = started_plain();
+        // A state of another model type of this library.
+        let mut other: fmi2FMUstate = null_mut();
+        assert_eq!(abi::get_fmu_state::<Plain>(plain, &mut other), OK);
+        // A look-alike: the magic a tag check would accept, then garbage.
+        let mut fake = [0x464d_4932_5354_4154_u64, u64::MAX, u64::MAX, u64::MAX];
+        let fake = fake.as_mut_ptr() as fmi2FMUstate;
+        // A state of this model, freed.
+        let mut freed: fmi2FMUstate = null_mut();
+        assert_eq!(fmi2GetFMUstate(inst, &mut freed), OK);
+        let stale = freed;
+        assert_eq!(fmi2FreeFMUstate(inst, &mut freed), OK);
+        for (what, p) in [
+            ("another model's", other),
+            ("a fake", fake),
+            ("a freed", stale),
+        ] {
+            assert_eq!(fmi2Reset(inst), OK);
+            assert_eq!(fmi2SetFMUstate(inst, p), ERROR, "{what} state set");
+            assert_eq!(fmi2Reset(inst), OK);
+            let mut size = 0usize;
+            assert_eq!(
+                fmi2SerializedFMUstateSize(inst, p, &mut size),
+                ERROR,
+                "{what}: size"
+            );
+            assert_eq!(fmi2Reset(inst), OK);
+            let mut buf = [0 as fmi2Byte; 64];
+            assert_eq!(
+                fmi2SerializeFMUstate(inst, p, buf.as_mut_ptr(), buf.len()),
+                ERROR,
+                "{what}: serialize"
+            );
+            assert_eq!(fmi2Reset(inst), OK);
+            assert_eq!(fmi2EnterInitializationMode(inst), OK);
+            assert_eq!(fmi2ExitInitializationMode(inst), OK);
+            let mut slot = p;
+            assert_eq!(fmi2GetFMUstate(inst, &mut slot), ERROR, "{what}: overwrite");
+            assert_eq!(slot, p, "{what}: the host's pointer is left as it was");
+            assert_eq!(fmi2Reset(inst), OK);
+            assert_eq!(fmi2FreeFMUstate(inst, &mut slot), ERROR, "{what}: free");
+            assert_eq!(slot, p);
+            assert_eq!(fmi2Reset(inst), OK);
+            assert_eq!(fmi2EnterInitializationMode(inst), OK);
+            assert_eq!(fmi2ExitInitializationMode(inst), OK);
+        }
+        // The other model's own functions still take its state, and this model's are unharmed.
+        assert_eq!(abi::set_fmu_state::<Plain>(plain, other), OK);
+        assert_eq!(abi::free_fmu_state::<Plain>(plain, &mut other), OK);
+        let mut mine: fmi2FMUstate = null_mut();
+        assert_eq!(fmi2GetFMUstate(inst, &mut mine), OK);
+        assert_eq!(fmi2SetFMUstate(inst, mine), OK);
+        assert_eq!(fmi2FreeFMUstate(inst, &mut mine), OK);
+        abi::free_instance::<Plain>(plain);
+        fmi2FreeInstance(inst);
+    }
+}

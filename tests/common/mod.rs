@@ -6,6 +6,8 @@
 //! built with cargo when it is missing (a missing artefact is never a skip).
 #![allow(dead_code)]
 
+pub mod host_log;
+
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
@@ -163,4 +165,39 @@ impl Fmu {
             self.var()
         );
     }
+}
+
+/// `Vessel.fmu` of examples/vessel (an FMU of this project on the same generic slave, another
+/// model): `$MOORING_VESSEL_FMU`, else `target/fmu/vessel/Vessel.fmu`, built with
+/// `examples/vessel/build_fmus.py` (the venv's Python, `make setup`) when missing.
+pub fn vessel_fmu() -> &'static Path {
+    static PATH: OnceLock<PathBuf> = OnceLock::new();
+    PATH.get_or_init(|| {
+        if let Some(p) = std::env::var_os("MOORING_VESSEL_FMU") {
+            return PathBuf::from(p);
+        }
+        let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+        let out = target_dir().join("fmu").join("vessel");
+        let fmu = out.join("Vessel.fmu");
+        if !fmu.exists() {
+            let venv = root.join(".venv/bin/python");
+            let python = if venv.exists() {
+                venv
+            } else {
+                PathBuf::from("python3")
+            };
+            let st = std::process::Command::new(&python)
+                .current_dir(root)
+                .arg("examples/vessel/build_fmus.py")
+                .arg("--out")
+                .arg(&out)
+                .status()
+                .expect("cannot run examples/vessel/build_fmus.py");
+            assert!(
+                st.success(),
+                "building Vessel.fmu failed (run `make setup`)"
+            );
+        }
+        fmu
+    })
 }

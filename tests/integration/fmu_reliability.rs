@@ -29,12 +29,13 @@
 
 use crate::common;
 
+use common::host_log::{callbacks, Log};
 use common::Fmu as Which;
 
 use mooring_fmu::fmu::ffi::*;
 use mooring_fmu_binary::*;
 use proptest::prelude::*;
-use std::ffi::{c_char, c_void, CStr, CString};
+use std::ffi::{c_char, CString};
 use std::path::{Path, PathBuf};
 use std::sync::{Mutex, OnceLock};
 use std::time::{Duration, Instant};
@@ -207,83 +208,6 @@ fn attribute(xml: &str, name: &str) -> Option<String> {
 
 // ------------------------------------------------------------------------------------------
 // A host: logger capture and an RAII instance
-
-/// What the FMU logged through the host's callback.
-#[derive(Default)]
-struct Log(Mutex<Vec<(u32, String)>>);
-
-impl Log {
-    fn len(&self) -> usize {
-        self.0.lock().unwrap().len()
-    }
-    fn errors_since(&self, n: usize) -> Vec<String> {
-        self.0.lock().unwrap()[n..]
-            .iter()
-            .filter(|(s, _)| *s >= ERROR)
-            .map(|(_, m)| m.clone())
-            .collect()
-    }
-    fn all(&self) -> Vec<String> {
-        self.0
-            .lock()
-            .unwrap()
-            .iter()
-            .map(|(_, m)| m.clone())
-            .collect()
-    }
-}
-
-/// The host's logger. FMI declares it variadic (`printf`-like); a Rust function cannot be, so
-/// this one takes the first variadic argument as a fixed `const char*` (the x86-64 and AArch64
-/// calling conventions pass it in the same register either way). The FMU always calls it with
-/// the format `"%s"` and one string; any other format is recorded as it is.
-unsafe extern "C" fn capture_logger(
-    env: *mut c_void,
-    _instance: *const c_char,
-    status: u32,
-    _category: *const c_char,
-    message: *const c_char,
-    arg: *const c_char,
-) {
-    if env.is_null() || message.is_null() {
-        return;
-    }
-    let log = unsafe { &*(env as *const Log) };
-    let fmt = unsafe { CStr::from_ptr(message) }
-        .to_string_lossy()
-        .into_owned();
-    let text = if fmt == "%s" && !arg.is_null() {
-        unsafe { CStr::from_ptr(arg) }
-            .to_string_lossy()
-            .into_owned()
-    } else {
-        fmt
-    };
-    log.0.lock().unwrap().push((status, text));
-}
-
-fn callbacks(log: &Log) -> fmi2CallbackFunctions {
-    type Fixed = unsafe extern "C" fn(
-        *mut c_void,
-        *const c_char,
-        u32,
-        *const c_char,
-        *const c_char,
-        *const c_char,
-    );
-    type Variadic =
-        unsafe extern "C" fn(*mut c_void, *const c_char, u32, *const c_char, *const c_char, ...);
-    // SAFETY: see capture_logger.
-    let logger: fmi2CallbackLogger =
-        Some(unsafe { std::mem::transmute::<Fixed, Variadic>(capture_logger as Fixed) });
-    fmi2CallbackFunctions {
-        logger,
-        allocateMemory: None,
-        freeMemory: None,
-        stepFinished: None,
-        componentEnvironment: log as *const Log as *mut c_void,
-    }
-}
 
 struct Inst {
     c: fmi2Component,
@@ -748,6 +672,18 @@ impl<'a> Runner<'a> {
     fn spread_far(&self) -> bool {
         self.t.kind == 1 && self.fmu.three_dof() && self.far_pose()
     }
+    /// The last call was refused, since `log_before`, for a reason of the FMU's validity
+    /// domain (docs/fmu.md, "Validity"): a fairlead beyond its line's reach, the equivalent
+    /// model beyond the multiple of its identified range it is extrapolated to, or a load
+    /// beyond the lines' capacity. Such a refusal is acceptable wherever the oracle cannot
+    /// tell the domain's edge itself (the spread's per-line ranges, the end of a step).
+    fn validity_refusal(&self, log_before: usize) -> bool {
+        self.inst.log.errors_since(log_before).iter().any(|m| {
+            m.contains("outside every model's validity")
+                || m.contains("up to which the equivalent model is extrapolated")
+                || m.contains("can apply within the strain limit")
+        })
+    }
 
     /// Check a status against the acceptable ones, the log, and move the oracle on.
     fn check(&mut self, what: &str, got: u32, accept: &[u32], log_before: usize) -> u32 {
@@ -931,7 +867,8 @@ impl<'a> Runner<'a> {
                         || self.t.mode != StepComplete
                         || self.t.kind >= 2
                         || (quasi_static && self.far_pose())
-                        || self.spread_far())
+                        || self.spread_far()
+                        || self.validity_refusal(n0))
                 {
                     // The model may refuse: outside its range, diverged, in error.
                     &[OK, ERROR]
@@ -1068,6 +1005,7 @@ impl<'a> Runner<'a> {
                     || self.t.extreme
                     || far
                     || self.spread_far()
+                    || self.validity_refusal(n0)
                 {
                     // A rounding difference of the time may be tolerated; a divergence of the
                     // cable model, or a step far out of range, is refused.
@@ -2612,9 +2550,9 @@ fn huge_step_child(f: &'static Fmu, h: f64) {
 
 /// A huge communication step of the lumped-mass model (fairlead at rest) is computed or
 /// refused in bounded time: an FMU must not hang its host for hours on one fmi2DoStep.
-/// The work is bounded by `MAX_SUBSTEPS` (2e6 sub-steps; 1e4 s is 1.2e6 of them and took 7 s
-/// on a loaded machine, over 10 s at a load average of 11); the child's time limit only
-/// detects a hang, so it is generous: this is not a speed test.
+/// The work is bounded by `MAX_SEGMENT_STEPS` (5e7 segment sub-steps; 1e4 s is 2.4e7 of them
+/// on slack, which took 7 s on a loaded machine, over 10 s at a load average of 11); the
+/// child's time limit only detects a hang, so it is generous: this is not a speed test.
 #[test]
 fn huge_step_lumped_mass_bounded_time() {
     huge_step_lumped_mass_bounded_time_of(fmu(Which::Mooring));

@@ -10,6 +10,7 @@
 mod common;
 
 mod fmu_derivatives;
+mod fmu_foreign_state;
 mod fmu_import;
 mod fmu_memory;
 mod fmu_reliability;

@@ -1,5 +1,12 @@
-//! The FMU-state functions: a state is a tagged box holding a [`Snapshot`] of the model's run
-//! state.
+//! The FMU-state functions: a state is a boxed [`Snapshot`] of the instance, known to this
+//! library by its address.
+//!
+//! Every state this library hands out is entered in [`LIVE`], a registry of the addresses of
+//! the states it allocated and has not freed, with the type of the run state each holds. A
+//! state pointer is dereferenced only after the registry has it with the model's own type: a
+//! pointer of another FMU (another library keeps its own registry), of another model type, a
+//! state already freed, or any other address is refused with `fmi2Error` and a logged reason
+//! without being read.
 #![allow(clippy::missing_safety_doc)]
 
 use super::{host_slice, host_slice_mut, null, with_instance, F};
@@ -7,55 +14,63 @@ use crate::ffi::*;
 use crate::instance::{Instance, Status};
 use crate::state::Snapshot;
 use crate::Model;
+use std::any::TypeId;
+use std::collections::BTreeMap;
+use std::sync::{Mutex, MutexGuard};
 
-/// The allocation behind an `fmi2FMUstate`, tagged so that a foreign pointer is recognised
-/// in the common cases (null, another FMU's state, a state already freed and reused).
-#[repr(C)]
-struct StateBox<S> {
-    tag: u64,
-    snapshot: Snapshot<S>,
+/// The live states of this library: address -> type of the run state the box holds.
+static LIVE: Mutex<BTreeMap<usize, TypeId>> = Mutex::new(BTreeMap::new());
+
+/// The registry, also after a panic in another thread while it was held (its entries are
+/// inserted and removed whole, so the map is consistent).
+fn live() -> MutexGuard<'static, BTreeMap<usize, TypeId>> {
+    LIVE.lock().unwrap_or_else(|e| e.into_inner())
 }
 
-const STATE_TAG: u64 = 0x464d_4932_5354_4154; // "FMI2STAT"
+/// The refusal of a state pointer that is not a live state of this FMU.
+fn foreign(what: &str) -> String {
+    format!(
+        "{what} is not a live state of this FMU (null, freed, or made by another FMU or \
+         model)"
+    )
+}
 
-/// The box behind a state pointer, or `None` when it is null or not ours.
-///
-/// # Safety
-/// `p` must be null or a pointer produced by this library's state functions and not freed.
-unsafe fn state_ref<'a, S>(p: fmi2FMUstate) -> Option<&'a mut StateBox<S>> {
-    if p.is_null() {
+/// Run `f` on the snapshot behind `p` when `p` is a live state of this library holding an `S`,
+/// with the registry held (so no other thread frees it meanwhile); `None` otherwise.
+fn with_state<S: 'static, R>(p: fmi2FMUstate, f: impl FnOnce(&mut Snapshot<S>) -> R) -> Option<R> {
+    let registry = live();
+    if registry.get(&(p as usize)) != Some(&TypeId::of::<S>()) {
         return None;
     }
-    // SAFETY: promised by the caller; the tag is the first field (repr(C)) of every StateBox.
-    let b = unsafe { &mut *(p as *mut StateBox<S>) };
-    (b.tag == STATE_TAG).then_some(b)
+    // SAFETY: the registry holds exactly the addresses returned by `Box::into_raw` of a
+    // `Snapshot<S>` (with `S`'s TypeId) in `store_state` and not yet passed to
+    // `Box::from_raw` in `free_fmu_state`, which removes the entry first under the same lock;
+    // holding the lock, no other call frees or reuses the box while `f` runs. The host may
+    // not use a state concurrently from two threads (FMI 2.0), so the reference is unique.
+    Some(f(unsafe { &mut *(p as *mut Snapshot<S>) }))
 }
 
 /// Store `snap` in `*slot`: reuse the state already there (FMI 2.0: a non-null `*FMUstate`
 /// is a previously returned state to be overwritten) or allocate a new one.
 ///
 /// # Safety
-/// `slot` is non-null; `*slot` is null or a live state of this library.
-unsafe fn store_state<S>(slot: *mut fmi2FMUstate, snap: Snapshot<S>) -> Result<Status, String> {
+/// `slot` is non-null and points to the host's `fmi2FMUstate` variable.
+unsafe fn store_state<S: 'static>(
+    slot: *mut fmi2FMUstate,
+    snap: Snapshot<S>,
+) -> Result<Status, String> {
     // SAFETY: `slot` is non-null (checked by the callers) and points to the host's variable.
     let current = unsafe { *slot };
     if current.is_null() {
-        let b = Box::new(StateBox {
-            tag: STATE_TAG,
-            snapshot: snap,
-        });
+        let p = Box::into_raw(Box::new(snap));
+        live().insert(p as usize, TypeId::of::<S>());
         // SAFETY: as above.
-        unsafe { *slot = Box::into_raw(b) as fmi2FMUstate };
+        unsafe { *slot = p as fmi2FMUstate };
         return Ok(Status::Ok);
     }
-    // SAFETY: promised by the caller.
-    match unsafe { state_ref::<S>(current) } {
-        Some(b) => {
-            b.snapshot = snap;
-            Ok(Status::Ok)
-        }
-        None => Err("*FMUstate is not a state of this FMU".into()),
-    }
+    with_state::<S, _>(current, |b| *b = snap)
+        .map(|()| Status::Ok)
+        .ok_or_else(|| foreign("*FMUstate"))
 }
 
 pub unsafe fn get_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
@@ -64,7 +79,7 @@ pub unsafe fn get_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate
             return Err(null("FMUstate"));
         }
         let snap = i.snapshot_body();
-        // SAFETY: `state` is non-null; `*state` is null or a state this library returned.
+        // SAFETY: `state` is non-null, the host's variable.
         unsafe { store_state(state, snap) }
     };
     // SAFETY: `c` as the caller promises.
@@ -73,14 +88,9 @@ pub unsafe fn get_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate
 
 pub unsafe fn set_fmu_state<M: Model>(c: fmi2Component, state: fmi2FMUstate) -> fmi2Status {
     let body = move |i: &mut Instance<M>| {
-        // SAFETY: null or a state this library returned and the host has not freed.
-        match unsafe { state_ref::<M::State>(state) } {
-            Some(b) => {
-                let snap = b.snapshot.clone();
-                i.restore_body(&snap)
-            }
-            None => Err("FMUstate is null or not a state of this FMU".into()),
-        }
+        let snap =
+            with_state::<M::State, _>(state, |b| b.clone()).ok_or_else(|| foreign("FMUstate"))?;
+        i.restore_body(&snap)
     };
     // SAFETY: `c` as the caller promises.
     unsafe { with_instance::<M>(c, F::fmi2SetFMUstate, body) }
@@ -96,19 +106,24 @@ pub unsafe fn free_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstat
         if p.is_null() {
             return Ok(Status::Ok); // nothing to free
         }
-        // SAFETY: a state this library returned and the host has not freed.
-        if unsafe { state_ref::<M::State>(p) }.is_none() {
-            return Err("*FMUstate is not a state of this FMU".into());
+        // Out of the registry first, under its lock: from here on no call reads the box.
+        let ours = {
+            let mut registry = live();
+            let ours = registry.get(&(p as usize)) == Some(&TypeId::of::<M::State>());
+            if ours {
+                registry.remove(&(p as usize));
+            }
+            ours
+        };
+        if !ours {
+            return Err(foreign("*FMUstate"));
         }
-        // SAFETY: allocated by Box::into_raw in store_state; freed once, and the tag is
-        // cleared first so a stale copy of the pointer is recognised as foreign if the memory
-        // is still readable.
-        unsafe {
-            let mut b = Box::from_raw(p as *mut StateBox<M::State>);
-            b.tag = 0;
-            drop(b);
-            *state = std::ptr::null_mut();
-        }
+        // SAFETY: `p` was in the registry with this type, so it came from `Box::into_raw` of a
+        // `Snapshot<M::State>` in `store_state` and was not freed; it is no longer in the
+        // registry, so this is the only release.
+        drop(unsafe { Box::from_raw(p as *mut Snapshot<M::State>) });
+        // SAFETY: non-null pointer to the host's variable.
+        unsafe { *state = std::ptr::null_mut() };
         Ok(Status::Ok)
     };
     // SAFETY: `c` as the caller promises.
@@ -124,11 +139,10 @@ pub unsafe fn serialized_fmu_state_size<M: Model>(
         if size.is_null() {
             return Err(null("size"));
         }
-        // SAFETY: null or a live state of this library.
-        let b = unsafe { state_ref::<M::State>(state) }
-            .ok_or("FMUstate is null or not a state of this FMU")?;
+        let n = with_state::<M::State, _>(state, |b| b.to_bytes().len())
+            .ok_or_else(|| foreign("FMUstate"))?;
         // SAFETY: non-null pointer to the host's variable.
-        unsafe { *size = b.snapshot.to_bytes().len() };
+        unsafe { *size = n };
         Ok(Status::Ok)
     };
     // SAFETY: `c` as the caller promises.
@@ -142,10 +156,8 @@ pub unsafe fn serialize_fmu_state<M: Model>(
     size: usize,
 ) -> fmi2Status {
     let body = move |_: &mut Instance<M>| {
-        // SAFETY: null or a live state of this library.
-        let b = unsafe { state_ref::<M::State>(state) }
-            .ok_or("FMUstate is null or not a state of this FMU")?;
-        let bytes = b.snapshot.to_bytes();
+        let bytes = with_state::<M::State, _>(state, |b| b.to_bytes())
+            .ok_or_else(|| foreign("FMUstate"))?;
         if size != bytes.len() {
             return Err(format!(
                 "size {size} differs from fmi2SerializedFMUstateSize ({})",
@@ -176,7 +188,7 @@ pub unsafe fn deserialize_fmu_state<M: Model>(
         let bytes =
             unsafe { host_slice(serialized as *const u8, size) }.ok_or(null("serializedState"))?;
         let snap = Snapshot::<M::State>::from_bytes(bytes, i.model().fingerprint())?;
-        // SAFETY: `state` non-null; `*state` null or a live state of this library.
+        // SAFETY: `state` is non-null, the host's variable.
         unsafe { store_state(state, snap) }
     };
     // SAFETY: `c` as the caller promises.
