@@ -25,6 +25,7 @@ use super::derivatives::{self, Point};
 use super::estimator::AccelerationEstimator;
 use super::models;
 use super::resources::{self, ModelFactory};
+use super::validity::RANGE_LIMIT_RATIO;
 use super::variables::{
     array_of, motion_of, pick, surge_of, ModelKind, RealVar, MOTION_INPUTS, RANGE_WARNING_RATIO,
     VR_MODEL, VR_USE_ACCELERATION,
@@ -211,7 +212,7 @@ impl Mooring {
             }
         };
         r.map_err(|e| e.to_string())?;
-        self.check_finite(t, &self.loads)
+        self.check_loads(t, &self.loads)
     }
 
     /// The quasi-static loads at the pose of time `t` into `out` (the equivalent mode's `Fz`
@@ -221,7 +222,7 @@ impl Mooring {
         self.statics_model()?
             .loads(&now, out)
             .map_err(|e| e.to_string())?;
-        self.check_finite(t, out)
+        self.check_loads(t, out)
     }
 
     /// The quasi-static model behind the equivalent mode's `Fz` and `T_<line>`, built on first
@@ -240,12 +241,12 @@ impl Mooring {
         }
     }
 
-    /// Refuse non-finite loads.
-    fn check_finite(&self, t: f64, l: &Loads) -> Result<(), String> {
-        if l.is_finite() && l.tensions.iter().all(|q| q.is_finite()) {
-            Ok(())
-        } else {
-            Err(format!(
+    /// Refuse loads outside the validity domain ([`super::validity`]): non-finite ones, ones
+    /// beyond the lines' capacity, and the equivalent model's beyond [`RANGE_LIMIT_RATIO`]
+    /// times its identified range at the motion of time `t`.
+    fn check_loads(&self, t: f64, l: &Loads) -> Result<(), String> {
+        if !(l.is_finite() && l.tensions.iter().all(|q| q.is_finite())) {
+            return Err(format!(
                 "the {} model gave non-finite loads (Fx {}, Fy {}, Fz {}, Mz {}, tensions {:?}) \
                  at t = {t} s",
                 self.run.kind.name(),
@@ -254,8 +255,30 @@ impl Mooring {
                 l.fz,
                 l.mz,
                 l.tensions
-            ))
+            ));
         }
+        if self.run.kind == ModelKind::Equivalent {
+            self.check_range(&self.motion(t), &format!("t = {t} s"))?;
+        }
+        if let Some(v) = self.factory.validity() {
+            v.check_loads(l, self.run.kind.name())?;
+        }
+        Ok(())
+    }
+
+    /// Refuse a motion beyond [`RANGE_LIMIT_RATIO`] times the equivalent model's identified
+    /// range; `at` names where (in the reason).
+    fn check_range(&self, now: &VesselMotion, at: &str) -> Result<(), String> {
+        let ratio = self.factory.range_ratio(now)?;
+        if ratio > RANGE_LIMIT_RATIO {
+            return Err(format!(
+                "{at}: {} by a factor {ratio:.3} (range_ratio), beyond the {RANGE_LIMIT_RATIO} \
+                 up to which the equivalent model is extrapolated; use model = lumped_mass (2) \
+                 or quasi_static (3) there, or identify it on a wider motion",
+                self.factory.range_excursion(now)
+            ));
+        }
+        Ok(())
     }
 
     /// Rebuild the equivalent model when its coefficients were tuned since it was built.
@@ -554,6 +577,12 @@ impl fmi2_slave::Model for Mooring {
                  psi = {} rad) takes the vessel to non-finite kinematics",
                 s.x, s.v, s.a, start.pose.y, start.pose.psi
             ));
+        }
+        if let Some(v) = self.factory.validity() {
+            v.check_reach(&end, &format!("the end of the step of {h:e} s"))?;
+        }
+        if self.run.kind == ModelKind::Equivalent {
+            self.check_range(&end, &format!("the end of the step of {h:e} s"))?;
         }
         let Some(built) = self.built.as_mut() else {
             return Err("no model (internal error)".into());

@@ -73,7 +73,7 @@ impl ModelFactory for TestFactory {
         &self.starts
     }
     fn identified_bounds(&self) -> Option<[f64; 3]> {
-        Some([2.0, 1.0, 10.0])
+        Some([2.0, 4.0, 10.0])
     }
     fn fingerprint(&self) -> u64 {
         42
@@ -267,7 +267,7 @@ fn run_state_round_trips_through_bytes() {
 #[test]
 fn range_ratio_and_one_warning_per_excursion() {
     use crate::fmu::variables::VR_RANGE_RATIO;
-    // TestFactory's identified bounds: |x| <= 2, |v| <= 1, |a| <= 10.
+    // TestFactory's identified bounds: |x| <= 2, |v| <= 4, |a| <= 10.
     let mut i = started(1);
     let ratio = |i: &mut Instance| {
         let mut o = [0.0];
@@ -275,7 +275,7 @@ fn range_ratio_and_one_warning_per_excursion() {
         o[0]
     };
     let warned = |i: &mut Instance| i.snapshot().unwrap().model.run.range_warned;
-    i.set_real(&[VR_X, VR_V, VR_A], &[1.0, -0.5, 2.0]);
+    i.set_real(&[VR_X, VR_V, VR_A], &[1.0, -1.0, 2.0]);
     assert_eq!(ratio(&mut i), 0.5);
     let mut o = started(1);
     assert_eq!(
@@ -291,7 +291,7 @@ fn range_ratio_and_one_warning_per_excursion() {
     };
     step(&mut i, 2.1, 0.0); // 1.05: outside, but within the 10% margin
     assert!(!warned(&mut i));
-    step(&mut i, 0.0, -1.2); // 1.2: warned
+    step(&mut i, 0.0, -4.8); // 1.2: warned
     assert!(warned(&mut i));
     step(&mut i, 3.0, 0.0); // still the same excursion
     assert!(warned(&mut i));
@@ -301,6 +301,19 @@ fn range_ratio_and_one_warning_per_excursion() {
     assert!(!warned(&mut i));
     i.set_real(&[VR_X, VR_V, VR_A], &[0.0, 0.0, 25.0]);
     assert_eq!(ratio(&mut i), 2.5);
+    // Beyond RANGE_LIMIT_RATIO (2): the equivalent model's force is refused, and so is a step
+    // that would end there; the ratio itself is still reported.
+    let mut f = [0.0];
+    assert_eq!(i.get_real(&[VR_FX], &mut f), Status::Error);
+    assert_eq!(i.reset(), Status::Ok);
+    let mut i = started(1);
+    i.set_real(&[VR_X, VR_V, VR_A], &[3.9, 1.0, 0.0]);
+    assert_eq!(
+        i.get_real(&[VR_FX], &mut f),
+        Status::Ok,
+        "1.95: extrapolated"
+    );
+    assert_eq!(i.do_step(0.0, 0.2), Status::Error, "ends at x = 4.1: 2.05");
     // Other models: the ratio is reported, no warning (they hold at any offset).
     let mut q = started(3);
     q.set_real(&[VR_X], &[5.0]);

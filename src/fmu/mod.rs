@@ -25,6 +25,7 @@ pub mod instance;
 pub mod models;
 pub mod range;
 pub mod resources;
+pub mod validity;
 pub mod variables;
 
 /// The FMU's `modelIdentifier`: the shared library inside the FMU is

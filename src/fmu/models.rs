@@ -28,6 +28,7 @@
 
 use super::range::{surge_excursion, surge_gradient, surge_ratio, SpreadRange};
 use super::resources::{fingerprint, ModelFactory, ResourceFiles};
+use super::validity::Validity;
 use super::variables::ModelKind;
 use crate::identification::basis::Term;
 use crate::identification::coefficients::{CoefficientFile, SignalRecord};
@@ -68,6 +69,8 @@ pub struct MooringFactory {
     /// A lumped-mass model at rest, built once per instance on first use (its construction
     /// solves the static equilibrium; later builds clone it).
     lumped: std::sync::OnceLock<Result<LumpedMass, String>>,
+    /// The system's validity domain.
+    validity: Validity,
 }
 
 /// The FMU variable name of a coefficient named `label` in its file: the first word
@@ -223,7 +226,6 @@ impl MooringFactory {
             return Ok(MooringFactory {
                 lines,
                 refusal: Some(refusal),
-                system,
                 file: None,
                 equivalent: None,
                 names: Vec::new(),
@@ -231,6 +233,8 @@ impl MooringFactory {
                 bounds: None,
                 fingerprint: fingerprint(system_json, coefficients_json),
                 lumped: std::sync::OnceLock::new(),
+                validity: Validity::of(&system),
+                system,
             });
         }
         let coeff_text = std::str::from_utf8(coefficients_json)
@@ -311,6 +315,7 @@ impl MooringFactory {
         Ok(MooringFactory {
             lines,
             refusal,
+            validity: Validity::of(&system),
             system,
             file: Some(file),
             equivalent: Some(equivalent),
@@ -389,6 +394,10 @@ impl ModelFactory for MooringFactory {
         } else {
             ModelKind::LumpedMass
         }
+    }
+
+    fn validity(&self) -> Option<&Validity> {
+        Some(&self.validity)
     }
 
     fn build(&self, kind: ModelKind, coefficients: &[f64]) -> Result<Box<dyn Linearized>, String> {

@@ -2,6 +2,7 @@
 //! derived from them, and the factory that builds the models an instance runs.
 
 use super::range;
+use super::validity::Validity;
 use super::variables::ModelKind;
 use crate::io::textfile::{read_bytes, Accept};
 use crate::model::jacobian::Linearized;
@@ -53,6 +54,10 @@ pub trait ModelFactory: Send {
     /// The range warning's description of the excursion at `now`.
     fn range_excursion(&self, now: &VesselMotion) -> String {
         range::surge_excursion(self.identified_bounds(), now)
+    }
+    /// The validity domain of the system's loads ([`super::validity`]); `None`: unchecked.
+    fn validity(&self) -> Option<&Validity> {
+        None
     }
     /// A new model of `kind`; `coefficients` (one per name) are used by the equivalent model.
     fn build(&self, kind: ModelKind, coefficients: &[f64]) -> Result<Box<dyn Linearized>, String>;

@@ -28,6 +28,12 @@ use std::path::{Path, PathBuf};
 
 /// Largest accepted segment count per line (bounds memory and run time of a hostile file).
 pub const MAX_SEGMENTS: usize = 2000;
+/// Largest accepted number of lines.
+pub const MAX_LINES: usize = 200;
+/// Largest accepted number of segments of all lines together: with
+/// [`crate::physics::lumped::MAX_SEGMENT_STEPS`], this bounds one communication step to at
+/// least 2 500 sub-steps.
+pub const MAX_TOTAL_SEGMENTS: usize = 20_000;
 /// Largest accepted strain of the straight anchor-fairlead chord relative to the
 /// unstretched length: a line that would need more is "too short to reach its anchor".
 pub const MAX_CHORD_STRAIN: f64 = 0.05;

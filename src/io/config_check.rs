@@ -2,7 +2,9 @@
 //! line able to reach its anchor), applied when a file is read ([`SystemConfig::from_json_str`]).
 //! An error names the field as a JSON path (`lines[1].length`) and says what is wrong.
 
-use super::config::{ConfigError, SystemConfig, MAX_CHORD_STRAIN, MAX_SEGMENTS};
+use super::config::{
+    ConfigError, SystemConfig, MAX_CHORD_STRAIN, MAX_LINES, MAX_SEGMENTS, MAX_TOTAL_SEGMENTS,
+};
 use crate::io::number::{Num, Vec3};
 
 impl SystemConfig {
@@ -133,6 +135,15 @@ impl SystemConfig {
 
         if self.lines.is_empty() {
             return Err(err("lines".into(), "at least one line is needed".into()));
+        }
+        if self.lines.len() > MAX_LINES {
+            return Err(err(
+                "lines".into(),
+                format!(
+                    "{} lines, more than the {MAX_LINES} accepted",
+                    self.lines.len()
+                ),
+            ));
         }
         let depth = env.water_depth;
         for (i, l) in self.lines.iter().enumerate() {
@@ -292,6 +303,16 @@ impl SystemConfig {
                     ),
                 ));
             }
+        }
+        let total: usize = self.lines.iter().map(|l| l.total_segments()).sum();
+        if total > MAX_TOTAL_SEGMENTS {
+            return Err(err(
+                "lines".into(),
+                format!(
+                    "the lines have {total} segments in all, more than the \
+                     {MAX_TOTAL_SEGMENTS} accepted (fewer segments per line, or fewer lines)"
+                ),
+            ));
         }
         Ok(())
     }

@@ -154,3 +154,39 @@ fn huge_values_refused() {
     let e = mutate(|v| v["environment"]["water_density"] = 1e300.into());
     assert_eq!(e.field, "environment.water_density");
 }
+
+/// `n` copies of the slack system's first line, each with `segments` segments (names made
+/// unique).
+fn many_lines(n: usize, segments: usize) -> ConfigError {
+    mutate(|v| {
+        let mut line = v["lines"][0].clone();
+        line["segments"] = segments.into();
+        let lines: Vec<serde_json::Value> = (0..n)
+            .map(|i| {
+                let mut l = line.clone();
+                l["name"] = format!("l{i}").into();
+                l
+            })
+            .collect();
+        v["lines"] = lines.into();
+    })
+}
+
+#[test]
+fn more_lines_or_segments_than_the_bounds_are_refused_at_load() {
+    let e = many_lines(MAX_LINES + 1, 10);
+    assert_eq!(e.field, "lines");
+    assert!(
+        e.to_string()
+            .contains(&format!("more than the {MAX_LINES}")),
+        "{e}"
+    );
+    // 50 lines of 2 000 segments: each line within MAX_SEGMENTS, all of them not.
+    let e = many_lines(50, MAX_SEGMENTS);
+    assert_eq!(e.field, "lines");
+    assert!(
+        e.to_string().contains("100000 segments in all")
+            && e.to_string().contains(&format!("{MAX_TOTAL_SEGMENTS}")),
+        "{e}"
+    );
+}

@@ -408,6 +408,15 @@ impl LumpedLine {
         self.last_segment_force(fair, vf)
     }
 
+    /// Strain [-] of the last segment with the fairlead node at `fair` [m] and the other nodes
+    /// as in the state.
+    pub fn fairlead_strain_with(&self, fair: Vec3) -> f64 {
+        let n = self.params.segments;
+        let law = self.params.segment_law();
+        self.law_of(n - 1, &law)
+            .strain((fair - self.pos.get(n - 1)).norm())
+    }
+
     /// Force of the line on the fairlead [N] in the current state (fairlead node as stored).
     pub fn fairlead_force(&self) -> Vec3 {
         let n = self.params.segments;

@@ -54,7 +54,8 @@
 //! run with [`ModelError::Diverged`]; the lines are put back as they were at the start of the
 //! failed [`ForceModel::advance`] (so a saved state is always finite), and the model refuses
 //! [`ForceModel::loads`] and [`ForceModel::advance`] until it is initialised or restored
-//! again. A communication step needing more than [`MAX_SUBSTEPS`] sub-steps is refused.
+//! again. A communication step needing more than [`MAX_SEGMENT_STEPS`] segment sub-steps is
+//! refused before any work.
 
 use crate::io::config::{Integrator, SystemConfig};
 use crate::io::number::Num;
@@ -73,10 +74,11 @@ pub const TIME_STEP_SAFETY: f64 = 0.8;
 pub const MAX_NODE_SPEED: f64 = 1e3;
 /// A segment strain above this [-] means the integration blew up.
 pub const MAX_STRAIN: f64 = 0.5;
-/// The most sub-steps one [`LumpedMass::advance_with`] call takes: a longer step is refused
-/// before any work (about 1 to 10 s of CPU time, depending on the segment count), so that a
-/// host's single communication step cannot hang it for hours.
-pub const MAX_SUBSTEPS: f64 = 2e6;
+/// The most work one [`LumpedMass::advance_with`] call takes, in segment sub-steps (sub-steps
+/// times the segments of all lines): a longer step is refused before any work, so that a
+/// host's single communication step cannot hang it (about 2 to 15 s of CPU time for the
+/// explicit integrator, more for the implicit one's Newton iterations).
+pub const MAX_SEGMENT_STEPS: f64 = 5e7;
 /// First number of a saved state (format tag).
 const STATE_TAG: f64 = 7_150_001.0;
 /// First number of a saved state of the implicit integrator (its accelerations follow).
@@ -299,10 +301,10 @@ impl LumpedMass {
     /// time since the start of this call): `n = ceil(h / dt_max)` sub-steps of
     /// `dt = h / n`, the fairlead at `path(k dt)` during sub-step `k`.
     ///
-    /// A step needing more than [`MAX_SUBSTEPS`] sub-steps is refused before any work. On an
-    /// error the lines are put back as they were at the start of the call (time included),
-    /// so the state stays finite and can be saved; after a divergence the model still
-    /// refuses to go on until it is initialised or restored.
+    /// A step needing more than [`MAX_SEGMENT_STEPS`] segment sub-steps is refused before any
+    /// work. On an error the lines are put back as they were at the start of the call (time
+    /// included), so the state stays finite and can be saved; after a divergence the model
+    /// still refuses to go on until it is initialised or restored.
     pub fn advance_with(&mut self, h: f64, path: &dyn Fn(f64) -> Surge) -> Result<(), ModelError> {
         self.advance_motion(h, &|s| {
             let q = path(s);
@@ -320,10 +322,14 @@ impl LumpedMass {
         self.check_usable()?;
         crate::model::check_step(h)?;
         let ratio = (h / self.dt_max).ceil();
-        if ratio > MAX_SUBSTEPS {
+        let segments: usize = self.lines.iter().map(|l| l.params.segments).sum();
+        let work = ratio * segments as f64;
+        if !(work <= MAX_SEGMENT_STEPS) {
+            let most = (MAX_SEGMENT_STEPS / segments as f64).floor() * self.dt_max;
             return Err(ModelError::InvalidInput(format!(
-                "the step {h:.4e} s needs {ratio:.4e} sub-steps of {:.4e} s, more than the \
-                 {MAX_SUBSTEPS:e} one step may take; use shorter communication steps",
+                "the step {h:.4e} s needs {ratio:.4e} sub-steps of {:.4e} s over {segments} \
+                 segments, more than the {MAX_SEGMENT_STEPS:e} segment sub-steps one step may \
+                 take (at most {most:.4e} s here); use shorter communication steps",
                 self.dt_max
             )));
         }

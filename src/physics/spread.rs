@@ -10,12 +10,16 @@
 //! (`rho_i = Rz(psi) p_b,i` the fairlead's offset from the reference point), positive
 //! counter-clockwise; the fairlead tension is `|f_i|` [N]. For a surge-only motion
 //! `Fx = -R` exactly (the same sum, negated).
+//!
+//! The loads at a pose where a fairlead's segment, from the other nodes as they are in the
+//! state, is strained beyond [`MAX_STRAIN`] are refused ([`crate::model::ModelError::OutOfRange`]):
+//! the lines could not follow there within the model's validity.
 
 use crate::io::number::Num;
 use crate::model::Loads;
 use crate::model::ModelError;
 use crate::physics::kinematics::VesselMotion;
-use crate::physics::lumped::LumpedMass;
+use crate::physics::lumped::{LumpedMass, MAX_STRAIN};
 
 impl LumpedMass {
     /// At rest in discrete static equilibrium with the fairleads at the vessel motion
@@ -66,6 +70,20 @@ impl LumpedMass {
         out.clear();
         for l in &self.lines {
             let (p, v) = l.fairlead_kinematics(&map);
+            let strain = l.fairlead_strain_with(p);
+            if !(strain <= MAX_STRAIN) {
+                let q = now.pose;
+                return Err(ModelError::OutOfRange(format!(
+                    "line `{}`: with the fairlead at the pose x = {} m, y = {} m, psi = {} rad \
+                     its last segment is strained {strain:.4}, beyond the strain limit \
+                     {MAX_STRAIN} (the line's state is of t = {} s)",
+                    l.name,
+                    Num(q.x),
+                    Num(q.y),
+                    Num(q.psi),
+                    Num(self.t)
+                )));
+            }
             let f = l.fairlead_force_with(p, v);
             let rho = map.rotate(l.fairlead_body);
             out.add_line([f.x, f.y, f.z], [rho.x, rho.y], f.norm());

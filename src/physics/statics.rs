@@ -13,6 +13,11 @@
 //! [N m] about the reference point's vertical, positive counter-clockwise. The fairlead tension
 //! is `|(H_i, V_i)|` [N].
 //!
+//! # Validity
+//! A pose at which a line's fairlead tension over the smallest `EA` of its sections (its
+//! largest strain, for a line that sinks) exceeds the strain limit
+//! [`crate::physics::lumped::MAX_STRAIN`] is refused, as the lumped-mass model refuses it.
+//!
 //! # Stiffness matrix
 //! `K = -d(Fx, Fy, Mz)/d(x, y, psi)` (positive restoring), analytic: with
 //! `K_i = k_i u u^T + H_i / X_i (I - u u^T)` (`k_i = dH/dX` of the catenary at fixed height,
@@ -25,6 +30,7 @@ use crate::io::config::SystemConfig;
 use crate::model::{check_step, restore_memoryless, ForceModel, ModelError};
 use crate::physics::catenary::{Catenary, CatenaryError, LineProps};
 use crate::physics::kinematics::{BodyPoint, Pose, RigidMap, VesselMotion};
+use crate::physics::lumped::MAX_STRAIN;
 use crate::physics::multisection::{SectionedCatenary, SectionedLine};
 use crate::physics::vector::Vec3;
 
@@ -50,6 +56,8 @@ struct StaticLine {
     fairlead: [f64; 3],
     /// Body-frame position relative to the reference point.
     body: BodyPoint,
+    /// The smallest `EA` of the line's sections [N].
+    min_ea: f64,
 }
 
 /// The solved catenary of one line: uniform or of sections.
@@ -159,6 +167,7 @@ impl StaticSystem {
                         }
                     })
                     .collect();
+                let min_ea = props.iter().map(|p| p.ea).fold(f64::INFINITY, f64::min);
                 let shape = if props.len() == 1 {
                     Shape::Uniform(props[0])
                 } else {
@@ -170,6 +179,7 @@ impl StaticSystem {
                     anchor: l.anchor,
                     fairlead: cfg.fairlead_earth(i),
                     body: BodyPoint(Vec3::from(l.fairlead)),
+                    min_ea,
                 }
             })
             .collect();
@@ -201,6 +211,14 @@ impl StaticSystem {
         let l = &self.lines[i];
         let span = dx.hypot(dy);
         let catenary = solve_shape(&l.shape, span, height)?;
+        let strain = catenary.fairlead_tension() / l.min_ea;
+        if !(strain <= MAX_STRAIN) {
+            return Err(CatenaryError::Geometry(format!(
+                "line `{}` would be strained {strain:.4} (fairlead tension / smallest EA), \
+                 beyond the models' strain limit {MAX_STRAIN}",
+                l.name
+            )));
+        }
         let direction = if span > 0.0 {
             [dx / span, dy / span]
         } else {

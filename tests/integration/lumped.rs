@@ -359,13 +359,15 @@ fn unreachable_offset_is_refused_at_initialisation() {
     assert!(m.reaction(still(20.0)).unwrap().newtons() > 0.0);
 }
 
-/// A step that needs more than MAX_SUBSTEPS sub-steps is refused before any work, and the
-/// model is still usable afterwards.
+/// A step that needs more than MAX_SEGMENT_STEPS segment sub-steps is refused before any
+/// work, and the model is still usable afterwards.
 #[test]
 fn too_long_step_is_refused_up_front() {
     let cfg = load("slack");
     let mut m = LumpedMass::new(&cfg).unwrap();
-    let h = (mooring_fmu::physics::lumped::MAX_SUBSTEPS + 10.0) * m.time_step();
+    let segments = cfg.lines.iter().map(|l| l.total_segments()).sum::<usize>() as f64;
+    let most = mooring_fmu::physics::lumped::MAX_SEGMENT_STEPS / segments;
+    let h = (most + 10.0) * m.time_step();
     let before = m.save_state();
     let e = m.advance(&(still(0.0)).motion(), h).unwrap_err();
     println!("{e}");
