@@ -28,7 +28,7 @@ export MOORING_BIN := $(CURDIR)/target/release/mooring
 VESSEL_FMU := target/fmu/vessel/Vessel.fmu
 export MOORING_VESSEL_FMU := $(CURDIR)/$(VESSEL_FMU)
 
-.PHONY: setup setup-system venv fmu fmu-package install test lint bench vessel moordyn-compare
+.PHONY: setup setup-system venv fmu fmu-package install check test lint bench vessel moordyn-compare
 PREFIX ?= /usr/local
 
 setup:
@@ -77,6 +77,14 @@ lint: setup-system
 	$(CARGO) fmt --manifest-path tests/wine/Cargo.toml -- --check
 	CARGO_TARGET_DIR=$(CURDIR)/target/wine-harness \
 		$(CARGO) clippy --manifest-path tests/wine/Cargo.toml --release -- -D warnings
+
+## The everyday loop, under 2 minutes on a warm tree: formatting, lints, and every Rust test
+## that needs no packaged FMU (`--skip fmu_` leaves out tests/integration/fmu_*.rs). No
+## packaging, apt, venv or wine: those are `make test`'s.
+check:
+	$(CARGO) fmt --all -- --check
+	$(CARGO) clippy --workspace --all-targets --release -- -D warnings
+	$(CARGO) test $(TEST_PACKAGES) --release -- --skip fmu_
 
 ## Every test: Rust (unit, integration, the FMU through the fmi crate), Python (fmpy,
 ## libcosim), the leak check under valgrind (reduced counts; the full check is

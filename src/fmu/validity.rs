@@ -98,7 +98,7 @@ impl Validity {
         let map = now.rigid_map(self.origin);
         for l in &self.lines {
             let d = (map.position(l.fairlead) - l.anchor).norm();
-            if !(d <= l.reach) {
+            if d.is_nan() || d > l.reach {
                 let q = now.pose;
                 return Err(format!(
                     "at {what} (x = {} m, y = {} m, psi = {} rad) the fairlead of line `{}` is \
@@ -128,15 +128,15 @@ impl Validity {
             ))
         };
         for (name, f) in [("Fx", loads.fx), ("Fy", loads.fy), ("Fz", loads.fz)] {
-            if !(f.abs() <= self.force) {
+            if f.is_nan() || f.abs() > self.force {
                 return beyond(format!("{name} [N]"), f, self.force);
             }
         }
-        if !(loads.mz.abs() <= self.moment) {
+        if loads.mz.is_nan() || loads.mz.abs() > self.moment {
             return beyond("Mz [N m]".into(), loads.mz, self.moment);
         }
         for (l, t) in self.lines.iter().zip(&loads.tensions) {
-            if !(t.abs() <= l.tension) {
+            if t.is_nan() || t.abs() > l.tension {
                 return beyond(
                     format!("the tension of line `{}` [N]", l.name),
                     *t,

@@ -324,7 +324,7 @@ impl LumpedMass {
         let ratio = (h / self.dt_max).ceil();
         let segments: usize = self.lines.iter().map(|l| l.params.segments).sum();
         let work = ratio * segments as f64;
-        if !(work <= MAX_SEGMENT_STEPS) {
+        if work.is_nan() || work > MAX_SEGMENT_STEPS {
             let most = (MAX_SEGMENT_STEPS / segments as f64).floor() * self.dt_max;
             return Err(ModelError::InvalidInput(format!(
                 "the step {h:.4e} s needs {ratio:.4e} sub-steps of {:.4e} s over {segments} \

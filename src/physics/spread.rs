@@ -71,7 +71,7 @@ impl LumpedMass {
         for l in &self.lines {
             let (p, v) = l.fairlead_kinematics(&map);
             let strain = l.fairlead_strain_with(p);
-            if !(strain <= MAX_STRAIN) {
+            if strain.is_nan() || strain > MAX_STRAIN {
                 let q = now.pose;
                 return Err(ModelError::OutOfRange(format!(
                     "line `{}`: with the fairlead at the pose x = {} m, y = {} m, psi = {} rad \

@@ -212,7 +212,7 @@ impl StaticSystem {
         let span = dx.hypot(dy);
         let catenary = solve_shape(&l.shape, span, height)?;
         let strain = catenary.fairlead_tension() / l.min_ea;
-        if !(strain <= MAX_STRAIN) {
+        if strain.is_nan() || strain > MAX_STRAIN {
             return Err(CatenaryError::Geometry(format!(
                 "line `{}` would be strained {strain:.4} (fairlead tension / smallest EA), \
                  beyond the models' strain limit {MAX_STRAIN}",
