@@ -4,11 +4,15 @@
 //! using the DejaVu Sans font compiled into the binary, so figures render the same on any
 //! machine with no system fonts. plotters draws into an RGB buffer and the `png` crate encodes
 //! it (plotters' own encoder goes through the `image` crate and its every format).
+//!
+//! A figure is staged in the caller's [`Outputs`] ([`mooring_fmu::io::output`]): rendered and
+//! encoded in memory, written to a temporary file beside its path, and renamed into place
+//! only when the caller commits the command's outputs together.
 
+use mooring_fmu::io::output::Outputs;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::FontStyle;
-use std::io::BufWriter;
 use std::path::Path;
 use std::sync::Once;
 
@@ -82,32 +86,33 @@ pub struct Panel<'a> {
     pub series: Vec<Series<'a>>,
 }
 
-/// Draw `series` as lines on one set of axes and write a PNG to `path`.
-pub fn lines(path: &Path, fig: &Figure, series: &[Series]) -> Result<(), String> {
-    lines_styled(path, fig, series, Style::default())
+/// Draw `series` as lines on one set of axes, a PNG for `path` staged in `out`.
+pub fn lines(out: &Outputs, path: &Path, fig: &Figure, series: &[Series]) -> Result<(), String> {
+    lines_styled(out, path, fig, series, Style::default())
 }
 
 /// As [`lines`], with presentation options `style` (e.g. a logarithmic y axis).
 pub fn lines_styled(
+    out: &Outputs,
     path: &Path,
     fig: &Figure,
     series: &[Series],
     style: Style,
 ) -> Result<(), String> {
     ensure_font();
-    create_parent(path)?;
     let err = about(path);
-    // Check the data before creating the file, so that a refused figure leaves nothing.
+    // Check the data before drawing, so that a refused figure stages nothing.
     data_ranges(fig, series, style).ok_or_else(|| err(&"no finite data to plot"))?;
-    write_png(path, fig.size, |root| {
+    write_png(out, path, fig.size, |root| {
         root.fill(&WHITE).map_err(|e| err(&e))?;
         draw_panel(root, fig, series, style).map_err(|e| err(&e))
     })
 }
 
 /// Several panels stacked vertically with a common x axis (labelled on the bottom panel)
-/// and one title, written as a PNG of `size` pixels to `path`.
+/// and one title, a PNG of `size` pixels for `path` staged in `out`.
 pub fn stacked(
+    out: &Outputs,
     path: &Path,
     title: &str,
     x_label: &str,
@@ -116,7 +121,6 @@ pub fn stacked(
     size: (u32, u32),
 ) -> Result<(), String> {
     ensure_font();
-    create_parent(path)?;
     let err = about(path);
     if panels.is_empty() {
         return Err(err(&"no panels to plot"));
@@ -136,7 +140,7 @@ pub fn stacked(
         data_ranges(f, &p.series, Style::default())
             .ok_or_else(|| err(&format!("panel `{}`: no finite data to plot", p.y_label)))?;
     }
-    write_png(path, size, |root| {
+    write_png(out, path, size, |root| {
         root.fill(&WHITE).map_err(|e| err(&e))?;
         let body = root
             .titled(title, (FONT, 22).into_font())
@@ -153,10 +157,10 @@ pub fn stacked(
     })
 }
 
-/// Runs `draw` on a blank RGB canvas of `size` pixels and writes it to `path` as an 8-bit
-/// RGB PNG; the file is created only once the drawing succeeded, so a refused figure leaves
-/// nothing.
+/// Runs `draw` on a blank RGB canvas of `size` pixels, encodes it as an 8-bit RGB PNG in
+/// memory and stages it for `path` in `out`; nothing is written unless the drawing succeeded.
 fn write_png(
+    out: &Outputs,
     path: &Path,
     size: (u32, u32),
     draw: impl FnOnce(&DrawingArea<BitMapBackend, Shift>) -> Result<(), String>,
@@ -168,28 +172,24 @@ fn write_png(
         draw(&root)?;
         root.present().map_err(|e| err(&e))?;
     }
-    let file = std::fs::File::create(path).map_err(|e| err(&e))?;
-    let mut encoder = png::Encoder::new(BufWriter::new(file), size.0, size.1);
-    encoder.set_color(png::ColorType::Rgb);
-    encoder.set_depth(png::BitDepth::Eight);
-    // Each row's filter chosen for it, as plotters' encoder did (a third of the size of one
-    // fixed filter on these plots; the files are byte-identical to that encoder's).
-    encoder.set_adaptive_filter(png::AdaptiveFilterType::Adaptive);
-    let mut writer = encoder.write_header().map_err(|e| err(&e))?;
-    writer.write_image_data(&pixels).map_err(|e| err(&e))?;
-    writer.finish().map_err(|e| err(&e))
+    let mut png_bytes = Vec::new();
+    {
+        let mut encoder = png::Encoder::new(&mut png_bytes, size.0, size.1);
+        encoder.set_color(png::ColorType::Rgb);
+        encoder.set_depth(png::BitDepth::Eight);
+        // Each row's filter chosen for it, as plotters' encoder did (a third of the size of
+        // one fixed filter on these plots; the files are byte-identical to that encoder's).
+        encoder.set_adaptive_filter(png::AdaptiveFilterType::Adaptive);
+        let mut writer = encoder.write_header().map_err(|e| err(&e))?;
+        writer.write_image_data(&pixels).map_err(|e| err(&e))?;
+        writer.finish().map_err(|e| err(&e))?;
+    }
+    out.add(path, &png_bytes).map_err(|e| e.to_string())
 }
 
 /// The error message of a figure: the file, then what went wrong.
 fn about(path: &Path) -> impl Fn(&dyn std::fmt::Display) -> String + '_ {
     move |e| format!("{}: {e}", path.display())
-}
-
-fn create_parent(path: &Path) -> Result<(), String> {
-    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-        std::fs::create_dir_all(dir).map_err(|e| about(dir)(&e))?;
-    }
-    Ok(())
 }
 
 /// x and y extents of the plotted data (y in log10 when `style.log_y`), with a margin below
@@ -328,7 +328,9 @@ mod tests {
         let t: Vec<f64> = (0..500).map(|i| i as f64 * 0.1).collect();
         let y: Vec<f64> = t.iter().map(|t| t.sin()).collect();
         let z: Vec<f64> = t.iter().map(|t| 0.5 * t.cos()).collect();
+        let out = Outputs::new();
         lines(
+            &out,
             &path,
             &Figure {
                 title: "test",
@@ -350,6 +352,8 @@ mod tests {
             ],
         )
         .unwrap();
+        assert!(!path.exists(), "written before the commit");
+        out.commit().unwrap();
         let bytes = std::fs::read(&path).unwrap();
         assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n");
         std::fs::remove_dir_all(dir).ok();
@@ -372,7 +376,9 @@ mod tests {
             y: &psd,
         }];
         let p = dir.join("log.png");
-        lines_styled(&p, &fig, &s, Style { log_y: true }).unwrap();
+        let out = Outputs::new();
+        lines_styled(&out, &p, &fig, &s, Style { log_y: true }).unwrap();
+        out.commit().unwrap();
         assert_eq!(&std::fs::read(&p).unwrap()[..8], b"\x89PNG\r\n\x1a\n");
         // Nothing positive: nothing to draw on a log axis.
         let neg: Vec<f64> = psd.iter().map(|v| -v).collect();
@@ -381,9 +387,18 @@ mod tests {
             x: &f,
             y: &neg,
         }];
-        assert!(lines_styled(&dir.join("neg.png"), &fig, &s_neg, Style { log_y: true }).is_err());
+        let out = Outputs::new();
+        assert!(lines_styled(
+            &out,
+            &dir.join("neg.png"),
+            &fig,
+            &s_neg,
+            Style { log_y: true }
+        )
+        .is_err());
         let p = dir.join("stacked.png");
         stacked(
+            &out,
             &p,
             "stacked",
             "t [s]",
@@ -409,14 +424,16 @@ mod tests {
             (600, 500),
         )
         .unwrap();
+        assert!(stacked(&out, &dir.join("none.png"), "t", "x", None, &[], (600, 500)).is_err());
+        out.commit().unwrap();
         assert_eq!(&std::fs::read(&p).unwrap()[..8], b"\x89PNG\r\n\x1a\n");
-        assert!(stacked(&dir.join("none.png"), "t", "x", None, &[], (600, 500)).is_err());
+        assert!(!dir.join("neg.png").exists() && !dir.join("none.png").exists());
         std::fs::remove_dir_all(dir).ok();
     }
 
     #[test]
     fn refuses_empty_data() {
         let p = std::env::temp_dir().join("mooring-plot-empty.png");
-        assert!(lines(&p, &Figure::default(), &[]).is_err());
+        assert!(lines(&Outputs::new(), &p, &Figure::default(), &[]).is_err());
     }
 }

@@ -11,7 +11,6 @@
 
 use anyhow::{bail, Context, Result};
 use std::io::Write;
-use std::path::Path;
 
 /// The entries' time when `SOURCE_DATE_EPOCH` is not set: 1980-01-01T00:00:00Z.
 pub const DEFAULT_EPOCH: i64 = 315_532_800;
@@ -71,30 +70,20 @@ pub fn zip_time(epoch: i64) -> Result<zip::DateTime> {
         .map_err(|e| anyhow::anyhow!("SOURCE_DATE_EPOCH {epoch}: {e}"))
 }
 
-/// Writes `entries` (archive name, bytes) to `path` through `path.fmu.partial`, renamed into
-/// place when complete.
-pub fn write(path: &Path, entries: &[(String, &[u8])], time: zip::DateTime) -> Result<()> {
-    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-        std::fs::create_dir_all(dir)?;
+/// The archive of `entries` (archive name, bytes), built in memory: the caller writes it
+/// ([`mooring_fmu::io::output`], so an existing FMU is replaced only by a complete one).
+pub fn zip_bytes(entries: &[(String, &[u8])], time: zip::DateTime) -> Result<Vec<u8>> {
+    let mut zip = zip::ZipWriter::new(std::io::Cursor::new(Vec::new()));
+    let opts = zip::write::SimpleFileOptions::default()
+        .compression_method(zip::CompressionMethod::Deflated)
+        .compression_level(None)
+        .last_modified_time(time)
+        .unix_permissions(0o644);
+    for (name, bytes) in entries {
+        zip.start_file(name.as_str(), opts)?;
+        zip.write_all(bytes)?;
     }
-    let tmp = path.with_extension("fmu.partial");
-    {
-        let file = std::fs::File::create(&tmp)
-            .with_context(|| format!("cannot create {}", tmp.display()))?;
-        let mut zip = zip::ZipWriter::new(std::io::BufWriter::new(file));
-        let opts = zip::write::SimpleFileOptions::default()
-            .compression_method(zip::CompressionMethod::Deflated)
-            .compression_level(None)
-            .last_modified_time(time)
-            .unix_permissions(0o644);
-        for (name, bytes) in entries {
-            zip.start_file(name.as_str(), opts)?;
-            zip.write_all(bytes)?;
-        }
-        zip.finish()?.flush()?;
-    }
-    std::fs::rename(&tmp, path)?;
-    Ok(())
+    Ok(zip.finish()?.into_inner())
 }
 
 #[cfg(test)]

@@ -18,11 +18,13 @@
 //!    (`DIR/lib/mooring-fmu/binaries/<platform>/`, beside `DIR/bin/fmu-build`), else, in the
 //!    source tree, the host's cdylib (crate `mooring-fmu-binary`) built with cargo and
 //!    packaged as `linux64`.
-//! 3. Writes the FMU (a zip, byte-reproducible: see [`archive`]): `modelDescription.xml` from
+//! 3. Builds the FMU (a zip, byte-reproducible: see [`archive`]): `modelDescription.xml` from
 //!    `modelDescription/modelDescription.xml.in`, `binaries/<platform>/Mooring.<so|dll|dylib>`
 //!    (sorted by platform), `resources/system.json`, `resources/coefficients.json`.
 //!    `generationDateAndTime` is `SOURCE_DATE_EPOCH` when set, else omitted.
-//! 4. Writes `Mooring_OspModelDescription.xml` beside the FMU ([`osp`]).
+//! 4. Builds `Mooring_OspModelDescription.xml`, for beside the FMU ([`osp`]), and writes the
+//!    two files together ([`mooring_fmu::io::output`]): each to a temporary file, then both
+//!    renamed into place, so a failure leaves existing ones untouched and no partial file.
 //!
 //! The GUID is derived from the two resource files' bytes and the library version
 //! ([`mooring_fmu::fmu::resources::guid`]); `fmi2Instantiate` recomputes it from the
@@ -41,6 +43,7 @@ use mooring_fmu::identification::pipeline::{
 };
 use mooring_fmu::identification::spread::file::AnyModelFile;
 use mooring_fmu::io::config::SystemConfig;
+use mooring_fmu::io::output::Outputs;
 use std::path::PathBuf;
 
 mod archive;
@@ -281,10 +284,15 @@ fn package(
     if c.is_some() {
         entries.push(("resources/coefficients.json".into(), coefficient_bytes));
     }
-    archive::write(&a.output, &entries, zip_time)?;
+    let fmu = archive::zip_bytes(&entries, zip_time)?;
     let osp_path = osp::path_beside(&a.output);
-    std::fs::write(&osp_path, osp::describe(&xml)?)
-        .with_context(|| format!("cannot write {}", osp_path.display()))?;
+    let osp_xml = osp::describe(&xml)?;
+    // Both files written to temporaries and checked, then renamed together: a failure (a
+    // full disk, a directory in the OSP file's place) leaves an existing pair as it was.
+    let staged = Outputs::new();
+    staged.add(&a.output, &fmu)?;
+    staged.add(&osp_path, osp_xml.as_bytes())?;
+    staged.commit()?;
     let platforms: Vec<&str> = specs.iter().map(|s| s.platform).collect();
     eprintln!(
         "fmu-build: wrote {} ({} coefficients, system `{}`, modelIdentifier {MODEL_IDENTIFIER}, \

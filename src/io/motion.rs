@@ -269,9 +269,11 @@ impl MotionSeries {
         s
     }
 
-    /// Write the motion as CSV `t,x,v,a`.
+    /// Write the motion as CSV ([`MotionSeries::to_csv_string`]), whole or not at all
+    /// ([`crate::io::output`]).
     pub fn write_csv_file(&self, path: impl AsRef<Path>) -> std::io::Result<()> {
-        std::fs::write(path, self.to_csv_string())
+        crate::io::output::write(path.as_ref(), self.to_csv_string().as_bytes())
+            .map_err(|e| std::io::Error::new(e.kind, e.to_string()))
     }
 }
 

@@ -42,6 +42,7 @@ use mooring_fmu::identification::spectrum::uniform_interval;
 use mooring_fmu::identification::spread::identify::{LineSetup, DEFAULT_DRIFT, DEFAULT_PEAK};
 use mooring_fmu::io::config::SystemConfig;
 use mooring_fmu::io::dataset::Dataset;
+use mooring_fmu::io::output::Outputs;
 use std::fmt::Write;
 use std::io::IsTerminal;
 use std::path::PathBuf;
@@ -293,15 +294,16 @@ fn model_force(f: &Fit, d: &Dataset) -> Result<Vec<f64>> {
     Ok(d.surge.iter().map(|&s| m.evaluate(s).0).collect())
 }
 
-/// Write the PSD CSV of the fitted window when asked; the sample interval is taken from the
-/// data (which must then be uniform).
-fn write_psd(path: Option<&std::path::Path>, f: &Fit, d: &Dataset) -> Result<()> {
+/// Stage the PSD CSV of the fitted window in `staged` when asked (renamed into place with
+/// the coefficient file); the sample interval is taken from the data (which must then be
+/// uniform).
+fn write_psd(staged: &Outputs, path: Option<&std::path::Path>, f: &Fit, d: &Dataset) -> Result<()> {
     let Some(p) = path else { return Ok(()) };
     let Some(dt) = uniform_interval(&d.t) else {
         bail!("--psd needs uniformly sampled data");
     };
     let text = psd_csv(&d.r, &model_force(f, d)?, dt, 1.0);
-    super::output::write_text(Some(p), &text)
+    Ok(staged.add(p, text.as_bytes())?)
 }
 
 /// A progress bar on standard error when it is a terminal.
@@ -474,10 +476,11 @@ pub fn run(a: Args) -> Result<()> {
         .map_err(|e| anyhow::anyhow!("{}: {e}", data_path.display()))?;
     gate(&f.report.metrics, &f.coefficients, a.max_nrmse)
         .map_err(|e| anyhow::anyhow!("{}: {e}", data_path.display()))?;
-    write_psd(a.psd.as_deref(), &f, &kept)
+    let staged = Outputs::new();
+    write_psd(&staged, a.psd.as_deref(), &f, &kept)
         .map_err(|e| anyhow::anyhow!("{}: {e}", data_path.display()))?;
     let file = CoefficientFile::from_fit(&f, a.order(), cfg.map(|(_, c)| c), record);
-    super::output::write_text(Some(&a.output), &file.to_json_string())?;
+    super::output::commit_with_text(staged, Some(&a.output), &file.to_json_string())?;
     print!("{}", fit_table(&f));
     println!("wrote {}", a.output.display());
     Ok(())
@@ -567,12 +570,14 @@ fn run_simulated(a: &Args, system: &std::path::Path, cfg: SystemConfig) -> Resul
     }
     gate(&f.report.metrics, &f.coefficients, a.max_nrmse)
         .map_err(|e| anyhow::anyhow!("{}: {e}", system.display()))?;
+    let staged = Outputs::new();
     write_psd(
+        &staged,
         a.psd.as_deref(),
         &f,
         &all.window(setup.fit_start, setup.fit_end),
     )?;
-    super::output::write_text(Some(&a.output), &file.to_json_string())?;
+    super::output::commit_with_text(staged, Some(&a.output), &file.to_json_string())?;
     print!("{}", fit_table(&f));
     println!("wrote {}", a.output.display());
     Ok(())

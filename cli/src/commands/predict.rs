@@ -161,6 +161,7 @@ pub fn run(a: Args) -> Result<()> {
         a.skip
     );
     print!("{}", super::identify::metrics_table(&m));
+    let staged = mooring_fmu::io::output::Outputs::new();
     if let Some(p) = &a.psd {
         let Some(dt) = uniform_interval(&motion.t[k..]) else {
             bail!(
@@ -169,8 +170,7 @@ pub fn run(a: Args) -> Result<()> {
             );
         };
         let text = super::identify::psd_csv(&r_ref[k..], &r_mod[k..], dt, 1.0);
-        super::output::write_text(Some(p), &text)?;
-        println!("wrote {}", p.display());
+        staged.add(p, text.as_bytes())?;
     }
     if let Some(p) = &a.output {
         let mut out = String::from("t,x,v,a,R_reference,R_model\n");
@@ -182,7 +182,11 @@ pub fn run(a: Args) -> Result<()> {
                 motion.t[i], s.x, s.v, s.a, r_ref[i], r_mod[i]
             )?;
         }
-        super::output::write_text(Some(p), &out)?;
+        staged.add(p, out.as_bytes())?;
+    }
+    // The spectrum and the traces renamed into place together.
+    staged.commit()?;
+    for p in a.psd.iter().chain(&a.output) {
         println!("wrote {}", p.display());
     }
     Ok(())

@@ -25,11 +25,12 @@ use mooring_fmu::identification::spread::validate::{
 };
 use mooring_fmu::io::config::SystemConfig;
 use mooring_fmu::io::motion::MotionSeries;
+use mooring_fmu::io::output::Outputs;
 use mooring_fmu::physics::kinematics::VesselMotion;
 use mooring_fmu::physics::statics::Loads;
 use rayon::prelude::*;
 use std::fmt::Write;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 /// Validation record length after the ramp [s].
@@ -176,8 +177,16 @@ const COLUMNS: [Column; 4] = [
     ("T", "T [kN]", 1e-3, |l, k| l.tensions[k]),
 ];
 
-/// The trace and spectrum plots of `v` (sampled every `dt` [s]) into `dir`.
-fn plots(dir: &Path, v: &Validation, dt: f64, name: &str, under: &str) -> Result<()> {
+/// The trace and spectrum plots of `v` (sampled every `dt` [s]) into `dir`, staged in
+/// `staged`; their paths.
+fn plots(
+    staged: &Outputs,
+    dir: &Path,
+    v: &Validation,
+    dt: f64,
+    name: &str,
+    under: &str,
+) -> Result<Vec<PathBuf>> {
     let line = v.line;
     let col = |l: &[Loads], c: &Column| l.iter().map(|q| c.3(q, line) * c.2).collect::<Vec<f64>>();
     let traces: Vec<[Vec<f64>; 3]> = COLUMNS
@@ -208,6 +217,7 @@ fn plots(dir: &Path, v: &Validation, dt: f64, name: &str, under: &str) -> Result
         .collect();
     let trace = dir.join(format!("{name}_trace.png"));
     plot::stacked(
+        staged,
         &trace,
         &format!("{name}: loads under {under} (last 200 s)"),
         "Time t [s]",
@@ -216,7 +226,7 @@ fn plots(dir: &Path, v: &Validation, dt: f64, name: &str, under: &str) -> Result
         (1100, 1000),
     )
     .map_err(anyhow::Error::msg)?;
-    println!("wrote {}", trace.display());
+    let mut paths = vec![trace];
     for (c, d) in COLUMNS.iter().zip(&traces) {
         let spectra: Vec<_> = d.iter().map(|y| periodogram(y, dt)).collect();
         let k = spectra[0].frequency.partition_point(|&f| f <= 0.4);
@@ -229,6 +239,7 @@ fn plots(dir: &Path, v: &Validation, dt: f64, name: &str, under: &str) -> Result
             .collect();
         let path = dir.join(format!("{name}_psd_{}.png", c.0));
         plot::lines_styled(
+            staged,
             &path,
             &Figure {
                 title: &format!("{name}: spectrum of {}", c.0),
@@ -241,9 +252,9 @@ fn plots(dir: &Path, v: &Validation, dt: f64, name: &str, under: &str) -> Result
             Style { log_y: true },
         )
         .map_err(anyhow::Error::msg)?;
-        println!("wrote {}", path.display());
+        paths.push(path);
     }
-    Ok(())
+    Ok(paths)
 }
 
 /// The version-3 file `coefficients` (its text `text`) and its composed model.
@@ -406,6 +417,7 @@ fn report(
         "{}",
         table("quasi-static model", &v.quasi_static_metrics, line)
     );
+    let (staged, mut wrote) = (Outputs::new(), Vec::new());
     if let Some(p) = output {
         let mut out = String::from("t");
         for m in ["lumped", "equivalent", "quasi_static"] {
@@ -421,14 +433,19 @@ fn report(
                 .flat_map(|l| [l.fx, l.fy, l.mz, l.tensions[v.line]]);
             mooring_fmu::io::csv::push_row(&mut out, std::iter::once(v.t[i]).chain(values));
         }
-        super::output::write_text(Some(p), &out)?;
-        println!("wrote {}", p.display());
+        staged.add(p, out.as_bytes())?;
+        wrote.push(p.to_path_buf());
     }
     if let Some((d, dt)) = plot {
         if d.exists() && !d.is_dir() {
             bail!("--plots {}: not a directory", d.display());
         }
-        plots(d, v, dt, &cfg.name, under)?;
+        wrote.extend(plots(&staged, d, v, dt, &cfg.name, under)?);
+    }
+    // The traces and the plots renamed into place together.
+    staged.commit()?;
+    for p in wrote {
+        println!("wrote {}", p.display());
     }
     Ok(())
 }

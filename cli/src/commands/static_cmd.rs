@@ -6,6 +6,7 @@ use anyhow::{bail, Result};
 use mooring_cli::plot;
 use mooring_fmu::io::config::SystemConfig;
 use mooring_fmu::io::csv::push_row;
+use mooring_fmu::io::output::Outputs;
 use mooring_fmu::physics::kinematics::Pose;
 use mooring_fmu::physics::statics::StaticSystem;
 use std::fmt::Write;
@@ -147,11 +148,13 @@ pub fn run(a: Args) -> Result<()> {
         }
         push_row(&mut out, row);
     }
+    let staged = Outputs::new();
     if let Some(png) = &a.plot {
         let x: Vec<f64> = curve.iter().map(|p| p.0).collect();
         let r: Vec<f64> = curve.iter().map(|p| p.1 / 1e3).collect();
         let title = format!("Static force-offset curve: {}", cfg.name);
         plot::lines(
+            &staged,
             png,
             &plot::Figure {
                 title: &title,
@@ -167,7 +170,8 @@ pub fn run(a: Args) -> Result<()> {
         )
         .map_err(anyhow::Error::msg)?;
     }
-    super::output::write_text(a.output.as_deref(), &out)
+    // The figure and the curve renamed into place together.
+    super::output::commit_with_text(staged, a.output.as_deref(), &out)
 }
 
 #[derive(clap::Args)]

@@ -3,6 +3,7 @@
 use super::{ModelKind, Progress, Report, ReportError, Run};
 use crate::plot::{self, Figure, Panel, Series, Style};
 use mooring_fmu::identification::spectrum::periodogram;
+use mooring_fmu::io::output::Outputs as Staged;
 use rayon::prelude::*;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -43,7 +44,7 @@ fn kn(v: &[f64]) -> Vec<f64> {
 
 /// Time trace over the first `trace_window` s after the ramp: lumped mass, order 3, the
 /// quasi-static and the memory model.
-fn trace(path: &Path, case: &str, run: &Run, window: f64) -> Result<(), String> {
+fn trace(staged: &Staged, path: &Path, case: &str, run: &Run, window: f64) -> Result<(), String> {
     let t0 = run.data.t.first().copied().unwrap_or(0.0);
     let t1 = (t0 + window).min(run.data.t.last().copied().unwrap_or(t0));
     let reference = kn(&run.data.r);
@@ -56,6 +57,7 @@ fn trace(path: &Path, case: &str, run: &Run, window: f64) -> Result<(), String> 
         run.excitation.describe()
     );
     plot::lines(
+        staged,
         path,
         &Figure {
             title: &title,
@@ -92,7 +94,14 @@ fn trace(path: &Path, case: &str, run: &Run, window: f64) -> Result<(), String> 
 /// Unsmoothed periodograms over the whole record, 0 to `fmax` Hz, log scale: the lumped-mass,
 /// order-3 and memory reactions and the memory model's residual `R_memory - R_lm` (where its
 /// error is, report section "Where the error is"); the legend gives the standard deviations.
-fn psd(path: &Path, case: &str, run: &Run, dt: f64, fmax: f64) -> Result<(), String> {
+fn psd(
+    staged: &Staged,
+    path: &Path,
+    case: &str,
+    run: &Run,
+    dt: f64,
+    fmax: f64,
+) -> Result<(), String> {
     let reference = periodogram(&kn(&run.data.r), dt);
     let model = periodogram(&kn(run.response(ModelKind::Order3)), dt);
     let memory = periodogram(&kn(run.response(ModelKind::Memory)), dt);
@@ -120,6 +129,7 @@ fn psd(path: &Path, case: &str, run: &Run, dt: f64, fmax: f64) -> Result<(), Str
     let m = run.metrics(ModelKind::Order3);
     let title = format!("{case}, {}: spectrum of R", run.label);
     plot::lines_styled(
+        staged,
         path,
         &Figure {
             title: &title,
@@ -166,7 +176,7 @@ fn psd(path: &Path, case: &str, run: &Run, dt: f64, fmax: f64) -> Result<(), Str
     )
 }
 
-fn static_curves(path: &Path, report: &Report) -> Result<(), String> {
+fn static_curves(staged: &Staged, path: &Path, report: &Report) -> Result<(), String> {
     let data: Vec<(String, Vec<f64>, Vec<f64>)> = report
         .systems
         .iter()
@@ -192,6 +202,7 @@ fn static_curves(path: &Path, report: &Report) -> Result<(), String> {
         })
         .collect();
     plot::lines(
+        staged,
         path,
         &Figure {
             title: "Static force-offset curves (elastic catenary, both lines)",
@@ -205,7 +216,7 @@ fn static_curves(path: &Path, report: &Report) -> Result<(), String> {
 }
 
 /// x, v, a of the identification signal of `case` over the ramp and the trace window.
-fn kinematics(path: &Path, report: &Report, case: usize) -> Result<(), String> {
+fn kinematics(staged: &Staged, path: &Path, report: &Report, case: usize) -> Result<(), String> {
     let c = &report.cases[case];
     let run = &c.runs[0];
     let s = &report.settings;
@@ -231,6 +242,7 @@ fn kinematics(path: &Path, report: &Report, case: usize) -> Result<(), String> {
         }],
     };
     plot::stacked(
+        staged,
         path,
         &title,
         "Time t [s]",
@@ -244,10 +256,12 @@ fn kinematics(path: &Path, report: &Report, case: usize) -> Result<(), String> {
     )
 }
 
-/// Draw every figure into `out/figures/`.
+/// Draw every figure for `out/figures/`, staged in `staged` (renamed into place with the
+/// documents).
 pub fn draw_all(
     report: &Report,
     out: &Path,
+    staged: &Staged,
     progress: &dyn Progress,
 ) -> Result<Figures, ReportError> {
     let mut figs = Figures {
@@ -287,10 +301,12 @@ pub fn draw_all(
         .map(|(rel, job)| {
             let path = out.join(rel);
             let res = match job {
-                Job::Static => static_curves(&path, report),
-                Job::Kinematics => kinematics(&path, report, 0),
-                Job::Trace(case, run) => trace(&path, case, run, s.trace_window),
-                Job::Psd(case, run) => psd(&path, case, run, s.output_dt, s.psd_max_frequency),
+                Job::Static => static_curves(staged, &path, report),
+                Job::Kinematics => kinematics(staged, &path, report, 0),
+                Job::Trace(case, run) => trace(staged, &path, case, run, s.trace_window),
+                Job::Psd(case, run) => {
+                    psd(staged, &path, case, run, s.output_dt, s.psd_max_frequency)
+                }
             };
             progress.advance(1);
             res.map_err(ReportError)

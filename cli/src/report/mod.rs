@@ -472,11 +472,12 @@ pub struct Outputs {
     pub figures: Vec<PathBuf>,
 }
 
-/// Write the figures, `index.md`, `index.html` and `results.json` into `out` (created).
+/// Write the figures, `index.md`, `index.html` and `results.json` into `out` (created): all
+/// staged first, then renamed into place together, so a failure leaves an earlier report in
+/// `out` whole ([`mooring_fmu::io::output`]).
 pub fn write(report: &Report, out: &Path, progress: &dyn Progress) -> Result<Outputs, ReportError> {
-    std::fs::create_dir_all(out.join("figures"))
-        .map_err(|e| ReportError(format!("cannot create {}: {e}", out.display())))?;
-    let figs = figures::draw_all(report, out, progress)?;
+    let staged = mooring_fmu::io::output::Outputs::new();
+    let figs = figures::draw_all(report, out, &staged, progress)?;
     let doc = document::build(report, &figs);
     let files = [
         ("index.md", doc.markdown()),
@@ -486,11 +487,13 @@ pub fn write(report: &Report, out: &Path, progress: &dyn Progress) -> Result<Out
         ),
         ("results.json", json::results(report).to_string()),
     ];
+    let failed = |e: mooring_fmu::io::output::WriteError| ReportError(e.to_string());
     for (name, text) in &files {
-        let p = out.join(name);
-        std::fs::write(&p, text)
-            .map_err(|e| ReportError(format!("cannot write {}: {e}", p.display())))?;
+        staged
+            .add(&out.join(name), text.as_bytes())
+            .map_err(failed)?;
     }
+    staged.commit().map_err(failed)?;
     Ok(Outputs {
         documents: files.iter().map(|f| PathBuf::from(f.0)).collect(),
         figures: figs.all(),

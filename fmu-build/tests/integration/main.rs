@@ -4,5 +4,6 @@
 //! A new test file goes here with a `mod` line below.
 
 mod options;
+mod outputs;
 mod refuse;
 mod reproducible;
