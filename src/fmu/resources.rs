@@ -3,7 +3,7 @@
 
 use super::range;
 use super::variables::ModelKind;
-use crate::io::textfile::{read_bytes, Accept};
+use crate::io::textfile::read_bytes;
 use crate::model::jacobian::Linearized;
 use crate::physics::kinematics::VesselMotion;
 use std::path::{Path, PathBuf};
@@ -115,7 +115,7 @@ pub fn read_resources(dir: &Path) -> Result<ResourceFiles, String> {
     // and would be read without end (or block) in the host's process.
     let read = |name: &str| -> Result<Vec<u8>, String> {
         let p = dir.join(name);
-        read_bytes(&p, MAX_RESOURCE_BYTES, Accept::RegularFiles)
+        read_bytes(&p, MAX_RESOURCE_BYTES)
             .map_err(|e| format!("cannot read resource {}: {e}", p.display()))
     };
     Ok(ResourceFiles {

@@ -1,8 +1,10 @@
 //! Reading an input file (system configuration, motion or data CSV, coefficient file, an
-//! FMU's resources), bounded: [`read`] takes a regular file or a pipe, at most
-//! [`MAX_TEXT_BYTES`], valid UTF-8; [`read_bytes`] any bound and kind. A device such as
-//! `/dev/zero`, or a file that would fill the memory, is refused with an error instead of
-//! being read without end.
+//! FMU's resources), bounded: [`read`] takes a regular file of at most [`MAX_TEXT_BYTES`],
+//! valid UTF-8; [`read_bytes`] a regular file of any bound. Anything else is refused with the
+//! reason before it is opened: a directory, a device such as `/dev/zero` (read without end), a
+//! named pipe or socket (opening one for reading blocks until a writer comes, a shell's
+//! `<(command)` included), or a file that would fill the memory. A symbolic link is followed
+//! and judged by what it points to.
 
 use std::fs::File;
 use std::io::{self, Read};
@@ -11,19 +13,10 @@ use std::path::Path;
 /// The largest text input accepted [bytes] (1 GiB: some 15 million CSV rows).
 pub const MAX_TEXT_BYTES: u64 = 1 << 30;
 
-/// Which kinds of file a reader accepts.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Accept {
-    /// Regular files only: a reader inside someone else's process must not block on a pipe.
-    RegularFiles,
-    /// Regular files and pipes (a shell's `<(command)`), for the command line.
-    FilesAndPipes,
-}
-
-/// The whole file as text; errors say what is wrong (not found, a directory or a device, too
+/// The whole file as text; errors say what is wrong (not found, not a regular file, too
 /// large, not UTF-8), not which file: the caller names it.
 pub fn read(path: &Path) -> io::Result<String> {
-    let bytes = read_bytes(path, MAX_TEXT_BYTES, Accept::FilesAndPipes)?;
+    let bytes = read_bytes(path, MAX_TEXT_BYTES)?;
     String::from_utf8(bytes).map_err(|e| {
         io::Error::new(
             io::ErrorKind::InvalidData,
@@ -35,29 +28,41 @@ pub fn read(path: &Path) -> io::Result<String> {
     })
 }
 
-/// The whole file, at most `max` bytes (a larger one is refused, also if it grows while being
-/// read), of a kind that `accept` allows (directories and devices never).
-pub fn read_bytes(path: &Path, max: u64, accept: Accept) -> io::Result<Vec<u8>> {
-    let meta = std::fs::metadata(path)?;
-    let kind = meta.file_type();
-    let refuse = |what: &str| {
-        Err(io::Error::new(
-            io::ErrorKind::InvalidInput,
-            what.to_string(),
-        ))
-    };
+/// What kind of file other than a regular one `kind` is, for a refusal (`a named pipe`).
+fn not_regular(kind: std::fs::FileType) -> &'static str {
     if kind.is_dir() {
-        return refuse("it is a directory, not a file");
+        return "a directory";
     }
     #[cfg(unix)]
     {
         use std::os::unix::fs::FileTypeExt;
-        if kind.is_char_device() || kind.is_block_device() || kind.is_socket() {
-            return refuse("it is a device or socket, not a file");
+        if kind.is_fifo() {
+            return "a named pipe";
+        }
+        if kind.is_socket() {
+            return "a socket";
+        }
+        if kind.is_char_device() {
+            return "a character device";
+        }
+        if kind.is_block_device() {
+            return "a block device";
         }
     }
-    if accept == Accept::RegularFiles && !kind.is_file() {
-        return refuse("it is not a regular file");
+    "not a file"
+}
+
+/// The whole regular file, at most `max` bytes (a larger one is refused, also if it grows
+/// while being read).
+pub fn read_bytes(path: &Path, max: u64) -> io::Result<Vec<u8>> {
+    // The kind is checked before opening: opening a named pipe for reading blocks.
+    let meta = std::fs::metadata(path)?;
+    let kind = meta.file_type();
+    if !kind.is_file() {
+        return Err(io::Error::new(
+            io::ErrorKind::InvalidInput,
+            format!("it is {}, not a regular file", not_regular(kind)),
+        ));
     }
     let too_big = || {
         io::Error::new(
@@ -87,34 +92,22 @@ mod tests {
         let ok = dir.join("ok.csv");
         std::fs::write(&ok, "t,x\n0,1\n").unwrap();
         assert_eq!(read(&ok).unwrap(), "t,x\n0,1\n");
-        assert!(read(&dir).unwrap_err().to_string().contains("directory"));
+        assert!(read(&dir)
+            .unwrap_err()
+            .to_string()
+            .contains("it is a directory, not a regular file"));
         #[cfg(unix)]
         assert!(read(Path::new("/dev/zero"))
             .unwrap_err()
             .to_string()
-            .contains("device"));
+            .contains("it is a character device, not a regular file"));
         let big = dir.join("big.csv");
         std::fs::write(&big, vec![b'1'; 101]).unwrap();
-        for accept in [Accept::RegularFiles, Accept::FilesAndPipes] {
-            assert!(read_bytes(&big, 100, accept)
-                .unwrap_err()
-                .to_string()
-                .contains("larger than the 100 bytes"));
-            assert_eq!(read_bytes(&big, 101, accept).unwrap().len(), 101);
-        }
-        // A pipe is refused where only regular files are accepted (before it is opened, so
-        // nothing blocks).
-        #[cfg(unix)]
-        {
-            let fifo = dir.join("fifo");
-            let made = std::process::Command::new("mkfifo").arg(&fifo).status();
-            if made.is_ok_and(|s| s.success()) {
-                assert!(read_bytes(&fifo, 100, Accept::RegularFiles)
-                    .unwrap_err()
-                    .to_string()
-                    .contains("not a regular file"));
-            }
-        }
+        assert!(read_bytes(&big, 100)
+            .unwrap_err()
+            .to_string()
+            .contains("larger than the 100 bytes"));
+        assert_eq!(read_bytes(&big, 101).unwrap().len(), 101);
         let bin = dir.join("bin.csv");
         std::fs::write(&bin, b"t,x\n\xff\xfe").unwrap();
         assert!(read(&bin)
@@ -126,5 +119,28 @@ mod tests {
             io::ErrorKind::NotFound
         );
         std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    /// Refused before it is opened, so nothing blocks (a regression hangs: the CLI's test of
+    /// the same, `cli_errors::a_named_pipe_is_refused_at_once`, runs under a time limit).
+    #[cfg(unix)]
+    #[test]
+    fn a_named_pipe_is_refused_by_every_reader() {
+        let dir = tempfile::tempdir().unwrap();
+        let fifo = dir.path().join("fifo.json");
+        let c = std::ffi::CString::new(fifo.as_os_str().as_encoded_bytes()).unwrap();
+        // SAFETY: `c` is a valid NUL-terminated path that outlives the call.
+        assert_eq!(
+            unsafe { libc::mkfifo(c.as_ptr(), 0o600) },
+            0,
+            "mkfifo failed"
+        );
+        for e in [
+            read(&fifo).unwrap_err(),
+            read_bytes(&fifo, 100).unwrap_err(),
+        ] {
+            assert_eq!(e.kind(), io::ErrorKind::InvalidInput);
+            assert_eq!(e.to_string(), "it is a named pipe, not a regular file");
+        }
     }
 }

@@ -25,6 +25,11 @@ struct Run {
 }
 
 fn mooring(args: &[&std::ffi::OsStr]) -> Run {
+    mooring_within(args, TIME_LIMIT)
+}
+
+/// [`mooring`] killed after `limit`.
+fn mooring_within(args: &[&std::ffi::OsStr], limit: Duration) -> Run {
     let t = Instant::now();
     let mut cmd = Command::new(BIN);
     cmd.args(args)
@@ -62,7 +67,7 @@ fn mooring(args: &[&std::ffi::OsStr]) -> Run {
         if let Some(st) = child.try_wait().unwrap() {
             break st;
         }
-        if t.elapsed() > TIME_LIMIT {
+        if t.elapsed() > limit {
             timed_out = true;
             let _ = child.kill();
             break child.wait().unwrap();
@@ -516,6 +521,64 @@ fn bad_data(dir: &Path) -> Vec<(String, PathBuf, Expect)> {
     ));
     out.push(dev_zero(dir, "data_dev_zero.csv"));
     out
+}
+
+/// Every input file of the CLI given as a named pipe is refused at once with the reason: opening
+/// one for reading would block until a writer comes (`mooring static --system fifo.json` hung).
+/// Each run is killed after 5 s, so a regression fails instead of hanging.
+#[test]
+fn a_named_pipe_is_refused_at_once() {
+    let tmp = tempfile::tempdir().unwrap();
+    let fifo = tmp.path().join("fifo.json");
+    let c = std::ffi::CString::new(fifo.as_os_str().as_encoded_bytes()).unwrap();
+    // SAFETY: `c` is a valid NUL-terminated path that outlives the call.
+    assert_eq!(
+        unsafe { libc::mkfifo(c.as_ptr(), 0o600) },
+        0,
+        "mkfifo failed"
+    );
+    let (system, motion) = (good_system(), good_motion(tmp.path()));
+    let out = tmp.path().join("out.csv");
+    let cases: [&[&OsStr]; 5] = [
+        &[os("static"), os("--system"), os(&fifo)],
+        &[
+            os("simulate"),
+            os("--system"),
+            os(&system),
+            os("--motion"),
+            os(&fifo),
+        ],
+        &[
+            os("identify"),
+            os("--system"),
+            os(&system),
+            os("--data"),
+            os(&fifo),
+            os("-o"),
+            os(&out),
+        ],
+        &[
+            os("predict"),
+            os("--coefficients"),
+            os(&fifo),
+            os("--motion"),
+            os(&motion),
+        ],
+        &[os("import-moordyn"), os(&fifo)],
+    ];
+    for args in cases {
+        let r = mooring_within(args, Duration::from_secs(5));
+        let label = args[0].to_string_lossy();
+        assert!(!r.timed_out, "{label}: blocked on the named pipe");
+        assert_ne!(r.code, Some(0), "{label}: exit 0");
+        assert!(
+            r.stderr.contains("fifo.json")
+                && r.stderr.contains("is a named pipe, not a regular file"),
+            "{label}: {}",
+            r.stderr
+        );
+    }
+    assert!(!out.exists(), "an output was written");
 }
 
 /// Good coefficients: `identify --data` of the polynomial record, else the FMU's.
