@@ -19,6 +19,12 @@
 //!
 //! Every value is checked when the file is read; an error names the file and the field
 //! (as a JSON path such as `lines[1].length`) and says what is wrong.
+//!
+//! A line's name labels CSV columns (`T_<name>`, `Fx_<name>`) and FMU variables (`T_<name>`),
+//! so it follows one rule ([`line_name_problem`], the schema's `pattern`
+//! [`line_name_pattern`]): 1 to [`MAX_LINE_NAME`] ASCII letters, digits, `_`, `-` or `.`,
+//! starting with a letter or digit; no comma, quote, space or line break that would split or
+//! shift a header.
 
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
@@ -28,6 +34,50 @@ use std::path::{Path, PathBuf};
 
 /// Largest accepted segment count per line (bounds memory and run time of a hostile file).
 pub const MAX_SEGMENTS: usize = 2000;
+/// Longest accepted line name [characters] (module docs).
+pub const MAX_LINE_NAME: usize = 64;
+/// The characters a line name may hold besides ASCII letters and digits (not first).
+pub const LINE_NAME_PUNCTUATION: [char; 3] = ['_', '-', '.'];
+/// The rule of a line name in words, for messages (module docs).
+pub fn line_name_rule() -> String {
+    format!(
+        "1 to {MAX_LINE_NAME} ASCII letters, digits, `_`, `-` or `.`, starting with a letter \
+         or digit"
+    )
+}
+
+/// What is wrong with `name` as a line name (module docs), `None` when it follows the rule.
+pub fn line_name_problem(name: &str) -> Option<&'static str> {
+    let mut chars = name.chars();
+    match chars.next() {
+        None => return Some("it is empty"),
+        Some(c) if !c.is_ascii_alphanumeric() => {
+            return Some("it does not start with a letter or digit")
+        }
+        Some(_) => {}
+    }
+    if !chars.all(|c| c.is_ascii_alphanumeric() || LINE_NAME_PUNCTUATION.contains(&c)) {
+        return Some("it holds a character other than an ASCII letter, digit, `_`, `-` or `.`");
+    }
+    if name.len() > MAX_LINE_NAME {
+        return Some("it is too long");
+    }
+    None
+}
+
+/// The rule of [`line_name_problem`] as a JSON Schema (ECMA 262) regular expression, built
+/// from the same constants.
+pub fn line_name_pattern() -> String {
+    let extra: String = LINE_NAME_PUNCTUATION
+        .iter()
+        .map(|c| match c {
+            '-' => "\\-".to_string(),
+            c => c.to_string(),
+        })
+        .collect();
+    format!("^[A-Za-z0-9][A-Za-z0-9{extra}]{{0,{}}}$", MAX_LINE_NAME - 1)
+}
+
 /// Largest accepted strain of the straight anchor-fairlead chord relative to the
 /// unstretched length: a line that would need more is "too short to reach its anchor".
 pub const MAX_CHORD_STRAIN: f64 = 0.05;
@@ -146,8 +196,9 @@ pub struct LineType {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Line {
-    /// Name used in outputs (e.g. `west`).
-    #[schemars(regex(pattern = r"\S"))]
+    /// Name used in outputs (e.g. `west`): CSV columns `T_<name>` and FMU variables; 1 to 64
+    /// ASCII letters, digits, `_`, `-` or `.`, starting with a letter or digit.
+    #[schemars(transform = crate::io::schema::line_name)]
     pub name: String,
     /// Key into [`SystemConfig::line_types`] (uniform line).
     #[serde(default, skip_serializing_if = "Option::is_none")]

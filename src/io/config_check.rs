@@ -137,8 +137,17 @@ impl SystemConfig {
         let depth = env.water_depth;
         for (i, l) in self.lines.iter().enumerate() {
             let f = |s: &str| format!("lines[{i}].{s}");
-            if l.name.trim().is_empty() {
-                return Err(err(f("name"), "must not be empty".into()));
+            // Line names label CSV columns and FMU variables: one rule (config's module docs).
+            if let Some(problem) = super::config::line_name_problem(&l.name) {
+                return Err(err(
+                    f("name"),
+                    format!(
+                        "`{}` is not a valid line name: {problem}; a line name is {} (it \
+                         labels the CSV columns `T_<name>` and the FMU's outputs)",
+                        l.name.escape_debug(),
+                        super::config::line_name_rule()
+                    ),
+                ));
             }
             // Line names label the output columns (`T_<name>`) and FMU variables: one each.
             if let Some(j) = self.lines[..i].iter().position(|o| o.name == l.name) {
@@ -146,7 +155,7 @@ impl SystemConfig {
                     f("name"),
                     format!(
                         "`{}` is already the name of lines[{j}]; names must be unique",
-                        l.name
+                        l.name.escape_debug()
                     ),
                 ));
             }

@@ -154,3 +154,48 @@ fn huge_values_refused() {
     let e = mutate(|v| v["environment"]["water_density"] = 1e300.into());
     assert_eq!(e.field, "environment.water_density");
 }
+
+/// A name that would split or shift a CSV header (`T_<name>` columns) or is no usable FMU
+/// variable name is refused when the file is read, with the name (escaped) and the rule.
+#[test]
+fn line_names_that_break_outputs_are_refused_with_the_name_and_the_rule() {
+    let long = "a".repeat(65);
+    let cases: [(&str, &str); 9] = [
+        ("we,st", "`we,st`"),
+        ("we\nst", "`we\\nst`"),
+        ("we\"st", "`we\\\"st`"),
+        ("west ", "`west `"),
+        ("", "``"),
+        ("_west", "`_west`"),
+        ("wëst", "`wëst`"),
+        (&long, &long),
+        ("we\rst", "`we\\rst`"),
+    ];
+    for (name, shown) in cases {
+        let e = mutate(|v| v["lines"][1]["name"] = name.into());
+        assert_eq!(e.field, "lines[1].name", "{name:?}: {e}");
+        assert!(e.message.contains(shown), "{name:?}: {e}");
+        assert!(e.message.contains(&line_name_rule()), "{name:?}: {e}");
+    }
+    let e = mutate(|v| v["lines"][1]["name"] = "west".into());
+    assert!(
+        e.message.contains("`west` is already the name of lines[0]"),
+        "{e}"
+    );
+}
+
+/// The rule's edges: 64 characters, every punctuation allowed, a digit first; and the
+/// schema's pattern is built from the same constants.
+#[test]
+fn line_names_within_the_rule_are_accepted() {
+    for name in ["a", "7", "bow_port_40", "chain-0.5", &"x".repeat(64)] {
+        assert_eq!(line_name_problem(name), None, "{name}");
+    }
+    assert_eq!(line_name_pattern(), "^[A-Za-z0-9][A-Za-z0-9_\\-.]{0,63}$");
+    let schema = crate::io::schema::system_schema_text();
+    let v: serde_json::Value = serde_json::from_str(&schema).unwrap();
+    assert_eq!(
+        v["$defs"]["Line"]["properties"]["name"]["pattern"],
+        line_name_pattern()
+    );
+}

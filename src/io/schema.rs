@@ -5,13 +5,14 @@
 //!
 //! The schema states every rule of [`SystemConfig::validate`] that JSON Schema can: the
 //! ranges of the numbers (positive ones as `exclusiveMinimum: 0`), the segment bounds,
-//! non-blank names, at least one line type and one line, exactly one of `axial_stiffness`
+//! a non-blank system name, the rule of a line name (its `pattern`, built from the constants
+//! of [`crate::io::config::line_name_problem`]), at least one line type and one line, exactly one of `axial_stiffness`
 //! and `youngs_modulus`, fairleads at or below the surface, coordinates within 1e6 m. The
 //! rules that relate fields to each other stay with the reader only: unique line names,
 //! `line_type` naming a key of `line_types`, the anchor on the seabed and the fairlead above
 //! it (`z = -water_depth`), the line reaching its anchor, and the line sinking.
 
-use crate::io::config::SystemConfig;
+use crate::io::config::{line_name_pattern, SystemConfig};
 use schemars::{json_schema, Schema};
 use serde_json::Value;
 
@@ -59,6 +60,12 @@ fn coordinate() -> Value {
 /// `[x, y, z]` [m], each within 1e6 m (a `schemars` transform for `anchor`).
 pub fn coordinates(s: &mut Schema) {
     s.insert("items".into(), coordinate());
+}
+
+/// A line's name: the `pattern` of [`line_name_pattern`] (a `schemars` transform for
+/// `lines[i].name`).
+pub fn line_name(s: &mut Schema) {
+    s.insert("pattern".into(), Value::String(line_name_pattern()));
 }
 
 /// As [`coordinates`], and `z <= 0` (a `schemars` transform for `fairlead`).

@@ -843,3 +843,32 @@ fn predict_malformed_inputs() {
     );
     c.finish("predict");
 }
+
+/// A line name that would break the CSV header (`static --sweep`, `simulate`) is refused when
+/// the system file is read: the header's column count matched no row before.
+#[test]
+fn a_line_name_that_breaks_the_header_is_refused() {
+    let tmp = tempfile::tempdir().unwrap();
+    let good = std::fs::read(good_system()).unwrap();
+    let p = tmp.path().join("comma.json");
+    std::fs::write(&p, json_edit(&good, "/lines/0/name", "we,st".into())).unwrap();
+    let out = tmp.path().join("sweep.csv");
+    let r = mooring(&[
+        os("static"),
+        os("--system"),
+        os(&p),
+        os("--sweep"),
+        os("surge"),
+        os("-o"),
+        os(&out),
+    ]);
+    assert_ne!(r.code, Some(0), "exit 0: {}", r.stdout);
+    assert!(
+        r.stderr.contains("comma.json")
+            && r.stderr.contains("lines[0].name")
+            && r.stderr.contains("`we,st` is not a valid line name"),
+        "{}",
+        r.stderr
+    );
+    assert!(!out.exists());
+}

@@ -33,9 +33,9 @@
 //! | `kBot`, `cBot` | `seabed.stiffness`, `seabed.damping` (MoorDyn defaults 3e6, 3e5) |
 //! | `dtM` | `simulation.dt` when it is at most the lumped-mass model's derived stable step (MoorDyn's step is for its own scheme); left out with a note otherwise |
 //!
-//! Line names: the first word of a `#` comment on the line's row when it is a valid name
-//! (letters, digits, `_`, `-`), else `line<ID>`. The system name is the file's stem.
-//! Options that only steer MoorDyn's own run (time scheme, `CFL`, initial-condition solver,
+//! Line names: the first word of a `#` comment on the line's row when it is a valid line name
+//! ([`crate::io::config::line_name_problem`]), else `line<ID>`. The system name is the file's
+//! stem. Options that only steer MoorDyn's own run (time scheme, `CFL`, initial-condition solver,
 //! logging, outputs) are ignored and listed in the notes; options that change the physics
 //! (`FrictionCoefficient`, `WaveKin`, `Currents`, `SeafloorFile`) are refused unless 0.
 

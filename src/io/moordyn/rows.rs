@@ -267,11 +267,7 @@ pub(super) fn line(row: &Row, before: usize) -> Result<LineRow, String> {
         .parse::<usize>()
         .map_err(|_| format!("NumSegs `{}` is not a whole number", f[5]))?;
     let word = row.comment.split_whitespace().next().unwrap_or("");
-    let name = if !word.is_empty()
-        && word
-            .chars()
-            .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
-    {
+    let name = if crate::io::config::line_name_problem(word).is_none() {
         word.to_string()
     } else {
         format!("line{id}")

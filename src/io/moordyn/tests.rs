@@ -131,3 +131,21 @@ fn unsupported_things_are_refused_with_the_line() {
         "v1 file",
     );
 }
+
+/// A comment word that is no valid line name falls back to `line<ID>`, so every imported name
+/// passes the system file's rule; two rows with the same word are refused at the second.
+#[test]
+fn imported_line_names_follow_the_rule() {
+    let long = "w".repeat(65);
+    for word in ["_west", "we,st", "we\"st", long.as_str()] {
+        let im = import(&GOOD.replace("# west", &format!("# {word}"))).unwrap();
+        assert_eq!(im.system.lines[0].name, "line1", "{word}");
+    }
+    let dotted = import(&GOOD.replace("# west", "# west.1")).unwrap();
+    assert_eq!(dotted.system.lines[0].name, "west.1");
+    refused(
+        &GOOD.replace("18  p", "18  p   # west"),
+        Some(17),
+        "`west` is already the name of lines[0]",
+    );
+}
