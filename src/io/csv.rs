@@ -220,9 +220,48 @@ pub fn push_row(out: &mut String, values: impl IntoIterator<Item = f64>) {
     out.push('\n');
 }
 
+/// The smallest time step accepted between two rows [s] (1 ns): a smaller one (`1e-300`)
+/// makes every rate estimated over it, and every step of a model driven through it,
+/// meaningless or infinite.
+pub const MIN_TIME_STEP: f64 = 1e-9;
+
 /// The first row (0-based) of `t` at which it does not increase strictly, if any.
 pub fn first_non_increasing(t: &[f64]) -> Option<usize> {
     (1..t.len()).find(|&i| t[i] <= t[i - 1])
+}
+
+/// Check that `t` increases by at least [`MIN_TIME_STEP`] from row to row; the error names
+/// the row's line (`lines`, 1-based text lines of the rows) and the values.
+pub fn check_time_steps(t: &[f64], lines: &[usize], file: &Path) -> Result<(), CsvError> {
+    use crate::io::number::Num;
+    let at = |i: usize, message: String| CsvError {
+        file: file.to_path_buf(),
+        line: Some(lines[i]),
+        message,
+    };
+    if let Some(i) = first_non_increasing(t) {
+        return Err(at(
+            i,
+            format!(
+                "time must increase strictly: t = {} after t = {}",
+                Num(t[i]),
+                Num(t[i - 1])
+            ),
+        ));
+    }
+    if let Some(i) = (1..t.len()).find(|&i| t[i] - t[i - 1] < MIN_TIME_STEP) {
+        return Err(at(
+            i,
+            format!(
+                "time step {} s (t = {} after t = {}) is below the smallest accepted, {} s",
+                Num(t[i] - t[i - 1]),
+                Num(t[i]),
+                Num(t[i - 1]),
+                Num(MIN_TIME_STEP)
+            ),
+        ));
+    }
+    Ok(())
 }
 
 #[cfg(test)]
@@ -312,5 +351,20 @@ mod tests {
     fn increasing() {
         assert_eq!(first_non_increasing(&[0.0, 1.0, 2.0]), None);
         assert_eq!(first_non_increasing(&[0.0, 1.0, 1.0]), Some(2));
+    }
+
+    #[test]
+    fn a_time_step_below_the_smallest_is_refused_with_its_line_and_value() {
+        let f = Path::new("m.csv");
+        assert!(check_time_steps(&[0.0, MIN_TIME_STEP, 1.0], &[2, 3, 4], f).is_ok());
+        let e = check_time_steps(&[0.0, 1e-300, 1.0], &[2, 5, 6], f).unwrap_err();
+        assert_eq!(e.line, Some(5));
+        assert_eq!(
+            e.message,
+            "time step 1e-300 s (t = 1e-300 after t = 0) is below the smallest accepted, 1e-9 s"
+        );
+        let e = check_time_steps(&[0.0, 2.0, 1.0], &[2, 3, 4], f).unwrap_err();
+        assert_eq!(e.line, Some(4));
+        assert_eq!(e.message, "time must increase strictly: t = 1 after t = 2");
     }
 }

@@ -1,7 +1,8 @@
 //! A record of fairlead kinematics and reaction, `t,x,v,a,R` (SI units: s, m, m/s, m/s2, N),
 //! read from and written to CSV under the project's one CSV policy ([`crate::io::csv`]):
 //! header required, columns in any order, unknown or repeated columns refused, `#` comment
-//! and blank lines skipped, time strictly increasing, at least two rows.
+//! and blank lines skipped, time strictly increasing by at least
+//! [`csv::MIN_TIME_STEP`] from row to row, at least two rows.
 
 use crate::io::csv::{self, Column, CsvError};
 use crate::model::Surge;
@@ -75,13 +76,7 @@ impl Dataset {
             .map(|c| c.expect("every column is required"))
             .collect();
         let [t, x, v, a, r] = <[Vec<f64>; 5]>::try_from(cols).expect("five columns");
-        if let Some(i) = csv::first_non_increasing(&t) {
-            return Err(CsvError {
-                file: file.to_path_buf(),
-                line: Some(table.lines[i]),
-                message: format!("time {} does not increase (previous {})", t[i], t[i - 1]),
-            });
-        }
+        csv::check_time_steps(&t, &table.lines, file)?;
         let surge = (0..t.len())
             .map(|k| Surge {
                 x: x[k],
@@ -149,7 +144,7 @@ mod tests {
         );
         let e = Dataset::from_csv_str("t,x,v,a,R\n0,0,0,0,0\n0,0,0,0,0\n", "u.csv").unwrap_err();
         assert_eq!(e.line, Some(3));
-        assert!(e.message.contains("does not increase"), "{e}");
+        assert!(e.message.contains("time must increase strictly"), "{e}");
     }
 
     #[test]

@@ -12,8 +12,9 @@
 //! Blank lines and `#` comment lines are skipped ([`crate::io::csv`], the project's one CSV
 //! policy). Unknown or repeated columns, a missing required column, a row
 //! with the wrong number of fields, a malformed or non-finite number, time not strictly
-//! increasing and fewer than two rows are refused with an error naming the file and the
-//! line (1-based, the header is line 1).
+//! increasing or by less than [`csv::MIN_TIME_STEP`] (1 ns) from one row to the next, an
+//! estimated derivative (below) that is not finite and fewer than two rows are refused with
+//! an error naming the file and the line (1-based, the header is line 1).
 //!
 //! A missing derivative is estimated by finite differences of the one below it (velocities
 //! from positions, accelerations from velocities): the second-order three-point formula for
@@ -161,24 +162,31 @@ impl MotionSeries {
         let spread = (4..12).any(has);
         let t = cols[0].take().expect("required");
         let x = cols[1].take().expect("required");
-        if let Some(i) = csv::first_non_increasing(&t) {
-            return Err(CsvError {
-                file: file.to_path_buf(),
-                line: Some(table.lines[i]),
-                message: format!(
-                    "time must increase strictly: t = {} after t = {}",
-                    t[i],
-                    t[i - 1]
-                ),
-            });
-        }
+        csv::check_time_steps(&t, &table.lines, file)?;
+        // A rate estimated by differences can still overflow (a huge jump over a short
+        // step): refused at the row, not passed on to a model as an infinite motion.
+        let finite = |c: Vec<f64>, name: &str, of: &str| -> Result<Vec<f64>, CsvError> {
+            match c.iter().position(|v| !v.is_finite()) {
+                None => Ok(c),
+                Some(i) => Err(CsvError {
+                    file: file.to_path_buf(),
+                    line: Some(table.lines[i]),
+                    message: format!(
+                        "`{name}` estimated from `{of}` by differences is not finite ({}): \
+                         `{of}` changes too fast for the time step",
+                        crate::io::number::Num(c[i])
+                    ),
+                }),
+            }
+        };
         if !spread {
             let Some(v) = cols[2].take() else {
                 return Err(header_err(format!("missing column `v` ({forms})")));
             };
-            let a = cols[3]
-                .take()
-                .unwrap_or_else(|| estimate_acceleration(&t, &v));
+            let a = match cols[3].take() {
+                Some(a) => a,
+                None => finite(estimate_acceleration(&t, &v), "a", "v")?,
+            };
             return Ok(MotionSeries {
                 t,
                 x,
@@ -221,14 +229,16 @@ impl MotionSeries {
         }
         let y = cols[4].take().expect("checked");
         let psi = cols[5].take().expect("checked");
-        let derive =
-            |c: Option<Vec<f64>>, of: &[f64]| c.unwrap_or_else(|| estimate_acceleration(&t, of));
-        let vx = derive(cols[6].take(), &x);
-        let vy = derive(cols[7].take(), &y);
-        let r = derive(cols[8].take(), &psi);
-        let ax = derive(cols[9].take(), &vx);
-        let ay = derive(cols[10].take(), &vy);
-        let r_dot = derive(cols[11].take(), &r);
+        let derive = |c: Option<Vec<f64>>, of: &[f64], names: (&str, &str)| match c {
+            Some(c) => Ok(c),
+            None => finite(estimate_acceleration(&t, of), names.0, names.1),
+        };
+        let vx = derive(cols[6].take(), &x, ("vx", "x"))?;
+        let vy = derive(cols[7].take(), &y, ("vy", "y"))?;
+        let r = derive(cols[8].take(), &psi, ("r", "psi"))?;
+        let ax = derive(cols[9].take(), &vx, ("ax", "vx"))?;
+        let ay = derive(cols[10].take(), &vy, ("ay", "vy"))?;
+        let r_dot = derive(cols[11].take(), &r, ("r_dot", "r"))?;
         Ok(MotionSeries {
             t,
             x,

@@ -73,6 +73,41 @@ pub struct VesselMotion {
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct BodyPoint(pub Vec3);
 
+impl std::fmt::Display for Pose {
+    /// `x = 1 m, y = 0 m, psi = 0.1 rad` (numbers as [`crate::io::number::Num`]).
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        use crate::io::number::Num;
+        write!(
+            f,
+            "x = {} m, y = {} m, psi = {} rad",
+            Num(self.x),
+            Num(self.y),
+            Num(self.psi)
+        )
+    }
+}
+
+impl std::fmt::Display for VesselMotion {
+    /// The pose, then `vx = .. m/s, vy = .. m/s, r = .. rad/s, ax = .. m/s2, ay = .. m/s2,
+    /// r_dot = .. rad/s2`, for messages.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        use crate::io::number::Num;
+        let (v, a) = (&self.rate, &self.accel);
+        write!(
+            f,
+            "{}, vx = {} m/s, vy = {} m/s, r = {} rad/s, ax = {} m/s2, ay = {} m/s2, r_dot = {} \
+             rad/s2",
+            self.pose,
+            Num(v.vx),
+            Num(v.vy),
+            Num(v.r),
+            Num(a.ax),
+            Num(a.ay),
+            Num(a.r_dot)
+        )
+    }
+}
+
 impl Pose {
     /// True when all three components are finite.
     pub fn is_finite(&self) -> bool {
@@ -296,6 +331,18 @@ pub struct HorizontalLanes<const N: usize> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Messages show a motion with units and readable numbers, not a Rust `Debug` struct.
+    #[test]
+    fn a_motion_reads_as_its_named_values() {
+        let mut m = VesselMotion::surge(1.5, f64::INFINITY, f64::NAN);
+        m.pose.psi = 1e-300;
+        assert_eq!(
+            m.to_string(),
+            "x = 1.5 m, y = 0 m, psi = 1e-300 rad, vx = inf m/s, vy = 0 m/s, r = 0 rad/s, \
+             ax = NaN m/s2, ay = 0 m/s2, r_dot = 0 rad/s2"
+        );
+    }
 
     #[test]
     fn surge_only_is_bit_identical_to_a_translation() {

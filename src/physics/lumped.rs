@@ -332,7 +332,7 @@ impl LumpedMass {
         let start = path(0.0);
         if !start.is_finite() {
             return Err(ModelError::InvalidInput(format!(
-                "non-finite fairlead kinematics {start:?} at t = {} s",
+                "non-finite fairlead kinematics ({start}) at t = {} s",
                 self.t
             )));
         }
@@ -348,7 +348,7 @@ impl LumpedMass {
             if !next.is_finite() {
                 self.restore_checkpoint();
                 return Err(ModelError::InvalidInput(format!(
-                    "non-finite fairlead kinematics {next:?} at t = {} s",
+                    "non-finite fairlead kinematics ({next}) at t = {} s",
                     self.t + s
                 )));
             }

@@ -23,7 +23,7 @@ impl LumpedMass {
     pub fn initialize_motion(&mut self, start: &VesselMotion) -> Result<(), ModelError> {
         if !start.is_finite() {
             return Err(ModelError::InvalidInput(format!(
-                "non-finite initial vessel motion {start:?}"
+                "non-finite initial vessel motion ({start})"
             )));
         }
         let placed = self.place_lines_at(start);
@@ -59,7 +59,7 @@ impl LumpedMass {
         }
         if !now.is_finite() {
             return Err(ModelError::InvalidInput(format!(
-                "non-finite vessel motion {now:?}"
+                "non-finite vessel motion ({now})"
             )));
         }
         let map = now.rigid_map(self.origin);

@@ -189,6 +189,52 @@ impl StaticSystem {
         self.lines.iter().map(|l| l.name.clone()).collect()
     }
 
+    /// The farthest line `i` reaches from its anchor [m]: its unstretched length stretched by
+    /// [`crate::physics::lumped::MAX_STRAIN`], as far as the lumped-mass model follows a line.
+    pub fn reach(&self, i: usize) -> f64 {
+        let length = match &self.lines[i].shape {
+            Shape::Uniform(p) => p.length,
+            Shape::Sections(s) => s.sections.iter().map(|p| p.length).sum(),
+        };
+        length * (1.0 + crate::physics::lumped::MAX_STRAIN)
+    }
+
+    /// The first line whose fairlead is beyond its [`StaticSystem::reach`] at `pose` (a
+    /// non-finite distance counts as beyond): `(line, distance [m])`.
+    pub fn beyond_reach(&self, pose: Pose) -> Option<(usize, f64)> {
+        let map = VesselMotion::at_rest(pose).rigid_map(self.origin);
+        (0..self.lines.len()).find_map(|i| {
+            let l = &self.lines[i];
+            let p = map.position(l.body);
+            let w = p - Vec3::from(l.anchor);
+            // hypot: no overflow to inf for a far pose (`1e308`).
+            let d = w.x.hypot(w.y).hypot(w.z);
+            (d.is_nan() || d > self.reach(i)).then_some((i, d))
+        })
+    }
+
+    /// The largest offset `s` [m] such that every fairlead stays within its reach at both
+    /// `centre + s e` and `centre - s e`, `e` the unit vector along earth x (`along_y`
+    /// false) or y; 0 when a fairlead is beyond reach at `centre`. The distance to an anchor
+    /// is convex in the offset, so every pose between the two stays within reach too.
+    pub fn largest_offset(&self, centre: Pose, along_y: bool) -> f64 {
+        if self.beyond_reach(centre).is_some() {
+            return 0.0;
+        }
+        let map = VesselMotion::at_rest(centre).rigid_map(self.origin);
+        let mut best = f64::INFINITY;
+        for (i, l) in self.lines.iter().enumerate() {
+            // |w + s e| = reach: s = -(w.e) +- sqrt((w.e)^2 - |w|^2 + reach^2).
+            let w = map.position(l.body) - Vec3::from(l.anchor);
+            let we = if along_y { w.y } else { w.x };
+            let root = (we * we - w.norm_squared() + self.reach(i).powi(2))
+                .max(0.0)
+                .sqrt();
+            best = best.min(root - we).min(root + we);
+        }
+        best.max(0.0)
+    }
+
     /// Static state of line `i` with the fairlead at `(dx, dy)` [m] from the anchor
     /// horizontally and `height` [m] above it.
     fn state_at(

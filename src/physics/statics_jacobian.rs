@@ -22,11 +22,11 @@ impl StaticSystem {
     pub fn jacobian(&self, now: &VesselMotion) -> Result<Jacobian, ModelError> {
         if !now.pose.is_finite() {
             return Err(ModelError::InvalidInput(format!(
-                "non-finite pose {:?}",
+                "non-finite pose ({})",
                 now.pose
             )));
         }
-        let out_of_range = |e| ModelError::OutOfRange(format!("pose {:?}: {e}", now.pose));
+        let out_of_range = |e| ModelError::OutOfRange(format!("pose ({}): {e}", now.pose));
         let k = self.stiffness_matrix(now.pose).map_err(out_of_range)?;
         let mut j = Jacobian::zeros(self.line_count());
         for (row, o) in [(0, Output::Fx), (1, Output::Fy), (2, Output::Mz)] {

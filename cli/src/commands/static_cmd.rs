@@ -6,11 +6,13 @@ use anyhow::{bail, Result};
 use mooring_cli::plot;
 use mooring_fmu::io::config::SystemConfig;
 use mooring_fmu::io::csv::push_row;
+use mooring_fmu::io::number::Num;
 use mooring_fmu::io::output::Outputs;
 use mooring_fmu::physics::kinematics::Pose;
+use mooring_fmu::physics::lumped::MAX_STRAIN;
 use mooring_fmu::physics::statics::StaticSystem;
 use std::fmt::Write;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 /// The degree of freedom a sweep moves.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
@@ -77,6 +79,76 @@ fn check_points(points: usize) -> Result<()> {
     Ok(())
 }
 
+/// Refuse a sweep (`dof` None: the pose alone) that takes a fairlead beyond its line's reach
+/// ([`StaticSystem::reach`]): the catenary there is no state of the line (for `--range 1e308`
+/// its span is not even a number). For surge and sway the message gives the largest range
+/// that keeps every line within reach.
+fn check_reach(
+    sys: &StaticSystem,
+    centre: Pose,
+    dof: Option<Sweep>,
+    range: f64,
+    system: &Path,
+) -> Result<()> {
+    let moved = |d: f64| {
+        let mut p = centre;
+        match dof {
+            Some(Sweep::Surge) => p.x += d,
+            Some(Sweep::Sway) => p.y += d,
+            Some(Sweep::Yaw) => p.psi += d,
+            None => {}
+        }
+        p
+    };
+    // Surge and sway: the two ends (a fairlead's distance to its anchor is convex in the
+    // offset); yaw: every 1/100 of the turn.
+    let offsets: Vec<f64> = match dof {
+        None => vec![0.0],
+        Some(Sweep::Yaw) => (0..=200)
+            .map(|k| range * (k as f64 / 100.0 - 1.0))
+            .collect(),
+        Some(_) => vec![-range, range],
+    };
+    for d in offsets {
+        let pose = moved(d);
+        let Some((i, dist)) = sys.beyond_reach(pose) else {
+            continue;
+        };
+        let names = sys.line_names();
+        let at = format!(
+            "at {pose}, line `{}`'s fairlead is {} m from its anchor, beyond the {} m \
+             it reaches (its unstretched length stretched by {}%, the lumped-mass model's strain \
+             limit)",
+            names[i],
+            Num(dist),
+            Num(sys.reach(i)),
+            MAX_STRAIN * 100.0
+        );
+        let unit = if dof == Some(Sweep::Yaw) { "rad" } else { "m" };
+        return Err(match dof {
+            None => anyhow::anyhow!("{}: --pose: {at}", system.display()),
+            Some(Sweep::Yaw) => {
+                anyhow::anyhow!("{}: --range {} {unit}: {at}", system.display(), Num(range))
+            }
+            Some(d) => {
+                let largest = sys.largest_offset(centre, d == Sweep::Sway);
+                if largest > 0.0 {
+                    anyhow::anyhow!(
+                        "{}: --range {} {unit}: {at}; the largest --range keeping every line \
+                         within reach is {} m",
+                        system.display(),
+                        Num(range),
+                        Num((largest * 1e3).floor() / 1e3)
+                    )
+                } else {
+                    anyhow::anyhow!("{}: --pose: {at}", system.display())
+                }
+            }
+        });
+    }
+    Ok(())
+}
+
 pub fn run(a: Args) -> Result<()> {
     let range = a.range.unwrap_or(if a.sweep == Some(Sweep::Yaw) {
         0.1
@@ -87,8 +159,21 @@ pub fn run(a: Args) -> Result<()> {
         bail!("--range must be a non-negative number (m, or rad for yaw), got {range}");
     }
     check_points(a.points)?;
+    if a.sweep == Some(Sweep::Yaw) && range > std::f64::consts::PI {
+        bail!(
+            "--range {} rad: a yaw sweep goes at most half a turn each way (--range <= pi = \
+             3.14159 rad)",
+            Num(range)
+        );
+    }
     let cfg = SystemConfig::from_file(&a.system)?;
     let sys = StaticSystem::new(&cfg);
+    let dof = match (a.sweep, a.pose) {
+        (Some(d), _) => Some(d),
+        (None, Some(_)) => None,
+        (None, None) => Some(Sweep::Surge),
+    };
+    check_reach(&sys, a.pose.unwrap_or_default(), dof, range, &a.system)?;
     let at = |e: mooring_fmu::physics::catenary::CatenaryError| {
         anyhow::anyhow!("{}: {e}", a.system.display())
     };

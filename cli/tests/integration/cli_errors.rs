@@ -844,6 +844,172 @@ fn predict_malformed_inputs() {
     c.finish("predict");
 }
 
+/// `static --range` beyond the lines' reach is refused with the bound, not computed into a
+/// catenary whose span is NaN (`--range 1e308`) or a line stretched past any model's limit.
+#[test]
+fn a_range_beyond_the_lines_reach_is_refused_with_the_largest_range() {
+    let system = good_system();
+    for range in ["1e308", "2000"] {
+        let r = mooring(&[
+            os("static"),
+            os("--system"),
+            os(&system),
+            os("--range"),
+            os(range),
+        ]);
+        assert_ne!(r.code, Some(0), "--range {range}: exit 0");
+        assert!(!r.stderr.contains("NaN"), "--range {range}: {}", r.stderr);
+        assert!(
+            r.stderr.contains(&format!("--range {range} m"))
+                && r.stderr.contains("beyond the")
+                && r.stderr
+                    .contains("the largest --range keeping every line within reach is"),
+            "--range {range}: {}",
+            r.stderr
+        );
+    }
+    let r = mooring(&[
+        os("static"),
+        os("--system"),
+        os(&system),
+        os("--sweep"),
+        os("yaw"),
+        os("--range"),
+        os("1e308"),
+    ]);
+    assert_ne!(r.code, Some(0), "yaw --range 1e308: exit 0");
+    assert!(r.stderr.contains("at most half a turn"), "{}", r.stderr);
+}
+
+/// A time step below the smallest accepted (1 ns) is refused at its row with its value, for a
+/// motion file and a data file; so is a rate that its estimate by differences makes infinite.
+/// Before, `simulate` failed deep in the model with a Rust `Debug` dump of the motion.
+#[test]
+fn a_tiny_time_step_is_refused_at_its_row() {
+    let tmp = tempfile::tempdir().unwrap();
+    let motion = tmp.path().join("tiny_step.csv");
+    std::fs::write(&motion, "t,x,y,psi\n0,0,0,0\n1e-300,1e10,0,0\n1,0,0,0\n").unwrap();
+    let r = mooring(&[
+        os("simulate"),
+        os("--system"),
+        os(&good_system()),
+        os("--motion"),
+        os(&motion),
+    ]);
+    assert_ne!(r.code, Some(0));
+    assert!(
+        r.stderr
+            .contains("tiny_step.csv: line 3: time step 1e-300 s")
+            && r.stderr.contains("below the smallest accepted, 1e-9 s"),
+        "{}",
+        r.stderr
+    );
+    assert!(!r.stderr.contains("VesselMotion {"), "{}", r.stderr);
+    let data = tmp.path().join("tiny_data.csv");
+    std::fs::write(
+        &data,
+        "t,x,v,a,R\n0,0,0,0,0\n1,0,0,0,0\n1.0000000000000002,0,0,0,0\n",
+    )
+    .unwrap();
+    let r = mooring(&[
+        os("identify"),
+        os("--system"),
+        os(&good_system()),
+        os("--data"),
+        os(&data),
+        os("-o"),
+        os(&tmp.path().join("c.json")),
+    ]);
+    assert_ne!(r.code, Some(0));
+    assert!(
+        r.stderr
+            .contains("tiny_data.csv: line 4: time step 2.220446049250313e-16 s"),
+        "{}",
+        r.stderr
+    );
+    // A step that is accepted, but an estimated rate that overflows.
+    let jump = tmp.path().join("jump.csv");
+    std::fs::write(&jump, "t,x,y,psi\n0,0,0,0\n1e-9,1e300,0,0\n1,0,0,0\n").unwrap();
+    let r = mooring(&[
+        os("simulate"),
+        os("--system"),
+        os(&good_system()),
+        os("--motion"),
+        os(&jump),
+    ]);
+    assert_ne!(r.code, Some(0));
+    assert!(
+        r.stderr
+            .contains("jump.csv: line 2: `vx` estimated from `x` by differences is not finite"),
+        "{}",
+        r.stderr
+    );
+}
+
+/// A version-2 coefficient file whose identified range of `x`, `v` or `a` is zero is refused
+/// when read, naming the field: it used to be accepted and silently turned the FMU's range
+/// warning off for that input.
+#[test]
+fn a_zero_identified_range_is_refused_with_the_field() {
+    let tmp = tempfile::tempdir().unwrap();
+    let data = tmp.path().join("data.csv");
+    std::fs::write(&data, data_csv(600)).unwrap();
+    let good = tmp.path().join("memory.json");
+    let r = mooring(&[
+        os("identify"),
+        os("--model"),
+        os("memory"),
+        os("--data"),
+        os(&data),
+        os("-o"),
+        os(&good),
+    ]);
+    assert_eq!(r.code, Some(0), "identify --model memory: {}", r.stderr);
+    let motion = good_motion(tmp.path());
+    // The file as written is accepted.
+    let ok = mooring(&[
+        os("predict"),
+        os("--coefficients"),
+        os(&good),
+        os("--motion"),
+        os(&motion),
+        os("--system"),
+        os(&good_system()),
+    ]);
+    assert_eq!(
+        ok.code,
+        Some(0),
+        "predict of the memory file: {}",
+        ok.stderr
+    );
+    let text = std::fs::read(&good).unwrap();
+    for (k, name) in ["x", "v", "a"].iter().enumerate() {
+        let mut v: serde_json::Value = serde_json::from_slice(&text).unwrap();
+        v["identified_range"]["minimum"][k] = 0.0.into();
+        v["identified_range"]["maximum"][k] = 0.0.into();
+        let bad = tmp.path().join(format!("zero_{name}.json"));
+        std::fs::write(&bad, v.to_string()).unwrap();
+        let r = mooring(&[
+            os("predict"),
+            os("--coefficients"),
+            os(&bad),
+            os("--motion"),
+            os(&motion),
+            os("--system"),
+            os(&good_system()),
+        ]);
+        assert_ne!(r.code, Some(0), "zero range of {name}: exit 0");
+        assert!(
+            r.stderr.contains(&format!("zero_{name}.json"))
+                && r.stderr.contains(&format!(
+                    "`{name}` has minimum 0 and maximum 0 (fields identified_range.minimum[{k}]"
+                )),
+            "{name}: {}",
+            r.stderr
+        );
+    }
+}
+
 /// A line name that would break the CSV header (`static --sweep`, `simulate`) is refused when
 /// the system file is read: the header's column count matched no row before.
 #[test]

@@ -192,7 +192,37 @@ impl MemoryFile {
             err(format!("field `{path}`: {}", e.into_inner()))
         })?;
         f.model().map_err(err)?;
+        f.check_identified_range().map_err(err)?;
         Ok(f)
+    }
+
+    /// `identified_range` usable by the FMU's range watch ([`crate::fmu::range`]): every
+    /// minimum and maximum finite, minimum <= maximum, and for `x`, `v`, `a` (the inputs it
+    /// watches) not both 0: a zero range would be skipped and silently turn the range warning
+    /// off for that input.
+    pub fn check_identified_range(&self) -> Result<(), String> {
+        use crate::io::number::Num;
+        let r = &self.identified_range;
+        for (k, name) in r.variables.iter().enumerate() {
+            let (lo, hi) = (r.minimum[k], r.maximum[k]);
+            if !(lo.is_finite() && hi.is_finite() && lo <= hi) {
+                return Err(format!(
+                    "identified_range: `{name}` has minimum {} above maximum {} (fields \
+                     identified_range.minimum[{k}], identified_range.maximum[{k}])",
+                    Num(lo),
+                    Num(hi)
+                ));
+            }
+            if k < 3 && lo == 0.0 && hi == 0.0 {
+                return Err(format!(
+                    "identified_range: `{name}` has minimum 0 and maximum 0 (fields \
+                     identified_range.minimum[{k}], identified_range.maximum[{k}]): a zero range \
+                     would turn the FMU's range warning off for `{name}`; give the range of `{name}` \
+                     over the identification record"
+                ));
+            }
+        }
+        Ok(())
     }
 
     /// Read and validate a file.
@@ -206,8 +236,9 @@ impl MemoryFile {
         let vars = variable_names(m);
         if self.variables != vars {
             return Err(format!(
-                "variables {:?} do not match {m} filters (expected {vars:?})",
-                self.variables
+                "variables `{}` do not match {m} filters (expected `{}`)",
+                self.variables.join(","),
+                vars.join(",")
             ));
         }
         if self.filters.input != FILTER_INPUT || self.filters.kind != FILTER_KIND {

@@ -72,7 +72,7 @@ fn check_motion(m: &VesselMotion) -> Result<(), ModelError> {
         Ok(())
     } else {
         Err(ModelError::InvalidInput(format!(
-            "non-finite vessel motion {m:?}"
+            "non-finite vessel motion ({m})"
         )))
     }
 }

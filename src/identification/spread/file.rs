@@ -293,9 +293,16 @@ impl SpreadFile {
             .map(|(n, l)| (*n, l.model))
             .collect();
         if uses != expected {
+            let list = |v: &[(&str, usize)]| {
+                v.iter()
+                    .map(|(n, m)| format!("`{n}` model {m}"))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            };
             return Err(format!(
-                "lines: {uses:?} do not match the system's lines grouped by geometry \
-                 {expected:?}"
+                "lines: {} do not match the system's lines grouped by geometry: {}",
+                list(&uses),
+                list(&expected)
             ));
         }
         if self.models.len() != grouped.models.len() {
@@ -314,10 +321,16 @@ impl SpreadFile {
                 .map(|&i| self.system.lines[i].name.as_str())
                 .collect();
             if m.members != members || m.span != class.span || m.height != class.height {
+                let list = |v: &[&str]| format!("`{}`", v.join("`, `"));
+                let given: Vec<&str> = m.members.iter().map(String::as_str).collect();
                 return Err(at(format!(
-                    "members {:?}, span {} m, height {} m do not match the system's {members:?}, \
-                     {} m, {} m",
-                    m.members, m.span, m.height, class.span, class.height
+                    "members {}, span {} m, height {} m do not match the system's {}, {} m, {} m",
+                    list(&given),
+                    m.span,
+                    m.height,
+                    list(&members),
+                    class.span,
+                    class.height
                 )));
             }
             if m.inline.system.as_ref() != Some(&class.canonical) {
