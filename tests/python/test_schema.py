@@ -74,6 +74,11 @@ MUTATIONS = {
     "two coordinates": lambda c: c["lines"][0].__setitem__("anchor", [0.0, -400.0]),
     "huge density": lambda c: c["environment"].__setitem__("water_density", 1e300),
     "blank name": lambda c: c.__setitem__("name", "  "),
+    # A line name breaking a CSV header (`T_<name>` columns): one rule, the schema's pattern.
+    "comma in a line name": lambda c: c["lines"][0].__setitem__("name", "we,st"),
+    "line break in a line name": lambda c: c["lines"][0].__setitem__("name", "we\nst"),
+    "space after a line name": lambda c: c["lines"][0].__setitem__("name", "west "),
+    "line name of 65 characters": lambda c: c["lines"][0].__setitem__("name", "w" * 65),
     "no lines": lambda c: c.__setitem__("lines", []),
     "zero time step": lambda c: c.__setitem__("simulation", {"dt": 0.0}),
 }
