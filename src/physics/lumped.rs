@@ -338,7 +338,7 @@ impl LumpedMass {
         let start = path(0.0);
         if !start.is_finite() {
             return Err(ModelError::InvalidInput(format!(
-                "non-finite fairlead kinematics {start:?} at t = {} s",
+                "non-finite fairlead kinematics ({start}) at t = {} s",
                 self.t
             )));
         }
@@ -354,7 +354,7 @@ impl LumpedMass {
             if !next.is_finite() {
                 self.restore_checkpoint();
                 return Err(ModelError::InvalidInput(format!(
-                    "non-finite fairlead kinematics {next:?} at t = {} s",
+                    "non-finite fairlead kinematics ({next}) at t = {} s",
                     self.t + s
                 )));
             }
