@@ -24,9 +24,9 @@
 use crate::io::config::SystemConfig;
 use crate::io::number::Num;
 use crate::model::Loads;
-use crate::physics::kinematics::{BodyPoint, VesselMotion};
+use crate::physics::kinematics::VesselMotion;
 use crate::physics::lumped::MAX_STRAIN;
-use crate::physics::vector::Vec3;
+use crate::physics::statics::StaticSystem;
 
 /// Beyond this multiple of its identified range the equivalent model's loads are refused.
 pub const RANGE_LIMIT_RATIO: f64 = 2.0;
@@ -34,23 +34,13 @@ pub const RANGE_LIMIT_RATIO: f64 = 2.0;
 /// The multiple of a line's elastic tension at the strain limit above which a load is refused.
 pub const LOAD_LIMIT_FACTOR: f64 = 2.0;
 
-/// One line's reach and load limit.
-#[derive(Clone, Debug)]
-struct LineLimit {
-    name: String,
-    anchor: Vec3,
-    fairlead: BodyPoint,
-    /// `L (1 + MAX_STRAIN)` [m].
-    reach: f64,
-    /// The largest tension accepted [N].
-    tension: f64,
-}
-
 /// The validity domain of a system's loads (module docs).
 #[derive(Clone, Debug)]
 pub struct Validity {
-    lines: Vec<LineLimit>,
-    origin: Vec3,
+    /// The lines' geometry and reach ([`StaticSystem::beyond_reach`]).
+    statics: StaticSystem,
+    /// Each line's largest tension accepted [N].
+    tension: Vec<f64>,
     /// The largest `|Fx|`, `|Fy|`, `|Fz|` accepted [N].
     force: f64,
     /// The largest `|Mz|` accepted [N m].
@@ -60,34 +50,28 @@ pub struct Validity {
 impl Validity {
     /// The domain of a validated system.
     pub fn of(system: &SystemConfig) -> Validity {
-        let lines: Vec<LineLimit> = system
+        let tension: Vec<f64> = system
             .lines
             .iter()
             .map(|l| {
-                let sections = l.sections();
-                let length: f64 = sections.iter().map(|s| s.length).sum();
-                let ea = sections
+                let ea = l
+                    .sections()
                     .iter()
                     .map(|s| system.line_types[&s.line_type].ea())
                     .fold(0.0, f64::max);
-                LineLimit {
-                    name: l.name.clone(),
-                    anchor: Vec3::from(l.anchor),
-                    fairlead: BodyPoint(Vec3::from(l.fairlead)),
-                    reach: length * (1.0 + MAX_STRAIN),
-                    tension: LOAD_LIMIT_FACTOR * ea * MAX_STRAIN,
-                }
+                LOAD_LIMIT_FACTOR * ea * MAX_STRAIN
             })
             .collect();
-        let force = lines.iter().map(|l| l.tension).sum();
-        let moment = lines
+        let moment = system
+            .lines
             .iter()
-            .map(|l| l.tension * l.fairlead.0.x.hypot(l.fairlead.0.y))
+            .zip(&tension)
+            .map(|(l, t)| t * l.fairlead[0].hypot(l.fairlead[1]))
             .sum();
         Validity {
-            lines,
-            origin: Vec3::from(system.reference_point()),
-            force,
+            statics: StaticSystem::new(system),
+            force: tension.iter().sum(),
+            tension,
             moment,
         }
     }
@@ -95,25 +79,18 @@ impl Validity {
     /// Refuse a motion whose pose puts a fairlead beyond its line's reach; `what` names the
     /// motion in the reason (e.g. "the end of the step").
     pub fn check_reach(&self, now: &VesselMotion, what: &str) -> Result<(), String> {
-        let map = now.rigid_map(self.origin);
-        for l in &self.lines {
-            let d = (map.position(l.fairlead) - l.anchor).norm();
-            if d.is_nan() || d > l.reach {
-                let q = now.pose;
-                return Err(format!(
-                    "at {what} (x = {} m, y = {} m, psi = {} rad) the fairlead of line `{}` is \
-                     {} m from its anchor, beyond the {} m the line reaches at the strain \
-                     limit {MAX_STRAIN}: outside every model's validity",
-                    Num(q.x),
-                    Num(q.y),
-                    Num(q.psi),
-                    l.name,
-                    Num(d),
-                    Num(l.reach)
-                ));
-            }
+        match self.statics.beyond_reach(now.pose) {
+            None => Ok(()),
+            Some((i, d)) => Err(format!(
+                "at {what} ({}) the fairlead of line `{}` is {} m from its anchor, beyond the \
+                 {} m the line reaches at the strain limit {MAX_STRAIN}: outside every model's \
+                 validity",
+                now.pose,
+                self.statics.line_names()[i],
+                Num(d),
+                Num(self.statics.reach(i))
+            )),
         }
-        Ok(())
     }
 
     /// Refuse loads beyond the lines' capacity (module docs); `model` names the model.
@@ -135,13 +112,10 @@ impl Validity {
         if loads.mz.is_nan() || loads.mz.abs() > self.moment {
             return beyond("Mz [N m]".into(), loads.mz, self.moment);
         }
-        for (l, t) in self.lines.iter().zip(&loads.tensions) {
-            if t.is_nan() || t.abs() > l.tension {
-                return beyond(
-                    format!("the tension of line `{}` [N]", l.name),
-                    *t,
-                    l.tension,
-                );
+        for (i, (t, limit)) in loads.tensions.iter().zip(&self.tension).enumerate() {
+            if t.is_nan() || t.abs() > *limit {
+                let name = &self.statics.line_names()[i];
+                return beyond(format!("the tension of line `{name}` [N]"), *t, *limit);
             }
         }
         Ok(())
