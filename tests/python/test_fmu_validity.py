@@ -5,7 +5,7 @@
 * Each model of Mooring.fmu (examples/slack.json) refuses a pose or step outside its validity
   with fmi2Error and a logged reason instead of returning a force a master would apply.
 
-Run by `make test` (MOORING_FMU, MOORING_VESSEL_FMU).
+Run by `make test` (MOORING_FMU, MOORING_MEMORY_FMU, MOORING_VESSEL_FMU).
 """
 
 import os
@@ -129,10 +129,15 @@ def test_quasi_static_refuses_poses_beyond_the_strain_limit(mooring_fmu, tmp_pat
             "the end of the step", "beyond the")
 
 
-def test_equivalent_refuses_far_beyond_its_identified_range(mooring_fmu, tmp_path):
+@pytest.mark.parametrize("var,default", [
+    ("MOORING_FMU", "target/fmu/Mooring.fmu"),
+    ("MOORING_MEMORY_FMU", "target/fmu/MooringMemory.fmu"),
+])
+def test_equivalent_refuses_far_beyond_its_identified_range(var, default, tmp_path):
+    """The polynomial and the memory model at x = 70 m, three times the identified range."""
     log = []
-    s = Host(mooring_fmu, tmp_path, "eq", log, EQUIVALENT).slave
-    s.setReal([VR_X], [1e20])
+    s = Host(_path(var, default), tmp_path, "eq", log, EQUIVALENT).slave
+    s.setReal([VR_X], [70.0])
     refused(log, lambda: s.getReal([VR_FX]), "range_ratio", "beyond the 2")
 
 

@@ -17,6 +17,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from fmpy.fmi1 import FMICallException
 
 ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT / "examples" / "vessel"))
@@ -308,7 +309,7 @@ def test_mass_loop_refuses_lumped(mooring_fmu):
         masters.run_python(mooring_fmu, "lumped_mass", "mass", DT, 1.0)
 
 
-def test_loop_criterion_light_vessel(mooring_fmu):
+def test_loop_criterion_light_vessel(mooring_fmu, capfd):
     """The delayed acceleration is stable because |a4| << M + A11 (gain ~1e-3 here). The
     criterion is sharp: with the linear part of the model, a vessel of mass |a4| / 2 (gain 2)
     diverges, one of mass 2 |a4| (gain 0.5) does not."""
@@ -317,8 +318,11 @@ def test_loop_criterion_light_vessel(mooring_fmu):
     a4 = float(masters.mooring_info(mooring_fmu).start["a4"])
     assert a4 != 0.0
     lin = run.linear_coefficients(mooring_fmu)  # a1, a3, a4 only (see run.light_vessel_check)
-    with pytest.raises(RuntimeError, match="diverged"):
+    # The diverging loop ends at the master's divergence check or, first, at the FMU's refusal
+    # of a motion beyond twice the identified range (docs/fmu.md, "Validity").
+    with pytest.raises((RuntimeError, FMICallException)) as e:
         masters.run_python(mooring_fmu, "equivalent", "delayed", DT, 100.0, run.light_case(a4, 2.0), coefficients=lin)
+    assert "diverged" in str(e.value) or "up to which the equivalent model is extrapolated" in capfd.readouterr().out
     r = masters.run_python(mooring_fmu, "equivalent", "delayed", DT, 100.0, run.light_case(a4, 0.5), coefficients=lin)
     assert np.all(np.isfinite(r["x"])) and np.abs(r["x"]).max() < 10.0
 
