@@ -525,6 +525,32 @@ pub struct Record {
     pub tensions: Vec<Vec<f64>>,
     /// The lines' names, in the order of `tensions`.
     pub line_names: Vec<String>,
+    /// Each line's largest segment strain over the samples and when (in the order of
+    /// `line_names`).
+    pub peak_strains: Vec<PeakStrain>,
+}
+
+/// A line's largest segment strain over the samples of a run ([`LumpedLine::max_strain`] at
+/// each sample).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct PeakStrain {
+    /// The strain [-].
+    pub strain: f64,
+    /// The sample time [s] at which it was reached.
+    pub t: f64,
+}
+
+impl PeakStrain {
+    /// Raise each line's peak to its current strain at time `t` (`peaks` in the order of
+    /// the model's lines; a NaN strain is kept, so that it is never hidden).
+    pub fn update(peaks: &mut [PeakStrain], model: &LumpedMass, t: f64) {
+        for (p, l) in peaks.iter_mut().zip(model.lines()) {
+            let e = l.max_strain();
+            if e > p.strain || (e.is_nan() && !p.strain.is_nan()) {
+                *p = PeakStrain { strain: e, t };
+            }
+        }
+    }
 }
 
 /// Run from rest under an analytic motion, recording every `output_dt` [s] from `t = 0` to
@@ -563,6 +589,7 @@ pub fn simulate(
     let names = model.line_names();
     let mut rec = Record {
         tensions: vec![Vec::with_capacity(samples); names.len()],
+        peak_strains: vec![PeakStrain::default(); names.len()],
         line_names: names,
         ..Record::default()
     };
@@ -577,7 +604,8 @@ pub fn simulate(
             let ti = t[i];
             m.advance_with(h, &|s| motion(ti + s))
         },
-        &mut |_: &LumpedMass, i, now, loads| {
+        &mut |m: &LumpedMass, i, now, loads| {
+            PeakStrain::update(&mut rec.peak_strains, m, t[i]);
             rec.t.push(t[i]);
             rec.x.push(now.pose.x);
             rec.v.push(now.rate.vx);

@@ -14,7 +14,7 @@ use crate::identification::signal::Signal;
 use crate::io::config::SystemConfig;
 use crate::model::{ModelError, Surge};
 use crate::physics::kinematics::{Pose, PoseAccel, PoseRate, VesselMotion};
-use crate::physics::lumped::LumpedMass;
+use crate::physics::lumped::{LumpedMass, PeakStrain};
 use crate::physics::statics::Loads;
 use serde::{Deserialize, Serialize};
 
@@ -90,6 +90,8 @@ pub struct SpreadRecord {
     pub motion: Vec<VesselMotion>,
     /// The loads on the vessel at each sample.
     pub loads: Vec<Loads>,
+    /// Each line's largest segment strain over the samples (the order of `cfg.lines`).
+    pub peak_strains: Vec<PeakStrain>,
 }
 
 /// Run the lumped-mass model of `cfg` under `motion` (module docs) from `t = 0` to
@@ -113,6 +115,7 @@ pub fn simulate_motion(
         t: Vec::with_capacity(samples),
         motion: Vec::with_capacity(samples),
         loads: Vec::with_capacity(samples),
+        peak_strains: vec![PeakStrain::default(); cfg.lines.len()],
     };
     model.initialize_motion(&motion.eval(0.0))?;
     let every = (samples / 100).max(1);
@@ -120,6 +123,7 @@ pub fn simulate_motion(
         let t = i as f64 * output_dt;
         let now = motion.eval(t);
         rec.loads.push(model.loads_at(&now)?);
+        PeakStrain::update(&mut rec.peak_strains, &model, t);
         rec.t.push(t);
         rec.motion.push(now);
         if i + 1 < samples {
