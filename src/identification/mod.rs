@@ -2,7 +2,8 @@
 //! ([`basis`]), the fit metrics ([`metrics`]), the least-squares fit ([`fit`]), the
 //! identification experiment ([`experiment`]: set-up and lumped-mass run), the pipeline from a
 //! system to a coefficient file with its defaults ([`pipeline`]), spectra ([`spectrum`]), the
-//! coefficient file ([`coefficients`]) and the identified model ([`equivalent`]).
+//! coefficient file ([`coefficients`]) and the identified model ([`equivalent`]); the
+//! quality gate of a fit ([`quality`]) and the fit reports ([`report`]).
 pub mod basis;
 pub mod coefficients;
 pub mod equivalent;
@@ -12,6 +13,8 @@ pub mod fit;
 pub mod memory;
 pub mod metrics;
 pub mod pipeline;
+pub mod quality;
+pub mod report;
 pub mod signal;
 pub mod spectrum;
 pub mod spread;

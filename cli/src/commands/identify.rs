@@ -18,26 +18,27 @@
 //! `--output-dt`; `--prune` and `--max-nrmse` act on each line's fits; any other experiment or
 //! output option is refused (it has no meaning there), not ignored.
 //!
-//! Quality gates, on the fit window, before anything is written: non-finite fit metrics or
-//! coefficients are an error (non-zero exit, no file); a fit with NRMSE above
-//! [`WARN_NRMSE`] or R^2 below [`WARN_R_SQUARED`] is written with a warning on standard
-//! error; `--max-nrmse X` refuses (non-zero exit, no file) a fit whose NRMSE exceeds X %.
+//! Quality gate ([`quality`], the one `fmu-build` applies), on the fit window, before anything
+//! is written: an unusable fit (non-finite or implausible metrics, non-finite or all-zero
+//! coefficients) is an error (non-zero exit, no file); a poor fit (NRMSE above
+//! [`quality::POOR_NRMSE`] or R^2 below [`quality::POOR_R_SQUARED`]) is written with a
+//! warning on standard error; `--max-nrmse X` refuses (non-zero exit, no file) a fit whose
+//! NRMSE exceeds X %. The reports printed are
+//! [`mooring_fmu::identification::report`]'s.
 use super::signal::SignalArgs;
 use anyhow::{bail, Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
-use mooring_fmu::identification::basis::{coefficient_unit, monomial};
 use mooring_fmu::identification::coefficients::{CoefficientFile, SignalRecord};
 use mooring_fmu::identification::experiment::Setup;
 use mooring_fmu::identification::fit::{fit, fit_pruned, Fit};
 use mooring_fmu::identification::memory::file::MemoryFile;
-use mooring_fmu::identification::memory::identify::{
-    identify_memory_record, MemoryFit, MemoryOptions,
-};
-use mooring_fmu::identification::memory::terms::variable_names;
+use mooring_fmu::identification::memory::identify::{identify_memory_record, MemoryOptions};
 use mooring_fmu::identification::metrics::Metrics;
 use mooring_fmu::identification::pipeline::{
     self, DEFAULT_ORDER, DEFAULT_OUTPUT_DT, DEFAULT_RECORD,
 };
+use mooring_fmu::identification::quality::{self, Verdict};
+pub use mooring_fmu::identification::report::{fit_table, memory_table, metrics_table};
 use mooring_fmu::identification::spectrum::uniform_interval;
 use mooring_fmu::identification::spread::identify::{LineSetup, DEFAULT_DRIFT, DEFAULT_PEAK};
 use mooring_fmu::io::config::SystemConfig;
@@ -156,106 +157,20 @@ pub enum ModelChoice {
     Memory,
 }
 
-/// A fit with NRMSE above this (a fraction: 25 %) is written with a warning.
-pub const WARN_NRMSE: f64 = 0.25;
-/// A fit with R^2 below this is written with a warning.
-pub const WARN_R_SQUARED: f64 = 0.9;
-
-/// The quality gates (module docs) on the fit metrics `m` and the coefficients `c`: `Err`
-/// refuses the fit, `Ok(Some(text))` is a warning to print.
-pub fn quality_gate(m: &Metrics, c: &[f64], max_nrmse: Option<f64>) -> Result<Option<String>> {
-    if let Some(max) = max_nrmse {
-        if !(max.is_finite() && max >= 0.0) {
-            bail!("--max-nrmse must be a non-negative percentage, got {max}");
+/// Apply the quality gate ([`quality::verdict`], the one `fmu-build` applies) to a fit
+/// (`label` names it among several): an unusable fit or one above `--max-nrmse` is refused
+/// (no file), a poor one printed as a warning.
+pub fn gate(label: Option<&str>, m: &Metrics, c: &[f64], max_nrmse: Option<f64>) -> Result<()> {
+    quality::check_max_nrmse(max_nrmse).map_err(anyhow::Error::msg)?;
+    let at = label.map_or(String::new(), |l| format!("{l}: "));
+    match quality::verdict(m, c, max_nrmse) {
+        v @ (Verdict::Unusable(_) | Verdict::AboveMaximum { .. }) => {
+            bail!("{at}{v}; no file written")
         }
-    }
-    let finite = [m.nrmse, m.r_squared, m.rms_error, m.std_model, m.peak_model]
-        .iter()
-        .all(|v| v.is_finite());
-    if !finite || c.iter().any(|v| !v.is_finite()) {
-        bail!(
-            "the fit is not usable: non-finite fit metrics or coefficients (NRMSE {}, R^2 {}); \
-             no file written",
-            m.nrmse,
-            m.r_squared
-        );
-    }
-    if let Some(max) = max_nrmse {
-        if 100.0 * m.nrmse > max {
-            bail!(
-                "the fit's NRMSE {:.2} % exceeds --max-nrmse {max} % (R^2 {:.4}); no file written",
-                100.0 * m.nrmse,
-                m.r_squared
-            );
-        }
-    }
-    Ok(
-        (m.nrmse > WARN_NRMSE || m.r_squared < WARN_R_SQUARED).then(|| {
-            format!(
-                "warning: poor fit: NRMSE {:.2} % (warning above {} %), R^2 {:.4} (warning below \
-                 {}); the model does not reproduce the force of its own identification record",
-                100.0 * m.nrmse,
-                100.0 * WARN_NRMSE,
-                m.r_squared,
-                WARN_R_SQUARED
-            )
-        }),
-    )
-}
-
-/// Apply the gates and print a warning.
-fn gate(m: &Metrics, c: &[f64], max_nrmse: Option<f64>) -> Result<()> {
-    if let Some(w) = quality_gate(m, c, max_nrmse)? {
-        eprintln!("identify: {w}");
+        v @ Verdict::Poor { .. } => eprintln!("identify: warning: {at}{v}"),
+        Verdict::Good => {}
     }
     Ok(())
-}
-
-/// The memory model's coefficient table, time constants, identified range and fit report.
-pub fn memory_table(f: &MemoryFit) -> String {
-    let mut s = String::from("coef                 value            std error\n");
-    for (n, (name, c)) in f.names.iter().zip(f.model.coefficients()).enumerate() {
-        let _ = writeln!(
-            s,
-            "{name:<20} {c:>+16.6e} {:>16.6e}",
-            f.report.standard_errors[n]
-        );
-    }
-    let _ = writeln!(
-        s,
-        "static part: {}",
-        if f.model.statics().is_some() {
-            "exact catenary (tabulated)"
-        } else {
-            "none"
-        }
-    );
-    let _ = writeln!(
-        s,
-        "filters: time constants {:?} s (held-out NRMSE of the best set {:.3} %); even terms: {}",
-        f.model.filters().taus(),
-        100.0
-            * f.candidates
-                .iter()
-                .map(|c| c.1)
-                .fold(f64::INFINITY, f64::min),
-        f.even
-    );
-    let _ = writeln!(s, "identified range:");
-    for (name, (lo, hi)) in variable_names(f.model.filters().len()).iter().zip(&f.range) {
-        let _ = writeln!(s, "  {name:<3} [{lo:.4}, {hi:.4}]");
-    }
-    if !f.report.pruned.is_empty() {
-        let _ = writeln!(s, "pruned: {}", f.report.pruned.join(", "));
-    }
-    let _ = writeln!(s, "fit:");
-    s.push_str(&metrics_table(&f.report.metrics));
-    let _ = writeln!(
-        s,
-        "  condition number (scaled) {:.3e}",
-        f.report.condition_number
-    );
-    s
 }
 
 fn memory_options(a: &Args, statics: bool) -> MemoryOptions {
@@ -333,66 +248,6 @@ pub fn with_progress<T>(what: &str, run: impl FnOnce(&dyn Fn(f64)) -> T) -> T {
     out
 }
 
-/// The fit and the metrics as a text table.
-pub fn metrics_table(m: &Metrics) -> String {
-    let mut s = String::new();
-    let _ = writeln!(s, "  samples                 {}", m.samples);
-    let _ = writeln!(s, "  std R reference   [kN]  {:.3}", m.std_reference / 1e3);
-    let _ = writeln!(s, "  std R model       [kN]  {:.3}", m.std_model / 1e3);
-    let _ = writeln!(
-        s,
-        "  relative std error [%]  {:+.3}",
-        100.0 * m.relative_std_error
-    );
-    let _ = writeln!(s, "  peak |R| reference[kN]  {:.3}", m.peak_reference / 1e3);
-    let _ = writeln!(s, "  peak |R| model    [kN]  {:.3}", m.peak_model / 1e3);
-    let _ = writeln!(
-        s,
-        "  relative peak error [%] {:+.3}",
-        100.0 * m.relative_peak_error
-    );
-    let _ = writeln!(s, "  RMS error         [kN]  {:.3}", m.rms_error / 1e3);
-    let _ = writeln!(s, "  NRMSE              [%]  {:.3}", 100.0 * m.nrmse);
-    let _ = writeln!(s, "  R^2                     {:.6}", m.r_squared);
-    s
-}
-
-/// The coefficient table and the fit report.
-pub fn fit_table(f: &Fit) -> String {
-    let mut s = String::from("coef  term        value            std error        unit\n");
-    for (n, ((name, t), c)) in f
-        .names
-        .iter()
-        .zip(&f.terms)
-        .zip(&f.coefficients)
-        .enumerate()
-    {
-        let _ = writeln!(
-            s,
-            "{name:<5} {:<11} {c:>+16.6e} {:>16.6e}  {}",
-            monomial(*t),
-            f.report.standard_errors[n],
-            coefficient_unit(*t)
-        );
-    }
-    if !f.report.pruned.is_empty() {
-        let _ = writeln!(
-            s,
-            "pruned (tolerance {}): {}",
-            f.report.prune_tolerance.unwrap_or(0.0),
-            f.report.pruned.join(", ")
-        );
-    }
-    let _ = writeln!(s, "fit:");
-    s.push_str(&metrics_table(&f.report.metrics));
-    let _ = writeln!(
-        s,
-        "  condition number (scaled) {:.3e}",
-        f.report.condition_number
-    );
-    s
-}
-
 /// Fit `data` with the options of `a`.
 pub fn fit_dataset(data: &Dataset, order: u8, prune: Option<f64>) -> Result<Fit> {
     let terms = pipeline::terms(order).map_err(anyhow::Error::msg)?;
@@ -462,7 +317,7 @@ pub fn run(a: Args) -> Result<()> {
             &memory_options(&a, system.is_some()),
         )
         .map_err(|e| anyhow::anyhow!("{}: {e}", data_path.display()))?;
-        gate(&f.report.metrics, f.model.coefficients(), a.max_nrmse)
+        gate(None, &f.report.metrics, f.model.coefficients(), a.max_nrmse)
             .map_err(|e| anyhow::anyhow!("{}: {e}", data_path.display()))?;
         let file = MemoryFile::from_fit(&f, system, record);
         super::output::write_text(Some(&a.output), &file.to_json_string())?;
@@ -472,7 +327,7 @@ pub fn run(a: Args) -> Result<()> {
     }
     let f = fit_dataset(&kept, a.order(), a.prune)
         .map_err(|e| anyhow::anyhow!("{}: {e}", data_path.display()))?;
-    gate(&f.report.metrics, &f.coefficients, a.max_nrmse)
+    gate(None, &f.report.metrics, &f.coefficients, a.max_nrmse)
         .map_err(|e| anyhow::anyhow!("{}: {e}", data_path.display()))?;
     write_psd(a.psd.as_deref(), &f, &kept)
         .map_err(|e| anyhow::anyhow!("{}: {e}", data_path.display()))?;
@@ -538,6 +393,7 @@ fn run_simulated(a: &Args, system: &std::path::Path, cfg: SystemConfig) -> Resul
                 .with_context(|| format!("cannot save the record to {}", p.display()))?;
         }
         gate(
+            None,
             &id.fit.report.metrics,
             id.fit.model.coefficients(),
             a.max_nrmse,
@@ -565,7 +421,7 @@ fn run_simulated(a: &Args, system: &std::path::Path, cfg: SystemConfig) -> Resul
         super::output::write_text(Some(p), &all.to_csv_string())
             .with_context(|| format!("cannot save the record to {}", p.display()))?;
     }
-    gate(&f.report.metrics, &f.coefficients, a.max_nrmse)
+    gate(None, &f.report.metrics, &f.coefficients, a.max_nrmse)
         .map_err(|e| anyhow::anyhow!("{}: {e}", system.display()))?;
     write_psd(
         a.psd.as_deref(),

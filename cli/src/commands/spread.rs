@@ -3,7 +3,8 @@
 //!
 //! * `mooring identify --system S --per-line` (the default for a system with a line out of
 //!   the x-z plane): every distinct line identified on its canonical one-line system, in
-//!   parallel (rayon), the composed model's file (version 3) written;
+//!   parallel ([`identify_spread`], what `fmu-build` runs), each fit through the quality gate
+//!   of [`super::identify::gate`], the composed model's file (version 3) written;
 //! * `mooring predict --coefficients F` for a version-3 file: the lumped-mass spread, the
 //!   composed model and the quasi-static model under the validation motion
 //!   ([`validation_motion`], not used for identification), or with `--motion M --compare`
@@ -14,12 +15,14 @@ use anyhow::{anyhow, bail, Context, Result};
 use mooring_cli::plot::{self, Figure, Panel, Series, Style};
 use mooring_fmu::identification::memory::identify::MemoryOptions;
 use mooring_fmu::identification::metrics::Metrics;
+use mooring_fmu::identification::quality;
+use mooring_fmu::identification::report::spread_table;
 use mooring_fmu::identification::spectrum::{periodogram, uniform_interval};
 use mooring_fmu::identification::spread::composed::SpreadEquivalent;
 use mooring_fmu::identification::spread::file::SpreadFile;
-use mooring_fmu::identification::spread::identify::{identify_line, LineSetup};
+use mooring_fmu::identification::spread::identify::LineSetup;
 use mooring_fmu::identification::spread::lines::DistinctLines;
-use mooring_fmu::identification::spread::system::SpreadFit;
+use mooring_fmu::identification::spread::system::identify_spread;
 use mooring_fmu::identification::spread::validate::{
     validate, validate_samples, validation_motion, LoadMetrics, Validation, VALIDATION_RAMP,
 };
@@ -27,7 +30,6 @@ use mooring_fmu::io::config::SystemConfig;
 use mooring_fmu::io::motion::MotionSeries;
 use mooring_fmu::physics::kinematics::VesselMotion;
 use mooring_fmu::physics::statics::Loads;
-use rayon::prelude::*;
 use std::fmt::Write;
 use std::path::Path;
 use std::time::Instant;
@@ -54,45 +56,32 @@ pub fn identify(
 ) -> Result<()> {
     let t0 = Instant::now();
     let cpu0 = mooring_fmu::cputime::process();
-    let grouped = DistinctLines::of(&cfg);
-    let bar = super::identify::progress_bar(&format!("{} distinct line(s)", grouped.models.len()));
+    quality::check_max_nrmse(max_nrmse).map_err(anyhow::Error::msg)?;
+    let n = DistinctLines::of(&cfg).models.len() as u64;
+    let bar = super::identify::progress_bar(&format!("{n} distinct line(s)"));
     let done = std::sync::atomic::AtomicU64::new(0);
-    let n = grouped.models.len() as u64;
-    let fits = grouped
-        .models
-        .par_iter()
-        .map(|class| {
-            let f = identify_line(class, setup, options, &|_| {});
+    // The one identification of a spread (`fmu-build` runs it too).
+    let fit = identify_spread(&cfg, setup, options, &|_, f| {
+        if f >= 1.0 {
             let k = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
             if let Some(b) = &bar {
                 b.set_position(k * 1000 / n);
             }
-            f
-        })
-        .collect::<Result<Vec<_>, _>>()
-        .map_err(|e| anyhow!("{}: {e}", system.display()))?;
+        }
+    })
+    .map_err(|e| anyhow!("{}: {e}", system.display()))?;
     if let Some(b) = &bar {
         b.finish_and_clear();
     }
-    let fit = SpreadFit::new(cfg, setup.clone(), fits).map_err(anyhow::Error::msg)?;
-    for f in &fit.fits {
-        for (m, metrics) in [
-            (&f.inline, &f.inline.report.metrics),
-            (&f.transverse, &f.transverse.report.metrics),
-            (&f.vertical_remainder, &f.vertical_model),
-        ] {
-            let warning =
-                super::identify::quality_gate(metrics, m.model.coefficients(), max_nrmse)?;
-            if let Some(w) = warning {
-                eprintln!("warning: {}: {w}", system.display());
-            }
-        }
-    }
     let file = SpreadFile::from_fit(&fit);
+    for r in quality::spread_fits(&file) {
+        super::identify::gate(Some(&r.label), r.metrics, r.coefficients, max_nrmse)
+            .map_err(|e| anyhow!("{}: {e}", system.display()))?;
+    }
     super::output::write_text(Some(output), &file.to_json_string())?;
     let wall = t0.elapsed().as_secs_f64();
     let cpu = cpu0.and_then(|c0| mooring_fmu::cputime::process().map(|c1| c1 - c0));
-    print!("{}", identify_table(&fit, &file));
+    print!("{}", spread_table(&fit, &file));
     println!(
         "identified {} line(s) as {} model(s) in {wall:.2} s wall, {} CPU on {} threads",
         fit.lines.lines.len(),
@@ -102,45 +91,6 @@ pub fn identify(
     );
     println!("wrote {}", output.display());
     Ok(())
-}
-
-fn identify_table(fit: &SpreadFit, file: &SpreadFile) -> String {
-    let mut s = String::new();
-    for (k, (m, f)) in file.models.iter().zip(&fit.fits).enumerate() {
-        let _ = writeln!(
-            s,
-            "model {k}: lines {}; span {:.2} m, height {:.2} m",
-            m.members.join(", "),
-            m.span,
-            m.height
-        );
-        for (label, mf) in [("in-line", &f.inline), ("transverse", &f.transverse)] {
-            let r = &mf.report.metrics;
-            let (lo, hi) = mf.range[0];
-            let _ = writeln!(
-                s,
-                "  {label:<10} taus {:?} s, {} terms: NRMSE {:.2} %, std error {:+.2} %, \
-                 x in [{lo:.2}, {hi:.2}] m",
-                mf.model.filters().taus(),
-                mf.model.terms().len(),
-                100.0 * r.nrmse,
-                100.0 * r.relative_std_error
-            );
-        }
-        let v = &f.vertical_model;
-        let _ = writeln!(
-            s,
-            "  vertical   quasi-static table (error bound {:.3e} N) + remainder of {} terms: \
-             NRMSE {:.2} %, std error {:+.2} % (the table alone {:.2} %) against the \
-             lumped-mass vertical force",
-            f.model.vertical().error_bound(),
-            f.vertical_remainder.model.terms().len(),
-            100.0 * v.nrmse,
-            100.0 * v.relative_std_error,
-            100.0 * f.vertical.nrmse
-        );
-    }
-    s
 }
 
 fn row(s: &mut String, name: &str, width: usize, m: &Metrics) {

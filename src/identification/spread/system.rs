@@ -7,6 +7,7 @@ use crate::identification::spread::identify::{identify_line, LineFit, LineSetup}
 use crate::identification::spread::lines::DistinctLines;
 use crate::identification::IdentifyError;
 use crate::io::config::SystemConfig;
+use rayon::prelude::*;
 
 /// An identified spread.
 #[derive(Clone, Debug)]
@@ -55,21 +56,26 @@ impl SpreadFit {
     }
 }
 
-/// Identify every distinct line of `system` in turn (`progress(line, fraction)`); a caller
-/// with threads identifies the lines with [`identify_line`] in parallel and assembles them
-/// with [`SpreadFit::new`].
+/// Identify every distinct line of `system` ([`identify_line`]), in parallel (rayon; each
+/// line's result does not depend on the others or on the order), and assemble the spread's
+/// fit: what `mooring identify --per-line` and `fmu-build` run. `progress(line, fraction)`
+/// follows each line's simulation up to 0.9 and is called with 1.0 once its fit is done.
 pub fn identify_spread(
     system: &SystemConfig,
     setup: &LineSetup,
     options: &MemoryOptions,
-    progress: &dyn Fn(usize, f64),
+    progress: &(dyn Fn(usize, f64) + Sync),
 ) -> Result<SpreadFit, IdentifyError> {
     let lines = DistinctLines::of(system);
     let fits = lines
         .models
-        .iter()
+        .par_iter()
         .enumerate()
-        .map(|(k, class)| identify_line(class, setup, options, &|f| progress(k, f)))
+        .map(|(k, class)| {
+            let fit = identify_line(class, setup, options, &|f| progress(k, 0.9 * f));
+            progress(k, 1.0);
+            fit
+        })
         .collect::<Result<Vec<_>, _>>()?;
     SpreadFit::new(system.clone(), setup.clone(), fits)
 }
