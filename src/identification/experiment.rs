@@ -5,6 +5,7 @@
 
 use crate::identification::basis::Term;
 use crate::identification::fit::{fit, fit_pruned, Fit};
+use crate::identification::quality::check_strains;
 use crate::identification::signal::Signal;
 use crate::identification::IdentifyError;
 use crate::io::config::SystemConfig;
@@ -65,7 +66,9 @@ impl Dataset {
 }
 
 /// Simulate the lumped-mass model of `cfg` under `setup` (from rest, [`simulate`]) and return
-/// the whole record (ramp-in included).
+/// the whole record (ramp-in included); a record in which a line strains beyond
+/// [`crate::identification::quality::MAX_IDENTIFICATION_STRAIN`] is refused
+/// ([`check_strains`]).
 pub fn simulate_setup(
     cfg: &SystemConfig,
     setup: &Setup,
@@ -81,6 +84,11 @@ pub fn simulate_setup(
         progress,
     )
     .map_err(|e| IdentifyError(format!("lumped-mass simulation of `{}`: {e}", cfg.name)))?;
+    check_strains(
+        &format!("the identification record of `{}`", cfg.name),
+        &rec.line_names,
+        &rec.peak_strains,
+    )?;
     Ok(Dataset::from_record(&rec))
 }
 

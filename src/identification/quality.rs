@@ -1,6 +1,7 @@
 //! The quality gate of an identified model, one implementation for `mooring identify` and
 //! `fmu-build`: the thresholds of a poor fit, the verdict on one fit ([`verdict`]) and the
-//! fits a coefficient file records ([`recorded_fits`]).
+//! fits a coefficient file records ([`recorded_fits`]); and the strain an identification
+//! record may reach ([`MAX_IDENTIFICATION_STRAIN`], [`check_strains`]).
 //!
 //! A fit is
 //! * [`Verdict::Unusable`]: its metrics or coefficients are not finite, its coefficients are
@@ -18,6 +19,8 @@
 use crate::identification::memory::file::ModelFile;
 use crate::identification::metrics::Metrics;
 use crate::identification::spread::file::{AnyModelFile, SpreadFile};
+use crate::identification::IdentifyError;
+use crate::physics::lumped::PeakStrain;
 use std::fmt;
 
 /// A fit with NRMSE above this (a fraction: 25 %) is poor.
@@ -27,6 +30,14 @@ pub const POOR_R_SQUARED: f64 = 0.9;
 /// The largest relative difference between a recorded R^2 and `1 - NRMSE^2` (the two are one
 /// number by definition; a fit's own rounding stays near 1e-16).
 pub const R_SQUARED_CONSISTENCY: f64 = 1e-9;
+
+/// The largest segment strain [-] a line may reach in an identification record (5 %, the
+/// strain the system file accepts of a line, [`crate::io::config::MAX_CHORD_STRAIN`]): the
+/// lines' elastic law is linear (`EA`) and the model's own limit,
+/// [`crate::physics::lumped::MAX_STRAIN`] (50 %), only detects a run that blew up. The
+/// defaults reach 0.4 % (slack, spread8) to 2.5 % (taut); the largest drift of the report's
+/// cases, 40 m, 4.1 % on the taut system; `--drift-amplitude 500` on slack, 36 %.
+pub const MAX_IDENTIFICATION_STRAIN: f64 = crate::io::config::MAX_CHORD_STRAIN;
 
 /// The verdict on one fit (module docs), worst first.
 #[derive(Clone, Debug, PartialEq)]
@@ -242,6 +253,30 @@ pub fn spread_fits(s: &SpreadFile) -> Vec<RecordedFit<'_>> {
     out
 }
 
+/// Refuse an identification record in which a line's largest segment strain (`peaks`, in
+/// the order of `names`) exceeds [`MAX_IDENTIFICATION_STRAIN`] (or is not a number): the
+/// error names the line, the strain reached, when, and the limit. `what` names the record.
+pub fn check_strains(
+    what: &str,
+    names: &[String],
+    peaks: &[PeakStrain],
+) -> Result<(), IdentifyError> {
+    for (name, p) in names.iter().zip(peaks) {
+        if p.strain.is_nan() || p.strain > MAX_IDENTIFICATION_STRAIN {
+            return Err(IdentifyError(format!(
+                "{what}: line `{name}` reaches a segment strain of {:.2} % at t = {:.2} s, beyond \
+                 the {} % a line is identified to (the strain the system file accepts of a \
+                 line); no fit: a smaller excitation (--drift-amplitude, --multisine-peak) \
+                 keeps the lines in their range",
+                100.0 * p.strain,
+                p.t,
+                100.0 * MAX_IDENTIFICATION_STRAIN
+            )));
+        }
+    }
+    Ok(())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -310,5 +345,36 @@ mod tests {
             assert!(why.contains(says), "{says}: {why}");
             assert!(matches!(verdict(&m, &[1.0], None), Verdict::Unusable(_)));
         }
+    }
+
+    #[test]
+    fn strain_beyond_the_limit_refused() {
+        let names = vec!["west".to_string(), "east".to_string()];
+        let ok = [PeakStrain {
+            strain: 0.004,
+            t: 1.0,
+        }; 2];
+        assert!(check_strains("r", &names, &ok).is_ok());
+        let over = [
+            PeakStrain {
+                strain: 0.004,
+                t: 1.0,
+            },
+            PeakStrain {
+                strain: 0.36,
+                t: 124.9,
+            },
+        ];
+        let e = check_strains("r", &names, &over).unwrap_err().to_string();
+        assert!(
+            e.contains("line `east`") && e.contains("36.00 %") && e.contains("124.90 s"),
+            "{e}"
+        );
+        assert!(e.contains("beyond the 5 %"), "{e}");
+        let nan = [PeakStrain {
+            strain: f64::NAN,
+            t: 0.0,
+        }; 2];
+        assert!(check_strains("r", &names, &nan).is_err());
     }
 }

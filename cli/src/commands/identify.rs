@@ -23,7 +23,8 @@
 //! coefficients) is an error (non-zero exit, no file); a poor fit (NRMSE above
 //! [`quality::POOR_NRMSE`] or R^2 below [`quality::POOR_R_SQUARED`]) is written with a
 //! warning on standard error; `--max-nrmse X` refuses (non-zero exit, no file) a fit whose
-//! NRMSE exceeds X %. The reports printed are
+//! NRMSE exceeds X %. An identification record in which a line strains beyond
+//! [`quality::MAX_IDENTIFICATION_STRAIN`] is refused before fitting. The reports printed are
 //! [`mooring_fmu::identification::report`]'s.
 use super::signal::SignalArgs;
 use anyhow::{bail, Context, Result};

@@ -24,6 +24,7 @@ use crate::identification::pipeline::{
     DEFAULT_DRIFT_AMPLITUDE, DEFAULT_DRIFT_PERIOD, DEFAULT_MULTISINE_PEAK, DEFAULT_OUTPUT_DT,
     DEFAULT_RAMP,
 };
+use crate::identification::quality::check_strains;
 use crate::identification::signal::{Component, Multisine, Signal};
 use crate::identification::spread::frame::LineFrame;
 use crate::identification::spread::line_model::{transverse_terms, LineModel};
@@ -226,7 +227,9 @@ fn err<E: std::fmt::Display>(e: E) -> IdentifyError {
     IdentifyError(e.to_string())
 }
 
-/// Simulate the canonical line of `class` under `setup` and split its force.
+/// Simulate the canonical line of `class` under `setup` and split its force; a record in
+/// which the line strains beyond the identification's limit is refused
+/// ([`check_strains`]).
 pub fn line_record(
     class: &LineClass,
     setup: &LineSetup,
@@ -235,6 +238,12 @@ pub fn line_record(
     let cfg = &class.canonical;
     let rec = simulate_motion(cfg, &setup.motion, setup.fit_end, setup.output_dt, progress)
         .map_err(|e| IdentifyError(format!("lumped-mass run of `{}`: {e}", cfg.name)))?;
+    let names: Vec<String> = cfg.lines.iter().map(|l| l.name.clone()).collect();
+    check_strains(
+        &format!("the identification record of `{}`", cfg.name),
+        &names,
+        &rec.peak_strains,
+    )?;
     let body = BodyPoint(Vec3::from(cfg.lines[0].fairlead));
     let anchor = cfg.lines[0].anchor;
     let mut out = LineRecord {
