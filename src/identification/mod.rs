@@ -3,7 +3,8 @@
 //! identification experiment ([`experiment`]: set-up and lumped-mass run), the pipeline from a
 //! system to a coefficient file with its defaults ([`pipeline`]), spectra ([`spectrum`]), the
 //! coefficient file ([`coefficients`]) and the identified model ([`equivalent`]); the
-//! quality gate of a fit ([`quality`]) and the fit reports ([`report`]).
+//! quality gate of a fit ([`quality`]), the fit reports ([`report`]) and the re-evaluation of
+//! a coefficient file's recorded fits ([`verify`]).
 pub mod basis;
 pub mod coefficients;
 pub mod equivalent;
@@ -18,6 +19,7 @@ pub mod report;
 pub mod signal;
 pub mod spectrum;
 pub mod spread;
+pub mod verify;
 
 use std::fmt;
 
