@@ -11,9 +11,16 @@
 //!    (inside that tree or `$CARGO_TARGET_DIR`), [`build_host_library`] builds the host's
 //!    library with `cargo build --release` and packages it as `linux64`;
 //! 3. else an error naming where it looked.
+//!
+//! Every library is read ([`read_checked`]) before anything else is done (the
+//! identification included): a regular file only, its type checked before it is opened (a
+//! named pipe, a device, a directory refused with what it is), at most [`MAX_LIBRARY_BYTES`],
+//! and the shared library of its platform exporting the FMI 2.0 functions
+//! ([`crate::binary::check`]).
 
-use anyhow::{bail, Context, Result};
+use anyhow::{anyhow, bail, Context, Result};
 use mooring_fmu::fmu::MODEL_IDENTIFIER;
+use mooring_fmu::io::textfile::{read_bytes, Accept};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::str::FromStr;
@@ -66,6 +73,51 @@ impl FromStr for LibrarySpec {
             path: PathBuf::from(path),
         })
     }
+}
+
+/// The largest library read [bytes] (64 MiB; the shipped ones are under 3 MB, a host build
+/// with its symbols some 10 MB).
+pub const MAX_LIBRARY_BYTES: u64 = 64 << 20;
+
+/// What a file that is not a regular file is, from its metadata (following links).
+fn not_regular(path: &Path) -> std::io::Result<Option<&'static str>> {
+    let kind = std::fs::metadata(path)?.file_type();
+    if kind.is_file() {
+        return Ok(None);
+    }
+    if kind.is_dir() {
+        return Ok(Some("a directory"));
+    }
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::FileTypeExt;
+        if kind.is_fifo() {
+            return Ok(Some("a named pipe (FIFO)"));
+        }
+        if kind.is_char_device() || kind.is_block_device() {
+            return Ok(Some("a device"));
+        }
+        if kind.is_socket() {
+            return Ok(Some("a socket"));
+        }
+    }
+    Ok(Some("a special file"))
+}
+
+/// The bytes of the library `s`, checked (module docs): a regular file (its type checked
+/// before it is opened, so a named pipe cannot block), at most [`MAX_LIBRARY_BYTES`], the
+/// shared library of `s.platform` exporting the FMI 2.0 functions.
+pub fn read_checked(s: &LibrarySpec) -> Result<Vec<u8>> {
+    let at = format!("--library {}={}", s.platform, s.path.display());
+    match not_regular(&s.path) {
+        Ok(None) => {}
+        Ok(Some(what)) => bail!("{at}: it is {what}, not a regular file; not packaged"),
+        Err(e) => bail!("{at}: cannot read it: {e}"),
+    }
+    let bytes = read_bytes(&s.path, MAX_LIBRARY_BYTES, Accept::RegularFiles)
+        .with_context(|| format!("{at}: cannot read it"))?;
+    crate::binary::check(s.platform, &bytes).map_err(|e| anyhow!("{at}: {e}; not packaged"))?;
+    Ok(bytes)
 }
 
 /// The archive path of the library of `platform`: `binaries/linux64/Mooring.so`.

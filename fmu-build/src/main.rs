@@ -5,7 +5,8 @@
 //!     -o target/fmu/Mooring.fmu
 //! ```
 //!
-//! 1. Reads and validates the system and the coefficient file, version 1 (polynomial) or 2
+//! 1. Reads and validates the system (bounded, [`mooring_fmu::io::textfile`]) and the
+//!    coefficient file, version 1 (polynomial) or 2
 //!    (memory model) (refuses a missing or invalid file, a coefficient file identified for
 //!    another system, and with `--max-nrmse X` one whose recorded fit NRMSE exceeds X % or is
 //!    not finite) before building anything; without `--coefficients` it identifies them (slow
@@ -13,11 +14,12 @@
 //!    `--segments` overrides the system's, as for `mooring identify`): `--model polynomial`
 //!    (the default; order `--order`, pruned with `--prune`, a version-1 file) or `--model
 //!    memory` (the memory model with its default options, a version-2 file).
-//! 2. The libraries: those given by `--library PLATFORM=PATH` (repeatable: `linux64`,
-//!    `win64`, ...; see [`library`]), else those of the installation
-//!    (`DIR/lib/mooring-fmu/binaries/<platform>/`, beside `DIR/bin/fmu-build`), else, in the
-//!    source tree, the host's cdylib (crate `mooring-fmu-binary`) built with cargo and
-//!    packaged as `linux64`.
+//! 2. The libraries, read and checked before the coefficients: those given by `--library
+//!    PLATFORM=PATH` (repeatable: `linux64`, `win64`; see [`library`]), else those of the
+//!    installation (`DIR/lib/mooring-fmu/binaries/<platform>/`, beside `DIR/bin/fmu-build`),
+//!    else, in the source tree, the host's cdylib (crate `mooring-fmu-binary`) built with
+//!    cargo and packaged as `linux64`. Each a regular file of at most 64 MiB, the shared
+//!    library of its platform exporting the 34 FMI 2.0 functions ([`binary`]).
 //! 3. Writes the FMU (a zip, byte-reproducible: see [`archive`]): `modelDescription.xml` from
 //!    `modelDescription/modelDescription.xml.in`, `binaries/<platform>/Mooring.<so|dll|dylib>`
 //!    (sorted by platform), `resources/system.json`, `resources/coefficients.json`.
@@ -44,6 +46,7 @@ use mooring_fmu::io::config::SystemConfig;
 use std::path::PathBuf;
 
 mod archive;
+mod binary;
 mod coefficients;
 mod library;
 use coefficients::{unit_exponents, Entry};
@@ -145,8 +148,9 @@ fn main() -> std::process::ExitCode {
 
 fn run(a: Args) -> Result<()> {
     // 1. Inputs, validated before anything is built.
-    let mut system_bytes = std::fs::read(&a.system)
-        .with_context(|| format!("cannot read the system file {}", a.system.display()))?;
+    let mut system_bytes = mooring_fmu::io::textfile::read(&a.system)
+        .with_context(|| format!("cannot read the system file {}", a.system.display()))?
+        .into_bytes();
     let mut system = SystemConfig::from_json_str(
         std::str::from_utf8(&system_bytes).context("the system file is not UTF-8")?,
         Some(&a.system),
@@ -176,6 +180,17 @@ fn run(a: Args) -> Result<()> {
     if a.no_equivalent && a.coefficients.is_some() {
         bail!("--no-equivalent and --coefficients exclude each other");
     }
+
+    // 2. The libraries, read and checked before the coefficients.
+    let specs = if a.library.is_empty() {
+        library::default_libraries()?
+    } else {
+        library::sorted(&a.library)?
+    };
+    let libraries = specs
+        .iter()
+        .map(|s| Ok((s.platform, library::read_checked(s)?)))
+        .collect::<Result<Vec<_>>>()?;
     let coefficients = match &a.coefficients {
         Some(p) => {
             let c = AnyModelFile::from_file(p)?;
@@ -208,7 +223,7 @@ fn run(a: Args) -> Result<()> {
     };
     let coefficients = match coefficients {
         Some(c) => c,
-        None => return package(&a, &system, &system_bytes, None, &[], &[]),
+        None => return package(&a, &system, &system_bytes, None, &[], &[], &libraries),
     };
     let origin = match &a.coefficients {
         Some(p) => p.display().to_string(),
@@ -233,11 +248,13 @@ fn run(a: Args) -> Result<()> {
         Some(&coefficients),
         &parameters,
         &coefficient_bytes,
+        &libraries,
     )
 }
 
-/// Steps 2 to 4 of the module docs: the libraries, the description and the archive; without a
-/// coefficient file (`c` None, `coefficient_bytes` empty) no `resources/coefficients.json`.
+/// Steps 3 and 4 of the module docs: the description and the archive, with the checked
+/// `libraries` (platform, bytes; sorted by platform); without a coefficient file (`c` None,
+/// `coefficient_bytes` empty) no `resources/coefficients.json`.
 fn package(
     a: &Args,
     system: &SystemConfig,
@@ -245,23 +262,11 @@ fn package(
     c: Option<&AnyModelFile>,
     parameters: &[Entry],
     coefficient_bytes: &[u8],
+    libraries: &[(&str, Vec<u8>)],
 ) -> Result<()> {
     // The FMU reads exactly these bytes back: check they parse there too.
     mooring_fmu::fmu::models::MooringFactory::from_json(system_bytes, coefficient_bytes)
         .map_err(anyhow::Error::msg)?;
-
-    // 2. The libraries.
-    let specs = if a.library.is_empty() {
-        library::default_libraries()?
-    } else {
-        library::sorted(&a.library)?
-    };
-    let mut libraries = Vec::with_capacity(specs.len());
-    for s in &specs {
-        let bytes = std::fs::read(&s.path)
-            .with_context(|| format!("cannot read the library {}", s.path.display()))?;
-        libraries.push((library::archive_name(s.platform), bytes));
-    }
 
     // 3. The description and the archive.
     let epoch = archive::source_date_epoch()?;
@@ -276,7 +281,11 @@ fn package(
         epoch.map(archive::rfc3339).as_deref(),
     )?;
     let mut entries: Vec<(String, &[u8])> = vec![("modelDescription.xml".into(), xml.as_bytes())];
-    entries.extend(libraries.iter().map(|(n, b)| (n.clone(), b.as_slice())));
+    entries.extend(
+        libraries
+            .iter()
+            .map(|(p, b)| (library::archive_name(p), b.as_slice())),
+    );
     entries.push(("resources/system.json".into(), system_bytes));
     if c.is_some() {
         entries.push(("resources/coefficients.json".into(), coefficient_bytes));
@@ -285,7 +294,7 @@ fn package(
     let osp_path = osp::path_beside(&a.output);
     std::fs::write(&osp_path, osp::describe(&xml)?)
         .with_context(|| format!("cannot write {}", osp_path.display()))?;
-    let platforms: Vec<&str> = specs.iter().map(|s| s.platform).collect();
+    let platforms: Vec<&str> = libraries.iter().map(|(p, _)| *p).collect();
     eprintln!(
         "fmu-build: wrote {} ({} coefficients, system `{}`, modelIdentifier {MODEL_IDENTIFIER}, \
          binaries {}) and {}",

@@ -3,16 +3,10 @@
 //! the line experiment of `LineSetup::checked`), recorded in the packaged resources; and the
 //! OSP description written beside the FMU.
 
+use crate::common::{linux_library, root};
 use std::io::Read;
 use std::path::{Path, PathBuf};
 use std::process::Command;
-
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .parent()
-        .unwrap()
-        .to_path_buf()
-}
 
 fn entry(fmu: &Path, name: &str) -> String {
     let f = std::fs::File::open(fmu).unwrap();
@@ -23,15 +17,12 @@ fn entry(fmu: &Path, name: &str) -> String {
     s
 }
 
-/// A scratch directory `fmu-build-NAME-PID` and, in it, bytes that stand in for the FMU's
-/// library (these tests read the resources only; without --library the in-tree packager would
-/// build the host's with cargo): `(directory, library)`.
+/// A scratch directory `fmu-build-NAME-PID` and the real linux64 library (without --library
+/// the in-tree packager would build the host's with cargo): `(directory, library)`.
 fn scratch(name: &str) -> (PathBuf, PathBuf) {
     let dir = std::env::temp_dir().join(format!("fmu-build-{name}-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    let lib = dir.join("lib.so");
-    std::fs::write(&lib, b"\x7fELF stand-in library bytes".repeat(100)).unwrap();
-    (dir, lib)
+    (dir, linux_library().to_path_buf())
 }
 
 #[test]

@@ -1,35 +1,26 @@
-//! fmu-build refuses bad inputs before building anything (no library build, no output file).
+//! fmu-build refuses bad inputs before building anything (no output file).
 
-use std::path::{Path, PathBuf};
-use std::process::Command;
+use crate::common::{fmu_build, linux64, root, stderr};
 
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .parent()
-        .unwrap()
-        .to_path_buf()
-}
-
-/// Runs fmu-build with `args`; returns (success, stderr) and checks no FMU was written.
+/// Runs fmu-build with `args` (and the real linux64 library); returns (success, stderr) and
+/// checks no FMU was written on a refusal.
 fn run(args: &[&str], name: &str) -> (bool, String) {
     let out = std::env::temp_dir().join(format!(
         "fmu-build-refuse-{}-{name}.fmu",
         std::process::id()
     ));
-    let o = Command::new(env!("CARGO_BIN_EXE_fmu-build"))
-        .current_dir(root())
+    let o = fmu_build()
         .args(args)
         .arg("-o")
         .arg(&out)
-        // a library path that does not exist: reaching the packaging step would fail differently
-        .args(["--library", "linux64=/nonexistent/libmooring_fmu_binary.so"])
+        .arg(linux64())
         .output()
         .unwrap();
-    assert!(!out.exists(), "{name}: no FMU may be written");
-    (
-        o.status.success(),
-        String::from_utf8_lossy(&o.stderr).into_owned(),
-    )
+    let ok = o.status.success();
+    assert!(ok || !out.exists(), "{name}: no FMU may be written");
+    let _ = std::fs::remove_file(&out);
+    let _ = std::fs::remove_file(out.with_file_name("Mooring_OspModelDescription.xml"));
+    (ok, stderr(&o))
 }
 
 #[test]
@@ -69,8 +60,8 @@ fn coefficient_file_that_is_not_one() {
 }
 
 /// `--max-nrmse`: a file whose recorded fit NRMSE exceeds it is refused (no FMU); below it
-/// the packager goes on (and fails later, at the nonexistent library). Version 1 (order 3)
-/// and version 2 (memory model) files of the slack system.
+/// the file is packaged. Version 1 (order 3) and version 2 (memory model) files of the slack
+/// system.
 #[test]
 fn max_nrmse_refuses_a_poor_fit() {
     use mooring_fmu::identification::memory::identify::MemoryOptions;
@@ -113,11 +104,15 @@ fn max_nrmse_refuses_a_poor_fit() {
         assert!(!ok);
         assert!(err.contains("exceeds --max-nrmse"), "{name}: {err}");
         let (ok, err) = run(&[&base[..], &[above.as_str()]].concat(), "nrmse-high");
-        assert!(!ok, "the library does not exist");
-        assert!(
-            !err.contains("exceeds --max-nrmse") && err.contains("library"),
-            "{name} ({nrmse:.2} %, --max-nrmse {above}): {err}"
-        );
+        assert!(ok, "{name} ({nrmse:.2} %, --max-nrmse {above}): {err}");
         std::fs::remove_file(&p).unwrap();
     }
+    let (ok, err) = run(
+        &["--system", "examples/slack.json", "--max-nrmse=-1"],
+        "nrmse-bad",
+    );
+    assert!(
+        !ok && err.contains("--max-nrmse must be a non-negative percentage"),
+        "{err}"
+    );
 }

@@ -1,16 +1,10 @@
 //! Two packagings of the same inputs give byte-identical FMUs; `SOURCE_DATE_EPOCH` sets the
 //! entries' times and `generationDateAndTime`, which is left out without it.
 
+use crate::common::{linux_library, root, windows_library};
 use std::io::Read;
 use std::path::{Path, PathBuf};
 use std::process::Command;
-
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .parent()
-        .unwrap()
-        .to_path_buf()
-}
 
 struct Dir(PathBuf);
 impl Drop for Dir {
@@ -75,9 +69,9 @@ fn same_inputs_same_bytes() {
     let dir = Dir(std::env::temp_dir().join(format!("fmu-build-repro-{}", std::process::id())));
     std::fs::create_dir_all(&dir.0).unwrap();
     let p = |n: &str| dir.0.join(n);
-    // Two distinct "libraries" (the packager copies their bytes; it does not load them).
-    std::fs::write(p("lib.so"), b"\x7fELF linux library bytes".repeat(500)).unwrap();
-    std::fs::write(p("lib.dll"), b"MZ windows library bytes".repeat(500)).unwrap();
+    // The real libraries (the packager checks them; it copies their bytes).
+    std::fs::copy(linux_library(), p("lib.so")).unwrap();
+    std::fs::copy(windows_library(), p("lib.dll")).unwrap();
     let linux = format!("linux64={}", p("lib.so").display());
     let win = format!("win64={}", p("lib.dll").display());
 
