@@ -42,12 +42,14 @@ venv:
 ## binaries/linux64 (glibc 2.28, stripped) and binaries/win64 (MinGW-w64) built by
 ## fmu-build/build-libs.sh, which says so when it falls back to the plain host build.
 ## SOURCE_DATE_EPOCH, when set, dates the archive's entries and generationDateAndTime.
+## --accept-poor-fit: the order-3 fit of slack (NRMSE 28.4 %) and spread8's transverse line fit
+## (37.4 %) are poor by the quality gate (NRMSE above 25 %), packaged as they were (docs/fmu.md).
 fmu-package: setup
 	libs="$$(CARGO=$(CARGO) fmu-build/build-libs.sh)" && \
-		$(FMU_BUILD) --system examples/slack.json -o $(FMU) $$libs && \
+		$(FMU_BUILD) --system examples/slack.json --accept-poor-fit -o $(FMU) $$libs && \
 		$(FMU_BUILD) --system examples/slack.json --model memory -o $(MEMORY_FMU) $$libs && \
 		mkdir -p target/fmu/spread8 && \
-		$(FMU_BUILD) --system examples/spread8.json -o $(SPREAD8_FMU) $$libs
+		$(FMU_BUILD) --system examples/spread8.json --accept-poor-fit -o $(SPREAD8_FMU) $$libs
 
 ## A standalone installation (docs/fmu.md#installing): PREFIX/bin/mooring, PREFIX/bin/fmu-build
 ## and the FMU's libraries of build-libs.sh under PREFIX/lib/mooring-fmu/binaries/<platform>/;

@@ -1,6 +1,7 @@
-//! The coefficient file an FMU packages: read (any version, [`AnyModelFile`]) or identified
-//! by the one pipeline of `mooring identify`, its quality gate, and its coefficients as FMU
-//! parameters.
+//! The coefficient file an FMU packages: read (any version, [`AnyModelFile`]) and checked
+//! against a re-evaluation of its fits ([`check_given`]), or identified by the one pipeline of
+//! `mooring identify` ([`identify`]), its report printed; the quality gate both go through
+//! ([`gate`]); and its coefficients as FMU parameters.
 //!
 //! Without `--coefficients`: a surge-only system gets `--model polynomial` (a version-1
 //! file) or `--model memory` (version 2) from [`pipeline::identify`] /
@@ -8,25 +9,39 @@
 //! line-by-line model (version 3) from [`identify_spread`] as `mooring identify --per-line`
 //! does ([`LineSetup::checked`] of `--drift-period`, `--drift-amplitude` and
 //! `--multisine-peak`, whose defaults are the line experiment's; [`MemoryOptions::default`]).
+//! An excitation that strains a line beyond [`quality::MAX_IDENTIFICATION_STRAIN`] is refused
+//! before fitting (by the pipeline).
 
 use crate::{Args, Identified};
 use anyhow::{bail, Result};
 use mooring_fmu::fmu::models::{fmu_variable_name, spread_coefficient_names, surge_only_refusal};
 use mooring_fmu::identification::basis::{degree, monomial, Term};
+use mooring_fmu::identification::experiment::Setup;
 use mooring_fmu::identification::memory::file::{MemoryFile, ModelFile};
 use mooring_fmu::identification::memory::identify::MemoryOptions;
 use mooring_fmu::identification::pipeline::{self, DEFAULT_ORDER};
+use mooring_fmu::identification::quality::{self, recorded_fits, Verdict};
+use mooring_fmu::identification::report;
 use mooring_fmu::identification::spread::file::{AnyModelFile, SpreadFile};
 use mooring_fmu::identification::spread::identify::{LineSetup, LINE_DT, LINE_RAMP};
 use mooring_fmu::identification::spread::system::identify_spread;
+use mooring_fmu::identification::verify;
 use mooring_fmu::io::config::SystemConfig;
+use std::path::Path;
 
-/// The coefficients of `system` identified by the one pipeline of `mooring identify`
-/// (module docs): for a surge-only system the slow drift and multisine peak of the options,
-/// the default ramp, one multisine period fitted ([`pipeline::drift_setup_with_peak`]), the
-/// polynomial pruned with `--prune` when given; for a spread, its lines.
-pub fn identify(system: &SystemConfig, a: &Args) -> Result<AnyModelFile> {
-    let id = |e: mooring_fmu::identification::IdentifyError| anyhow::anyhow!("identification: {e}");
+/// The identification experiment of the options (checked before anything is built).
+pub enum Experiment {
+    /// A surge-only system's: the slow drift and multisine of the options.
+    Surge(Setup),
+    /// A spread's: each line's experiment.
+    Spread(LineSetup),
+}
+
+/// The experiment `fmu-build` identifies `system` under (module docs), every option checked:
+/// for a surge-only system the slow drift and multisine peak of the options, the default
+/// ramp, one multisine period fitted ([`pipeline::drift_setup_with_peak`]); for a spread,
+/// each line's ([`LineSetup::checked`]).
+pub fn experiment(system: &SystemConfig, a: &Args) -> Result<Experiment> {
     if surge_only_refusal(system).is_some() {
         if a.model != Identified::Polynomial || a.prune.is_some() || a.order != DEFAULT_ORDER {
             bail!(
@@ -45,16 +60,7 @@ pub fn identify(system: &SystemConfig, a: &Args) -> Result<AnyModelFile> {
             LINE_DT,
         )
         .map_err(anyhow::Error::msg)?;
-        eprintln!(
-            "fmu-build: identifying `{}` line by line under {} (fit on [{}, {}) s)",
-            system.name,
-            setup.motion.describe(),
-            setup.fit_start,
-            setup.fit_end
-        );
-        let fit =
-            identify_spread(system, &setup, &MemoryOptions::default(), &|_, _| {}).map_err(id)?;
-        return Ok(AnyModelFile::Spread(Box::new(SpreadFile::from_fit(&fit))));
+        return Ok(Experiment::Spread(setup));
     }
     if a.model == Identified::Polynomial {
         pipeline::terms(a.order).map_err(anyhow::Error::msg)?;
@@ -76,6 +82,32 @@ pub fn identify(system: &SystemConfig, a: &Args) -> Result<AnyModelFile> {
     let setup =
         pipeline::drift_setup_with_peak(a.drift_period, a.drift_amplitude, a.multisine_peak);
     setup.signal.validate().map_err(anyhow::Error::msg)?;
+    Ok(Experiment::Surge(setup))
+}
+
+/// The coefficients of `system` identified under `e` ([`experiment`]) by the one pipeline of
+/// `mooring identify` (the polynomial pruned with `--prune` when given; for a spread its
+/// lines, [`identify_spread`]), the fit report `mooring identify` prints written to standard
+/// error.
+pub fn identify(system: &SystemConfig, a: &Args, e: &Experiment) -> Result<AnyModelFile> {
+    let id = |e: mooring_fmu::identification::IdentifyError| anyhow::anyhow!("identification: {e}");
+    let setup = match e {
+        Experiment::Spread(setup) => {
+            eprintln!(
+                "fmu-build: identifying `{}` line by line under {} (fit on [{}, {}) s)",
+                system.name,
+                setup.motion.describe(),
+                setup.fit_start,
+                setup.fit_end
+            );
+            let fit = identify_spread(system, setup, &MemoryOptions::default(), &|_, _| {})
+                .map_err(id)?;
+            let file = SpreadFile::from_fit(&fit);
+            eprint!("{}", report::spread_table(&fit, &file));
+            return Ok(AnyModelFile::Spread(Box::new(file)));
+        }
+        Experiment::Surge(setup) => setup,
+    };
     let what = match a.model {
         Identified::Polynomial => format!("order-{} coefficients", a.order),
         Identified::Memory => "the memory model".to_string(),
@@ -88,48 +120,130 @@ pub fn identify(system: &SystemConfig, a: &Args) -> Result<AnyModelFile> {
         setup.fit_end
     );
     Ok(AnyModelFile::Surge(match a.model {
-        Identified::Polynomial => ModelFile::Equivalent(Box::new(
-            pipeline::identify(system, &setup, a.order, a.prune, &|_| {})
-                .map_err(id)?
-                .file,
-        )),
-        Identified::Memory => ModelFile::Memory(Box::new(
-            pipeline::identify_memory(system, &setup, &MemoryOptions::default(), &|_| {})
-                .map_err(id)?
-                .file,
-        )),
+        Identified::Polynomial => {
+            let id = pipeline::identify(system, setup, a.order, a.prune, &|_| {}).map_err(id)?;
+            eprint!("{}", report::fit_table(&id.fit));
+            ModelFile::Equivalent(Box::new(id.file))
+        }
+        Identified::Memory => {
+            let id = pipeline::identify_memory(system, setup, &MemoryOptions::default(), &|_| {})
+                .map_err(id)?;
+            eprint!("{}", report::memory_table(&id.fit));
+            ModelFile::Memory(Box::new(id.file))
+        }
     }))
 }
 
-/// The recorded fit NRMSEs [-] of a file: one, or for a spread every line model's in-line,
-/// transverse and vertical fit ([`SpreadFile`]'s `identified_fits`).
-fn nrmses(f: &AnyModelFile) -> Vec<f64> {
-    match f {
-        AnyModelFile::Surge(ModelFile::Equivalent(c)) => vec![c.fit.metrics.nrmse],
-        AnyModelFile::Surge(ModelFile::Memory(m)) => vec![m.fit.metrics.nrmse],
-        AnyModelFile::Spread(s) => s
-            .models
+/// The quality gate of `mooring identify` ([`quality::verdict`], one implementation) on every
+/// fit of `f` (`origin` names it): an unusable fit, one above `--max-nrmse` and, unless
+/// `--accept-poor-fit`, a poor one are refused (no FMU written); a poor one accepted is
+/// packaged with a warning.
+pub fn gate(f: &AnyModelFile, a: &Args, origin: &str) -> Result<()> {
+    let verdicts: Vec<(String, Verdict)> = recorded_fits(f)
+        .into_iter()
+        .map(|r| {
+            (
+                r.label,
+                quality::verdict(r.metrics, r.coefficients, a.max_nrmse),
+            )
+        })
+        .collect();
+    let worst = verdicts
+        .iter()
+        .map(|(_, v)| v.severity())
+        .max()
+        .unwrap_or(0);
+    // A spread's fits are named; the one fit of versions 1 and 2 is the file's.
+    let one = verdicts.len() == 1;
+    let listed = |severity: u8| {
+        verdicts
             .iter()
-            .flat_map(|m| m.identified_fits().into_iter().map(|f| f.nrmse))
-            .collect(),
+            .filter(|(_, v)| v.severity() == severity)
+            .map(|(label, v)| match one {
+                true => v.to_string(),
+                false => format!("{label}: {v}"),
+            })
+            .collect::<Vec<_>>()
+            .join("; ")
+    };
+    let hint = match f {
+        AnyModelFile::Surge(ModelFile::Equivalent(_)) => {
+            "; the memory model (--model memory) may fit it better"
+        }
+        _ => "",
+    };
+    match worst {
+        0 => Ok(()),
+        1 if a.accept_poor_fit => {
+            eprintln!(
+                "fmu-build: warning: {origin}: {} (packaged: --accept-poor-fit)",
+                listed(1)
+            );
+            Ok(())
+        }
+        1 => bail!(
+            "{origin}: {}; no FMU written (--accept-poor-fit packages a poor fit{hint})",
+            listed(1)
+        ),
+        s => bail!("{origin}: {}; no FMU written", listed(s)),
     }
 }
 
-/// `--max-nrmse`: refuse a file whose recorded fit NRMSE (any of a spread's) exceeds `max` %
-/// or is not finite.
-pub fn check_quality(f: &AnyModelFile, max: Option<f64>, origin: &str) -> Result<()> {
-    let Some(max) = max else { return Ok(()) };
-    if !(max.is_finite() && max >= 0.0) {
-        bail!("--max-nrmse must be a non-negative percentage, got {max}");
-    }
-    for n in nrmses(f) {
-        let nrmse = 100.0 * n;
-        if !nrmse.is_finite() || nrmse > max {
-            bail!(
-                "{origin}: the recorded fit NRMSE {nrmse:.2} % exceeds --max-nrmse {max} %; \
-                 no FMU written"
-            );
+/// Check a given coefficient file `f` (read from `path`): its recorded fits through the
+/// plausibility checks of the gate ([`quality::implausible`], finite and not all-zero
+/// coefficients), then re-evaluated on the identification record the file describes
+/// ([`verify::reevaluate`]) and compared with what it records ([`verify::differences`]):
+/// a file whose recorded metrics are not those of its own model on its own record is refused,
+/// with what differs. Prints each fit's recorded and re-evaluated NRMSE and R^2.
+pub fn check_given(f: &AnyModelFile, path: &Path) -> Result<()> {
+    let origin = path.display();
+    let recorded = recorded_fits(f);
+    let one = recorded.len() == 1;
+    for r in recorded {
+        if let v @ Verdict::Unusable(_) = quality::verdict(r.metrics, r.coefficients, None) {
+            let label = if one {
+                String::new()
+            } else {
+                format!("{}: ", r.label)
+            };
+            bail!("{origin}: {label}{v}; no FMU written");
         }
+    }
+    let fits = verify::reevaluate(f, path.parent()).map_err(|e| {
+        anyhow::anyhow!(
+            "{origin}: cannot re-evaluate its fits on the identification record it describes: \
+             {e}; no FMU written"
+        )
+    })?;
+    let mut differ = Vec::new();
+    for r in &fits {
+        let (m, e) = (&r.recorded, &r.reevaluated);
+        let label = if one {
+            String::new()
+        } else {
+            format!("{}: ", r.label)
+        };
+        eprintln!(
+            "fmu-build: {origin}: {label}recorded NRMSE {:.3} %, R^2 {:.6}; re-evaluated on its \
+             identification record: NRMSE {:.3} %, R^2 {:.6}",
+            100.0 * m.nrmse,
+            m.r_squared,
+            100.0 * e.nrmse,
+            e.r_squared
+        );
+        let d = verify::differences(m, e);
+        if !d.is_empty() {
+            differ.push(format!("{}: {}", r.label, d.join(", ")));
+        }
+    }
+    if !differ.is_empty() {
+        bail!(
+            "{origin}: the recorded fit metrics differ from a re-evaluation of the file's model \
+             on the identification record it describes (relative tolerance {:e}): {}; the file \
+             was edited or is not this program's; no FMU written",
+            verify::TOLERANCE,
+            differ.join("; ")
+        );
     }
     Ok(())
 }

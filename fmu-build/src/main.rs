@@ -5,26 +5,34 @@
 //!     -o target/fmu/Mooring.fmu
 //! ```
 //!
-//! 1. Reads and validates the system (bounded, [`mooring_fmu::io::textfile`]) and the
-//!    coefficient file, version 1 (polynomial) or 2
-//!    (memory model) (refuses a missing or invalid file, a coefficient file identified for
-//!    another system, and with `--max-nrmse X` one whose recorded fit NRMSE exceeds X % or is
-//!    not finite) before building anything; without `--coefficients` it identifies them (slow
-//!    drift `--drift-period` / `--drift-amplitude` plus the multisine of `--multisine-peak`;
+//! 1. Reads and validates the system (bounded, [`mooring_fmu::io::textfile`]) and the options
+//!    (the identification's too, [`coefficients::experiment`]).
+//! 2. Reads and checks the libraries: those given by `--library PLATFORM=PATH` (repeatable:
+//!    `linux64`, `win64`; see [`library`]), else those of the installation
+//!    (`DIR/lib/mooring-fmu/binaries/<platform>/`, beside `DIR/bin/fmu-build`), else, in the
+//!    source tree, the host's cdylib (crate `mooring-fmu-binary`) built with cargo and
+//!    packaged as `linux64`. Each a regular file of at most 64 MiB, the shared library of its
+//!    platform exporting the 34 FMI 2.0 functions ([`binary`]).
+//! 3. The coefficients: a given file, version 1 (polynomial), 2 (memory model) or 3 (a
+//!    spread), read once (bounded; the bytes packaged are the bytes checked), refused when
+//!    identified for another system, and checked: its recorded fits re-evaluated on the
+//!    identification record the file describes and compared with what it records
+//!    ([`coefficients::check_given`]); or, without `--coefficients`, identified (slow drift
+//!    `--drift-period` / `--drift-amplitude` plus the multisine of `--multisine-peak`;
 //!    `--segments` overrides the system's, as for `mooring identify`): `--model polynomial`
 //!    (the default; order `--order`, pruned with `--prune`, a version-1 file) or `--model
-//!    memory` (the memory model with its default options, a version-2 file).
-//! 2. The libraries, read and checked before the coefficients: those given by `--library
-//!    PLATFORM=PATH` (repeatable: `linux64`, `win64`; see [`library`]), else those of the
-//!    installation (`DIR/lib/mooring-fmu/binaries/<platform>/`, beside `DIR/bin/fmu-build`),
-//!    else, in the source tree, the host's cdylib (crate `mooring-fmu-binary`) built with
-//!    cargo and packaged as `linux64`. Each a regular file of at most 64 MiB, the shared
-//!    library of its platform exporting the 34 FMI 2.0 functions ([`binary`]).
-//! 3. Writes the FMU (a zip, byte-reproducible: see [`archive`]): `modelDescription.xml` from
-//!    `modelDescription/modelDescription.xml.in`, `binaries/<platform>/Mooring.<so|dll|dylib>`
+//!    memory` (the memory model with its default options, a version-2 file), a spread line by
+//!    line; the fit report of `mooring identify` printed on standard error. An excitation
+//!    that strains a line beyond the identification's limit (5 %) is refused before fitting.
+//! 4. The quality gate of `mooring identify` ([`coefficients::gate`],
+//!    [`mooring_fmu::identification::quality`]): an unusable fit, one above `--max-nrmse`,
+//!    and a poor one (NRMSE above 25 % or R^2 below 0.9) are refused, no FMU written;
+//!    `--accept-poor-fit` packages a poor one with a warning.
+//! 5. Writes the FMU (a zip, byte-reproducible: see [`archive`]): `modelDescription.xml` from
+//!    `modelDescription/modelDescription.xml.in`, `binaries/<platform>/Mooring.<so|dll>`
 //!    (sorted by platform), `resources/system.json`, `resources/coefficients.json`.
 //!    `generationDateAndTime` is `SOURCE_DATE_EPOCH` when set, else omitted.
-//! 4. Writes `Mooring_OspModelDescription.xml` beside the FMU ([`osp`]).
+//! 6. Writes `Mooring_OspModelDescription.xml` beside the FMU ([`osp`]).
 //!
 //! The GUID is derived from the two resource files' bytes and the library version
 //! ([`mooring_fmu::fmu::resources::guid`]); `fmi2Instantiate` recomputes it from the
@@ -41,6 +49,7 @@ use mooring_fmu::identification::memory::file::ModelFile;
 use mooring_fmu::identification::pipeline::{
     DEFAULT_DRIFT_AMPLITUDE, DEFAULT_DRIFT_PERIOD, DEFAULT_MULTISINE_PEAK, DEFAULT_ORDER,
 };
+use mooring_fmu::identification::quality;
 use mooring_fmu::identification::spread::file::AnyModelFile;
 use mooring_fmu::io::config::SystemConfig;
 use std::path::PathBuf;
@@ -107,7 +116,11 @@ pub struct Args {
     /// Refuse (no FMU written) a coefficient file whose recorded fit NRMSE [%] exceeds this
     /// (or is not finite); applies to an identified one too.
     #[arg(long, value_name = "PERCENT")]
-    max_nrmse: Option<f64>,
+    pub max_nrmse: Option<f64>,
+    /// Package a poor fit (NRMSE above 25 % or R^2 below 0.9, the thresholds of `mooring
+    /// identify`'s warning), with a warning; without it a poor fit is refused.
+    #[arg(long)]
+    pub accept_poor_fit: bool,
     /// DefaultExperiment stopTime [s].
     #[arg(long, default_value_t = 1000.0)]
     stop_time: f64,
@@ -180,8 +193,13 @@ fn run(a: Args) -> Result<()> {
     if a.no_equivalent && a.coefficients.is_some() {
         bail!("--no-equivalent and --coefficients exclude each other");
     }
+    quality::check_max_nrmse(a.max_nrmse).map_err(anyhow::Error::msg)?;
+    let experiment = match (&a.coefficients, a.no_equivalent) {
+        (None, false) => Some(coefficients::experiment(&system, &a)?),
+        _ => None,
+    };
 
-    // 2. The libraries, read and checked before the coefficients.
+    // 2. The libraries, read and checked before the identification.
     let specs = if a.library.is_empty() {
         library::default_libraries()?
     } else {
@@ -191,9 +209,14 @@ fn run(a: Args) -> Result<()> {
         .iter()
         .map(|s| Ok((s.platform, library::read_checked(s)?)))
         .collect::<Result<Vec<_>>>()?;
-    let coefficients = match &a.coefficients {
+
+    // 3. The coefficients, given (and checked) or identified (and reported).
+    let (coefficients, coefficient_bytes, origin) = match &a.coefficients {
         Some(p) => {
-            let c = AnyModelFile::from_file(p)?;
+            // Read once: the bytes packaged are the bytes checked (and a pipe is read once).
+            let text = mooring_fmu::io::textfile::read(p)
+                .with_context(|| format!("cannot read the coefficient file {}", p.display()))?;
+            let c = AnyModelFile::from_json_str(&text, Some(p))?;
             match c.system() {
                 Some(identified) if *identified != system => bail!(
                     "{} was identified for the system `{}`, which differs from {} (`{}`)",
@@ -210,26 +233,26 @@ fn run(a: Args) -> Result<()> {
                     a.system.display()
                 ),
             }
-            Some(c)
+            coefficients::check_given(&c, p)?;
+            (c, text.into_bytes(), p.display().to_string())
         }
         None if a.no_equivalent => {
             eprintln!(
                 "fmu-build: note: --no-equivalent: no equivalent model packaged; the FMU runs \
                  lumped_mass (the default) and quasi_static"
             );
-            None
+            return package(&a, &system, &system_bytes, None, &[], &[], &libraries);
         }
-        None => Some(coefficients::identify(&system, &a)?),
+        None => {
+            let e = experiment.expect("the experiment of an identification");
+            let c = coefficients::identify(&system, &a, &e)?;
+            let bytes = coefficients::to_json_string(&c).into_bytes();
+            (c, bytes, "the identified coefficients".to_string())
+        }
     };
-    let coefficients = match coefficients {
-        Some(c) => c,
-        None => return package(&a, &system, &system_bytes, None, &[], &[], &libraries),
-    };
-    let origin = match &a.coefficients {
-        Some(p) => p.display().to_string(),
-        None => "the identified coefficients".to_string(),
-    };
-    coefficients::check_quality(&coefficients, a.max_nrmse, &origin)?;
+
+    // 4. The quality gate.
+    coefficients::gate(&coefficients, &a, &origin)?;
     let parameters = coefficients::coefficient_entries(&coefficients);
     check_names(
         &parameters
@@ -237,10 +260,6 @@ fn run(a: Args) -> Result<()> {
             .map(|e| e.name.clone())
             .collect::<Vec<_>>(),
     )?;
-    let coefficient_bytes = match (&a.coefficients, &coefficients) {
-        (Some(p), _) => std::fs::read(p)?,
-        (None, c) => coefficients::to_json_string(c).into_bytes(),
-    };
     package(
         &a,
         &system,
@@ -252,7 +271,7 @@ fn run(a: Args) -> Result<()> {
     )
 }
 
-/// Steps 3 and 4 of the module docs: the description and the archive, with the checked
+/// Steps 5 and 6 of the module docs: the description and the archive, with the checked
 /// `libraries` (platform, bytes; sorted by platform); without a coefficient file (`c` None,
 /// `coefficient_bytes` empty) no `resources/coefficients.json`.
 fn package(
@@ -268,7 +287,7 @@ fn package(
     mooring_fmu::fmu::models::MooringFactory::from_json(system_bytes, coefficient_bytes)
         .map_err(anyhow::Error::msg)?;
 
-    // 3. The description and the archive.
+    // The description and the archive.
     let epoch = archive::source_date_epoch()?;
     let zip_time = archive::zip_time(epoch.unwrap_or(archive::DEFAULT_EPOCH))?;
     let xml = render(

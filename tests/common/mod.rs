@@ -97,9 +97,9 @@ impl Fmu {
     /// The packager's arguments before `-o` (as in `make fmu-package`).
     fn build_args(self) -> &'static [&'static str] {
         match self {
-            Fmu::Mooring => &["--system", "examples/slack.json"],
+            Fmu::Mooring => &["--system", "examples/slack.json", "--accept-poor-fit"],
             Fmu::Memory => &["--system", "examples/slack.json", "--model", "memory"],
-            Fmu::Spread8 => &["--system", "examples/spread8.json"],
+            Fmu::Spread8 => &["--system", "examples/spread8.json", "--accept-poor-fit"],
         }
     }
 

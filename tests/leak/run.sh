@@ -29,7 +29,7 @@ command -v valgrind >/dev/null || { echo "run.sh: valgrind is not installed" >&2
 fmu=${MOORING_FMU:-$target/fmu/Mooring.fmu}
 if [[ ! -e $fmu ]]; then
     echo "run.sh: $fmu does not exist; building it" >&2
-    (cd "$root" && cargo run --release -q -p fmu-build -- --system examples/slack.json -o "$fmu")
+    (cd "$root" && cargo run --release -q -p fmu-build -- --system examples/slack.json --accept-poor-fit -o "$fmu")
 fi
 if [[ -d $fmu ]]; then
     dir=$(cd "$fmu" && pwd)

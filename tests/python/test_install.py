@@ -56,7 +56,8 @@ def packaged(prefix, tmp_path_factory):
     system = work / "moderate.json"
     shutil.copy(ROOT / "examples" / "moderate.json", system)
     started = time.monotonic()
-    r = subprocess.run(["fmu-build", "--system", "moderate.json", "-o", "moderate.fmu"],
+    # The order-3 fit of moderate is poor (NRMSE 45 %): packaged as before, with the flag.
+    r = subprocess.run(["fmu-build", "--system", "moderate.json", "--accept-poor-fit", "-o", "moderate.fmu"],
                        cwd=work, env=clean_env(prefix, work), capture_output=True, text=True)
     took = time.monotonic() - started
     print(f"installed fmu-build packaged moderate.json in {took:.2f} s")

@@ -45,7 +45,13 @@ fn identification_options_recorded() {
     let o = Command::new(env!("CARGO_BIN_EXE_fmu-build"))
         .current_dir(root())
         .args(["--system", "examples/slack.json", "--segments", "12"])
-        .args(["--multisine-peak", "2.5", "--prune", "0.05"])
+        .args([
+            "--multisine-peak",
+            "2.5",
+            "--prune",
+            "0.05",
+            "--accept-poor-fit",
+        ])
         .arg(format!("--library=linux64={}", lib.display()))
         .arg("-o")
         .arg(&out)
@@ -126,7 +132,7 @@ fn spread_experiment_options_recorded_or_refused() {
     let run = |args: &[&str], out: &Path| {
         Command::new(env!("CARGO_BIN_EXE_fmu-build"))
             .current_dir(root())
-            .args(["--system", "examples/turret3.json"])
+            .args(["--system", "examples/turret3.json", "--accept-poor-fit"])
             .args(args)
             .arg(format!("--library=linux64={}", lib.display()))
             .arg("-o")

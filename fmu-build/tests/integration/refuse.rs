@@ -60,8 +60,8 @@ fn coefficient_file_that_is_not_one() {
 }
 
 /// `--max-nrmse`: a file whose recorded fit NRMSE exceeds it is refused (no FMU); below it
-/// the file is packaged. Version 1 (order 3) and version 2 (memory model) files of the slack
-/// system.
+/// the file is packaged (the order-3 fit is poor: with `--accept-poor-fit`). Version 1
+/// (order 3) and version 2 (memory model) files of the slack system.
 #[test]
 fn max_nrmse_refuses_a_poor_fit() {
     use mooring_fmu::identification::memory::identify::MemoryOptions;
@@ -98,6 +98,7 @@ fn max_nrmse_refuses_a_poor_fit() {
             "examples/slack.json",
             "--coefficients",
             p.to_str().unwrap(),
+            "--accept-poor-fit",
             "--max-nrmse",
         ];
         let (ok, err) = run(&[&base[..], &[below.as_str()]].concat(), "nrmse-low");

@@ -76,7 +76,7 @@ fn same_inputs_same_bytes() {
     let win = format!("win64={}", p("lib.dll").display());
 
     // First packaging identifies the coefficients; later ones package that file.
-    let base = ["--system", "examples/slack.json"];
+    let base = ["--system", "examples/slack.json", "--accept-poor-fit"];
     let first = package(
         &[&base[..], &["--library", &win, "--library", &linux]].concat(),
         &p("0.fmu"),

@@ -108,15 +108,6 @@ impl LineModelFile {
         .into_iter()
         .filter_map(|(p, f)| f.map(|f| (p, f)))
     }
-
-    /// The recorded fits of the identified models: in-line, transverse, and (when there is
-    /// a vertical remainder) the vertical model's, table plus remainder, against the
-    /// recorded force (what `fmu-build --max-nrmse` gates; the table alone is not fitted).
-    pub fn identified_fits(&self) -> Vec<&Metrics> {
-        let mut out = vec![&self.inline.fit.metrics, &self.transverse.fit.metrics];
-        out.extend(self.vertical_remainder.as_ref().map(|v| &v.fit));
-        out
-    }
 }
 
 /// A version-3 coefficient file.
