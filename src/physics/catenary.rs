@@ -17,6 +17,7 @@
 //! grounded:  `X = L - V/w + H/w asinh(V/H) + H L/EA`,
 //!            `Z = H/w [sqrt(1+(V/H)^2) - 1] + V^2/(2 EA w)`.
 
+use crate::physics::newton2;
 use std::fmt;
 
 /// Properties of one line that fix its static shape.
@@ -143,63 +144,24 @@ impl Catenary {
         } else {
             (3.0 * ((l * l - height * height) / (span * span) - 1.0)).sqrt()
         };
-        let mut h = (w * span / (2.0 * lambda)).abs().max(1e-6 * w * l);
-        let mut v = 0.5 * w * (height / lambda.tanh() + l);
-
+        let h = (w * span / (2.0 * lambda)).abs().max(1e-6 * w * l);
+        let v = 0.5 * w * (height / lambda.tanh() + l);
         let tol = 1e-10 * l.max(chord);
-        let target = [span, height];
-        let residual = |h: f64, v: f64| {
-            let (f, _) = equations(&props, h, v);
-            ((f[0] - target[0]).powi(2) + (f[1] - target[1]).powi(2)).sqrt()
-        };
-        let mut r = residual(h, v);
-        for it in 0..200 {
-            if r <= tol {
-                return Ok(Catenary {
-                    props,
-                    span,
-                    height,
-                    h,
-                    v,
-                    iterations: it,
-                });
-            }
-            let (f, j) = equations(&props, h, v);
-            let (r0, r1) = (f[0] - span, f[1] - height);
-            let det = j[0][0] * j[1][1] - j[0][1] * j[1][0];
-            if !(det.is_finite() && det != 0.0) {
-                break;
-            }
-            let dh = -(j[1][1] * r0 - j[0][1] * r1) / det;
-            let dv = -(-j[1][0] * r0 + j[0][0] * r1) / det;
-            // Damped step: keep H and V positive and the residual decreasing.
-            let mut step = 1.0;
-            loop {
-                let (hn, vn) = (h + step * dh, v + step * dv);
-                if hn > 0.0 && vn > 0.0 {
-                    let rn = residual(hn, vn);
-                    if rn < r || step < 1e-6 {
-                        h = hn;
-                        v = vn;
-                        r = rn;
-                        break;
-                    }
-                }
-                step *= 0.5;
-                if step < 1e-12 {
-                    // Cannot make progress along the Newton direction: shrink towards zero.
-                    h *= 0.5;
-                    v *= 0.5;
-                    r = residual(h, v);
-                    break;
-                }
-            }
+        match newton2::solve(|h, v| equations(&props, h, v), [span, height], (h, v), tol) {
+            Ok((h, v, iterations)) => Ok(Catenary {
+                props,
+                span,
+                height,
+                h,
+                v,
+                iterations,
+            }),
+            Err(residual) => Err(CatenaryError::NoConvergence {
+                span,
+                height,
+                residual,
+            }),
         }
-        Err(CatenaryError::NoConvergence {
-            span,
-            height,
-            residual: r,
-        })
     }
 
     /// A vertical line (`span = 0`): closed form. A line longer than the height rests partly
@@ -247,9 +209,7 @@ impl Catenary {
         if self.h <= 0.0 {
             return 0.0;
         }
-        let (_, j) = equations(&self.props, self.h, self.v);
-        let det = j[0][0] * j[1][1] - j[0][1] * j[1][0];
-        j[1][1] / det
+        newton2::stiffness(&equations(&self.props, self.h, self.v).1).0
     }
 
     /// `dV/dX` [N/m] at fixed height (from the inverse of `d(X, Z)/d(H, V)`, as
@@ -258,9 +218,7 @@ impl Catenary {
         if self.h <= 0.0 {
             return 0.0;
         }
-        let (_, j) = equations(&self.props, self.h, self.v);
-        let det = j[0][0] * j[1][1] - j[0][1] * j[1][0];
-        -j[1][0] / det
+        newton2::stiffness(&equations(&self.props, self.h, self.v).1).1
     }
 
     /// Position `(x, z)` [m] of the material point at unstretched arc length `s` [m] from the

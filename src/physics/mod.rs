@@ -1,6 +1,6 @@
 //! The physics of one mooring system: the vessel's rigid-body kinematics ([`kinematics`]),
 //! the elastic catenary with seabed contact of a uniform line ([`catenary`]) and of a line of
-//! sections ([`multisection`]) and the quasi-static loads and stiffness of the system
+//! sections ([`multisection`]), both solved by [`newton2`], and the quasi-static loads and stiffness of the system
 //! ([`statics`]), the seabed contact law ([`seabed`]) and the lumped-mass cable dynamics: the
 //! vector type ([`vector`]), the segment tension law ([`segment`]), the nodal force assembly
 //! ([`node`]), the per-segment constants of a line of sections ([`sections`]), one line's state
@@ -17,6 +17,7 @@ pub mod line_step;
 pub mod lumped;
 pub mod lumped_jacobian;
 pub mod multisection;
+pub mod newton2;
 pub mod node;
 pub mod nodes;
 pub mod seabed;

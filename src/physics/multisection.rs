@@ -22,6 +22,7 @@
 //! For one section these are exactly the equations of [`crate::physics::catenary`].
 
 use crate::physics::catenary::{Catenary, CatenaryError, LineProps};
+use crate::physics::newton2;
 
 /// A line of sections (anchor end first).
 #[derive(Clone, Debug, PartialEq)]
@@ -168,54 +169,26 @@ impl SectionedCatenary {
                 "a vertical line of sections is not supported".into(),
             ));
         }
-        let (mut h, mut v) = (eq.h, eq.v);
         let tol = 1e-10 * l.max(span.hypot(height));
-        let residual = |h: f64, v: f64| {
-            let (f, _) = line.equations(h, v);
-            (f[0] - span).hypot(f[1] - height)
-        };
-        let mut r = residual(h, v);
-        for _ in 0..200 {
-            if r <= tol {
-                return Ok(SectionedCatenary {
-                    line,
-                    span,
-                    height,
-                    h,
-                    v,
-                });
-            }
-            let (f, j) = line.equations(h, v);
-            let (r0, r1) = (f[0] - span, f[1] - height);
-            let det = j[0][0] * j[1][1] - j[0][1] * j[1][0];
-            if !(det.is_finite() && det != 0.0) {
-                break;
-            }
-            let dh = -(j[1][1] * r0 - j[0][1] * r1) / det;
-            let dv = -(-j[1][0] * r0 + j[0][0] * r1) / det;
-            let mut step = 1.0;
-            loop {
-                let (hn, vn) = (h + step * dh, v + step * dv);
-                if hn > 0.0 && vn > 0.0 {
-                    let rn = residual(hn, vn);
-                    if rn < r || step < 1e-6 {
-                        h = hn;
-                        v = vn;
-                        r = rn;
-                        break;
-                    }
-                }
-                step *= 0.5;
-                if step < 1e-12 {
-                    break;
-                }
-            }
+        match newton2::solve(
+            |h, v| line.equations(h, v),
+            [span, height],
+            (eq.h, eq.v),
+            tol,
+        ) {
+            Ok((h, v, _)) => Ok(SectionedCatenary {
+                line,
+                span,
+                height,
+                h,
+                v,
+            }),
+            Err(residual) => Err(CatenaryError::NoConvergence {
+                span,
+                height,
+                residual,
+            }),
         }
-        Err(CatenaryError::NoConvergence {
-            span,
-            height,
-            residual: r,
-        })
     }
 
     /// Tension magnitude at the fairlead [N].
@@ -225,16 +198,12 @@ impl SectionedCatenary {
 
     /// `dH/dX` [N/m] at fixed height.
     pub fn horizontal_stiffness(&self) -> f64 {
-        let (_, j) = self.line.equations(self.h, self.v);
-        let det = j[0][0] * j[1][1] - j[0][1] * j[1][0];
-        j[1][1] / det
+        newton2::stiffness(&self.line.equations(self.h, self.v).1).0
     }
 
     /// `dV/dX` [N/m] at fixed height.
     pub fn vertical_stiffness(&self) -> f64 {
-        let (_, j) = self.line.equations(self.h, self.v);
-        let det = j[0][0] * j[1][1] - j[0][1] * j[1][0];
-        -j[1][0] / det
+        newton2::stiffness(&self.line.equations(self.h, self.v).1).1
     }
 
     /// Position `(x, z)` [m] of the material point at unstretched arc length `s` [m] from the
