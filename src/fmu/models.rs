@@ -105,25 +105,16 @@ pub fn spread_coefficient_names(f: &SpreadFile) -> Vec<String> {
 /// surge-only system: the first anchor or fairlead off the vertical plane `y = y_ref` through
 /// the reference point.
 pub fn surge_only_refusal(system: &SystemConfig) -> Option<String> {
-    let y_ref = system.reference_point()[1];
-    for (i, l) in system.lines.iter().enumerate() {
-        for (what, y) in [
-            ("anchor", l.anchor[1]),
-            ("fairlead", system.fairlead_earth(i)[1]),
-        ] {
-            if y != y_ref {
-                return Some(format!(
-                    "the equivalent model is surge-only and the system `{}` is not: line `{}`'s \
-                     {what} is at y = {y} m, off the vertical plane y = {y_ref} m of the \
-                     reference point (a surge of this system has sway forces or a yaw moment \
-                     the identified model does not represent); use model = lumped_mass (2) or \
-                     quasi_static (3)",
-                    system.name, l.name
-                ));
-            }
-        }
-    }
-    None
+    let (i, what, y) = system.off_plane_point()?;
+    Some(format!(
+        "the equivalent model is surge-only and the system `{}` is not: line `{}`'s {what} is \
+         at y = {y} m, off the vertical plane y = {} m of the reference point (a surge of this \
+         system has sway forces or a yaw moment the identified model does not represent); use \
+         model = lumped_mass (2) or quasi_static (3)",
+        system.name,
+        system.lines[i].name,
+        system.reference_point()[1]
+    ))
 }
 
 /// `max(|min|, |max|)` per variable.

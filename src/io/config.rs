@@ -487,6 +487,28 @@ impl SystemConfig {
         [o[0] + f[0], o[1] + f[1], o[2] + f[2]]
     }
 
+    /// The first line point off the vertical plane `y = y_ref` through the reference point:
+    /// `(line, "anchor" or "fairlead", y [m])` of an anchor or a fairlead (at the mean pose).
+    /// A system with one is a spread: a surge of it has sway forces or a yaw moment, so the
+    /// surge-only models (the paper's) do not represent it.
+    pub fn off_plane_point(&self) -> Option<(usize, &'static str, f64)> {
+        let y_ref = self.reference_point()[1];
+        (0..self.lines.len()).find_map(|i| {
+            [
+                ("anchor", self.lines[i].anchor[1]),
+                ("fairlead", self.fairlead_earth(i)[1]),
+            ]
+            .into_iter()
+            .find(|(_, y)| *y != y_ref)
+            .map(|(what, y)| (i, what, y))
+        })
+    }
+
+    /// True for a spread ([`SystemConfig::off_plane_point`]).
+    pub fn is_spread(&self) -> bool {
+        self.off_plane_point().is_some()
+    }
+
     /// A copy with every line discretised into `segments` segments; a line of sections
     /// shares them among its sections in proportion to their lengths (largest remainders,
     /// at least one each, so a line of `k` sections gets at least `k`).

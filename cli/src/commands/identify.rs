@@ -424,7 +424,7 @@ pub fn run(a: Args) -> Result<()> {
         let Some((path, cfg)) = cfg else {
             bail!("--system is required unless --data is given");
         };
-        if a.per_line || super::spread::is_spread(&cfg) {
+        if a.per_line || cfg.is_spread() {
             let (setup, options) = line_experiment(&a)?;
             return super::spread::identify(&path, cfg, &setup, &options, &a.output, a.max_nrmse);
         }

@@ -38,12 +38,6 @@ pub const VALIDATION_WINDOW: f64 = 800.0;
 /// Validation sample interval [s].
 pub const VALIDATION_DT: f64 = 0.05;
 
-/// True when some line's anchor or fairlead is off the x-z plane (a spread, not a surge
-/// system of the paper's kind).
-pub fn is_spread(cfg: &SystemConfig) -> bool {
-    (0..cfg.lines.len()).any(|i| cfg.lines[i].anchor[1] != 0.0 || cfg.fairlead_earth(i)[1] != 0.0)
-}
-
 /// Identify `cfg` line by line and write the version-3 file to `output`.
 pub fn identify(
     system: &Path,
