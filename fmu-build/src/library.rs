@@ -20,7 +20,7 @@
 
 use anyhow::{anyhow, bail, Context, Result};
 use mooring_fmu::fmu::MODEL_IDENTIFIER;
-use mooring_fmu::io::textfile::{read_bytes, Accept};
+use mooring_fmu::io::textfile::read_bytes;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::str::FromStr;
@@ -79,43 +79,14 @@ impl FromStr for LibrarySpec {
 /// with its symbols some 10 MB).
 pub const MAX_LIBRARY_BYTES: u64 = 64 << 20;
 
-/// What a file that is not a regular file is, from its metadata (following links).
-fn not_regular(path: &Path) -> std::io::Result<Option<&'static str>> {
-    let kind = std::fs::metadata(path)?.file_type();
-    if kind.is_file() {
-        return Ok(None);
-    }
-    if kind.is_dir() {
-        return Ok(Some("a directory"));
-    }
-    #[cfg(unix)]
-    {
-        use std::os::unix::fs::FileTypeExt;
-        if kind.is_fifo() {
-            return Ok(Some("a named pipe (FIFO)"));
-        }
-        if kind.is_char_device() || kind.is_block_device() {
-            return Ok(Some("a device"));
-        }
-        if kind.is_socket() {
-            return Ok(Some("a socket"));
-        }
-    }
-    Ok(Some("a special file"))
-}
-
 /// The bytes of the library `s`, checked (module docs): a regular file (its type checked
 /// before it is opened, so a named pipe cannot block), at most [`MAX_LIBRARY_BYTES`], the
 /// shared library of `s.platform` exporting the FMI 2.0 functions.
 pub fn read_checked(s: &LibrarySpec) -> Result<Vec<u8>> {
     let at = format!("--library {}={}", s.platform, s.path.display());
-    match not_regular(&s.path) {
-        Ok(None) => {}
-        Ok(Some(what)) => bail!("{at}: it is {what}, not a regular file; not packaged"),
-        Err(e) => bail!("{at}: cannot read it: {e}"),
-    }
-    let bytes = read_bytes(&s.path, MAX_LIBRARY_BYTES, Accept::RegularFiles)
-        .with_context(|| format!("{at}: cannot read it"))?;
+    // read_bytes checks the file's kind before it opens it.
+    let bytes = read_bytes(&s.path, MAX_LIBRARY_BYTES)
+        .map_err(|e| anyhow!("{at}: cannot read it: {e}; not packaged"))?;
     crate::binary::check(s.platform, &bytes).map_err(|e| anyhow!("{at}: {e}; not packaged"))?;
     Ok(bytes)
 }

@@ -134,7 +134,7 @@ fn what_is_not_the_platforms_library_refused() {
         ),
         (
             lib("linux64", Path::new("/dev/zero")),
-            "it is a device, not a regular file",
+            "it is a character device, not a regular file",
         ),
         (
             lib("linux64", &dir.0),
@@ -171,7 +171,7 @@ fn named_pipe_refused_without_blocking() {
     let (ok, err) = package(&[lib("linux64", &fifo)], &out);
     assert!(!ok && !out.exists(), "{err}");
     assert!(
-        err.contains("it is a named pipe (FIFO), not a regular file"),
+        err.contains("it is a named pipe, not a regular file"),
         "{err}"
     );
     assert!(start.elapsed() < Duration::from_secs(20));

@@ -45,12 +45,7 @@ fn identification_options_recorded() {
     let o = Command::new(env!("CARGO_BIN_EXE_fmu-build"))
         .current_dir(root())
         .args(["--system", "examples/slack.json", "--segments", "12"])
-        .args([
-            "--multisine-peak",
-            "2.5",
-            "--prune",
-            "0.05",
-        ])
+        .args(["--multisine-peak", "2.5", "--prune", "0.05"])
         .arg(format!("--library=linux64={}", lib.display()))
         .arg("-o")
         .arg(&out)
