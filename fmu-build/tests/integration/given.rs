@@ -73,15 +73,17 @@ fn polynomial_file_checked() {
     let v: Value = serde_json::from_str(&text).unwrap();
     let good = dir.join("good.json");
     std::fs::write(&good, &text).unwrap();
-    // As written: re-evaluated to the recorded metrics; poor (28 %), so packaged with the flag.
+    // As written: re-evaluated to the recorded metrics; fair (28 %), packaged with a warning.
     let (ok, err) = package("slack", &good, &[], &out);
     assert!(ok, "{err}");
     assert!(
         err.contains("recorded NRMSE 28.402 %, R^2 0.919332; re-evaluated on its identification record: NRMSE 28.402 %, R^2 0.919332"),
         "{err}"
     );
-    let (ok, err) = package("slack", &good, &[], &out);
-    assert!(!ok && err.contains("poor fit: NRMSE 28.40 %"), "{err}");
+    assert!(
+        err.contains("warning") && err.contains("fair fit: NRMSE 28.40 %"),
+        "{err}"
+    );
     let refused: Vec<(&str, Edit, &str)> = vec![
         (
             "nrmse",

@@ -1,17 +1,11 @@
 //! No output lost: a packaging that fails leaves an existing FMU and its OSP description
 //! byte-identical and no temporary or partial file beside them (`mooring_fmu::io::output`).
-use std::path::{Path, PathBuf};
+use crate::common::{linux_library, root};
+use std::path::Path;
 use std::process::{Command, Output};
 
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .parent()
-        .unwrap()
-        .to_path_buf()
-}
-
 /// `fmu-build` of examples/slack.json without an equivalent model (no identification), with
-/// `lib` standing in for the library, the DefaultExperiment's stopTime `stop`, into `out`.
+/// the library `lib`, the DefaultExperiment's stopTime `stop`, into `out`.
 fn package(lib: &Path, stop: &str, out: &Path) -> Output {
     Command::new(env!("CARGO_BIN_EXE_fmu-build"))
         .current_dir(root())
@@ -39,11 +33,10 @@ fn a_directory_in_the_osp_files_place_leaves_the_existing_fmu_untouched() {
     let tmp = std::env::temp_dir().join(format!("fmu-build-outputs-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&tmp);
     std::fs::create_dir_all(&tmp).unwrap();
-    let lib = tmp.join("lib.so");
-    std::fs::write(&lib, b"\x7fELF stand-in library bytes".repeat(100)).unwrap();
+    let lib = linux_library();
     let dir = tmp.join("out");
     let fmu = dir.join("Mooring.fmu");
-    let first = package(&lib, "1000", &fmu);
+    let first = package(lib, "1000", &fmu);
     assert!(
         first.status.success(),
         "{}",
@@ -54,7 +47,7 @@ fn a_directory_in_the_osp_files_place_leaves_the_existing_fmu_untouched() {
     std::fs::remove_file(&osp).unwrap();
     std::fs::create_dir(&osp).unwrap();
     // Another FMU (stopTime 500 s) whose OSP description has a directory in its place.
-    let failed = package(&lib, "500", &fmu);
+    let failed = package(lib, "500", &fmu);
     let err = String::from_utf8_lossy(&failed.stderr);
     assert!(
         !failed.status.success(),
