@@ -4,7 +4,7 @@
 # fmu-build/build-libs.sh's `cargo rustc -p mooring-fmu-dist` (the FMU's linux64 library) or
 # examples/vessel/build_fmus.py's `cargo build -p vessel-fmu` does not (each such difference
 # makes `make test` compile the crates above that dependency twice). Empty output:
-# feature-unify/Cargo.toml is complete.
+# build-support/feature-unify/Cargo.toml is complete.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 tree() { cargo tree "$@" -f '{p} [{f}]' --prefix none 2>/dev/null | sort -u; }

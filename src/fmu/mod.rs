@@ -2,7 +2,7 @@
 //! [`ForceModel`].
 //!
 //! * the `extern "C"` functions of the FMU are expanded by `fmi2_slave::export_fmi2!` for
-//!   [`instance::Mooring`] in the crate `mooring-fmu-binary` (`fmu-binary/`), the cdylib;
+//!   [`instance::Mooring`] in the crate `mooring-fmu-binary` (`build-support/fmu-binary/`), the cdylib;
 //! * [`instance`]: the model the slave serves: variables, the run state (one struct), model
 //!   building;
 //! * [`variables`]: the value references (stable, documented there);
