@@ -26,7 +26,7 @@
 //! | optional `Cl` (VIV) | must be 0 |
 //! | point `Fixed` (`Anchor`, `Fix`) | the line's `anchor` (on the seabed) |
 //! | point `Vessel`, `Coupled` (`Fairlead`, `Ves`, `Cpld`) | the line's `fairlead` (`z <= 0`), moved by the surge offset |
-//! | point `Free` (`Connect`, `Point`), `Body<N>` | refused: multi-section lines, clump weights and bodies are not in the system format |
+//! | point `Free` (`Connect`, `Point`), `Body<N>` | refused: the importer does not join lines at free points into a line of `sections` yet; clump weights, buoys and bodies are not in the system format |
 //! | line `UnstrLen`, `NumSegs` | `length`, `segments` |
 //! | `WtrDpth` | `environment.water_depth` (as in MoorDyn, at least the depth of the lowest point) |
 //! | `rho` (`WtrDnsty`), `g` (`gravity`) | `environment.water_density`, `environment.gravity` (MoorDyn defaults 1025, 9.81) |
@@ -175,7 +175,7 @@ pub fn import_str(text: &str, file: &Path, name: &str) -> Result<Import, MoorDyn
                 return Err(err(
                     Some(n),
                     format!(
-                        "{what} are not supported: the system format has single-section lines \
+                        "{what} are not supported: the importer takes lines \
                          from a fixed anchor to a vessel fairlead"
                     ),
                 ))

@@ -209,8 +209,9 @@ pub(super) fn point(row: &Row, before: usize) -> Result<PointRow, String> {
         "FAIRLEAD" | "VESSEL" | "VES" | "COUPLED" | "CPLD" => PointKind::Coupled,
         "POINT" | "CONNECT" | "CON" | "FREE" => {
             return Err(format!(
-                "`{}` point: free connection points (multi-section lines, clump weights, \
-                 buoys) are not supported: every line must run from a Fixed anchor to a \
+                "`{}` point: free connection points are not imported yet (a line of sections \
+                 can be written as `sections` in the system file; clump weights and buoys are \
+                 not in the format): every line must run from a Fixed anchor to a \
                  Vessel/Coupled fairlead",
                 f[1]
             ))
