@@ -209,7 +209,8 @@ impl SystemConfig {
                     return Err(err(
                         f(missing[0]),
                         format!(
-                            "missing {}: give `line_type`, `length` and `segments`, or                              `sections` (a list of {{line_type, length, segments}}, anchor end                              first)",
+                            "missing {}: give `line_type`, `length` and `segments`, or `sections` (a list \
+                             of {{line_type, length, segments}}, anchor end first)",
                             missing.join(", ")
                         ),
                     ));
@@ -247,7 +248,8 @@ impl SystemConfig {
                     return Err(err(
                         f(both[0]),
                         format!(
-                            "a line with `sections` takes its line type, length and segments                              from them: remove {}",
+                            "a line with `sections` takes its line type, length and segments from them: \
+                             remove {}",
                             both.join(", ")
                         ),
                     ));

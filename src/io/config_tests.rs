@@ -235,3 +235,23 @@ fn line_names_within_the_rule_are_accepted() {
         line_name_pattern()
     );
 }
+
+/// The two mixed-form errors of a line read as one sentence each (no run of spaces from a
+/// continued string literal).
+#[test]
+fn mixed_form_errors_read_as_sentences() {
+    let missing = mutate(|v| {
+        v["lines"][0].as_object_mut().unwrap().remove("length");
+    });
+    let both = mutate(|v| {
+        let l = v["lines"][0].clone();
+        v["lines"][0]["sections"] = serde_json::json!([{
+            "line_type": l["line_type"], "length": l["length"], "segments": l["segments"]
+        }]);
+    });
+    for e in [missing, both] {
+        let m = e.to_string();
+        assert!(!m.contains("  "), "{m}");
+        assert!(m.contains("`sections`"), "{m}");
+    }
+}

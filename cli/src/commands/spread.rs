@@ -121,6 +121,18 @@ const COLUMNS: [Column; 4] = [
     ("T", "T [kN]", 1e-3, |l, k| l.tensions[k]),
 ];
 
+/// The axis label of the spectrum of a column labelled `name [unit]`: `PSD [unit^2 s]`, the
+/// unit in parentheses when it has several words (`Mz [MN m]`: `PSD [(MN m)^2 s]`).
+fn psd_label(column: &str) -> String {
+    let unit = column
+        .split_once('[')
+        .map_or("", |(_, u)| u.trim_end_matches(']'));
+    match unit.contains(' ') {
+        true => format!("PSD [({unit})^2 s]"),
+        false => format!("PSD [{unit}^2 s]"),
+    }
+}
+
 /// The trace and spectrum plots of `v` (sampled every `dt` [s]) into `dir`, staged in
 /// `staged`; their paths.
 fn plots(
@@ -182,13 +194,14 @@ fn plots(
             })
             .collect();
         let path = dir.join(format!("{name}_psd_{}.png", c.0));
+        let psd_label = psd_label(c.1);
         plot::lines_styled(
             staged,
             &path,
             &Figure {
                 title: &format!("{name}: spectrum of {}", c.0),
                 x_label: "Frequency f [Hz]",
-                y_label: "PSD [unit^2 s]",
+                y_label: &psd_label,
                 x_range: None,
                 size: (1000, 600),
             },
@@ -392,4 +405,23 @@ fn report(
         println!("wrote {}", p.display());
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn spectrum_axes_carry_the_columns_units_squared() {
+        let labels: Vec<String> = COLUMNS.iter().map(|c| psd_label(c.1)).collect();
+        assert_eq!(
+            labels,
+            [
+                "PSD [kN^2 s]",
+                "PSD [kN^2 s]",
+                "PSD [(MN m)^2 s]",
+                "PSD [kN^2 s]"
+            ]
+        );
+    }
 }
