@@ -10,7 +10,7 @@ FMU_BUILD ?= $(CARGO) run --release -p fmu-build --
 # How `make install` builds the binaries it installs; under `make test` (tests/python's
 # test_install.py) the test build's, already there.
 INSTALL_BUILD ?= $(CARGO) build --release -p mooring-cli -p fmu-build
-# The same FMU with the memory model (a version-2 coefficient file, issue 12).
+# The same FMU with the memory model (a version-2 coefficient file).
 MEMORY_FMU := target/fmu/MooringMemory.fmu
 # The FMU of examples/spread8.json in three degrees of freedom with its equivalent model (the
 # spread identified line by line by fmu-build, a version-3 coefficient file; default model

@@ -1,7 +1,7 @@
 //! Cost of one host cycle through the C ABI (`benches/common/rows.rs`): `fmi2SetReal` (x, v, a)
 //! + `fmi2DoStep` (h = 0.1 s) + `fmi2GetReal` (Fx), in each mode, and in the equivalent mode of
-//!   the memory-model FMU, row `memory` (a version-2 coefficient file, issue 12). Rows
-//!   `spread8_equivalent` and `spread8_lumped_mass` (issue 14): Spread8.fmu in three degrees of
+//!   the memory-model FMU, row `memory` (a version-2 coefficient file). Rows
+//!   `spread8_equivalent` and `spread8_lumped_mass`: Spread8.fmu in three degrees of
 //!   freedom, the cycle `fmi2SetReal` (the nine motion inputs) + `fmi2DoStep` + `fmi2GetReal`
 //!   (Fx, Fy, Mz).
 //!

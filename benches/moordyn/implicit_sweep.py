@@ -1,4 +1,4 @@
-"""Issue 16: the implicit integrator's error and CPU against the explicit scheme.
+"""The implicit integrator's error and CPU against the explicit scheme.
 
 Runs `mooring simulate --timing` on compare.py's slack motion (840 s, 100 s / 20 m drift plus
 the 3 m multisine, 0.05 s samples) at each segment count with the explicit scheme (derived

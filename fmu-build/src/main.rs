@@ -216,7 +216,7 @@ fn run(a: Args) -> Result<()> {
     // 3. The coefficients, given (and checked) or identified (and reported).
     let (coefficients, coefficient_bytes, origin) = match &a.coefficients {
         Some(p) => {
-            // Read once: the bytes packaged are the bytes checked (and a pipe is read once).
+            // Read once: the bytes packaged are the bytes checked.
             let text = mooring_fmu::io::textfile::read(p)
                 .with_context(|| format!("cannot read the coefficient file {}", p.display()))?;
             let c = AnyModelFile::from_json_str(&text, Some(p))?;

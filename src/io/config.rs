@@ -286,7 +286,7 @@ pub struct Simulation {
     /// Time integration of the lumped-mass lines: `"explicit"` (the default: symplectic Euler
     /// at `dt` or the derived stable step) or `{"implicit": {...}}` (generalised-alpha with
     /// Newton iterations, `dt` then being the implicit step, required). See
-    /// docs/file-formats.md and docs/performance.md, issue 16.
+    /// docs/file-formats.md and docs/performance.md ("The implicit integrator").
     #[serde(default, skip_serializing_if = "Integrator::is_explicit")]
     pub integrator: Integrator,
 }

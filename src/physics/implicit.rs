@@ -1,4 +1,4 @@
-//! The implicit integrator of a whole lumped-mass system (issue 16): its settings, each
+//! The implicit integrator of a whole lumped-mass system: its settings, each
 //! line's integrator state ([`ImplicitLine`], the step itself in
 //! [`crate::physics::implicit_step`]), the Newton counters, and the accelerations' part of the
 //! checkpoint and of the saved state. Units SI (accelerations [m/s2]).

@@ -1,4 +1,4 @@
-//! The implicit time step of one lumped-mass line (issue 16): generalised-alpha with modified
+//! The implicit time step of one lumped-mass line: generalised-alpha with modified
 //! Newton iterations on the line's block-tridiagonal iteration matrix. Selected by
 //! `simulation.integrator = {"implicit": {...}}` ([`crate::io::config::Integrator`]); the
 //! explicit symplectic Euler of [`crate::physics::line`] stays the default.

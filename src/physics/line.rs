@@ -311,7 +311,7 @@ impl LumpedLine {
     /// (or a value is NaN): `None` for a healthy step.
     ///
     /// This is the hot loop of the whole program (see `benches/PERFORMANCE.md` and
-    /// `docs/performance.md`, issue 16). It runs in three passes over the structure-of-arrays
+    /// `docs/performance.md`). It runs in three passes over the structure-of-arrays
     /// node state, [`crate::physics::line_step`], which vectorise: segments (vector, tension
     /// and force on its first node, into scratch) and node accelerations (both in
     /// `accelerations`, the one force evaluation), and the update, on the compiled path
@@ -322,7 +322,7 @@ impl LumpedLine {
     /// division, each node two square roots and one division, and the health check is a
     /// compare-and-or per value: the exact largest strain and speed are computed (from the
     /// scratch segment vectors and the updated velocities) only when a limit is exceeded.
-    /// (Measured on the array-of-3-vectors layout before issue 16: fusing the three passes
+    /// (Measured on the array-of-3-vectors layout of the nodes, before the structure of arrays: fusing the three passes
     /// into one, or splitting the square roots into a loop of their own where they vectorise,
     /// was slower or no faster.)
     pub fn step_within(

@@ -15,8 +15,8 @@
 //! segment, stretched or slack, and is therefore compressive (`T < 0`) while a slack segment
 //! closes or a taut one shortens faster than its stretch holds. This is MoorDyn's law
 //! (`Line.cpp`: `T` zero when slack, `Td = BA ldot / l0` always), and it is what makes the
-//! discretisation converge: with the damping switched off on slack segments as well (until
-//! session 12: `T = max(0, EA e + BA de/dt)` for `e > 0`, else 0) the slack segments'
+//! discretisation converge: with the damping switched off on slack segments as well (as before MoorDyn's law
+//! was adopted: `T = max(0, EA e + BA de/dt)` for `e > 0`, else 0) the slack segments'
 //! snapping between slack and taut had no dissipation, the line's highest modes rang at
 //! 1-5 Hz, and the slack system's reaction converged about half as fast in the segment count
 //! (docs/performance.md, "the slack segments' damping"). `EA` [N] is the axial stiffness, `BA`

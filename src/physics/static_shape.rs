@@ -416,7 +416,7 @@ mod tests {
         line.pos.set(p.segments, f);
     }
 
-    /// The start bug of issue 13: on the catenary's points the touchdown segments of a line
+    /// Why the start is solved this way: on the catenary's points the touchdown segments of a line
     /// resting on the seabed in shallow water are slack; with the true (zero) tangent of a
     /// slack segment Newton converges in a few dozen iterations (measured 41 at 20 segments;
     /// keeping the axial term it crept by a millimetre per iteration and failed after 500).

@@ -1,4 +1,4 @@
-//! The FMU with a version-2 coefficient file (the memory model, issue 12) and the
+//! The FMU with a version-2 coefficient file (the memory model) and the
 //! `quasi_static` mode, loaded with the `fmi` crate's importer.
 //!
 //! The memory-model FMU is `$MOORING_MEMORY_FMU` (set by `make test` to

@@ -1,5 +1,5 @@
-//! Spread8.fmu's equivalent mode (a version-3 coefficient file, the spread's composed model,
-//! issue 14) loaded with the `fmi` crate's importer: its outputs equal the library's
+//! Spread8.fmu's equivalent mode (a version-3 coefficient file, the spread's composed model)
+//! loaded with the `fmi` crate's importer: its outputs equal the library's
 //! [`SpreadEquivalent`] driven by the one host loop, its FMU state round trips continue bit
 //! for bit, its directional derivatives match central differences, and bad input is an
 //! error.

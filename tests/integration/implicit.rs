@@ -1,4 +1,4 @@
-//! The implicit integrator of the lumped-mass lines (issue 16, `simulation.integrator =
+//! The implicit integrator of the lumped-mass lines (`simulation.integrator =
 //! {"implicit": {...}}`, src/physics/implicit_step.rs): at rest, energy, accuracy against the
 //! 160-segment explicit reference, a step Newton cannot converge, state round trip and the
 //! file field. Run with `cargo test --release --test integration implicit:: -- --nocapture`
@@ -92,7 +92,7 @@ fn energy_change(rho_inf: f64) -> (f64, f64) {
 /// energy is kept within the bound below; at `rho_inf = 0.5` and 0 it decays (the scheme's
 /// numerical damping of the modes the 0.05 s step does not resolve) and never rises above
 /// its value at release. Bounds from the measured values (printed; see docs/performance.md,
-/// issue 16 session 8).
+/// "The implicit integrator").
 #[test]
 fn energy_is_kept_or_numerically_damped_never_gained() {
     let (change, rise) = energy_change(1.0);
@@ -120,7 +120,7 @@ fn energy_is_kept_or_numerically_damped_never_gained() {
 /// `lumped::accuracy_is_not_worse` (120 s, RMS over [20, 120] s every 0.5 s, relative to the
 /// reference's std(R)), for the implicit integrator at 20 and 40 segments, `rho_inf = 0.5`,
 /// at 0.01 and 0.05 s steps. Bounded by the measured values plus 1% (measured with the
-/// segment law of session 12, MoorDyn's: before it 2.548 / 3.171 / 1.638 / 2.017%); the
+/// segment law of MoorDyn; with the earlier law 2.548 / 3.171 / 1.638 / 2.017%); the
 /// explicit scheme's errors on this run are 2.43% / 1.43% (`lumped::NOW_20`, `NOW_40`): the
 /// implicit scheme is less accurate at both steps (the finding, docs/performance.md).
 #[test]

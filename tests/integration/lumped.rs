@@ -680,15 +680,15 @@ fn error_against_160_segments() -> Vec<(usize, f64)> {
         .collect()
 }
 
-/// (issue 16) The error against the 160-segment reference at each segment count is not larger
+/// The error against the 160-segment reference at each segment count is not larger
 /// than the model's at its last change of physics (1% allowed above it), and not larger than
 /// main's at 5a92d30, the issue's "before" (`cargo test --release --test integration
 /// lumped::accuracy_is_not_worse -- --nocapture` on that commit's `src/`, where the file was its
 /// own test binary, printed [`BEFORE_20`]...: the explicit scheme at 0.8 x
 /// `4 / (g + sqrt(g^2 + 4 w^2))`, the slack segments undamped). The last change is the segment
-/// law of session 12 (MoorDyn's: the internal damping on slack segments too), [`NOW_20`]...,
+/// law of MoorDyn (the internal damping on slack segments too), [`NOW_20`]...,
 /// measured by this test on that commit. It would fail for the seabed damper taken at the
-/// new velocity with the step that allows (docs/performance.md, issue 16: 2.502 / 1.596 /
+/// new velocity with the step that allows (docs/performance.md: 2.502 / 1.596 /
 /// 0.781% on the old law, 2-5% above its values).
 #[test]
 fn accuracy_is_not_worse() {
@@ -702,7 +702,7 @@ fn accuracy_is_not_worse() {
         assert_eq!(*n, nb);
         println!(
             "{n} segments: error against 160 segments {:.4}% (last physics change {:.4}%, \
-             issue 16's before {:.4}%)",
+             before the explicit step's rework {:.4}%)",
             100.0 * e,
             100.0 * en,
             100.0 * eb
@@ -720,7 +720,7 @@ fn accuracy_is_not_worse() {
 const BEFORE_20: f64 = 0.024585;
 const BEFORE_40: f64 = 0.015401;
 const BEFORE_80: f64 = 0.007408;
-/// The errors with the segment law of session 12, 20 / 40 / 80 segments.
+/// The errors with MoorDyn's segment law, 20 / 40 / 80 segments.
 const NOW_20: f64 = 0.024269;
 const NOW_40: f64 = 0.014344;
 const NOW_80: f64 = 0.005259;

@@ -1,4 +1,4 @@
-//! The memory model (issue 12): synthetic recovery, the nine report cases against order 3,
+//! The memory model: synthetic recovery, the nine report cases against order 3,
 //! the one-line asymmetric system, the version-2 file, the filter step and the static table.
 
 use mooring_fmu::identification::basis::ORDER3;

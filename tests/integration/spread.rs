@@ -1,4 +1,4 @@
-//! Spread moorings in three degrees of freedom (issue 13): the quasi-static loads and stiffness
+//! Spread moorings in three degrees of freedom: the quasi-static loads and stiffness
 //! of spread8 and turret3 (docs/method.md; `examples/spread8.json`, `examples/turret3.json`), a line of sections
 //! against the lumped-mass static shape, the lumped-mass model held still at a pose, and the
 //! three-degree-of-freedom path under a pure surge motion against the surge interface. Run with

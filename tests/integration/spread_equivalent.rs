@@ -1,4 +1,4 @@
-//! The equivalent model of a spread (issue 14): the paper's two-line systems line by line
+//! The equivalent model of a spread: the paper's two-line systems line by line
 //! against the vessel-level memory model, spread8's symmetries, synthetic recovery of a
 //! transverse term, the vertical remainder, the version-3 file (and one written before the
 //! vertical remainder) and the state round trip.

@@ -1,5 +1,5 @@
 //! Starting the lumped-mass model (the static equilibrium of src/physics/static_shape.rs) for
-//! lines partly resting on the seabed (issue 13), and the two spread test systems of
+//! lines partly resting on the seabed, and the two spread test systems of
 //! docs/method.md as written in examples/spread8.json and examples/turret3.json. Run with
 //! `cargo test --release --test integration start:: -- --nocapture` to see the measured numbers.
 
@@ -21,7 +21,7 @@ fn still(x: f64) -> Surge {
 }
 
 /// examples/slack.json moved to 100 m depth with 1150 m lines, anchors at +-1080 m on the
-/// seabed (issue 13): most of each line rests on the seabed.
+/// seabed: most of each line rests on the seabed.
 fn slack_at_100m() -> SystemConfig {
     let mut cfg = load("slack");
     cfg.environment.water_depth = 100.0;
@@ -96,7 +96,7 @@ fn against_catenary(cfg: &SystemConfig, m: &LumpedMass, label: &str) -> (f64, f6
     (dh_max, dv_max)
 }
 
-/// Issue 13: slack-at-100-m and turret3 start at 10, 20, 40 and 80 segments, at the mean
+/// Slack-at-100-m and turret3 start at 10, 20, 40 and 80 segments, at the mean
 /// position and at surge offsets of +-20 m (before the fix slack-at-100-m started only at 10
 /// segments, and turret3 at +20 m not at 20 or 40).
 #[test]

@@ -1,4 +1,4 @@
-"""An FMU whose system file selects the implicit integrator (`simulation.integrator`, issue 16).
+"""An FMU whose system file selects the implicit integrator (`simulation.integrator`).
 
 The slack system with `{"implicit": {}}` at a 0.02 s step is packaged by fmu-build
 (`--no-equivalent`, with the Linux library of the shipped Mooring.fmu) and driven through

@@ -1,4 +1,4 @@
-"""The standalone installation (issue 15, items 1 and 2), as a new user would use it.
+"""The standalone installation, as a new user would use it.
 
 `make install PREFIX=<tmp>` (the libraries of fmu-build/build-libs.sh, linux64 for glibc 2.28
 and win64), then, with PATH holding only PREFIX/bin:/usr/bin:/bin and the working directory

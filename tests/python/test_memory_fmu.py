@@ -1,4 +1,4 @@
-"""The FMU with a version-2 coefficient file (the memory model, issue 12) and the
+"""The FMU with a version-2 coefficient file (the memory model) and the
 quasi_static mode, through fmpy.
 
 Run by `make test` (MOORING_MEMORY_FMU=target/fmu/MooringMemory.fmu, built by

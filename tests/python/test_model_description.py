@@ -1,4 +1,4 @@
-"""The packaged modelDescription.xml is clean (issue 15, item 5).
+"""The packaged modelDescription.xml is clean.
 
 No template comment, plain-text descriptions (no Markdown backticks, no unfilled @NAME@),
 `generationTool` with the version, every unit used declared in UnitDefinitions with base

@@ -1,4 +1,4 @@
-"""Mooring.fmu in OSP's libcosim (libcosimpy 0.0.6), issue 15 item 3.
+"""Mooring.fmu in OSP's libcosim (libcosimpy 0.0.6).
 
 * `model` is an Integer parameter: libcosimpy lists it (it ignores Enumeration variables),
   sets it to 2 and the lumped-mass mode runs (the same Fx as fmpy's lumped-mass run, and not
@@ -110,7 +110,7 @@ def test_osp_model_description_beside_the_fmu(mooring_fmu):
         "linear_velocity": ("LinearVelocity", [("v", "m/s")]),
         "linear_acceleration": ("LinearAcceleration", [("a", "m/s2")]),
         "force": ("Force", [("Fx", "N")]),
-        # The 3-DOF groups (issue 13): sway in *_y groups, Fz in force_z, yaw angular/torque.
+        # The 3-DOF groups: sway in *_y groups, Fz in force_z, yaw angular/torque.
         "linear_displacement_y": ("LinearDisplacement", [("y", "m")]),
         "linear_velocity_y": ("LinearVelocity", [("vy", "m/s")]),
         "linear_acceleration_y": ("LinearAcceleration", [("ay", "m/s2")]),
@@ -131,7 +131,7 @@ def test_osp_system_structure_loads_and_runs(mooring_fmu, tmp_path, model):
     vessel = build_fmus.build_vessel(build_fmus.cargo_build(), tmp_path, vc.Case())
     assert (tmp_path / "Vessel_OspModelDescription.xml").is_file()
     xml = masters.osp_system_structure(mooring_fmu, str(vessel), model, "delayed", H)
-    # the 3-DOF vessel (issue 13) connects every group both FMUs have: the motion in surge, sway
+    # the 3-DOF vessel connects every group both FMUs have: the motion in surge, sway
     # and yaw (displacement, velocity, acceleration) and the loads Fx, Fy, Mz; not force_z
     import re
 

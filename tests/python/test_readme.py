@@ -1,4 +1,4 @@
-"""Every command of the README runs as written (issue 15): each ```sh and ```python block.
+"""Every command of the README runs as written: each ```sh and ```python block.
 
 The blocks run in order, as a user would paste them, each as one bash script (`set -e`) or one
 Python script:

@@ -1,5 +1,5 @@
 """Spread8.fmu's equivalent mode (the spread's composed model from its version-3 coefficient
-file, issue 14) through fmpy: the default model; equal to the library's composed model
+file) through fmpy: the default model; equal to the library's composed model
 (`mooring predict --motion`) within 1e-12 relative on a surge + sway + yaw motion; FMU state
 get/set/serialize continue bit for bit; directional derivatives against central differences;
 a version-3 file of another system refused at instantiation with the reason logged; a

@@ -1,6 +1,5 @@
 """The lumped-mass error against a fixed converged reference, sub-step count by sub-step count:
-the compare.py half of docs/performance.md, "Issue 16: how far the explicit step can go at
-20 segments".
+the compare.py half of docs/performance.md, "How far the explicit step can go".
 
     # compare.py's motion and our 160-segment reference (ours only, no MoorDyn)
     .venv/bin/python benches/moordyn/compare.py --skip-moordyn --sweep 20 --repeat 1 \

@@ -10,7 +10,7 @@
 //!    catenary's `R(x)` over the case's offset range (drift amplitude + multisine peak);
 //! 4. compares, on the identification record and on every validation and cross-case
 //!    record ([`cases::predictions`]), each model (order 3, order 5, pruned, quasi-static
-//!    catenary `R(x(t))`, linear, and the memory model of issue 12, identified on the same
+//!    catenary `R(x(t))`, linear, and the memory model, identified on the same
 //!    record with its time constants chosen on the held-out end of the window) with the
 //!    lumped-mass reaction, by
 //!    [`mooring_fmu::identification::metrics::metrics`] (the numbers of `mooring predict`);

@@ -23,7 +23,7 @@ pub enum ModelKind {
     Static,
     /// `a1 x + a3 v + a4 a`, fitted on the identification record.
     Linear,
-    /// The memory model (issue 12): exact quasi-static part plus filtered-velocity memory,
+    /// The memory model: exact quasi-static part plus filtered-velocity memory,
     /// identified on the same record.
     Memory,
 }
@@ -147,7 +147,7 @@ pub struct CaseModels {
     pub static3: Fit,
     /// Static quintic: x, x^3, x^5 fitted to the catenary's R(x).
     pub static5: Fit,
-    /// The memory model (issue 12) identified on the same record, as its version-2 file
+    /// The memory model identified on the same record, as its version-2 file
     /// (time constants, identified range, coefficients, fit report).
     pub memory: Box<MemoryFile>,
 }

@@ -1,5 +1,5 @@
 //! `mooring identify --model memory` and the quality gates; `mooring predict` with a
-//! version-2 file (issue 12).
+//! version-2 file.
 //!
 //! The one-line asymmetric system is examples/slack.json's west line alone: its static curve
 //! is not odd, so the odd-only order-3 polynomial cannot represent it (NRMSE about 168 %).

@@ -1,4 +1,4 @@
-//! `mooring identify --per-line` (a spread's line-by-line identification, issue 14): the
+//! `mooring identify --per-line` (a spread's line-by-line identification): the
 //! experiment options it takes (`--drift-period` / `--drift-amplitude`, `--multisine-peak`,
 //! `--ramp`, `--output-dt`) drive the identification and are recorded in the version-3 file;
 //! the options it has no use for are refused with a message naming them, and no file is

@@ -150,7 +150,7 @@ fn quick_report_is_complete() {
             "{code}: order-3 NRMSE {}",
             nrmse("order3")
         );
-        // Issue 12 (reduced: the quick report's 200 s records and 10-segment lines): the
+        // The memory model (reduced: the quick report's 200 s records and 10-segment lines): the
         // memory model identifies every case better than order 3, with its time constants
         // and identified range recorded.
         println!(

@@ -1,4 +1,4 @@
-//! The quality gate of an identification (issue 31, item 3): the fit report printed for every
+//! The quality gate of an identification: the fit report printed for every
 //! kind of model, a poor fit refused unless `--accept-poor-fit`, an excitation beyond the
 //! lines' valid strain refused before fitting; never an FMU where a refusal is.
 

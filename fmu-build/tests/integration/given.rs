@@ -1,4 +1,4 @@
-//! A coefficient file given with `--coefficients` (issue 31, item 3): its coefficients finite
+//! A coefficient file given with `--coefficients`: its coefficients finite
 //! and not all zero, its recorded metrics plausible and equal to a re-evaluation of its model
 //! on the identification record it describes (the lumped-mass run of its signal, or its data
 //! file), else refused with what differs; the quality gate as for an identification. Versions

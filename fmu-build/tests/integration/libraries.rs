@@ -1,4 +1,4 @@
-//! `--library PLATFORM=PATH` (issue 31, items 3 and 5): a regular file only (its type checked
+//! `--library PLATFORM=PATH`: a regular file only (its type checked
 //! before it is opened: a named pipe cannot block, a device cannot fill the memory), at most
 //! 64 MiB, the shared library of the platform named exporting the 34 FMI 2.0 functions.
 //! Refused before anything else is done (no identification, no FMU).

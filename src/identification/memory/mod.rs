@@ -1,4 +1,4 @@
-//! The memory model of the mooring reaction (issue 12):
+//! The memory model of the mooring reaction:
 //! `R(t) = R_qs(x) + sum_n c_n phi_n(x, v, a, z_1..z_m)` [N], positive restoring, with
 //! * `R_qs(x)` the system's exact quasi-static (elastic catenary with seabed) reaction,
 //!   tabulated with a stated interpolation error ([`quasistatic`]);

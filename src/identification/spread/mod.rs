@@ -1,5 +1,5 @@
-//! The equivalent model of a whole spread, identified line by line (issue 14;
-//! docs/method.md "Equivalent model for a spread"):
+//! The equivalent model of a whole spread, identified line by line
+//! (docs/method.md "Equivalent model for a spread"):
 //! * the distinct lines and their canonical one-line systems ([`lines`]);
 //! * a line's own frame, its kinematics and the split of its force ([`frame`]);
 //! * the analytic three-degree-of-freedom motion and the lumped-mass record under it
