@@ -21,7 +21,7 @@
 use crate::identification::coefficients::{CoefficientFile, SignalRecord};
 use crate::identification::experiment::{simulate_setup, Setup};
 use crate::identification::memory::file::{MemoryFile, ModelFile};
-use crate::identification::memory::quasistatic::{Quantity, QuasiStatic};
+use crate::identification::memory::quasistatic::Quantity;
 use crate::identification::metrics::{metrics, Metrics};
 use crate::identification::spread::file::{AnyModelFile, LineModelFile, SpreadFile};
 use crate::identification::spread::identify::line_record;
@@ -217,16 +217,10 @@ fn line(
             reevaluated: metrics(&data.r[w.clone()], &predicted).map_err(|e| e.to_string())?,
         });
     }
-    let v = &m.vertical;
-    let table = QuasiStatic::from_table_quantity(
-        &class.canonical,
-        Quantity::Vertical,
-        v.table_x.clone(),
-        v.table_r.clone(),
-        v.table_slope.clone(),
-        v.max_interpolation_error,
-    )
-    .map_err(err("vertical"))?;
+    let table = m
+        .vertical
+        .table(&class.canonical, Quantity::Vertical)
+        .map_err(err("vertical"))?;
     let q: Vec<f64> = rec.inline.surge[w.clone()]
         .iter()
         .map(|s| table.eval(s.x))

@@ -26,7 +26,7 @@ use crate::identification::fit::FitReport;
 use crate::identification::memory::filters::FilterBank;
 use crate::identification::memory::identify::MemoryFit;
 use crate::identification::memory::model::MemoryModel;
-use crate::identification::memory::quasistatic::QuasiStatic;
+use crate::identification::memory::quasistatic::{Quantity, QuasiStatic};
 use crate::identification::memory::terms::{check_terms, variable_names};
 use crate::io::config::SystemConfig;
 use crate::model::ForceModel;
@@ -62,6 +62,20 @@ pub struct StaticPart {
     pub table_r: Vec<f64>,
     /// `dR_qs/dx` at the offsets [N/m].
     pub table_slope: Vec<f64>,
+}
+
+impl StaticPart {
+    /// The tabulated `quantity` of the system `cfg` as written here (checked against it).
+    pub fn table(&self, cfg: &SystemConfig, quantity: Quantity) -> Result<QuasiStatic, String> {
+        QuasiStatic::from_table_quantity(
+            cfg,
+            quantity,
+            self.table_x.clone(),
+            self.table_r.clone(),
+            self.table_slope.clone(),
+            self.max_interpolation_error,
+        )
+    }
 }
 
 /// The filter bank as written.
@@ -287,13 +301,7 @@ impl MemoryFile {
                         s.kind
                     ));
                 }
-                Some(QuasiStatic::from_table(
-                    cfg,
-                    s.table_x.clone(),
-                    s.table_r.clone(),
-                    s.table_slope.clone(),
-                    s.max_interpolation_error,
-                )?)
+                Some(s.table(cfg, Quantity::Reaction)?)
             }
         };
         let bank = FilterBank::new(self.filters.time_constants.clone())

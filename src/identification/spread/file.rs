@@ -25,7 +25,7 @@
 
 use crate::identification::coefficients::{read_file, CoefficientError, SignalRecord, FORMAT};
 use crate::identification::memory::file::{MemoryFile, ModelFile, StaticPart};
-use crate::identification::memory::quasistatic::{Quantity, QuasiStatic};
+use crate::identification::memory::quasistatic::Quantity;
 use crate::identification::metrics::Metrics;
 use crate::identification::spread::composed::range::LineBounds;
 use crate::identification::spread::composed::SpreadEquivalent;
@@ -345,16 +345,10 @@ impl SpreadFile {
                 .transverse
                 .model()
                 .map_err(|e| at(format!("transverse: {e}")))?;
-            let v = &m.vertical;
-            let vertical = QuasiStatic::from_table_quantity(
-                &class.canonical,
-                Quantity::Vertical,
-                v.table_x.clone(),
-                v.table_r.clone(),
-                v.table_slope.clone(),
-                v.max_interpolation_error,
-            )
-            .map_err(|e| at(format!("vertical: {e}")))?;
+            let vertical = m
+                .vertical
+                .table(&class.canonical, Quantity::Vertical)
+                .map_err(|e| at(format!("vertical: {e}")))?;
             let vertical_remainder = match &m.vertical_remainder {
                 None => None,
                 Some(v) => {
