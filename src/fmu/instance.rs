@@ -180,6 +180,9 @@ impl Mooring {
             Some(r) => r,
             None => self.factory.range_ratio(start)?,
         };
+        self.refuse_beyond_limit(ratio, start, &|| {
+            format!("t = {} s, the start of the step", cx.time)
+        })?;
         if self.run.range_warned {
             if ratio <= 1.0 {
                 self.run.range_warned = false;
@@ -257,8 +260,10 @@ impl Mooring {
                 l.tensions
             ));
         }
-        if self.run.kind == ModelKind::Equivalent {
-            self.check_range(&self.motion(t), &format!("t = {t} s"))?;
+        // A spread's composed model refuses its own loads beyond the limit (from the frames
+        // of its forces); the surge-only models' ratio is the factory's, three divisions.
+        if self.surge_only_equivalent() {
+            self.check_range(&self.motion(t), &|| format!("t = {t} s"))?;
         }
         if let Some(v) = self.factory.validity() {
             v.check_loads(l, self.run.kind.name())?;
@@ -268,13 +273,23 @@ impl Mooring {
 
     /// Refuse a motion beyond [`RANGE_LIMIT_RATIO`] times the equivalent model's identified
     /// range; `at` names where (in the reason).
-    fn check_range(&self, now: &VesselMotion, at: &str) -> Result<(), String> {
-        let ratio = self.factory.range_ratio(now)?;
+    fn check_range(&self, now: &VesselMotion, at: &dyn Fn() -> String) -> Result<(), String> {
+        self.refuse_beyond_limit(self.factory.range_ratio(now)?, now, at)
+    }
+
+    /// Refuse a range ratio `ratio` at `now` beyond [`RANGE_LIMIT_RATIO`].
+    fn refuse_beyond_limit(
+        &self,
+        ratio: f64,
+        now: &VesselMotion,
+        at: &dyn Fn() -> String,
+    ) -> Result<(), String> {
         if ratio > RANGE_LIMIT_RATIO {
             return Err(format!(
-                "{at}: {} by a factor {ratio:.3} (range_ratio), beyond the {RANGE_LIMIT_RATIO} \
+                "{}: {} by a factor {ratio:.3} (range_ratio), beyond the {RANGE_LIMIT_RATIO} \
                  up to which the equivalent model is extrapolated; use model = lumped_mass (2) \
                  or quasi_static (3) there, or identify it on a wider motion",
+                at(),
                 self.factory.range_excursion(now)
             ));
         }
@@ -579,10 +594,10 @@ impl fmi2_slave::Model for Mooring {
             ));
         }
         if let Some(v) = self.factory.validity() {
-            v.check_reach(&end, &format!("the end of the step of {h:e} s"))?;
+            v.check_reach(&end, &|| format!("the end of the step of {h:e} s"))?;
         }
-        if self.run.kind == ModelKind::Equivalent {
-            self.check_range(&end, &format!("the end of the step of {h:e} s"))?;
+        if self.surge_only_equivalent() {
+            self.check_range(&end, &|| format!("the end of the step of {h:e} s"))?;
         }
         let Some(built) = self.built.as_mut() else {
             return Err("no model (internal error)".into());

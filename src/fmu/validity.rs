@@ -28,8 +28,7 @@ use crate::physics::kinematics::VesselMotion;
 use crate::physics::lumped::MAX_STRAIN;
 use crate::physics::statics::StaticSystem;
 
-/// Beyond this multiple of its identified range the equivalent model's loads are refused.
-pub const RANGE_LIMIT_RATIO: f64 = 2.0;
+pub use crate::identification::spread::composed::range::RANGE_LIMIT_RATIO;
 
 /// The multiple of a line's elastic tension at the strain limit above which a load is refused.
 pub const LOAD_LIMIT_FACTOR: f64 = 2.0;
@@ -77,14 +76,15 @@ impl Validity {
     }
 
     /// Refuse a motion whose pose puts a fairlead beyond its line's reach; `what` names the
-    /// motion in the reason (e.g. "the end of the step").
-    pub fn check_reach(&self, now: &VesselMotion, what: &str) -> Result<(), String> {
+    /// motion in the reason (built only on a refusal) (e.g. "the end of the step").
+    pub fn check_reach(&self, now: &VesselMotion, what: &dyn Fn() -> String) -> Result<(), String> {
         match self.statics.beyond_reach(now.pose) {
             None => Ok(()),
             Some((i, d)) => Err(format!(
-                "at {what} ({}) the fairlead of line `{}` is {} m from its anchor, beyond the \
+                "at {} ({}) the fairlead of line `{}` is {} m from its anchor, beyond the \
                  {} m the line reaches at the strain limit {MAX_STRAIN}: outside every model's \
                  validity",
+                what(),
                 now.pose,
                 self.statics.line_names()[i],
                 Num(d),

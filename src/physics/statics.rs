@@ -217,9 +217,12 @@ impl StaticSystem {
             let l = &self.lines[i];
             let p = map.position(l.body);
             let w = p - Vec3::from(l.anchor);
-            // hypot: no overflow to inf for a far pose (`1e308`).
-            let d = w.x.hypot(w.y).hypot(w.z);
-            (d.is_nan() || d > self.reach(i)).then_some((i, d))
+            let reach = self.reach(i);
+            // Squared, no root on the way (an FMU checks every step's end): a far pose's
+            // square overflows to inf, which is beyond too; the distance reported is a
+            // hypot, finite for a far pose (`1e308`).
+            let d2 = w.norm_squared();
+            (d2.is_nan() || d2 > reach * reach).then(|| (i, w.x.hypot(w.y).hypot(w.z)))
         })
     }
 

@@ -5,7 +5,7 @@
 * Each model of Mooring.fmu (examples/slack.json) refuses a pose or step outside its validity
   with fmi2Error and a logged reason instead of returning a force a master would apply.
 
-Run by `make test` (MOORING_FMU, MOORING_MEMORY_FMU, MOORING_VESSEL_FMU).
+Run by `make test` (MOORING_FMU, MOORING_MEMORY_FMU, MOORING_SPREAD8_FMU, MOORING_VESSEL_FMU).
 """
 
 import os
@@ -132,9 +132,11 @@ def test_quasi_static_refuses_poses_beyond_the_strain_limit(mooring_fmu, tmp_pat
 @pytest.mark.parametrize("var,default", [
     ("MOORING_FMU", "target/fmu/Mooring.fmu"),
     ("MOORING_MEMORY_FMU", "target/fmu/MooringMemory.fmu"),
+    ("MOORING_SPREAD8_FMU", "target/fmu/spread8/Spread8.fmu"),
 ])
 def test_equivalent_refuses_far_beyond_its_identified_range(var, default, tmp_path):
-    """The polynomial and the memory model at x = 70 m, three times the identified range."""
+    """The polynomial, the memory model and the spread's composed model at x = 70 m, three
+    times the identified range (the composed model refuses its own loads, per line)."""
     log = []
     s = Host(_path(var, default), tmp_path, "eq", log, EQUIVALENT).slave
     s.setReal([VR_X], [70.0])

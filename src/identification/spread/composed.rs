@@ -31,7 +31,7 @@ use crate::physics::kinematics::{BodyPoint, RigidMap, VesselMotion};
 use crate::physics::line_step::Isa;
 use crate::physics::vector::Vec3;
 use kernels::RunForces;
-use range::{LineBounds, LineRange};
+use range::{LineBounds, LineRange, LINE_VARIABLES, RANGE_LIMIT_RATIO};
 use runs::{over_anchor, Run, RunFrames, RunLine};
 
 /// One line of the composed model.
@@ -235,13 +235,28 @@ impl ForceModel for SpreadEquivalent {
         // The lines in runs of LANES, summed in line order.
         let mut frames = RunFrames::ROOM;
         let mut forces = RunForces::ROOM;
+        let mut best = LineRange::NONE;
         for run in &self.runs {
-            self.forces_of(run, &map, &mut frames, &mut forces)?;
+            let watch = self.watch.as_deref().map(|b| (b, &mut best));
+            self.forces_of(run, &map, &mut frames, &mut forces, watch)?;
             let (f, rho) = (&forces.f, &frames.rho);
             for l in 0..run.len {
                 let fl = [f[0][l], f[1][l], f[2][l]];
                 out.add_line(fl, [rho[0][l], rho[1][l]], forces.tension[l]);
             }
+        }
+        if best.ratio > RANGE_LIMIT_RATIO {
+            let (name, unit) = LINE_VARIABLES[best.variable];
+            return Err(ModelError::OutOfRange(format!(
+                "line {}'s {name} = {} {unit} (its own frame) is outside the range its line \
+                 model was identified on (|{name}| <= {} {unit}) by a factor {:.3} \
+                 (range_ratio), beyond the {RANGE_LIMIT_RATIO} up to which the equivalent \
+                 model is extrapolated; use model = lumped_mass (2) or quasi_static (3) there",
+                best.line + 1,
+                Num(best.value),
+                Num(best.bound),
+                best.ratio
+            )));
         }
         if !out.is_finite() {
             return Err(ModelError::OutOfRange(format!(

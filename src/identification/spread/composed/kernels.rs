@@ -47,8 +47,9 @@ fn run_forces_wide(
     map: &RigidMap,
     frames: &mut RunFrames,
     forces: &mut RunForces,
+    watch: Watch,
 ) -> Result<(), ModelError> {
-    model.run_forces(run, map, frames, forces)
+    model.run_forces(run, map, frames, forces, watch)
 }
 
 /// [`SpreadEquivalent::frames_and_range`] compiled as [`run_forces_wide`].
@@ -86,10 +87,11 @@ impl SpreadEquivalent {
         map: &RigidMap,
         frames: &mut RunFrames,
         forces: &mut RunForces,
+        watch: Watch,
     ) -> Result<(), ModelError> {
         match self.isa {
-            Isa::Portable => self.run_forces(run, map, frames, forces),
-            Isa::Avx2Fma | Isa::Avx512 => run_forces_wide(self, run, map, frames, forces),
+            Isa::Portable => self.run_forces(run, map, frames, forces, watch),
+            Isa::Avx2Fma | Isa::Avx512 => run_forces_wide(self, run, map, frames, forces, watch),
         }
     }
 
@@ -187,8 +189,9 @@ impl SpreadEquivalent {
         map: &RigidMap,
         frames: &mut RunFrames,
         forces: &mut RunForces,
+        watch: Watch,
     ) -> Result<(), ModelError> {
-        run.frames(map, frames)?;
+        self.frames_and_range(run, map, frames, watch)?;
         let mut rtv = [[0.0; LANES]; 3];
         let whole = run.groups.len() == 1;
         for g in &run.groups {

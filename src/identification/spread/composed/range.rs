@@ -12,7 +12,8 @@
 //!
 //! A model [`SpreadEquivalent::watching`] its range finds the largest term at the start of
 //! each advance, from the frames it advances with (the FMU's range watch, without a second
-//! evaluation of the frames).
+//! evaluation of the frames), and in its loads, from the frames of the forces, where it
+//! refuses a ratio above [`RANGE_LIMIT_RATIO`].
 
 use super::runs::{Run, RunFrames, LANES};
 use super::{check_motion, SpreadEquivalent};
@@ -22,6 +23,11 @@ use crate::physics::kinematics::VesselMotion;
 /// A line model's identified bounds of `x` [m], `u` [m/s], `a_u` [m/s2], `w` [m/s],
 /// `a_w` [m/s2] (module docs).
 pub type LineBounds = [f64; 5];
+
+/// Beyond this multiple of its identified range an equivalent model's loads are refused: a
+/// watching composed model refuses them itself ([`crate::model::ForceModel::loads`]), the
+/// FMU the surge-only models' (docs/fmu.md, "Validity").
+pub const RANGE_LIMIT_RATIO: f64 = 2.0;
 
 /// The line-frame variables of [`LineBounds`]: name and unit.
 pub const LINE_VARIABLES: [(&str, &str); 5] = [
